@@ -1,0 +1,71 @@
+//! Species and scene files for [Shoal](https://example.invalid/shoal): the serde types,
+//! the guard expression language, and validation that reports every problem with its
+//! file, key, line and column.
+//!
+//! A species is one TOML file and no code:
+//!
+//! ```
+//! use std::path::Path;
+//!
+//! let text = r#"
+//! name = "guppy"
+//! tags = ["prey"]
+//! body = { radius = 0.1, mass = 1.0, max_force = 2.0, max_speed = 2.0, cruise_speed = 1.0, min_speed = 0.3 }
+//! perception = { range = 3.0, fov = 270, sees = ["predator"] }
+//! initial_state = "calm"
+//!
+//! [motivations.fear]
+//! model = "proximity"
+//! comfort_zone = 1.0
+//! fears = ["predator"]
+//!
+//! [behaviours.cruise]
+//! kind = "wander"
+//!
+//! [behaviours.escape]
+//! kind = "flee"
+//! from = ["predator"]
+//!
+//! [states.calm]
+//! behaviours = { cruise = 1.0 }
+//!
+//! [states.fleeing]
+//! behaviours = { escape = 2.0, cruise = 0.2 }
+//!
+//! [[transitions]]
+//! from = "any"
+//! to = "fleeing"
+//! when = "fear > 0.5"
+//!
+//! [[transitions]]
+//! from = "fleeing"
+//! to = "calm"
+//! when = "fear < 0.1 and time_in_state > 2"
+//! "#;
+//! let (report, species) = shoal_schema::parse_species(Path::new("guppy.toml"), text);
+//! assert!(!report.has_errors(), "{}", report.render(false));
+//! let species = species.expect("valid");
+//! assert_eq!(species.machine.states.len(), 2);
+//! assert_eq!(species.machine.transitions[0].to, 1);
+//! ```
+
+mod color;
+mod compiled;
+mod diagnostic;
+pub mod expr;
+mod load;
+pub mod reference;
+mod scene;
+pub mod source;
+pub mod species;
+pub mod validate;
+
+pub use color::Color;
+pub use compiled::{CompiledState, CompiledTransition, Machine, Species};
+pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, line_col};
+pub use load::{
+    FileKind, LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_species,
+    scene_schema, species_schema,
+};
+pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
+pub use species::SpeciesFile;

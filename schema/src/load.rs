@@ -1,0 +1,430 @@
+//! Reading files: TOML syntax, schema checks, serde types, then semantic checks, each
+//! finding a located [`Diagnostic`].
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
+
+use serde::de::DeserializeOwned;
+use serde_json::Value as Json;
+
+use crate::compiled::Species;
+use crate::diagnostic::{Diagnostic, FileReport};
+use crate::scene::SceneFile;
+use crate::source::{KeyPath, SourceDoc};
+use crate::species::SpeciesFile;
+use crate::validate::assets::{self, PathProblem};
+use crate::validate::{keys, scene as scene_checks, species as species_checks};
+
+/// A failure to load a file; the [`FileReport`] inside says what and where.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("could not read `{}`", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file was read but is not valid.
+    #[error("`{}` is not a valid {kind} file ({} error(s))", report.path.display(), report.diagnostics.iter().filter(|d| d.is_error()).count())]
+    Invalid {
+        /// `species` or `scene`.
+        kind: &'static str,
+        /// What is wrong.
+        report: Box<FileReport>,
+    },
+    /// A species named by a scene could not be loaded.
+    #[error("scene `{}` names species `{}`, which could not be loaded", scene.display(), species.display())]
+    Species {
+        /// The scene file.
+        scene: PathBuf,
+        /// The species file.
+        species: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<LoadError>,
+    },
+}
+
+/// A validated scene with its species loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The file as written.
+    pub file: SceneFile,
+    /// Where it was loaded from.
+    pub path: PathBuf,
+    /// One species per `population` entry, in the same order.
+    pub species: Vec<Species>,
+}
+
+/// What kind of file a path holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// A species file.
+    Species,
+    /// A scene file.
+    Scene,
+}
+
+/// The JSON Schema of species files, as shipped.
+#[must_use]
+pub fn species_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(|| schemars::schema_for!(SpeciesFile).to_value())
+}
+
+/// The JSON Schema of scene files, as shipped.
+#[must_use]
+pub fn scene_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(|| schemars::schema_for!(SceneFile).to_value())
+}
+
+/// Guesses the kind from the text: scenes have a `population`.
+#[must_use]
+pub fn detect_kind(text: &str) -> FileKind {
+    let is_scene = SourceDoc::parse(text).ok().is_some_and(|d| {
+        d.root()
+            .table()
+            .is_some_and(|t| t.contains_key("population"))
+    });
+    if is_scene {
+        FileKind::Scene
+    } else {
+        FileKind::Species
+    }
+}
+
+/// Parses and type-checks a file; the document is kept for locating later findings.
+fn parse_typed<T: DeserializeOwned>(
+    text: &str,
+    schema: &Json,
+    report: &mut FileReport,
+) -> Option<(T, SourceDoc)> {
+    let doc = match SourceDoc::parse(text) {
+        Ok(doc) => doc,
+        Err(e) => {
+            report.diagnostics.push(
+                Diagnostic::error(
+                    "syntax",
+                    "",
+                    format!("TOML syntax error: {}", e.message().trim_end()),
+                )
+                .at(e.span())
+                .label("here"),
+            );
+            return None;
+        }
+    };
+    report.diagnostics.extend(keys::check(&doc, schema));
+    match toml::from_str::<T>(text) {
+        Ok(value) => Some((value, doc)),
+        Err(e) => {
+            let key = e
+                .span()
+                .map_or_else(KeyPath::root, |s| doc.path_at(s.start));
+            let message = e.message().trim_end().to_owned();
+            // The schema walk already reported bad numbers; serde sees them only as type noise.
+            let missing = message
+                .strip_prefix("missing field `")
+                .and_then(|m| m.split('`').next())
+                .map(|field| format!("did you mean `{field}`?"));
+            let duplicate = report.diagnostics.iter().any(|d| {
+                (d.key == key.to_string() && !d.key.is_empty())
+                    || (missing.is_some() && d.help == missing)
+            });
+            if !duplicate {
+                let code = if message.starts_with("missing field") {
+                    "missing-key"
+                } else {
+                    "type"
+                };
+                let message = if key.0.is_empty() {
+                    message
+                } else {
+                    format!("`{key}`: {message}")
+                };
+                report
+                    .diagnostics
+                    .push(Diagnostic::error(code, key.to_string(), message).at(e.span()));
+            }
+            None
+        }
+    }
+}
+
+fn path_diagnostic(
+    problem: &PathProblem,
+    key: &KeyPath,
+    doc: &SourceDoc,
+    what: &str,
+) -> Diagnostic {
+    let span = doc.value_span(key);
+    let d = match problem {
+        PathProblem::Absolute => Diagnostic::error(
+            "asset-path",
+            key.to_string(),
+            format!("{what} path is absolute; it must be relative to this file"),
+        )
+        .help(Some(
+            "write it relative to this file, e.g. \"../assets/fish.glb\"".into(),
+        )),
+        PathProblem::Escapes(root) => Diagnostic::error(
+            "asset-path",
+            key.to_string(),
+            format!("{what} path leaves the project folder `{}`", root.display()),
+        ),
+        PathProblem::Missing(p) => Diagnostic::error(
+            if what == "species" {
+                "missing-species"
+            } else {
+                "missing-asset"
+            },
+            key.to_string(),
+            format!("{what} file `{}` does not exist", p.display()),
+        ),
+    };
+    d.at(span)
+}
+
+/// Loads one species from text. Pure but for checking that its model asset exists.
+#[must_use]
+pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
+    let mut report = FileReport::new(path, Arc::from(text));
+    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_schema(), &mut report) else {
+        report.sort();
+        return (report, None);
+    };
+    let (found, machine) = species_checks::check(&file, &doc);
+    report.diagnostics.extend(found);
+    let mut model = None;
+    if let Some(asset) = &file.look.model {
+        let key = KeyPath::parse("look.model");
+        match assets::resolve(path, asset) {
+            Ok(p) => {
+                let ext = p
+                    .extension()
+                    .and_then(|e| e.to_str())
+                    .map(str::to_ascii_lowercase);
+                if matches!(ext.as_deref(), Some("glb" | "gltf")) {
+                    model = Some(p);
+                } else {
+                    report.diagnostics.push(
+                        Diagnostic::error(
+                            "asset-path",
+                            key.to_string(),
+                            "a model must be a glTF file (`.glb` or `.gltf`)",
+                        )
+                        .at(doc.value_span(&key)),
+                    );
+                }
+            }
+            Err(problem) => report
+                .diagnostics
+                .push(path_diagnostic(&problem, &key, &doc, "model")),
+        }
+    }
+    report.sort();
+    let species = machine
+        .filter(|_| !report.has_errors())
+        .map(|machine| Species {
+            swim: file.swim.resolve(),
+            file,
+            path: path.to_owned(),
+            model,
+            machine,
+        });
+    (report, species)
+}
+
+/// Loads files, each once, and keeps every file's report for display.
+#[derive(Debug, Default)]
+pub struct Loader {
+    species: HashMap<PathBuf, Option<Species>>,
+    reports: Vec<FileReport>,
+}
+
+fn canonical(path: &Path) -> PathBuf {
+    std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())
+}
+
+impl Loader {
+    /// A loader with nothing loaded.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Every report so far, in load order.
+    #[must_use]
+    pub fn reports(&self) -> &[FileReport] {
+        &self.reports
+    }
+
+    fn read(path: &Path) -> Result<String, LoadError> {
+        std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            path: path.to_owned(),
+            source,
+        })
+    }
+
+    /// Loads a species file (once; later calls reuse it).
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] or [`LoadError::Invalid`].
+    pub fn species(&mut self, path: &Path) -> Result<Species, LoadError> {
+        let key = canonical(path);
+        if let Some(done) = self.species.get(&key) {
+            return done.clone().ok_or_else(|| self.invalid("species", &key));
+        }
+        let text = Self::read(path)?;
+        let (report, species) = parse_species(path, &text);
+        self.reports.push(report);
+        self.species.insert(key.clone(), species.clone());
+        species.ok_or_else(|| self.invalid("species", &key))
+    }
+
+    fn invalid(&self, kind: &'static str, key: &Path) -> LoadError {
+        let report = self
+            .reports
+            .iter()
+            .find(|r| canonical(&r.path) == key)
+            .cloned()
+            .unwrap_or_else(|| FileReport::new(key, Arc::from("")));
+        LoadError::Invalid {
+            kind,
+            report: Box::new(report),
+        }
+    }
+
+    /// Loads a scene file and every species it names.
+    ///
+    /// # Errors
+    /// The first failure: the scene itself, or one of its species.
+    pub fn scene(&mut self, path: &Path) -> Result<Scene, LoadError> {
+        let text = Self::read(path)?;
+        let mut report = FileReport::new(path, Arc::from(text.as_str()));
+        let parsed = parse_typed::<SceneFile>(&text, scene_schema(), &mut report);
+        let mut species = Vec::new();
+        let mut failed = None;
+        if let Some((file, doc)) = &parsed {
+            report.diagnostics.extend(scene_checks::check(file, doc));
+            for (i, p) in file.population.iter().enumerate() {
+                let key = KeyPath::parse("population").index(i).key("species");
+                match assets::resolve(path, &p.species) {
+                    Err(problem) => report
+                        .diagnostics
+                        .push(path_diagnostic(&problem, &key, doc, "species")),
+                    Ok(species_path) => match self.species(&species_path) {
+                        Ok(s) => species.push(s),
+                        Err(e) => {
+                            report.diagnostics.push(
+                                Diagnostic::error(
+                                    "invalid-species",
+                                    key.to_string(),
+                                    format!("species `{}` is not valid", p.species),
+                                )
+                                .at(doc.value_span(&key))
+                                .label("see that file's errors"),
+                            );
+                            failed.get_or_insert((species_path, e));
+                        }
+                    },
+                }
+            }
+            self.scene_wide(file, doc, &species, &mut report);
+        }
+        report.sort();
+        let ok = !report.has_errors();
+        self.reports.push(report);
+        match (parsed, ok, failed) {
+            (_, _, Some((species, source))) => Err(LoadError::Species {
+                scene: path.to_owned(),
+                species,
+                source: Box::new(source),
+            }),
+            (Some((file, _)), true, None) => Ok(Scene {
+                file,
+                path: path.to_owned(),
+                species,
+            }),
+            _ => Err(self.invalid("scene", &canonical(path))),
+        }
+    }
+
+    /// Checks across the scene's species: unique names, tags someone actually has.
+    fn scene_wide(
+        &self,
+        file: &SceneFile,
+        doc: &SourceDoc,
+        species: &[Species],
+        report: &mut FileReport,
+    ) {
+        let _ = self;
+        if species.len() != file.population.len() {
+            return;
+        }
+        for (i, s) in species.iter().enumerate() {
+            let key = KeyPath::parse("population").index(i).key("species");
+            if species[..i].iter().any(|o| o.name() == s.name()) {
+                report.diagnostics.push(
+                    Diagnostic::error(
+                        "duplicate",
+                        key.to_string(),
+                        format!("two species in this scene are named `{}`", s.name()),
+                    )
+                    .at(doc.value_span(&key)),
+                );
+            }
+            for tag in &s.file.perception.sees {
+                let someone = tag == crate::species::KIN_TAG
+                    || species.iter().any(|o| o.file.tags.contains(tag));
+                if !someone {
+                    report.diagnostics.push(
+                        Diagnostic::warning(
+                            "unseen-tag",
+                            key.to_string(),
+                            format!(
+                                "`{}` sees `{tag}`, but no species in this scene has that tag",
+                                s.name()
+                            ),
+                        )
+                        .at(doc.value_span(&key)),
+                    );
+                }
+            }
+        }
+    }
+
+    /// Loads a file of either kind (told apart by its content); errors land in the reports.
+    ///
+    /// # Errors
+    /// As [`Loader::species`] and [`Loader::scene`].
+    pub fn any(&mut self, path: &Path) -> Result<FileKind, LoadError> {
+        let text = Self::read(path)?;
+        let kind = detect_kind(&text);
+        match kind {
+            FileKind::Scene => self.scene(path).map(|_| kind),
+            FileKind::Species => self.species(path).map(|_| kind),
+        }
+    }
+}
+
+/// Loads a scene and its species.
+///
+/// # Errors
+/// See [`Loader::scene`].
+pub fn load_scene(path: &Path) -> Result<Scene, LoadError> {
+    Loader::new().scene(path)
+}
+
+/// Loads one species file.
+///
+/// # Errors
+/// See [`Loader::species`].
+pub fn load_species(path: &Path) -> Result<Species, LoadError> {
+    Loader::new().species(path)
+}

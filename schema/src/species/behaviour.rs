@@ -1,0 +1,202 @@
+//! Behaviours (MODEL.md §3.2, §7.2): steering primitives, each producing one force.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// One named behaviour under `[behaviours.NAME]`, an instance of a built-in steering
+/// primitive chosen by `kind`. States blend behaviours by name with weights.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Behaviour {
+    /// Reynolds' wander: a jittered point on a sphere projected ahead of the fish.
+    Wander(Wander),
+    /// Reynolds' boids: separation, alignment and cohesion over visible school mates.
+    School(School),
+    /// Pursuit of the predicted prey position `p + r·d·v`; eats on contact.
+    Hunt(Hunt),
+    /// Steer straight away from the nearest visible threats at full speed.
+    Flee(Flee),
+    /// Steer away from where the threats will be (`p + r·d·v`).
+    Evade(Flee),
+    /// Approach a threat, circle it at a distance and harass it.
+    Mob(Mob),
+    /// Steer towards a fixed point at full speed.
+    Seek(Seek),
+    /// Steer towards a fixed point, slowing down inside a radius.
+    Arrive(Arrive),
+    /// Extra avoidance of obstacles, walls, terrain and other fish, on top of the
+    /// always-on avoidance every fish has.
+    Avoid(Avoid),
+}
+
+/// Parameters of `wander`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Wander {
+    /// Radius of the large sphere the wander target lives on, in metres.
+    #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub radius: f32,
+    /// How far ahead of the fish that sphere is projected, in metres.
+    #[serde(default = "two")]
+    #[schemars(range(min = 0.0))]
+    pub distance: f32,
+    /// Radius of the small sphere of random displacement added each second.
+    #[serde(default = "half")]
+    #[schemars(range(min = 0.0))]
+    pub jitter: f32,
+}
+
+/// Parameters of `school`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct School {
+    /// Weight of separation: steer away from mates that are too close. Low → tight school.
+    #[serde(default = "one")]
+    #[schemars(range(min = 0.0))]
+    pub separation: f32,
+    /// Weight of alignment: match the mates' heading. Low → a loose shoal.
+    #[serde(default = "one")]
+    #[schemars(range(min = 0.0))]
+    pub alignment: f32,
+    /// Weight of cohesion: steer towards the mates' centre.
+    #[serde(default = "one")]
+    #[schemars(range(min = 0.0))]
+    pub cohesion: f32,
+    /// Mates closer than this, in metres, push apart.
+    #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub spacing: f32,
+    /// Tags of the fish to school with; empty means `kin` (its own species).
+    #[serde(default)]
+    pub with: Vec<String>,
+}
+
+/// Parameters of `hunt`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Hunt {
+    /// Tags of the fish it hunts and eats (each must be in `perception.sees`).
+    pub eats: Vec<String>,
+    /// The prediction ratio `r` of `p' = p + r·d·v`: 0 chases where the prey is.
+    #[serde(default = "tenth")]
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub prediction: f32,
+    /// How much a prey's isolation (stragglers, odd ones out) counts against its distance
+    /// when choosing a target; 0 always takes the nearest.
+    #[serde(default = "half")]
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub straggler_bias: f32,
+    /// Switch to another prey only when it scores better by this factor, so the hunter
+    /// does not dither between two.
+    #[serde(default = "switch_ratio")]
+    #[schemars(range(min = 1.0, max = 10.0))]
+    pub switch_ratio: f32,
+}
+
+/// Parameters of `flee` and `evade`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Flee {
+    /// Tags of the fish to get away from (each must be in `perception.sees`).
+    pub from: Vec<String>,
+    /// Prediction ratio `r` (used by `evade`; `flee` ignores it).
+    #[serde(default = "tenth")]
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub prediction: f32,
+}
+
+/// Parameters of `mob`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Mob {
+    /// Tags of the fish to harass (each must be in `perception.sees`).
+    pub targets: Vec<String>,
+    /// Distance in metres at which to circle the target.
+    #[serde(default = "two")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub distance: f32,
+}
+
+/// Parameters of `seek`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Seek {
+    /// The point to swim to, in world coordinates (metres).
+    pub point: [f32; 3],
+}
+
+/// Parameters of `arrive`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Arrive {
+    /// The point to swim to, in world coordinates (metres).
+    pub point: [f32; 3],
+    /// Inside this radius the fish slows down, in metres.
+    #[serde(default = "two")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub slowing_radius: f32,
+}
+
+/// Parameters of `avoid`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "each switch is a separate, user-facing key"
+)]
+pub struct Avoid {
+    /// Avoid spherical obstacles.
+    #[serde(default = "yes")]
+    pub obstacles: bool,
+    /// Avoid the six walls of the world box.
+    #[serde(default = "yes")]
+    pub walls: bool,
+    /// Avoid the terrain heightfield.
+    #[serde(default = "yes")]
+    pub terrain: bool,
+    /// Avoid bumping into other fish.
+    #[serde(default = "yes")]
+    pub fish: bool,
+}
+
+fn one() -> f32 {
+    1.0
+}
+fn two() -> f32 {
+    2.0
+}
+fn half() -> f32 {
+    0.5
+}
+fn tenth() -> f32 {
+    0.1
+}
+fn switch_ratio() -> f32 {
+    1.5
+}
+fn yes() -> bool {
+    true
+}
+
+impl Behaviour {
+    /// The key this behaviour's tag list lives under and the tags, for validation.
+    #[must_use]
+    pub fn tags(&self) -> Option<(&'static str, &[String])> {
+        match self {
+            Self::School(s) => Some(("with", &s.with)),
+            Self::Hunt(h) => Some(("eats", &h.eats)),
+            Self::Flee(f) | Self::Evade(f) => Some(("from", &f.from)),
+            Self::Mob(m) => Some(("targets", &m.targets)),
+            Self::Wander(_) | Self::Seek(_) | Self::Arrive(_) | Self::Avoid(_) => None,
+        }
+    }
+
+    /// The `kind` name as written in files.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Wander(_) => "wander",
+            Self::School(_) => "school",
+            Self::Hunt(_) => "hunt",
+            Self::Flee(_) => "flee",
+            Self::Evade(_) => "evade",
+            Self::Mob(_) => "mob",
+            Self::Seek(_) => "seek",
+            Self::Arrive(_) => "arrive",
+            Self::Avoid(_) => "avoid",
+        }
+    }
+}

@@ -1,0 +1,72 @@
+//! Paths named inside files: relative to the naming file, never absolute, never outside
+//! the project folder.
+
+use std::path::{Component, Path, PathBuf};
+
+/// Why a path was refused.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PathProblem {
+    /// The path is absolute.
+    Absolute,
+    /// The path climbs out of the project folder.
+    Escapes(PathBuf),
+    /// The path is fine but nothing is there.
+    Missing(PathBuf),
+}
+
+/// The project folder of a file: the nearest folder above it holding `.git`,
+/// `Cargo.toml` or `shoal.toml`, else the file's own folder.
+#[must_use]
+pub fn project_root(file: &Path) -> PathBuf {
+    let file = std::path::absolute(file).unwrap_or_else(|_| file.to_owned());
+    let dir = file.parent().map(Path::to_owned).unwrap_or_default();
+    dir.ancestors()
+        .find(|d| {
+            ["shoal.toml", ".git", "Cargo.toml"]
+                .iter()
+                .any(|m| d.join(m).exists())
+        })
+        .map_or(dir.clone(), Path::to_owned)
+}
+
+/// Joins and normalises without touching the file system, so `..` cannot hide.
+fn normalise(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// Resolves `relative` against the folder of `from`, refusing absolute paths and paths that
+/// leave the project folder.
+///
+/// # Errors
+/// The [`PathProblem`].
+pub fn resolve(from: &Path, relative: &str) -> Result<PathBuf, PathProblem> {
+    let rel = Path::new(relative);
+    if rel.is_absolute()
+        || rel.has_root()
+        || relative.starts_with(['/', '\\'])
+        || relative.contains(':')
+    {
+        return Err(PathProblem::Absolute);
+    }
+    let from_abs = std::path::absolute(from).unwrap_or_else(|_| from.to_owned());
+    let root = normalise(&project_root(from));
+    let base = from_abs.parent().unwrap_or(Path::new(""));
+    let joined = normalise(&base.join(rel));
+    if !joined.starts_with(&root) {
+        return Err(PathProblem::Escapes(root));
+    }
+    if !joined.is_file() {
+        return Err(PathProblem::Missing(joined));
+    }
+    Ok(joined)
+}

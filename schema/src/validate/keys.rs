@@ -1,0 +1,186 @@
+//! Checks driven by the JSON Schema: unknown keys (with "did you mean"), numbers out of
+//! range, and NaN or infinity. Walking the schema keeps one source of truth for the
+//! species reference, editor completion and validation.
+
+use serde_json::{Map, Value as Json};
+use toml_edit::Value;
+
+use crate::diagnostic::Diagnostic;
+use crate::expr::suggest;
+use crate::source::{KeyPath, Node, SourceDoc};
+
+/// The schema's `type`, ignoring the `null` of optional values.
+#[must_use]
+pub fn primary_type(schema: &Json) -> Option<&str> {
+    match schema.get("type")? {
+        Json::String(t) => Some(t),
+        Json::Array(ts) => ts.iter().filter_map(Json::as_str).find(|t| *t != "null"),
+        _ => None,
+    }
+}
+
+/// Walks `doc` against `schema` and reports every unknown key and bad number.
+pub fn check(doc: &SourceDoc, schema: &Json) -> Vec<Diagnostic> {
+    let mut walker = Walker {
+        defs: schema.get("$defs").and_then(Json::as_object),
+        out: Vec::new(),
+    };
+    walker.node(doc.root(), schema, &KeyPath::root());
+    walker.out
+}
+
+struct Walker<'s> {
+    defs: Option<&'s Map<String, Json>>,
+    out: Vec<Diagnostic>,
+}
+
+impl<'s> Walker<'s> {
+    /// Follows `$ref`s and drops the `null` branch of optional values.
+    fn resolve(&self, mut schema: &'s Json) -> &'s Json {
+        for _ in 0..16 {
+            if let Some(name) = schema
+                .get("$ref")
+                .and_then(Json::as_str)
+                .and_then(|r| r.strip_prefix("#/$defs/"))
+                && let Some(target) = self.defs.and_then(|d| d.get(name))
+            {
+                schema = target;
+                continue;
+            }
+            if let Some(any) = schema.get("anyOf").and_then(Json::as_array) {
+                let real: Vec<_> = any
+                    .iter()
+                    .filter(|s| crate::validate::keys::primary_type(s) != Some("null"))
+                    .collect();
+                if let [only] = real.as_slice() {
+                    schema = only;
+                    continue;
+                }
+            }
+            break;
+        }
+        schema
+    }
+
+    /// Picks the branch of an internally tagged enum that the node's tag names.
+    fn branch(&self, schema: &'s Json, node: Node<'_>) -> Option<&'s Json> {
+        let branches = schema.get("oneOf")?.as_array()?;
+        let table = node.table()?;
+        branches.iter().map(|b| self.resolve(b)).find(|b| {
+            b.get("properties")
+                .and_then(Json::as_object)
+                .is_some_and(|props| {
+                    props.iter().any(|(key, prop)| {
+                        let wanted = prop.get("const").and_then(Json::as_str);
+                        wanted.is_some()
+                            && table
+                                .get(key)
+                                .and_then(|i| i.as_str())
+                                .is_some_and(|v| Some(v) == wanted)
+                    })
+                })
+        })
+    }
+
+    fn node(&mut self, node: Node<'_>, schema: &'s Json, path: &KeyPath) {
+        let schema = self.resolve(schema);
+        let schema = self.branch(schema, node).unwrap_or(schema);
+        if let Some(value) = node.value() {
+            self.number(value, schema, path);
+        }
+        if node.table().is_some() {
+            self.table(node, schema, path);
+        }
+        if let Some(items) = schema.get("items") {
+            for (i, element) in node.elements().into_iter().enumerate() {
+                self.node(element, items, &path.index(i));
+            }
+        }
+    }
+
+    fn table(&mut self, node: Node<'_>, schema: &'s Json, path: &KeyPath) {
+        let props = schema.get("properties").and_then(Json::as_object);
+        let extra = schema.get("additionalProperties").filter(|s| s.is_object());
+        for (key, child) in node.entries() {
+            let name = key.get();
+            let child_path = path.key(name);
+            if let Some(prop) = props.and_then(|p| p.get(name)) {
+                self.node(child, prop, &child_path);
+            } else if let Some(extra) = extra {
+                self.node(child, extra, &child_path);
+            } else if let Some(props) = props {
+                let help = suggest(name, props.keys().map(String::as_str)).or_else(|| {
+                    let keys: Vec<_> = props.keys().map(|k| format!("`{k}`")).collect();
+                    Some(format!("known keys here: {}", keys.join(", ")))
+                });
+                let place = if path.0.is_empty() {
+                    "at the top level".to_owned()
+                } else {
+                    format!("in `{path}`")
+                };
+                self.out.push(
+                    Diagnostic::error(
+                        "unknown-key",
+                        child_path.to_string(),
+                        format!("unknown key `{name}` {place}"),
+                    )
+                    .at(key.span())
+                    .label("not a key Shoal knows")
+                    .help(help),
+                );
+            }
+        }
+    }
+
+    fn number(&mut self, value: &Value, schema: &Json, path: &KeyPath) {
+        let n = match value {
+            Value::Float(f) => *f.value(),
+            #[expect(clippy::cast_precision_loss, reason = "only compared against bounds")]
+            Value::Integer(i) => *i.value() as f64,
+            _ => return,
+        };
+        let is_number = matches!(
+            crate::validate::keys::primary_type(schema),
+            Some("number" | "integer")
+        );
+        if !is_number {
+            return;
+        }
+        let span = value.span();
+        if !n.is_finite() {
+            self.out.push(
+                Diagnostic::error(
+                    "not-finite",
+                    path.to_string(),
+                    format!("`{path}` must be a finite number, not {n}"),
+                )
+                .at(span)
+                .label("not a finite number"),
+            );
+            return;
+        }
+        let bound = |k: &str| schema.get(k).and_then(Json::as_f64);
+        let problem = if let Some(min) = bound("minimum").filter(|m| n < *m) {
+            Some(format!("at least {min}"))
+        } else if let Some(min) = bound("exclusiveMinimum").filter(|m| n <= *m) {
+            Some(format!("greater than {min}"))
+        } else if let Some(max) = bound("maximum").filter(|m| n > *m) {
+            Some(format!("at most {max}"))
+        } else {
+            bound("exclusiveMaximum")
+                .filter(|m| n >= *m)
+                .map(|max| format!("less than {max}"))
+        };
+        if let Some(problem) = problem {
+            self.out.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    path.to_string(),
+                    format!("`{path}` is {n}, but must be {problem}"),
+                )
+                .at(span)
+                .label(format!("must be {problem}")),
+            );
+        }
+    }
+}

@@ -1,0 +1,531 @@
+//! Checks that need the whole species: names, tags, the state graph and the guards.
+
+use std::cell::RefCell;
+use std::collections::{HashMap, HashSet, VecDeque};
+use std::ops::Range;
+
+use crate::compiled::{CompiledState, CompiledTransition, Machine};
+use crate::diagnostic::Diagnostic;
+use crate::expr::{self, Program, Resolver, suggest};
+use crate::source::{KeyPath, SourceDoc};
+use crate::species::{ANY_STATE, Behaviour, KIN_TAG, SpeciesFile};
+
+/// Names the guard language defines itself; a motivation or guard may not take them.
+const BUILTIN_NAMES: [&str; 4] = ["time_in_state", "speed", "true", "false"];
+
+/// Runs every semantic check; returns the findings and, when there is no error, the machine.
+pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Machine>) {
+    let mut c = Checker {
+        file,
+        doc,
+        out: Vec::new(),
+    };
+    c.identity();
+    c.body();
+    c.tags();
+    c.names();
+    let guards = c.guards();
+    let machine = c.machine(&guards);
+    let ok = !c.out.iter().any(Diagnostic::is_error);
+    (c.out, machine.filter(|_| ok))
+}
+
+struct Checker<'a> {
+    file: &'a SpeciesFile,
+    doc: &'a SourceDoc,
+    out: Vec<Diagnostic>,
+}
+
+fn path(text: &str) -> KeyPath {
+    KeyPath::parse(text)
+}
+
+impl<'a> Checker<'a> {
+    fn error(&mut self, code: &'static str, at: &KeyPath, message: String) -> &mut Diagnostic {
+        let span = self.doc.value_span(at);
+        self.out
+            .push(Diagnostic::error(code, at.to_string(), message).at(span));
+        let last = self.out.len() - 1;
+        &mut self.out[last]
+    }
+
+    fn warn(&mut self, code: &'static str, at: &KeyPath, message: String) -> &mut Diagnostic {
+        let span = self.doc.value_span(at);
+        self.out
+            .push(Diagnostic::warning(code, at.to_string(), message).at(span));
+        let last = self.out.len() - 1;
+        &mut self.out[last]
+    }
+
+    fn identity(&mut self) {
+        let name = &self.file.name;
+        let snake = !name.is_empty()
+            && name.starts_with(|c: char| c.is_ascii_lowercase())
+            && name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !snake {
+            let fixed: String = name
+                .trim()
+                .to_lowercase()
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                .collect();
+            let d = self.error(
+                "bad-name",
+                &path("name"),
+                format!("species name `{name}` is not snake_case"),
+            );
+            d.help = Some(format!(
+                "use lowercase letters, digits and `_`, e.g. `{fixed}`; put the pretty name in `display_name`"
+            ));
+        }
+    }
+
+    fn body(&mut self) {
+        let b = &self.file.body;
+        if b.min_speed > b.cruise_speed {
+            self.error(
+                "speed-order",
+                &path("body.min_speed"),
+                format!(
+                    "`body.min_speed` ({}) is above `body.cruise_speed` ({})",
+                    b.min_speed, b.cruise_speed
+                ),
+            )
+            .help = Some("speeds must satisfy min_speed ≤ cruise_speed ≤ max_speed".into());
+        }
+        if b.cruise_speed > b.max_speed {
+            self.error(
+                "speed-order",
+                &path("body.cruise_speed"),
+                format!(
+                    "`body.cruise_speed` ({}) is above `body.max_speed` ({})",
+                    b.cruise_speed, b.max_speed
+                ),
+            )
+            .help = Some("speeds must satisfy min_speed ≤ cruise_speed ≤ max_speed".into());
+        }
+    }
+
+    fn duplicates(&mut self, list: &[String], at: &str) {
+        let mut seen = HashSet::new();
+        for (i, item) in list.iter().enumerate() {
+            if !seen.insert(item) {
+                self.error(
+                    "duplicate",
+                    &path(at).index(i),
+                    format!("`{item}` is listed twice in `{at}`"),
+                );
+            }
+        }
+    }
+
+    fn tags(&mut self) {
+        let file = self.file;
+        self.duplicates(&file.tags, "tags");
+        self.duplicates(&file.perception.sees, "perception.sees");
+        if let Some(i) = file.tags.iter().position(|t| t == KIN_TAG) {
+            self.error(
+                "reserved-name",
+                &path("tags").index(i),
+                format!(
+                    "`{KIN_TAG}` is reserved: it means \"my own species\" in `perception.sees`"
+                ),
+            );
+        }
+        let sees = &file.perception.sees;
+        let check = |c: &mut Self, tags: &[String], at: KeyPath| {
+            for (i, tag) in tags.iter().enumerate() {
+                if !sees.contains(tag) {
+                    let help = suggest(tag, sees.iter().map(String::as_str))
+                        .unwrap_or_else(|| format!("add \"{tag}\" to `perception.sees`"));
+                    c.error(
+                        "unknown-tag",
+                        &at.index(i),
+                        format!("`{tag}` is not a tag this species sees (`perception.sees`)"),
+                    )
+                    .help = Some(help);
+                }
+            }
+        };
+        for (name, m) in &file.motivations {
+            let at = path("motivations").key(name);
+            check(self, m.tags(), at.key("fears"));
+            if let crate::species::Motivation::Proximity(p) = m
+                && p.fears.is_empty()
+            {
+                self.warn(
+                    "fear-without-tag",
+                    &at,
+                    format!("motivation `{name}` fears nothing: `fears` is empty, so it stays 0"),
+                )
+                .help = Some("list the tags it fears, e.g. fears = [\"predator\"]".into());
+            }
+        }
+        for (name, b) in &file.behaviours {
+            if let Some((key, tags)) = b.tags() {
+                let at = path("behaviours").key(name);
+                check(self, tags, at.key(key));
+                if tags.is_empty() && !matches!(b, Behaviour::School(_)) {
+                    self.warn(
+                        "no-target",
+                        &at.key(key),
+                        format!(
+                            "behaviour `{name}` ({}) lists no tags, so it never acts",
+                            b.kind()
+                        ),
+                    );
+                }
+            }
+        }
+    }
+
+    fn names(&mut self) {
+        let file = self.file;
+        for name in file.motivations.keys() {
+            if BUILTIN_NAMES.contains(&name.as_str()) {
+                self.error(
+                    "reserved-name",
+                    &path("motivations").key(name),
+                    format!("`{name}` is a built-in name of the guard language"),
+                );
+            }
+        }
+        for name in file.guards.keys() {
+            let at = path("guards").key(name);
+            if BUILTIN_NAMES.contains(&name.as_str()) {
+                self.error(
+                    "reserved-name",
+                    &at,
+                    format!("`{name}` is a built-in name of the guard language"),
+                );
+            } else if file.motivations.contains_key(name) {
+                self.error(
+                    "duplicate",
+                    &at,
+                    format!("guard `{name}` has the name of a motivation, so `{name}` in a guard would be ambiguous"),
+                )
+                .help = Some("rename the guard, e.g. `is_{name}`".to_owned().replace("{name}", name));
+            }
+        }
+    }
+
+    /// The span of the text inside a string value, for pointing into expressions.
+    fn string_span(&self, at: &KeyPath, inner: &Range<usize>) -> Option<Range<usize>> {
+        let outer = self.doc.value_span(at)?;
+        let text = self.doc_text_at(&outer);
+        let open = if text.starts_with("\"\"\"") || text.starts_with("'''") {
+            3 + usize::from(text[3..].starts_with('\n'))
+        } else {
+            1
+        };
+        let start = (outer.start + open + inner.start).min(outer.end);
+        let end = (outer.start + open + inner.end).clamp(start, outer.end);
+        Some(start..end.max(start))
+    }
+
+    fn doc_text_at(&self, span: &Range<usize>) -> String {
+        self.doc
+            .text()
+            .get(span.clone())
+            .unwrap_or_default()
+            .to_owned()
+    }
+
+    /// Compiles one expression, reporting parse and name errors inside the string.
+    fn expression(&mut self, text: &str, at: &KeyPath, names: &Names<'_>) -> Option<Program> {
+        let (message, span, help, code) = match expr::parse(text) {
+            Err(e) => (e.message, e.span, None, "guard-syntax"),
+            Ok(ast) => match expr::compile(&ast, names) {
+                Ok(program) => return Some(program),
+                Err(e) => {
+                    let code = if e.message.starts_with("unknown tag") {
+                        "unknown-tag"
+                    } else {
+                        "unknown-name"
+                    };
+                    (e.message, e.span, e.help, code)
+                }
+            },
+        };
+        let span = self.string_span(at, &span);
+        self.out.push(
+            Diagnostic::error(
+                code,
+                at.to_string(),
+                format!("in guard `{text}`: {message}"),
+            )
+            .at(span)
+            .help(help),
+        );
+        None
+    }
+
+    fn guards(&mut self) -> Names<'a> {
+        let file = self.file;
+        let names = Names::new(file);
+        for (name, text) in &file.guards {
+            self.expression(text, &path("guards").key(name), &names);
+        }
+        names
+    }
+
+    fn machine(&mut self, names: &Names<'_>) -> Option<Machine> {
+        let file = self.file;
+        if file.states.is_empty() {
+            self.error(
+                "empty-machine",
+                &path("states"),
+                "the state machine has no states".into(),
+            )
+            .help = Some(
+                "add at least one, e.g. [states.wander] with behaviours = { cruise = 1.0 }".into(),
+            );
+            return None;
+        }
+        let state_names: Vec<&str> = file.states.keys().map(String::as_str).collect();
+        let find_state = |c: &mut Self, name: &str, at: KeyPath| -> Option<usize> {
+            let found = state_names.iter().position(|s| *s == name);
+            if found.is_none() {
+                let help = suggest(name, state_names.iter().copied())
+                    .unwrap_or_else(|| format!("states: {}", state_names.join(", ")));
+                c.error("unknown-state", &at, format!("there is no state `{name}`"))
+                    .help = Some(help);
+            }
+            found
+        };
+        let initial = find_state(self, &file.initial_state, path("initial_state"));
+
+        let mut states = Vec::new();
+        let mut used = HashSet::new();
+        for (name, state) in &file.states {
+            let at = path("states").key(name).key("behaviours");
+            let mut blend = Vec::new();
+            for (behaviour, weight) in &state.behaviours {
+                let w_at = at.key(behaviour);
+                match file.behaviours.get_index_of(behaviour) {
+                    Some(i) => {
+                        used.insert(i);
+                        blend.push((i, *weight));
+                    }
+                    None => {
+                        let help = suggest(behaviour, file.behaviours.keys().map(String::as_str))
+                            .or_else(|| Some(format!("declare it under [behaviours.{behaviour}]")));
+                        self.out.push(
+                            Diagnostic::error(
+                                "unknown-behaviour",
+                                w_at.to_string(),
+                                format!("state `{name}` uses behaviour `{behaviour}`, which is not declared"),
+                            )
+                            .at(self.doc.key_span(&w_at))
+                            .help(help),
+                        );
+                    }
+                }
+                if *weight < 0.0 {
+                    self.error(
+                        "out-of-range",
+                        &w_at,
+                        format!("weight of `{behaviour}` in state `{name}` is {weight}, but must be at least 0"),
+                    );
+                } else if *weight == 0.0 {
+                    self.warn(
+                        "zero-weight",
+                        &w_at,
+                        format!("behaviour `{behaviour}` has weight 0 in state `{name}`, so it does nothing there"),
+                    );
+                }
+            }
+            states.push(CompiledState {
+                name: name.clone(),
+                behaviours: blend,
+            });
+        }
+        for (i, name) in file.behaviours.keys().enumerate() {
+            if !used.contains(&i) {
+                self.warn(
+                    "unused-behaviour",
+                    &path("behaviours").key(name),
+                    format!("behaviour `{name}` is not used by any state"),
+                );
+            }
+        }
+
+        let mut transitions = Vec::new();
+        let mut seen = HashSet::new();
+        for (i, t) in file.transitions.iter().enumerate() {
+            let at = path("transitions").index(i);
+            let from = if t.from == ANY_STATE {
+                Some(None)
+            } else {
+                find_state(self, &t.from, at.key("from")).map(Some)
+            };
+            let to = find_state(self, &t.to, at.key("to"));
+            let guard = self.expression(&t.when, &at.key("when"), names);
+            if !seen.insert((&t.from, &t.to, t.when.trim())) {
+                self.error(
+                    "duplicate",
+                    &at,
+                    format!(
+                        "transition {} → {} when `{}` is declared twice",
+                        t.from, t.to, t.when
+                    ),
+                );
+            }
+            if let (Some(from), Some(to), Some(guard)) = (from, to, guard) {
+                transitions.push(CompiledTransition {
+                    from,
+                    to,
+                    guard,
+                    priority: t.priority,
+                    source_index: i,
+                });
+            }
+        }
+        // Stable: equal priorities keep file order.
+        transitions.sort_by_key(|t| std::cmp::Reverse(t.priority));
+
+        let initial = initial?;
+        let machine = Machine {
+            states,
+            initial,
+            transitions,
+        };
+        self.graph(&machine);
+        Some(machine)
+    }
+
+    fn graph(&mut self, machine: &Machine) {
+        let n = machine.states.len();
+        let mut reached = vec![false; n];
+        let mut queue = VecDeque::from([machine.initial]);
+        reached[machine.initial] = true;
+        while let Some(s) = queue.pop_front() {
+            for t in &machine.transitions {
+                if (t.from.is_none() || t.from == Some(s)) && !reached[t.to] {
+                    reached[t.to] = true;
+                    queue.push_back(t.to);
+                }
+            }
+        }
+        for (i, state) in machine.states.iter().enumerate() {
+            let at = path("states").key(&state.name);
+            if !reached[i] {
+                self.out.push(
+                    Diagnostic::error(
+                        "unreachable-state",
+                        at.to_string(),
+                        format!(
+                            "state `{}` can never be entered from `{}`",
+                            state.name, machine.states[machine.initial].name
+                        ),
+                    )
+                    .at(self.doc.key_span(&at))
+                    .help(Some(format!(
+                        "add a transition with to = \"{}\", or remove the state",
+                        state.name
+                    ))),
+                );
+            }
+            let leaves = machine
+                .transitions
+                .iter()
+                .any(|t| (t.from == Some(i) && t.to != i) || (t.from.is_none() && t.to != i));
+            if self.file.require_exits && !leaves {
+                self.out.push(
+                    Diagnostic::error(
+                        "no-exit",
+                        at.to_string(),
+                        format!(
+                            "state `{}` has no way out, and `require_exits` is on",
+                            state.name
+                        ),
+                    )
+                    .at(self.doc.key_span(&at))
+                    .help(Some(format!(
+                        "add a transition with from = \"{}\"",
+                        state.name
+                    ))),
+                );
+            }
+        }
+    }
+}
+
+/// Resolves names in guards: motivations, sensed tags, and other guards (inlined).
+struct Names<'a> {
+    file: &'a SpeciesFile,
+    compiled: RefCell<HashMap<String, Result<Program, String>>>,
+    visiting: RefCell<Vec<String>>,
+}
+
+impl<'a> Names<'a> {
+    fn new(file: &'a SpeciesFile) -> Self {
+        Self {
+            file,
+            compiled: RefCell::default(),
+            visiting: RefCell::default(),
+        }
+    }
+}
+
+impl Resolver for Names<'_> {
+    fn motivation(&self, name: &str) -> Option<u16> {
+        self.file
+            .motivations
+            .get_index_of(name)
+            .and_then(|i| u16::try_from(i).ok())
+    }
+
+    fn tag(&self, name: &str) -> Option<u16> {
+        self.file
+            .perception
+            .sees
+            .iter()
+            .position(|t| t == name)
+            .and_then(|i| u16::try_from(i).ok())
+    }
+
+    fn guard(&self, name: &str) -> Option<Result<Program, String>> {
+        let text = self.file.guards.get(name)?;
+        if let Some(done) = self.compiled.borrow().get(name) {
+            return Some(done.clone());
+        }
+        if self.visiting.borrow().iter().any(|v| v == name) {
+            let mut chain = self.visiting.borrow().clone();
+            chain.push(name.to_owned());
+            return Some(Err(format!(
+                "guard `{name}` refers to itself: {}",
+                chain.join(" → ")
+            )));
+        }
+        self.visiting.borrow_mut().push(name.to_owned());
+        let result = match expr::parse(text) {
+            Err(_) => Err(format!("guard `{name}` does not parse")),
+            Ok(ast) => expr::compile(&ast, self).map_err(|e| {
+                if e.message.contains("refers to itself") {
+                    e.message
+                } else {
+                    format!("guard `{name}` is invalid")
+                }
+            }),
+        };
+        self.visiting.borrow_mut().pop();
+        self.compiled
+            .borrow_mut()
+            .insert(name.to_owned(), result.clone());
+        Some(result)
+    }
+
+    fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.file.motivations.keys().cloned().collect();
+        names.extend(self.file.guards.keys().cloned());
+        names.extend(["time_in_state", "speed"].map(String::from));
+        names
+    }
+
+    fn tags(&self) -> Vec<String> {
+        self.file.perception.sees.clone()
+    }
+}

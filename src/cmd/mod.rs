@@ -1,0 +1,14 @@
+//! One module per subcommand.
+
+pub mod schema;
+pub mod validate;
+
+use std::path::PathBuf;
+
+/// The scene commands use when none is given.
+pub const DEFAULT_SCENE: &str = "species/scenes/default.toml";
+
+/// The scene argument, or the default scene.
+pub fn scene_or_default(scene: Option<PathBuf>) -> PathBuf {
+    scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE))
+}

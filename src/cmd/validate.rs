@@ -1,0 +1,120 @@
+//! `shoal validate PATH...`: located diagnostics for CI.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use shoal_schema::{FileReport, LoadError, Loader, Severity};
+
+/// Arguments of `shoal validate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Species or scene files, or folders to search for `.toml` files.
+    #[arg(required = true)]
+    paths: Vec<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    format: Format,
+    /// Fail (exit 1) on warnings too.
+    #[arg(long)]
+    deny_warnings: bool,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum Format {
+    /// rustc-style text with the source line and a caret.
+    Human,
+    /// One JSON document with every diagnostic, for CI annotators.
+    Json,
+}
+
+/// Every `.toml` file under `path`, sorted so output is stable.
+fn collect(path: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+    if path.is_dir() {
+        let mut entries: Vec<_> = std::fs::read_dir(path)
+            .with_context(|| format!("could not list `{}`", path.display()))?
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .collect();
+        entries.sort();
+        for entry in entries {
+            if entry.is_dir() || entry.extension().is_some_and(|e| e == "toml") {
+                collect(&entry, out)?;
+            }
+        }
+    } else if path.exists() {
+        out.push(path.to_owned());
+    } else {
+        anyhow::bail!("`{}` does not exist", path.display());
+    }
+    Ok(())
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// Only when it could not run at all (a path that does not exist, an unreadable folder).
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let mut files = Vec::new();
+    for path in &args.paths {
+        collect(path, &mut files)?;
+    }
+    let mut loader = Loader::new();
+    let mut unreadable = Vec::new();
+    for file in &files {
+        if let Err(LoadError::Io { path, source }) = loader.any(file) {
+            unreadable.push(format!("could not read `{}`: {source}", path.display()));
+        }
+    }
+    let reports = loader.reports();
+    let count = |s: Severity| {
+        reports
+            .iter()
+            .flat_map(|r| &r.diagnostics)
+            .filter(|d| d.severity == s)
+            .count()
+    };
+    let (errors, warnings) = (count(Severity::Error), count(Severity::Warning));
+    match args.format {
+        Format::Json => print_json(reports, &unreadable)?,
+        Format::Human => print_human(reports, &unreadable, errors, warnings),
+    }
+    let failed = errors > 0 || (args.deny_warnings && warnings > 0);
+    Ok(if !unreadable.is_empty() {
+        ExitCode::from(2)
+    } else if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn print_human(reports: &[FileReport], unreadable: &[String], errors: usize, warnings: usize) {
+    let color = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none();
+    for report in reports {
+        if !report.diagnostics.is_empty() {
+            eprint!("{}", report.render(color));
+        }
+    }
+    for line in unreadable {
+        eprintln!("error: {line}");
+    }
+    let files = reports.len();
+    if errors == 0 && warnings == 0 && unreadable.is_empty() {
+        eprintln!("ok: {files} file(s) valid");
+    } else {
+        eprintln!("{files} file(s) checked: {errors} error(s), {warnings} warning(s)");
+    }
+}
+
+fn print_json(reports: &[FileReport], unreadable: &[String]) -> Result<()> {
+    let diagnostics: Vec<_> = reports.iter().flat_map(FileReport::to_json).collect();
+    let doc = serde_json::json!({
+        "files": reports.iter().map(|r| r.path.display().to_string()).collect::<Vec<_>>(),
+        "diagnostics": diagnostics,
+        "unreadable": unreadable,
+    });
+    println!("{}", serde_json::to_string_pretty(&doc)?);
+    Ok(())
+}

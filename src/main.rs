@@ -1,0 +1,39 @@
+//! `shoal`: validate, document, simulate and benchmark species files from the command line.
+//! Builds without the GUI stack, so a user's CI installs it quickly.
+
+mod cmd;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Fish behaviour as data.
+#[derive(Debug, Parser)]
+#[command(name = "shoal", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Check species and scene files; exit 0 if valid, 1 on errors, 2 if it could not run.
+    Validate(cmd::validate::Args),
+    /// Write the JSON Schemas and the species reference (or check they are up to date).
+    Schema(cmd::schema::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Validate(args) => cmd::validate::run(&args),
+        Command::Schema(args) => cmd::schema::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:?}");
+            ExitCode::from(2)
+        }
+    }
+}
