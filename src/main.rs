@@ -21,6 +21,8 @@ enum Command {
     Validate(cmd::validate::Args),
     /// Write the JSON Schemas and the species reference (or check they are up to date).
     Schema(cmd::schema::Args),
+    /// Run a scene headless and summarise it; write CSV/JSON for analysis with --out.
+    Simulate(cmd::simulate::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,6 +30,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Validate(args) => cmd::validate::run(&args),
         Command::Schema(args) => cmd::schema::run(&args),
+        Command::Simulate(args) => cmd::simulate::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -68,4 +68,4 @@ pub use load::{
     scene_schema, species_schema,
 };
 pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
-pub use species::SpeciesFile;
+pub use species::{SpeciesFile, SwimParams};

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod schema;
+pub mod simulate;
 pub mod validate;
 
 use std::path::PathBuf;

@@ -353,6 +353,9 @@ impl<'a> Checker<'a> {
         }
 
         let mut transitions = Vec::new();
+        // Every transition whose states resolve, even when its guard is broken: the graph
+        // checks judge the machine as written, so one bad guard is one error, not three.
+        let mut edges = Vec::new();
         let mut seen = HashSet::new();
         for (i, t) in file.transitions.iter().enumerate() {
             let at = path("transitions").index(i);
@@ -373,14 +376,17 @@ impl<'a> Checker<'a> {
                     ),
                 );
             }
-            if let (Some(from), Some(to), Some(guard)) = (from, to, guard) {
-                transitions.push(CompiledTransition {
-                    from,
-                    to,
-                    guard,
-                    priority: t.priority,
-                    source_index: i,
-                });
+            if let (Some(from), Some(to)) = (from, to) {
+                edges.push((from, to));
+                if let Some(guard) = guard {
+                    transitions.push(CompiledTransition {
+                        from,
+                        to,
+                        guard,
+                        priority: t.priority,
+                        source_index: i,
+                    });
+                }
             }
         }
         // Stable: equal priorities keep file order.
@@ -392,20 +398,22 @@ impl<'a> Checker<'a> {
             initial,
             transitions,
         };
-        self.graph(&machine);
+        self.graph(&machine, &edges);
         Some(machine)
     }
 
-    fn graph(&mut self, machine: &Machine) {
+    /// Reachability from the initial state and, with `require_exits`, a way out of every
+    /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
+    fn graph(&mut self, machine: &Machine, edges: &[(Option<usize>, usize)]) {
         let n = machine.states.len();
         let mut reached = vec![false; n];
         let mut queue = VecDeque::from([machine.initial]);
         reached[machine.initial] = true;
         while let Some(s) = queue.pop_front() {
-            for t in &machine.transitions {
-                if (t.from.is_none() || t.from == Some(s)) && !reached[t.to] {
-                    reached[t.to] = true;
-                    queue.push_back(t.to);
+            for &(from, to) in edges {
+                if (from.is_none() || from == Some(s)) && !reached[to] {
+                    reached[to] = true;
+                    queue.push_back(to);
                 }
             }
         }
@@ -428,10 +436,9 @@ impl<'a> Checker<'a> {
                     ))),
                 );
             }
-            let leaves = machine
-                .transitions
+            let leaves = edges
                 .iter()
-                .any(|t| (t.from == Some(i) && t.to != i) || (t.from.is_none() && t.to != i));
+                .any(|&(from, to)| (from == Some(i) || from.is_none()) && to != i);
             if self.file.require_exits && !leaves {
                 self.out.push(
                     Diagnostic::error(

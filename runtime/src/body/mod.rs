@@ -1,0 +1,5 @@
+//! The body (MODEL.md §5): point-mass movement and the swimming animation.
+
+pub mod locomotion;
+pub mod steering;
+pub mod swim;

@@ -1,0 +1,111 @@
+//! Avoidance: always on beside every state. Predicts collisions along the velocity ray
+//! with walls, terrain and rocks, and keeps a personal space around other fish.
+
+use glam::Vec3;
+
+use super::Agent;
+use crate::world::Tank;
+
+/// Pushes away from walls, sand and rocks the fish would hit within `lookahead` metres,
+/// weighted by how imminent the hit is.
+#[must_use]
+pub fn avoid_tank(
+    agent: &Agent,
+    tank: &Tank,
+    radius: f32,
+    lookahead: f32,
+    rocks: bool,
+    walls: bool,
+    terrain: bool,
+) -> Vec3 {
+    let mut push = Vec3::ZERO;
+    let margin = radius * 2.0 + 0.5;
+    let ahead = agent.pos + agent.heading * lookahead.min(agent.vel.length() * 2.0 + margin);
+    if walls {
+        for axis in 0..3 {
+            for (wall, inward) in [(tank.min[axis], 1.0_f32), (tank.max[axis], -1.0)] {
+                // Distance inside the wall of the current and the predicted position.
+                let now = (agent.pos[axis] - wall) * inward;
+                let then = (ahead[axis] - wall) * inward;
+                let closest = now.min(then);
+                if closest < margin {
+                    let urgency = ((margin - closest) / margin).clamp(0.0, 2.0);
+                    let mut n = Vec3::ZERO;
+                    n[axis] = inward;
+                    push += n * urgency;
+                }
+            }
+        }
+    }
+    if terrain && tank.terrain.is_some() {
+        let clearance = (ahead.y - tank.floor(ahead.x, ahead.z))
+            .min(agent.pos.y - tank.floor(agent.pos.x, agent.pos.z));
+        if clearance < margin {
+            push += Vec3::Y * ((margin - clearance) / margin).clamp(0.0, 2.0);
+        }
+    }
+    if rocks {
+        for rock in &tank.rocks {
+            let to_center = rock.center - agent.pos;
+            let along = to_center.dot(agent.heading);
+            let reach = rock.radius + radius + 0.3;
+            if along < -reach || along > lookahead + reach {
+                continue;
+            }
+            let closest = agent.pos + agent.heading * along.max(0.0);
+            let off = closest - rock.center;
+            let miss = off.length();
+            if miss < reach + margin {
+                let side = off
+                    .try_normalize()
+                    .unwrap_or_else(|| agent.heading.any_orthonormal_vector());
+                let urgency = 1.0 - (along.max(0.0) / (lookahead + reach)).min(1.0);
+                push += side * ((reach + margin - miss) / (reach + margin)) * (0.5 + urgency);
+            }
+        }
+    }
+    if push == Vec3::ZERO {
+        return Vec3::ZERO;
+    }
+    push * agent.max_force
+}
+
+/// Keeps personal space: `crowding` = Σ (p − pⱼ)/d · overlap over fish about to touch.
+#[must_use]
+pub fn avoid_fish(agent: &Agent, crowding: Vec3) -> Vec3 {
+    crowding.clamp_length_max(2.0) * agent.max_force
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_agent;
+    use super::*;
+    use crate::world::{Rock, Tank};
+
+    #[test]
+    fn heading_for_a_wall_pushes_back() {
+        let tank = Tank::open(Vec3::new(10.0, 10.0, 10.0));
+        let mut a = test_agent();
+        a.pos = Vec3::new(4.0, 5.0, 0.0);
+        let f = avoid_tank(&a, &tank, 0.2, 5.0, true, true, true);
+        assert!(f.x < 0.0, "{f}");
+        a.pos = Vec3::new(0.0, 5.0, 0.0);
+        assert_eq!(
+            avoid_tank(&a, &tank, 0.2, 1.0, true, true, true),
+            Vec3::ZERO
+        );
+    }
+
+    #[test]
+    fn a_rock_ahead_pushes_sideways() {
+        let mut tank = Tank::open(Vec3::new(40.0, 10.0, 40.0));
+        tank.rocks.push(Rock {
+            center: Vec3::new(4.0, 5.0, 0.3),
+            radius: 1.0,
+        });
+        let mut a = test_agent();
+        a.pos = Vec3::new(0.0, 5.0, 0.0);
+        let f = avoid_tank(&a, &tank, 0.2, 6.0, true, true, true);
+        assert!(f.z < 0.0, "{f}");
+    }
+}

@@ -1,0 +1,76 @@
+//! Reynolds' boids: separation, alignment and cohesion over visible school mates.
+
+use glam::Vec3;
+
+use super::Agent;
+
+/// The school force from mate sums: `count` mates whose positions sum to `sum_pos` and
+/// velocities to `sum_vel`, and `crowding` = Σ (p − pⱼ)/d² over mates closer than spacing.
+#[must_use]
+pub fn school(
+    agent: &Agent,
+    count: u32,
+    sum_pos: Vec3,
+    sum_vel: Vec3,
+    crowding: Vec3,
+    weights: [f32; 3],
+) -> Vec3 {
+    if count == 0 {
+        return Vec3::ZERO;
+    }
+    #[expect(clippy::cast_precision_loss, reason = "neighbour counts are small")]
+    let n = count as f32;
+    let [w_sep, w_align, w_coh] = weights;
+    let separation = agent.steer_along(crowding, agent.max_speed);
+    let mean_vel = sum_vel / n;
+    let alignment =
+        agent.steer(mean_vel.try_normalize().unwrap_or(agent.heading) * agent.cruise_speed);
+    let cohesion = agent.steer_along(sum_pos / n - agent.pos, agent.cruise_speed);
+    separation * w_sep + alignment * w_align + cohesion * w_coh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_agent;
+    use super::*;
+
+    #[test]
+    fn cohesion_pulls_to_the_centre_and_separation_pushes_apart() {
+        let a = test_agent();
+        let mates = 2;
+        let pos = Vec3::new(0.0, 0.0, 5.0) * 2.0;
+        let f = school(&a, mates, pos, Vec3::X * 2.0, Vec3::ZERO, [0.0, 0.0, 1.0]);
+        assert!(f.z > 0.0);
+        let f = school(
+            &a,
+            mates,
+            pos,
+            Vec3::X * 2.0,
+            Vec3::new(0.0, 0.0, -3.0),
+            [1.0, 0.0, 0.0],
+        );
+        assert!(f.z < 0.0);
+    }
+
+    #[test]
+    fn alignment_turns_towards_the_mates_heading() {
+        let a = test_agent();
+        let f = school(
+            &a,
+            3,
+            Vec3::ZERO,
+            Vec3::Z * 3.0,
+            Vec3::ZERO,
+            [0.0, 1.0, 0.0],
+        );
+        assert!(f.z > 0.0 && f.x < 0.0);
+    }
+
+    #[test]
+    fn no_mates_no_force() {
+        assert_eq!(
+            school(&test_agent(), 0, Vec3::ONE, Vec3::ONE, Vec3::ONE, [1.0; 3]),
+            Vec3::ZERO
+        );
+    }
+}

@@ -1,0 +1,98 @@
+//! Behaviour metrics for tests, the CLI and the editor: school polarisation, nearest-
+//! neighbour distance, number of groups, distance to the nearest predator.
+
+use glam::Vec3;
+
+use crate::World;
+
+/// The order parameter |Σ v̂ᵢ| / n of the given fish: 1 when all swim the same way.
+#[must_use]
+pub fn polarisation(world: &World, fish: &[usize]) -> f32 {
+    if fish.is_empty() {
+        return 0.0;
+    }
+    let sum: Vec3 = fish
+        .iter()
+        .map(|&i| world.fish.vel[i].normalize_or_zero())
+        .sum();
+    #[expect(clippy::cast_precision_loss, reason = "fish counts")]
+    let n = fish.len() as f32;
+    sum.length() / n
+}
+
+/// Mean distance from each fish to its nearest other fish in the set.
+#[must_use]
+pub fn mean_nearest_neighbour(world: &World, fish: &[usize]) -> f32 {
+    if fish.len() < 2 {
+        return 0.0;
+    }
+    let pos: Vec<Vec3> = fish.iter().map(|&i| world.fish.pos[i]).collect();
+    let total: f32 = pos
+        .iter()
+        .enumerate()
+        .map(|(a, p)| {
+            pos.iter()
+                .enumerate()
+                .filter(|(b, _)| *b != a)
+                .map(|(_, q)| p.distance(*q))
+                .fold(f32::INFINITY, f32::min)
+        })
+        .sum();
+    #[expect(clippy::cast_precision_loss, reason = "fish counts")]
+    let n = pos.len() as f32;
+    total / n
+}
+
+/// Groups of fish linked by chains of neighbours closer than `link` (single linkage),
+/// largest first, as sizes.
+#[must_use]
+pub fn groups(world: &World, fish: &[usize], link: f32) -> Vec<usize> {
+    let n = fish.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut a: usize) -> usize {
+        while parent[a] != a {
+            parent[a] = parent[parent[a]];
+            a = parent[a];
+        }
+        a
+    }
+    for a in 0..n {
+        for b in a + 1..n {
+            if world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                if ra != rb {
+                    parent[ra.max(rb)] = ra.min(rb);
+                }
+            }
+        }
+    }
+    let mut sizes = vec![0; n];
+    for a in 0..n {
+        let r = root(&mut parent, a);
+        sizes[r] += 1;
+    }
+    let mut out: Vec<usize> = sizes.into_iter().filter(|&s| s > 0).collect();
+    out.sort_unstable_by(|a, b| b.cmp(a));
+    out
+}
+
+/// Centroid of the given fish.
+#[must_use]
+pub fn centroid(world: &World, fish: &[usize]) -> Vec3 {
+    if fish.is_empty() {
+        return Vec3::ZERO;
+    }
+    #[expect(clippy::cast_precision_loss, reason = "fish counts")]
+    let n = fish.len() as f32;
+    fish.iter().map(|&i| world.fish.pos[i]).sum::<Vec3>() / n
+}
+
+/// Distance from `from` to the nearest of `others`.
+#[must_use]
+pub fn nearest_distance(world: &World, from: usize, others: &[usize]) -> f32 {
+    others
+        .iter()
+        .filter(|&&o| o != from)
+        .map(|&o| world.fish.pos[from].distance(world.fish.pos[o]))
+        .fold(f32::INFINITY, f32::min)
+}

@@ -1,0 +1,4 @@
+//! The mind (MODEL.md §7): motivations and the state machine that selects behaviours.
+
+pub mod machine;
+pub mod motivation;

@@ -1,0 +1,209 @@
+//! What one fish senses in one step: per sensed tag, counts, nearest, sums for schooling,
+//! threat vectors and fear terms, gathered in a single pass over its grid neighbours.
+
+use glam::Vec3;
+
+use crate::body::steering::score_prey;
+use crate::world::plan::MAX_SLOTS;
+
+/// Sums over the visible fish carrying one sensed tag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlotSense {
+    /// How many are visible.
+    pub count: u32,
+    /// Distance to the nearest.
+    pub nearest: f32,
+    /// Index of the nearest.
+    pub nearest_index: u32,
+    /// Σ positions.
+    pub sum_pos: Vec3,
+    /// Σ velocities.
+    pub sum_vel: Vec3,
+    /// Σ (p − pⱼ)/d² over those closer than the species' spacing.
+    pub crowding: Vec3,
+    /// Σ (p − pⱼ)/d² over all of them: the way out.
+    pub away: Vec3,
+    /// Σ 1/d over those not hunting.
+    pub inv_d_calm: f32,
+    /// Σ 1/d over those hunting.
+    pub inv_d_hunting: f32,
+}
+
+impl SlotSense {
+    /// Nothing seen.
+    pub const EMPTY: Self = Self {
+        count: 0,
+        nearest: f32::INFINITY,
+        nearest_index: u32::MAX,
+        sum_pos: Vec3::ZERO,
+        sum_vel: Vec3::ZERO,
+        crowding: Vec3::ZERO,
+        away: Vec3::ZERO,
+        inv_d_calm: 0.0,
+        inv_d_hunting: 0.0,
+    };
+}
+
+/// Everything one fish perceived this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Senses {
+    /// One entry per tag of `perception.sees`.
+    pub slots: [SlotSense; MAX_SLOTS],
+    /// Personal-space push away from fish about to touch (seen or not: lateral line).
+    pub touching: Vec3,
+    /// Best-scoring prey, if any.
+    pub best_prey: u32,
+    /// Its score.
+    pub best_score: f32,
+    /// Score of the current target, if it is still in view.
+    pub target_score: Option<f32>,
+}
+
+impl Default for Senses {
+    fn default() -> Self {
+        Self {
+            slots: [SlotSense::EMPTY; MAX_SLOTS],
+            touching: Vec3::ZERO,
+            best_prey: u32::MAX,
+            best_score: f32::INFINITY,
+            target_score: None,
+        }
+    }
+}
+
+/// One neighbour as the pass sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct Neighbour {
+    /// Its index.
+    pub index: u32,
+    /// Offset from the observer to it.
+    pub offset: Vec3,
+    /// Its distance.
+    pub distance: f32,
+    /// Its velocity.
+    pub velocity: Vec3,
+    /// Whether it is in a hunting state.
+    pub hunting: bool,
+    /// Its kin count last step (how schooled it is).
+    pub crowd: u16,
+}
+
+impl Senses {
+    /// Adds one visible neighbour that fills the slots in `mask`.
+    pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32) {
+        let inv_d = 1.0 / n.distance;
+        let inv_d2 = inv_d * inv_d;
+        let push = -n.offset * inv_d2;
+        let mut bits = mask;
+        while bits != 0 {
+            let s = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let slot = &mut self.slots[s];
+            slot.count += 1;
+            if n.distance < slot.nearest {
+                slot.nearest = n.distance;
+                slot.nearest_index = n.index;
+            }
+            slot.sum_pos += pos + n.offset;
+            slot.sum_vel += n.velocity;
+            if n.distance < spacing {
+                slot.crowding += push;
+            }
+            slot.away += push;
+            if n.hunting {
+                slot.inv_d_hunting += inv_d;
+            } else {
+                slot.inv_d_calm += inv_d;
+            }
+        }
+    }
+
+    /// Considers a neighbour as prey for a hunter with `bias` towards stragglers.
+    pub fn consider_prey(&mut self, n: &Neighbour, bias: f32, current_target: u32) {
+        let score = score_prey(n.distance, n.crowd, bias);
+        if score < self.best_score {
+            self.best_score = score;
+            self.best_prey = n.index;
+        }
+        if n.index == current_target {
+            self.target_score = Some(score);
+        }
+    }
+
+    /// Sum of a field over the slots in `mask`.
+    #[must_use]
+    pub fn total(&self, mask: u8, f: impl Fn(&SlotSense) -> f32) -> f32 {
+        self.bits(mask).map(|s| f(&self.slots[s])).sum()
+    }
+
+    /// Vector sum of a field over the slots in `mask`.
+    #[must_use]
+    pub fn total_vec(&self, mask: u8, f: impl Fn(&SlotSense) -> Vec3) -> Vec3 {
+        self.bits(mask).map(|s| f(&self.slots[s])).sum()
+    }
+
+    /// Nearest `(distance, index)` over the slots in `mask`.
+    #[must_use]
+    pub fn nearest(&self, mask: u8) -> Option<(f32, u32)> {
+        self.bits(mask)
+            .map(|s| (self.slots[s].nearest, self.slots[s].nearest_index))
+            .filter(|(_, i)| *i != u32::MAX)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    fn bits(&self, mask: u8) -> impl Iterator<Item = usize> + '_ {
+        (0..MAX_SLOTS).filter(move |s| mask & (1 << s) != 0)
+    }
+
+    /// Bitmask of the slots with anything visible.
+    #[must_use]
+    pub fn seen_mask(&self) -> u8 {
+        self.slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.count > 0)
+            .fold(0, |m, (i, _)| m | (1 << i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn neighbour(index: u32, offset: Vec3, hunting: bool) -> Neighbour {
+        Neighbour {
+            index,
+            offset,
+            distance: offset.length(),
+            velocity: Vec3::X,
+            hunting,
+            crowd: 0,
+        }
+    }
+
+    #[test]
+    fn slots_accumulate_counts_nearest_and_fear_terms() {
+        let mut s = Senses::default();
+        s.see(
+            &neighbour(4, Vec3::new(2.0, 0.0, 0.0), false),
+            0b01,
+            Vec3::ZERO,
+            1.0,
+        );
+        s.see(
+            &neighbour(7, Vec3::new(0.0, 0.5, 0.0), true),
+            0b11,
+            Vec3::ZERO,
+            1.0,
+        );
+        assert_eq!(s.slots[0].count, 2);
+        assert_eq!(s.slots[1].count, 1);
+        assert_eq!(s.nearest(0b01), Some((0.5, 7)));
+        assert!((s.slots[0].inv_d_calm - 0.5).abs() < 1e-6);
+        assert!((s.slots[0].inv_d_hunting - 2.0).abs() < 1e-6);
+        // Only the close one crowds; both push away.
+        assert!(s.slots[0].crowding.y < 0.0 && s.slots[0].crowding.x == 0.0);
+        assert!(s.slots[0].away.x < 0.0);
+        assert_eq!(s.seen_mask(), 0b11);
+    }
+}

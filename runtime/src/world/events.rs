@@ -1,0 +1,39 @@
+//! The event log: state changes, sightings, kills and births, read by the CLI and editor.
+
+use serde::Serialize;
+
+/// Something that happened during one step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum Event {
+    /// A fish changed state through a transition.
+    StateChanged {
+        /// The fish.
+        fish: u32,
+        /// State left.
+        from: u16,
+        /// State entered.
+        to: u16,
+        /// Index of the `[[transitions]]` entry that fired.
+        transition: u16,
+    },
+    /// A fish first saw something with one of its sensed tags.
+    Sighted {
+        /// The fish.
+        fish: u32,
+        /// The slot of `perception.sees`.
+        slot: u8,
+    },
+    /// A fish ate another.
+    Ate {
+        /// The eater.
+        predator: u32,
+        /// The eaten.
+        prey: u32,
+    },
+    /// An eaten fish came back.
+    Respawned {
+        /// The fish.
+        fish: u32,
+    },
+}

@@ -1,0 +1,485 @@
+//! The world (rapier's `PhysicsWorld` is the model): plain data and an explicit,
+//! fixed-step [`World::step`]. No globals.
+
+mod events;
+mod fish;
+pub mod plan;
+mod step;
+mod tank;
+mod terrain;
+
+pub use events::Event;
+pub use fish::{FishStore, NO_FISH};
+pub use tank::{Rock, Tank};
+pub use terrain::Heightfield;
+
+use glam::Vec3;
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro128PlusPlus;
+use shoal_schema::species::Motivation;
+use shoal_schema::{Scene, Species};
+
+use crate::perception::grid::Grid;
+use plan::{MotivationPlan, PlanError, SpeciesPlan, TagTable};
+use step::Update;
+
+/// Why a world could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum WorldError {
+    /// A species does not fit the runtime's limits.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// No such species in this world.
+    #[error("no species `{0}` in this world")]
+    UnknownSpecies(String),
+    /// No such motivation in the fish's species.
+    #[error("species `{species}` has no motivation `{motivation}`")]
+    UnknownMotivation {
+        /// The species.
+        species: String,
+        /// The motivation asked for.
+        motivation: String,
+    },
+}
+
+/// Respawn rule of one species.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Respawn {
+    /// Whether eaten fish come back.
+    pub enabled: bool,
+    /// After how many seconds.
+    pub delay: f32,
+}
+
+/// Running totals the CLI summarises.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    /// Fish eaten, per eater species.
+    pub kills: Vec<u64>,
+    /// Fish lost, per prey species.
+    pub eaten: Vec<u64>,
+    /// Fish-seconds spent in each state, per species.
+    pub state_time: Vec<Vec<f64>>,
+    /// Transitions taken, per species.
+    pub transitions: Vec<u64>,
+}
+
+/// A tank of fish and the species that drive them.
+#[derive(Debug, Clone)]
+pub struct World {
+    /// The tank.
+    pub tank: Tank,
+    /// Every fish.
+    pub fish: FishStore,
+    plans: Vec<SpeciesPlan>,
+    /// `slot_masks[a * n + b]`: the slots of species `a` that a fish of `b` fills.
+    slot_masks: Vec<u8>,
+    respawn: Vec<Respawn>,
+    grid: Grid,
+    cell: f32,
+    updates: Vec<Update>,
+    events: Vec<Event>,
+    /// Whether to record events (off for benchmarks of huge crowds).
+    pub record_events: bool,
+    stats: Stats,
+    time: f64,
+    steps: u64,
+    seed: u64,
+}
+
+/// SplitMix64: decorrelates per-fish seeds derived from one scene seed.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A uniform float in [0, 1).
+pub(crate) fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
+    #[expect(
+        clippy::cast_precision_loss,
+        reason = "24 bits of mantissa, on purpose"
+    )]
+    let v = (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+    v
+}
+
+/// A random vector in the unit ball's cube, normalised (never zero).
+pub(crate) fn random_direction(rng: &mut Xoshiro128PlusPlus) -> Vec3 {
+    let v = Vec3::new(unit(rng), unit(rng), unit(rng)) * 2.0 - Vec3::ONE;
+    v.try_normalize().unwrap_or(Vec3::X)
+}
+
+impl World {
+    /// A world with the scene's tank and population, spawned from its seed.
+    ///
+    /// # Errors
+    /// A species beyond the runtime's limits.
+    pub fn from_scene(scene: &Scene) -> Result<Self, WorldError> {
+        Self::from_scene_with_seed(scene, scene.file.seed)
+    }
+
+    /// As [`World::from_scene`] with another seed.
+    ///
+    /// # Errors
+    /// A species beyond the runtime's limits.
+    pub fn from_scene_with_seed(scene: &Scene, seed: u64) -> Result<Self, WorldError> {
+        let respawn = scene
+            .file
+            .population
+            .iter()
+            .map(|p| Respawn {
+                enabled: p.respawn,
+                delay: p.respawn_delay,
+            })
+            .collect();
+        let mut world = Self::empty(Tank::from_scene(&scene.file), &scene.species, seed)?;
+        world.respawn = respawn;
+        for (s, p) in scene.file.population.iter().enumerate() {
+            for _ in 0..p.count {
+                world.spawn_random(s);
+            }
+        }
+        Ok(world)
+    }
+
+    /// A world with no fish yet, for tests and tools that place fish themselves.
+    ///
+    /// # Errors
+    /// A species beyond the runtime's limits.
+    pub fn empty(tank: Tank, species: &[Species], seed: u64) -> Result<Self, WorldError> {
+        let mut tags = TagTable::default();
+        let plans = species
+            .iter()
+            .map(|s| SpeciesPlan::new(s, &mut tags))
+            .collect::<Result<Vec<_>, _>>()?;
+        let n = plans.len();
+        let mut slot_masks = vec![0; n * n];
+        for (a, pa) in plans.iter().enumerate() {
+            for (b, pb) in plans.iter().enumerate() {
+                slot_masks[a * n + b] = pa.slots_for(a, pb, b);
+            }
+        }
+        let stride = plans
+            .iter()
+            .map(|p| p.motivations.len())
+            .max()
+            .unwrap_or(0)
+            .max(1);
+        // Cells about the size of the commonest view keep the scan near k neighbours.
+        let ranges: Vec<f32> = plans
+            .iter()
+            .map(|p| p.species.file.perception.range)
+            .collect();
+        let cell = ranges
+            .iter()
+            .copied()
+            .fold(f32::INFINITY, f32::min)
+            .clamp(0.5, 1e6);
+        let stats = Stats {
+            kills: vec![0; n],
+            eaten: vec![0; n],
+            state_time: plans
+                .iter()
+                .map(|p| vec![0.0; p.species.machine.states.len()])
+                .collect(),
+            transitions: vec![0; n],
+        };
+        Ok(Self {
+            tank,
+            fish: FishStore {
+                stride,
+                ..FishStore::default()
+            },
+            respawn: vec![
+                Respawn {
+                    enabled: false,
+                    delay: 0.0
+                };
+                n
+            ],
+            plans,
+            slot_masks,
+            grid: Grid::default(),
+            cell,
+            updates: Vec::new(),
+            events: Vec::new(),
+            record_events: true,
+            stats,
+            time: 0.0,
+            steps: 0,
+            seed,
+        })
+    }
+
+    /// A random spot in open water for a fish of `radius`.
+    fn random_spot(&self, rng: &mut Xoshiro128PlusPlus, radius: f32) -> Vec3 {
+        let mut p = Vec3::ZERO;
+        for _ in 0..16 {
+            let u = Vec3::new(unit(rng), unit(rng), unit(rng));
+            p = self.tank.min + (self.tank.max - self.tank.min) * u;
+            let (fixed, hit) = self.tank.constrain(p, radius * 2.0);
+            p = fixed;
+            if hit.is_none() {
+                break;
+            }
+        }
+        p
+    }
+
+    /// Adds a fish of species `species` at a random spot, heading a random way.
+    pub fn spawn_random(&mut self, species: usize) -> usize {
+        let index = self.fish.len();
+        let mut rng = Xoshiro128PlusPlus::seed_from_u64(mix(self.seed ^ mix(index as u64)));
+        let radius = self.plans[species].species.file.body.radius;
+        let pos = self.random_spot(&mut rng, radius);
+        let mut heading = random_direction(&mut rng);
+        heading.y *= 0.3;
+        let vel = heading.normalize_or(Vec3::X)
+            * self.plans[species].species.file.body.cruise_speed.max(0.1);
+        self.push_fish(species, pos, vel, rng)
+    }
+
+    /// Adds a fish at `pos` moving at `vel`; returns its index.
+    pub fn spawn(&mut self, species: usize, pos: Vec3, vel: Vec3) -> usize {
+        let index = self.fish.len();
+        let rng = Xoshiro128PlusPlus::seed_from_u64(mix(self.seed ^ mix(index as u64)));
+        self.push_fish(species, pos, vel, rng)
+    }
+
+    fn push_fish(
+        &mut self,
+        species: usize,
+        pos: Vec3,
+        vel: Vec3,
+        rng: Xoshiro128PlusPlus,
+    ) -> usize {
+        let f = &mut self.fish;
+        let index = f.len();
+        let plan = &self.plans[species];
+        #[expect(clippy::cast_possible_truncation, reason = "species counts are small")]
+        f.species.push(species as u16);
+        f.alive.push(true);
+        f.pos.push(pos);
+        f.vel.push(vel);
+        f.up.push(Vec3::Y);
+        f.wander.push(vel.try_normalize().unwrap_or(Vec3::X));
+        #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
+        f.state.push(plan.species.machine.initial as u16);
+        f.time_in_state.push(0.0);
+        f.target.push(NO_FISH);
+        f.crowd.push(0);
+        f.seen.push(0);
+        f.phase.push(0.0);
+        f.respawn_in.push(0.0);
+        f.rng.push(rng);
+        let stride = f.stride;
+        f.motivation.resize(f.motivation.len() + stride, 0.0);
+        f.food.resize(f.food.len() + stride, 0.0);
+        self.reset_motivations(index);
+        index
+    }
+
+    /// Puts a fish's motivations back to their declared initial values.
+    fn reset_motivations(&mut self, i: usize) {
+        let s = usize::from(self.fish.species[i]);
+        let base = i * self.fish.stride;
+        for (m, (plan, decl)) in self.plans[s]
+            .motivations
+            .iter()
+            .zip(self.plans[s].species.file.motivations.values())
+            .enumerate()
+        {
+            let initial = match decl {
+                Motivation::DecayTopup(d) => d.initial,
+                Motivation::Proximity(_) => 0.0,
+            };
+            self.fish.food[base + m] = crate::mind::motivation::initial_state(plan, initial);
+            self.fish.motivation[base + m] = initial;
+        }
+    }
+
+    /// Sets a motivation of one fish (hunger sets the food that gives that value).
+    ///
+    /// # Errors
+    /// The fish's species has no motivation of that name.
+    pub fn set_motivation(
+        &mut self,
+        fish: usize,
+        name: &str,
+        value: f32,
+    ) -> Result<(), WorldError> {
+        let s = usize::from(self.fish.species[fish]);
+        let plan = &self.plans[s];
+        let m = plan
+            .species
+            .file
+            .motivations
+            .get_index_of(name)
+            .ok_or_else(|| WorldError::UnknownMotivation {
+                species: plan.species.name().to_owned(),
+                motivation: name.to_owned(),
+            })?;
+        let base = fish * self.fish.stride;
+        if let MotivationPlan::DecayTopup { appetite, .. } = plan.motivations[m] {
+            self.fish.food[base + m] = (1.0 - value) * appetite;
+        }
+        self.fish.motivation[base + m] = value;
+        Ok(())
+    }
+
+    /// Index of a species by name.
+    ///
+    /// # Errors
+    /// No species of that name.
+    pub fn species_index(&self, name: &str) -> Result<usize, WorldError> {
+        self.plans
+            .iter()
+            .position(|p| p.species.name() == name)
+            .ok_or_else(|| WorldError::UnknownSpecies(name.to_owned()))
+    }
+
+    /// The species, in population order.
+    pub fn species(&self) -> impl ExactSizeIterator<Item = &Species> {
+        self.plans.iter().map(|p| &p.species)
+    }
+
+    /// The compiled plan of a species.
+    #[must_use]
+    pub fn plan(&self, species: usize) -> &SpeciesPlan {
+        &self.plans[species]
+    }
+
+    /// Swaps in a new version of a species (the editor's live preview): fish keep their
+    /// place and, where the new machine still has it, their state.
+    ///
+    /// # Errors
+    /// The new species is beyond the runtime's limits.
+    pub fn replace_species(&mut self, index: usize, species: &Species) -> Result<(), WorldError> {
+        let old_states: Vec<String> = self.plans[index]
+            .species
+            .machine
+            .states
+            .iter()
+            .map(|s| s.name.clone())
+            .collect();
+        let mut all: Vec<Species> = self.plans.iter().map(|p| p.species.clone()).collect();
+        all[index] = species.clone();
+        let rebuilt = Self::empty(self.tank.clone(), &all, self.seed)?;
+        let old_stride = self.fish.stride;
+        self.plans = rebuilt.plans;
+        self.slot_masks = rebuilt.slot_masks;
+        self.cell = rebuilt.cell;
+        self.stats.state_time[index] = vec![0.0; species.machine.states.len()];
+        if rebuilt.fish.stride != old_stride {
+            let n = self.fish.len();
+            self.fish.stride = rebuilt.fish.stride;
+            self.fish.motivation = vec![0.0; n * rebuilt.fish.stride];
+            self.fish.food = vec![0.0; n * rebuilt.fish.stride];
+            for i in 0..n {
+                self.reset_motivations(i);
+            }
+        }
+        for i in 0..self.fish.len() {
+            if usize::from(self.fish.species[i]) != index {
+                continue;
+            }
+            let name = &old_states[usize::from(self.fish.state[i]).min(old_states.len() - 1)];
+            let state = species
+                .machine
+                .state(name)
+                .unwrap_or(species.machine.initial);
+            #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
+            {
+                self.fish.state[i] = state as u16;
+            }
+            self.reset_motivations(i);
+        }
+        Ok(())
+    }
+
+    /// Simulated seconds so far.
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken so far.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// What happened during the last step.
+    #[must_use]
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// Running totals.
+    #[must_use]
+    pub fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    /// Number of fish slots (alive or dead); indices are `0..fish_count()`.
+    #[must_use]
+    pub fn fish_count(&self) -> usize {
+        self.fish.len()
+    }
+
+    /// Living fish of one species.
+    #[must_use]
+    pub fn population(&self, species: usize) -> usize {
+        (0..self.fish.len())
+            .filter(|&i| self.fish.alive[i] && usize::from(self.fish.species[i]) == species)
+            .count()
+    }
+
+    /// Indices of the living fish of a species.
+    #[must_use]
+    pub fn members(&self, species: usize) -> Vec<usize> {
+        (0..self.fish.len())
+            .filter(|&i| self.fish.alive[i] && usize::from(self.fish.species[i]) == species)
+            .collect()
+    }
+
+    /// Name of a fish's active state.
+    #[must_use]
+    pub fn state_name(&self, fish: usize) -> &str {
+        let plan = &self.plans[usize::from(self.fish.species[fish])];
+        &plan.species.machine.states[usize::from(self.fish.state[fish])].name
+    }
+
+    /// Value of a fish's motivation by index.
+    #[must_use]
+    pub fn motivation(&self, fish: usize, m: usize) -> f32 {
+        self.fish.motivation[fish * self.fish.stride + m]
+    }
+
+    /// Value of a fish's motivation by name, if its species has it.
+    #[must_use]
+    pub fn motivation_named(&self, fish: usize, name: &str) -> Option<f32> {
+        let plan = &self.plans[usize::from(self.fish.species[fish])];
+        plan.species
+            .file
+            .motivations
+            .get_index_of(name)
+            .map(|m| self.motivation(fish, m))
+    }
+
+    /// The backbone joint angles of a fish this step (MODEL.md §5.1).
+    pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
+        let plan = &self.plans[usize::from(self.fish.species[fish])];
+        crate::body::swim::joint_angles(&plan.swim, self.fish.phase[fish], angles);
+    }
+
+    /// Bytes held by the world's per-fish data and index.
+    #[must_use]
+    pub fn bytes(&self) -> usize {
+        self.fish.bytes()
+            + self.grid.bytes()
+            + self.updates.capacity() * std::mem::size_of::<Update>()
+    }
+}

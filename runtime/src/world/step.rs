@@ -1,0 +1,533 @@
+//! One fixed step: perceive → motivations → transitions → blended steering → integrate,
+//! for every fish in parallel from the previous step's state (so the result does not
+//! depend on thread count or order), then eating and births in fish order.
+
+use glam::Vec3;
+use rand_xoshiro::Xoshiro128PlusPlus;
+use rayon::prelude::*;
+use shoal_schema::expr::GuardInputs;
+use shoal_schema::species::Behaviour;
+
+use super::plan::{MAX_MOTIVATIONS, MotivationPlan, SpeciesPlan};
+use super::{Event, NO_FISH, World, random_direction};
+use crate::body::locomotion::{Limits, integrate};
+use crate::body::steering::{self, Agent};
+use crate::body::swim::advance_phase;
+use crate::mind::machine::next_state;
+use crate::mind::motivation;
+use crate::perception::senses::{Neighbour, Senses};
+
+/// One fish's next state, computed in parallel and applied afterwards.
+#[derive(Debug, Clone)]
+pub(crate) struct Update {
+    pos: Vec3,
+    vel: Vec3,
+    up: Vec3,
+    wander: Vec3,
+    state: u16,
+    time_in_state: f32,
+    /// Index of the transition that fired, or `u16::MAX`.
+    transition: u16,
+    target: u32,
+    crowd: u16,
+    seen: u8,
+    phase: f32,
+    /// The prey it caught this step, or `NO_FISH`.
+    eat: u32,
+    rng: Xoshiro128PlusPlus,
+    motivation: [f32; MAX_MOTIVATIONS],
+    food: [f32; MAX_MOTIVATIONS],
+}
+
+/// Extra distance beyond touching at which fish start to keep apart.
+const PERSONAL_SPACE: f32 = 0.1;
+
+struct Inputs<'a> {
+    motivation: &'a [f32],
+    senses: &'a Senses,
+    time_in_state: f32,
+    speed: f32,
+}
+
+impl GuardInputs for Inputs<'_> {
+    fn motivation(&self, index: usize) -> f32 {
+        self.motivation[index]
+    }
+    fn visible(&self, slot: usize) -> f32 {
+        #[expect(clippy::cast_precision_loss, reason = "neighbour counts are small")]
+        let n = self.senses.slots[slot].count as f32;
+        n
+    }
+    fn nearest(&self, slot: usize) -> f32 {
+        self.senses.slots[slot].nearest
+    }
+    fn time_in_state(&self) -> f32 {
+        self.time_in_state
+    }
+    fn speed(&self) -> f32 {
+        self.speed
+    }
+}
+
+impl World {
+    /// Advances the world by one fixed step of `dt` seconds.
+    pub fn step(&mut self, dt: f32) {
+        self.events.clear();
+        let dt = if dt.is_finite() {
+            dt.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        self.grid.rebuild(
+            self.tank.min,
+            self.tank.max,
+            self.cell,
+            &self.fish.pos,
+            &self.fish.alive,
+        );
+        let mut updates = std::mem::take(&mut self.updates);
+        let world = &*self;
+        (0..self.fish.len())
+            .into_par_iter()
+            .with_min_len(512)
+            .map(|i| world.update(i, dt))
+            .collect_into_vec(&mut updates);
+        self.apply(&updates, dt);
+        self.updates = updates;
+        self.time += f64::from(dt);
+        self.steps += 1;
+    }
+
+    /// Perceives, thinks and acts for fish `i`, reading only the previous step.
+    fn update(&self, i: usize, dt: f32) -> Update {
+        let f = &self.fish;
+        let stride = f.stride;
+        let mut u = Update {
+            pos: f.pos[i],
+            vel: f.vel[i],
+            up: f.up[i],
+            wander: f.wander[i],
+            state: f.state[i],
+            time_in_state: f.time_in_state[i],
+            transition: u16::MAX,
+            target: f.target[i],
+            crowd: f.crowd[i],
+            seen: f.seen[i],
+            phase: f.phase[i],
+            eat: NO_FISH,
+            rng: f.rng[i].clone(),
+            motivation: [0.0; MAX_MOTIVATIONS],
+            food: [0.0; MAX_MOTIVATIONS],
+        };
+        u.motivation[..stride].copy_from_slice(&f.motivation[i * stride..(i + 1) * stride]);
+        u.food[..stride].copy_from_slice(&f.food[i * stride..(i + 1) * stride]);
+        if !f.alive[i] {
+            return u;
+        }
+        let species = usize::from(f.species[i]);
+        let plan = &self.plans[species];
+        let body = &plan.species.file.body;
+        let speed = u.vel.length();
+        let heading = u.vel.try_normalize().unwrap_or(Vec3::X);
+
+        let senses = self.perceive(i, species, plan, heading, u.target);
+
+        // Motivations.
+        for (m, mp) in plan.motivations.iter().enumerate() {
+            match *mp {
+                MotivationPlan::DecayTopup {
+                    digest_rate,
+                    appetite,
+                } => {
+                    u.food[m] = motivation::digest(u.food[m], digest_rate, dt);
+                    u.motivation[m] = motivation::hunger(u.food[m], appetite);
+                }
+                MotivationPlan::Proximity {
+                    comfort_zone,
+                    feeding_multiplier,
+                    slots,
+                } => {
+                    let calm = senses.total(slots, |s| s.inv_d_calm);
+                    let hunting = senses.total(slots, |s| s.inv_d_hunting);
+                    u.motivation[m] =
+                        motivation::fear(comfort_zone, feeding_multiplier, calm, hunting);
+                }
+            }
+        }
+
+        // Behaviour selection.
+        u.time_in_state += dt;
+        let inputs = Inputs {
+            motivation: &u.motivation,
+            senses: &senses,
+            time_in_state: u.time_in_state,
+            speed,
+        };
+        if let Some((to, t)) = next_state(&plan.species.machine, usize::from(u.state), &inputs) {
+            #[expect(
+                clippy::cast_possible_truncation,
+                reason = "state and transition counts are small"
+            )]
+            {
+                u.state = to as u16;
+                u.transition = t as u16;
+            }
+            u.time_in_state = 0.0;
+        }
+
+        // Target choice: keep the current prey unless another is better by switch_ratio.
+        u.target = if senses.best_prey == NO_FISH {
+            NO_FISH
+        } else {
+            let switch = plan
+                .behaviours
+                .iter()
+                .find_map(|b| match &b.behaviour {
+                    Behaviour::Hunt(h) => Some(h.switch_ratio),
+                    _ => None,
+                })
+                .unwrap_or(1.0);
+            match senses.target_score {
+                Some(current) if current <= senses.best_score * switch => u.target,
+                _ => senses.best_prey,
+            }
+        };
+        u.crowd = plan.kin_slot.map_or(0, |k| {
+            #[expect(clippy::cast_possible_truncation, reason = "saturated")]
+            let n = senses.slots[k].count.min(u32::from(u16::MAX)) as u16;
+            n
+        });
+        u.seen = senses.seen_mask();
+
+        // Steering.
+        let agent = Agent {
+            pos: u.pos,
+            vel: u.vel,
+            heading,
+            max_speed: body.max_speed,
+            cruise_speed: body.cruise_speed,
+            max_force: body.max_force,
+        };
+        let mut force = Vec3::ZERO;
+        let state = &plan.species.machine.states[usize::from(u.state)];
+        for &(b, weight) in &state.behaviours {
+            let bp = &plan.behaviours[b];
+            force += weight
+                * self.behaviour_force(&agent, bp.slots, &bp.behaviour, &senses, &mut u, dt, plan);
+        }
+        let range = plan.species.file.perception.range;
+        let avoid = steering::avoid_tank(&agent, &self.tank, body.radius, range, true, true, true)
+            + steering::avoid_fish(&agent, senses.touching);
+        force += plan.species.file.avoidance.weight * avoid;
+
+        // Body.
+        let limits = Limits {
+            mass: body.mass,
+            max_force: body.max_force,
+            max_speed: body.max_speed,
+            min_speed: body.min_speed,
+            banking: body.banking,
+        };
+        let (mut vel, up) = integrate(u.vel, u.up, force, &limits, dt);
+        let (pos, normal) = self.tank.constrain(u.pos + vel * dt, body.radius);
+        if let Some(n) = normal {
+            // Slide along what was hit instead of pushing into it.
+            let into = vel.dot(n);
+            if into < 0.0 {
+                vel -= n * into;
+            }
+            if vel.length() < body.min_speed {
+                vel = (vel + n * body.min_speed).normalize_or(n) * body.min_speed;
+            }
+        }
+        u.pos = pos;
+        u.vel = vel;
+        u.up = up;
+        u.phase = advance_phase(u.phase, &plan.swim, vel.length(), body.cruise_speed, dt);
+        u
+    }
+
+    /// Gathers what fish `i` can see: range, field of view, its sensed tags.
+    fn perceive(
+        &self,
+        i: usize,
+        species: usize,
+        plan: &SpeciesPlan,
+        heading: Vec3,
+        target: u32,
+    ) -> Senses {
+        let f = &self.fish;
+        let pos = f.pos[i];
+        let range = plan.species.file.perception.range;
+        let range2 = range * range;
+        let radius = plan.species.file.body.radius;
+        let n_species = self.plans.len();
+        let bias = plan
+            .behaviours
+            .iter()
+            .find_map(|b| match &b.behaviour {
+                Behaviour::Hunt(h) => Some(h.straggler_bias),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        let mut senses = Senses::default();
+        self.grid.for_each_near(pos, range, |j, pj| {
+            let ju = j as usize;
+            if ju == i {
+                return;
+            }
+            let offset = pj - pos;
+            let d2 = offset.length_squared();
+            if d2 > range2 || d2 < 1e-12 {
+                return;
+            }
+            let d = d2.sqrt();
+            let sj = usize::from(f.species[ju]);
+            let other = &self.plans[sj];
+            let touch = radius + other.species.file.body.radius + PERSONAL_SPACE;
+            if d < touch {
+                // Felt, not seen (the lateral line): no field-of-view test.
+                senses.touching -= offset / d * (1.0 - d / touch);
+            }
+            if offset.dot(heading) < plan.cos_half_fov * d {
+                return;
+            }
+            let mask = self.slot_masks[species * n_species + sj];
+            if mask == 0 {
+                return;
+            }
+            let n = Neighbour {
+                index: j,
+                offset,
+                distance: d,
+                velocity: f.vel[ju],
+                hunting: other.hunting_states[usize::from(f.state[ju])],
+                crowd: f.crowd[ju],
+            };
+            senses.see(&n, mask, pos, plan.spacing);
+            if mask & plan.eats_slots != 0 {
+                senses.consider_prey(&n, bias, target);
+            }
+        });
+        senses
+    }
+
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the per-fish context of one behaviour"
+    )]
+    fn behaviour_force(
+        &self,
+        agent: &Agent,
+        slots: u8,
+        behaviour: &Behaviour,
+        senses: &Senses,
+        u: &mut Update,
+        dt: f32,
+        plan: &SpeciesPlan,
+    ) -> Vec3 {
+        let f = &self.fish;
+        match behaviour {
+            Behaviour::Wander(w) => {
+                let jolt = random_direction(&mut u.rng);
+                steering::wander(
+                    agent,
+                    &mut u.wander,
+                    jolt,
+                    w.radius,
+                    w.distance,
+                    w.jitter,
+                    dt,
+                )
+            }
+            Behaviour::School(s) => {
+                let count = senses
+                    .slots
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| slots & (1 << k) != 0)
+                    .map(|(_, s)| s.count)
+                    .sum();
+                steering::school(
+                    agent,
+                    count,
+                    senses.total_vec(slots, |s| s.sum_pos),
+                    senses.total_vec(slots, |s| s.sum_vel),
+                    senses.total_vec(slots, |s| s.crowding),
+                    [s.separation, s.alignment, s.cohesion],
+                )
+            }
+            Behaviour::Hunt(h) => {
+                if u.target == NO_FISH {
+                    return Vec3::ZERO;
+                }
+                let t = u.target as usize;
+                let (tp, tv) = (f.pos[t], f.vel[t]);
+                let reach = plan.species.file.body.radius
+                    + self.plans[usize::from(f.species[t])]
+                        .species
+                        .file
+                        .body
+                        .radius;
+                if agent.pos.distance(tp) <= reach * 1.1 {
+                    u.eat = u.target;
+                }
+                steering::pursue(agent, tp, tv, h.prediction)
+            }
+            Behaviour::Flee(_) => steering::flee(agent, senses.total_vec(slots, |s| s.away)),
+            Behaviour::Evade(e) => senses.nearest(slots).map_or(Vec3::ZERO, |(_, j)| {
+                steering::evade(agent, f.pos[j as usize], f.vel[j as usize], e.prediction)
+            }),
+            Behaviour::Mob(m) => senses.nearest(slots).map_or(Vec3::ZERO, |(_, j)| {
+                steering::mob(agent, f.pos[j as usize], m.distance)
+            }),
+            Behaviour::Seek(s) => steering::seek(agent, Vec3::from(s.point)),
+            Behaviour::Arrive(a) => steering::arrive(agent, Vec3::from(a.point), a.slowing_radius),
+            Behaviour::Avoid(a) => {
+                let range = plan.species.file.perception.range;
+                let radius = plan.species.file.body.radius;
+                let mut force = steering::avoid_tank(
+                    agent,
+                    &self.tank,
+                    radius,
+                    range,
+                    a.obstacles,
+                    a.walls,
+                    a.terrain,
+                );
+                if a.fish {
+                    force += steering::avoid_fish(agent, senses.touching);
+                }
+                force
+            }
+        }
+    }
+
+    /// Writes the updates back, logs events, resolves eating in fish order and respawns.
+    fn apply(&mut self, updates: &[Update], dt: f32) {
+        let stride = self.fish.stride;
+        for (i, u) in updates.iter().enumerate() {
+            let f = &mut self.fish;
+            if !f.alive[i] {
+                continue;
+            }
+            let species = usize::from(f.species[i]);
+            if self.record_events {
+                if u.transition != u16::MAX {
+                    #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
+                    self.events.push(Event::StateChanged {
+                        fish: i as u32,
+                        from: f.state[i],
+                        to: u.state,
+                        transition: u.transition,
+                    });
+                }
+                let new = u.seen & !f.seen[i];
+                let kin = self.plans[species].kin_slot.map_or(0, |k| 1u8 << k);
+                for slot in 0..8 {
+                    if new & !kin & (1 << slot) != 0 {
+                        #[expect(
+                            clippy::cast_possible_truncation,
+                            reason = "fish indices fit in u32"
+                        )]
+                        self.events.push(Event::Sighted {
+                            fish: i as u32,
+                            slot: slot as u8,
+                        });
+                    }
+                }
+            }
+            if u.transition != u16::MAX {
+                self.stats.transitions[species] += 1;
+            }
+            self.stats.state_time[species][usize::from(u.state)] += f64::from(dt);
+            f.pos[i] = u.pos;
+            f.vel[i] = u.vel;
+            f.up[i] = u.up;
+            f.wander[i] = u.wander;
+            f.state[i] = u.state;
+            f.time_in_state[i] = u.time_in_state;
+            f.target[i] = u.target;
+            f.crowd[i] = u.crowd;
+            f.seen[i] = u.seen;
+            f.phase[i] = u.phase;
+            f.rng[i] = u.rng.clone();
+            f.motivation[i * stride..(i + 1) * stride].copy_from_slice(&u.motivation[..stride]);
+            f.food[i * stride..(i + 1) * stride].copy_from_slice(&u.food[..stride]);
+        }
+        // Eating: in fish order, first come first served, so the result is deterministic.
+        for (i, u) in updates.iter().enumerate() {
+            if u.eat == NO_FISH || !self.fish.alive[i] || !self.fish.alive[u.eat as usize] {
+                continue;
+            }
+            let prey = u.eat as usize;
+            self.eat(i, prey);
+        }
+        // Births.
+        for i in 0..self.fish.len() {
+            if self.fish.alive[i] {
+                continue;
+            }
+            let s = usize::from(self.fish.species[i]);
+            if !self.respawn[s].enabled {
+                continue;
+            }
+            self.fish.respawn_in[i] -= dt;
+            if self.fish.respawn_in[i] <= 0.0 {
+                self.respawn_at(i);
+            }
+        }
+    }
+
+    fn eat(&mut self, predator: usize, prey: usize) {
+        let f = &mut self.fish;
+        let prey_species = usize::from(f.species[prey]);
+        let value = self.plans[prey_species].species.file.body.food_value;
+        f.alive[prey] = false;
+        f.respawn_in[prey] = self.respawn[prey_species].delay;
+        let species = usize::from(f.species[predator]);
+        let base = predator * f.stride;
+        for (m, mp) in self.plans[species].motivations.iter().enumerate() {
+            if let MotivationPlan::DecayTopup { appetite, .. } = *mp {
+                f.food[base + m] = motivation::eat(f.food[base + m], value, appetite);
+                f.motivation[base + m] = motivation::hunger(f.food[base + m], appetite);
+            }
+        }
+        f.target[predator] = NO_FISH;
+        self.stats.kills[species] += 1;
+        self.stats.eaten[prey_species] += 1;
+        if self.record_events {
+            #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
+            self.events.push(Event::Ate {
+                predator: predator as u32,
+                prey: prey as u32,
+            });
+        }
+    }
+
+    fn respawn_at(&mut self, i: usize) {
+        let s = usize::from(self.fish.species[i]);
+        let mut rng = self.fish.rng[i].clone();
+        let radius = self.plans[s].species.file.body.radius;
+        let pos = self.random_spot(&mut rng, radius);
+        let heading = random_direction(&mut rng);
+        let f = &mut self.fish;
+        f.rng[i] = rng;
+        f.alive[i] = true;
+        f.pos[i] = pos;
+        f.vel[i] = heading * self.plans[s].species.file.body.cruise_speed.max(0.1);
+        f.up[i] = Vec3::Y;
+        #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
+        {
+            f.state[i] = self.plans[s].species.machine.initial as u16;
+        }
+        f.time_in_state[i] = 0.0;
+        f.target[i] = NO_FISH;
+        f.seen[i] = 0;
+        self.reset_motivations(i);
+        if self.record_events {
+            #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
+            self.events.push(Event::Respawned { fish: i as u32 });
+        }
+    }
+}

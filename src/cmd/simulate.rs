@@ -1,0 +1,220 @@
+//! `shoal simulate [SCENE]`: run the world headless, summarise, and optionally write
+//! per-step metrics and per-fish trajectories for pandas or a spreadsheet.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use shoal_runtime::{World, metrics};
+use shoal_schema::Loader;
+
+/// Arguments of `shoal simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scene file (default: species/scenes/default.toml).
+    scene: Option<PathBuf>,
+    /// Number of steps.
+    #[arg(long, default_value_t = 3600)]
+    steps: u64,
+    /// Step in seconds (default: the scene's `dt`).
+    #[arg(long)]
+    dt: Option<f32>,
+    /// Seed (default: the scene's `seed`).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Folder for `metrics.csv`, `trajectories.csv` and `summary.json`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write a trajectory row every this many steps.
+    #[arg(long, default_value_t = 10)]
+    every: u64,
+}
+
+/// Loads a scene, printing every diagnostic if it is invalid.
+///
+/// # Errors
+/// The scene or one of its species is invalid or unreadable.
+pub fn load(scene: &std::path::Path) -> Result<shoal_schema::Scene> {
+    let mut loader = Loader::new();
+    let result = loader.scene(scene);
+    for report in loader.reports() {
+        if !report.diagnostics.is_empty() {
+            eprint!("{}", report.render(false));
+        }
+    }
+    result.with_context(|| format!("could not load scene `{}`", scene.display()))
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// An invalid scene or an output file that could not be written.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let path = super::scene_or_default(args.scene.clone());
+    let scene = load(&path)?;
+    let seed = args.seed.unwrap_or(scene.file.seed);
+    let dt = args.dt.unwrap_or(scene.file.dt);
+    let mut world =
+        World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
+    let names: Vec<String> = world.species().map(|s| s.name().to_owned()).collect();
+
+    let mut metrics_csv = None;
+    let mut traj_csv = None;
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out)
+            .with_context(|| format!("could not create `{}`", out.display()))?;
+        let mut m = csv::Writer::from_path(out.join("metrics.csv"))?;
+        let mut header = vec!["step".to_owned(), "time".to_owned()];
+        for n in &names {
+            header.extend([
+                format!("{n}_alive"),
+                format!("{n}_polarisation"),
+                format!("{n}_nn_distance"),
+            ]);
+        }
+        header.push("kills".into());
+        m.write_record(&header)?;
+        metrics_csv = Some(m);
+        let mut t = csv::Writer::from_path(out.join("trajectories.csv"))?;
+        t.write_record([
+            "step", "time", "fish", "species", "state", "x", "y", "z", "vx", "vy", "vz",
+        ])?;
+        traj_csv = Some(t);
+    }
+
+    let bar = ProgressBar::new(args.steps).with_style(
+        ProgressStyle::with_template(
+            "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    eprintln!(
+        "scene `{}`: {} fish of {} species, seed {seed}, dt {dt} s, {} steps ({:.1} s simulated)",
+        scene.file.name,
+        world.fish_count(),
+        names.len(),
+        args.steps,
+        f64::from(dt) * f64::from(u32::try_from(args.steps).unwrap_or(u32::MAX))
+    );
+    for step in 1..=args.steps {
+        world.step(dt);
+        if let Some(m) = metrics_csv.as_mut() {
+            let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
+            for s in 0..names.len() {
+                let members = world.members(s);
+                row.push(members.len().to_string());
+                row.push(format!("{:.4}", metrics::polarisation(&world, &members)));
+                let nn = if members.len() <= 2000 {
+                    metrics::mean_nearest_neighbour(&world, &members)
+                } else {
+                    f32::NAN
+                };
+                row.push(format!("{nn:.4}"));
+            }
+            row.push(world.stats().kills.iter().sum::<u64>().to_string());
+            m.write_record(&row)?;
+        }
+        if let Some(t) = traj_csv.as_mut()
+            && step % args.every.max(1) == 0
+        {
+            for i in 0..world.fish_count() {
+                if !world.fish.alive[i] {
+                    continue;
+                }
+                let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
+                let s = usize::from(world.fish.species[i]);
+                t.write_record([
+                    step.to_string(),
+                    format!("{:.4}", world.time()),
+                    i.to_string(),
+                    names[s].clone(),
+                    world.state_name(i).to_owned(),
+                    format!("{:.4}", p.x),
+                    format!("{:.4}", p.y),
+                    format!("{:.4}", p.z),
+                    format!("{:.4}", v.x),
+                    format!("{:.4}", v.y),
+                    format!("{:.4}", v.z),
+                ])?;
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let summary = summary(&world, &names);
+    print!("{}", summary.0);
+    if let Some(out) = &args.out {
+        if let Some(mut m) = metrics_csv {
+            m.flush()?;
+        }
+        if let Some(mut t) = traj_csv {
+            t.flush()?;
+        }
+        let mut f = BufWriter::new(File::create(out.join("summary.json"))?);
+        serde_json::to_writer_pretty(&mut f, &summary.1)?;
+        writeln!(f)?;
+        eprintln!(
+            "wrote {}/{{metrics.csv,trajectories.csv,summary.json}}",
+            out.display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The human summary and its JSON twin.
+fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    let mut json = Vec::new();
+    let _ = writeln!(
+        text,
+        "after {:.1} s ({} steps):",
+        world.time(),
+        world.steps()
+    );
+    for (s, species) in world.species().enumerate() {
+        let members = world.members(s);
+        let stats = world.stats();
+        let groups = if members.len() <= 5000 {
+            metrics::groups(world, &members, 2.0).len()
+        } else {
+            0
+        };
+        let pol = metrics::polarisation(world, &members);
+        let _ = writeln!(
+            text,
+            "  {:<12} alive {:>5}  ate {:>4}  eaten {:>4}  polarisation {:.2}  groups {}",
+            names[s],
+            members.len(),
+            stats.kills[s],
+            stats.eaten[s],
+            pol,
+            groups
+        );
+        let total: f64 = stats.state_time[s].iter().sum();
+        let mut states = serde_json::Map::new();
+        let mut line = String::from("               time in state:");
+        for (k, st) in species.machine.states.iter().enumerate() {
+            let share = if total > 0.0 {
+                stats.state_time[s][k] / total
+            } else {
+                0.0
+            };
+            let _ = write!(line, " {} {:.0}%", st.name, share * 100.0);
+            states.insert(st.name.clone(), serde_json::json!(share));
+        }
+        let _ = writeln!(text, "{line}");
+        json.push(serde_json::json!({
+            "species": names[s], "alive": members.len(), "ate": stats.kills[s], "eaten": stats.eaten[s],
+            "polarisation": pol, "groups": groups, "time_in_state": states,
+        }));
+    }
+    (
+        text,
+        serde_json::json!({ "time": world.time(), "steps": world.steps(), "species": json }),
+    )
+}
