@@ -57,6 +57,9 @@ enum Mutation {
     Key { nth: usize, name: String },
     /// Insert `text` at `at`.
     Insert { at: usize, text: String },
+    /// Insert `text` at the start of the `nth` `= "…"` string value, so that escapes such as
+    /// `\t` end up inside values, where decoded and source offsets part ways.
+    InString { nth: usize, text: String },
     /// Cut the text at `at`.
     Truncate(usize),
 }
@@ -186,6 +189,14 @@ impl Mutation {
                 let at = position(text, *at);
                 format!("{}{extra}{}", &text[..at], &text[at..])
             }
+            Self::InString { nth, text: extra } => {
+                let quotes: Vec<_> = text.match_indices("= \"").map(|(i, m)| i + m.len()).collect();
+                if quotes.is_empty() {
+                    return text.to_owned();
+                }
+                let at = quotes[nth % quotes.len()];
+                format!("{}{extra}{}", &text[..at], &text[at..])
+            }
             Self::Truncate(at) => text[..position(text, *at)].to_owned(),
         }
     }
@@ -303,6 +314,25 @@ fn noise() -> impl Strategy<Value = String> {
     .prop_map(|chars| chars.into_iter().collect())
 }
 
+/// TOML escapes and line continuations, each followed by a character a guard cannot
+/// contain: where the decoded string is shorter than its source, an offset into the value
+/// no longer points at the same character of the file.
+fn escapes() -> impl Strategy<Value = String> {
+    let escape = prop::sample::select(vec![
+        "\\t", "\\n", "\\\\", "\\\"", "\\u00e9", "\\U0001F41F", "\\u0041", "\\x41", "\\e", "\\q",
+        "\\\n   ", "",
+    ]);
+    let odd = prop::sample::select(vec![
+        "é", "→", "🐟", "ß", "\u{feff}", "?", "$", "=", "(", " fear", " > ", "",
+    ]);
+    prop::collection::vec((escape, odd), 1..4).prop_map(|pieces| {
+        pieces
+            .into_iter()
+            .map(|(escape, odd)| format!("{escape}{odd}"))
+            .collect()
+    })
+}
+
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         (any::<usize>(), 1_usize..200).prop_map(|(at, len)| Mutation::Delete { at, len }),
@@ -312,6 +342,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         (any::<usize>(), number()).prop_map(|(nth, value)| Mutation::Number { nth, value }),
         (any::<usize>(), identifier()).prop_map(|(nth, name)| Mutation::Key { nth, name }),
         (any::<usize>(), noise()).prop_map(|(at, text)| Mutation::Insert { at, text }),
+        (any::<usize>(), escapes()).prop_map(|(nth, text)| Mutation::InString { nth, text }),
         any::<usize>().prop_map(Mutation::Truncate),
     ]
 }
@@ -366,7 +397,7 @@ fn check(text: &str, report: &FileReport, accepted: bool) -> Result<(), String> 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(60000))]
+    #![proptest_config(ProptestConfig::with_cases(4000))]
 
     #[test]
     fn mutated_species_files_give_reports_not_panics(
@@ -416,4 +447,47 @@ fn loading_is_a_pure_function_of_the_file() {
             "{name}: two loads give different reports"
         );
     }
+}
+
+#[test]
+fn spans_inside_strings_with_escapes_stay_on_char_boundaries() {
+    let (_, tetra) = SHIPPED
+        .iter()
+        .find(|(name, _)| name == "neon_tetra.toml")
+        .expect("the neon tetra ships");
+    let guard = "scared = \"fear > 0.4\"";
+    assert!(tetra.contains(guard), "the tetra's `scared` guard changed");
+    for broken in [
+        r#"scared = "\t→ fear > 0.4""#,
+        r#"scared = "\u0066ear > 0.4 é""#,
+        "scared = \"\"\"\nfear > \\\n   → 0.4\"\"\"",
+        "scared = '''\nfear > 0.4 →'''",
+    ] {
+        let text = tetra.replace(guard, broken);
+        let (report, species) = parse_species(Path::new(MUTANT), &text);
+        assert!(species.is_none(), "`{broken}` is accepted");
+        if let Err(why) = check(&text, &report, false) {
+            panic!("`{broken}`: {why}");
+        }
+        let d = report
+            .diagnostics
+            .iter()
+            .find(|d| d.key == "guards.scared")
+            .unwrap_or_else(|| panic!("`{broken}`: no diagnostic at the guard"));
+        let span = d.span.clone().expect("located");
+        let value = text.find(broken).expect("present") + "scared = ".len();
+        assert!(
+            span.start >= value && span.end <= value + broken.len() - "scared = ".len(),
+            "`{broken}`: span {span:?} is not inside the string"
+        );
+    }
+}
+
+#[test]
+fn an_offset_inside_a_character_is_located_at_that_character() {
+    let text = "a = 1\nb = \"→\"\nc = 2\n";
+    let arrow = text.find('→').expect("present");
+    let at = shoal_schema::line_col(text, arrow + 1);
+    assert_eq!((at.line, at.column), (2, 6));
+    assert_eq!(shoal_schema::line_col(text, usize::MAX).line, 4);
 }

@@ -76,6 +76,49 @@ pub fn groups(world: &World, fish: &[usize], link: f32) -> Vec<usize> {
     out
 }
 
+/// Members of each group (as in [`groups`]), largest first.
+#[must_use]
+pub fn group_members(world: &World, fish: &[usize], link: f32) -> Vec<Vec<usize>> {
+    let n = fish.len();
+    let mut label = vec![usize::MAX; n];
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for start in 0..n {
+        if label[start] != usize::MAX {
+            continue;
+        }
+        let g = out.len();
+        label[start] = g;
+        let mut members = vec![fish[start]];
+        let mut stack = vec![start];
+        while let Some(a) = stack.pop() {
+            for b in 0..n {
+                if label[b] == usize::MAX && world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link {
+                    label[b] = g;
+                    members.push(fish[b]);
+                    stack.push(b);
+                }
+            }
+        }
+        out.push(members);
+    }
+    out.sort_by(|a, b| b.len().cmp(&a.len()).then(a[0].cmp(&b[0])));
+    out
+}
+
+/// School polarisation: the polarisation of each group, weighted by its size. Two
+/// perfectly aligned schools heading different ways score 1, where [`polarisation`] of
+/// all fish would not.
+#[must_use]
+pub fn school_polarisation(world: &World, fish: &[usize], link: f32) -> f32 {
+    if fish.is_empty() {
+        return 0.0;
+    }
+    let groups = group_members(world, fish, link);
+    #[expect(clippy::cast_precision_loss, reason = "fish counts")]
+    let total: f32 = groups.iter().map(|g| polarisation(world, g) * g.len() as f32).sum::<f32>() / fish.len() as f32;
+    total
+}
+
 /// Centroid of the given fish.
 #[must_use]
 pub fn centroid(world: &World, fish: &[usize]) -> Vec3 {

@@ -104,8 +104,12 @@ pub struct LineCol {
 /// The line and column of a byte offset in `text`.
 #[must_use]
 pub fn line_col(text: &str, offset: usize) -> LineCol {
-    let offset = offset.min(text.len());
-    let before = text.get(..offset).unwrap_or(text);
+    // An offset inside a character counts as that character's start.
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     LineCol {

@@ -211,26 +211,44 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// The span of the text inside a string value, for pointing into expressions.
-    fn string_span(&self, at: &KeyPath, inner: &Range<usize>) -> Option<Range<usize>> {
+    /// The span in the file of `inner`, a byte range of `decoded`, the value of the string
+    /// at `at`, for pointing into expressions. When the source spells the string differently
+    /// from its value (escapes such as `\t`, line continuations) offsets into the value do
+    /// not carry over to the file, so the whole string is underlined instead.
+    fn string_span(
+        &self,
+        at: &KeyPath,
+        decoded: &str,
+        inner: &Range<usize>,
+    ) -> Option<Range<usize>> {
         let outer = self.doc.value_span(at)?;
-        let text = self.doc_text_at(&outer);
-        let open = if text.starts_with("\"\"\"") || text.starts_with("'''") {
-            3 + usize::from(text[3..].starts_with('\n'))
+        let raw = self.doc.text().get(outer.clone())?;
+        let quotes = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
+            3
         } else {
             1
         };
-        let start = (outer.start + open + inner.start).min(outer.end);
-        let end = (outer.start + open + inner.end).clamp(start, outer.end);
-        Some(start..end.max(start))
-    }
-
-    fn doc_text_at(&self, span: &Range<usize>) -> String {
-        self.doc
-            .text()
-            .get(span.clone())
-            .unwrap_or_default()
-            .to_owned()
+        let mut body = raw
+            .get(quotes..raw.len().saturating_sub(quotes))
+            .unwrap_or_default();
+        if quotes == 3 {
+            // A newline right after the opening quotes is not part of the value.
+            body = body
+                .strip_prefix("\r\n")
+                .or_else(|| body.strip_prefix('\n'))
+                .unwrap_or(body);
+        }
+        let same = body == decoded
+            && inner.start <= inner.end
+            && body.is_char_boundary(inner.start)
+            && body.is_char_boundary(inner.end);
+        match raw.len().checked_sub(quotes + body.len()) {
+            Some(open) if same => {
+                let offset = outer.start + open;
+                Some(offset + inner.start..offset + inner.end)
+            }
+            _ => Some(outer),
+        }
     }
 
     /// Compiles one expression, reporting parse and name errors inside the string.
@@ -249,7 +267,7 @@ impl<'a> Checker<'a> {
                 }
             },
         };
-        let span = self.string_span(at, &span);
+        let span = self.string_span(at, text, &span);
         self.out.push(
             Diagnostic::error(
                 code,

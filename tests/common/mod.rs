@@ -1,0 +1,52 @@
+//! Helpers shared by the integration tests: shipped species and scenes, small tanks.
+
+#![allow(dead_code, reason = "each test binary uses a different subset")]
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use shoal_runtime::{Tank, World};
+use shoal_schema::{Scene, Species};
+
+/// A path inside the repository.
+pub fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// A shipped species by file stem, e.g. `neon_tetra`.
+pub fn species(name: &str) -> Species {
+    shoal_schema::load_species(&repo(&format!("species/{name}.toml"))).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+/// A scene by path relative to the repository.
+pub fn scene(rel: &str) -> Scene {
+    shoal_schema::load_scene(&repo(rel)).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+/// An open tank (no terrain, no rocks) with the given species.
+pub fn open_world(size: Vec3, species: &[Species], seed: u64) -> World {
+    World::empty(Tank::open(size), species, seed).expect("species fit the runtime")
+}
+
+/// Steps `world` for `seconds` at 60 Hz, calling `each` after every step.
+pub fn run(world: &mut World, seconds: f32, mut each: impl FnMut(&World)) {
+    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "test durations")]
+    let steps = (seconds * 60.0).round() as usize;
+    for _ in 0..steps {
+        world.step(1.0 / 60.0);
+        each(world);
+    }
+}
+
+/// A loose ball of `count` fish of `species` around `center`, headings spread.
+pub fn spawn_ball(world: &mut World, species: usize, count: usize, center: Vec3, radius: f32) -> Vec<usize> {
+    (0..count)
+        .map(|k| {
+            #[expect(clippy::cast_precision_loss, reason = "test layout")]
+            let t = k as f32;
+            let dir = Vec3::new((t * 2.399).cos(), ((t * 0.618) % 1.0) * 2.0 - 1.0, (t * 2.399).sin()).normalize();
+            let pos = center + dir * radius * ((t * 0.37) % 1.0);
+            world.spawn(species, pos, Vec3::new((t * 1.3).cos(), 0.0, (t * 1.3).sin()))
+        })
+        .collect()
+}
