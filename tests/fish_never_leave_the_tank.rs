@@ -9,7 +9,11 @@ use shoal_runtime::World;
 fn run_checked(scene: &shoal_schema::Scene, seconds: f32) -> Result<(), TestCaseError> {
     let mut world = World::from_scene(scene).expect("world");
     let (lo, hi) = (world.tank.min, world.tank.max);
-    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "test durations")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "test durations"
+    )]
     for _ in 0..(seconds * 60.0) as usize {
         world.step(scene.file.dt);
         for i in 0..world.fish_count() {
@@ -17,11 +21,23 @@ fn run_checked(scene: &shoal_schema::Scene, seconds: f32) -> Result<(), TestCase
                 continue;
             }
             let p = world.fish.pos[i];
-            prop_assert!(p.is_finite() && world.fish.vel[i].is_finite(), "fish {i} went NaN");
-            prop_assert!(p.cmpge(lo).all() && p.cmple(hi).all(), "fish {i} left the box: {p}");
-            prop_assert!(p.y >= world.tank.floor(p.x, p.z) - 1e-3, "fish {i} is under the sand: {p}");
+            prop_assert!(
+                p.is_finite() && world.fish.vel[i].is_finite(),
+                "fish {i} went NaN"
+            );
+            prop_assert!(
+                p.cmpge(lo).all() && p.cmple(hi).all(),
+                "fish {i} left the box: {p}"
+            );
+            prop_assert!(
+                p.y >= world.tank.floor(p.x, p.z) - 1e-3,
+                "fish {i} is under the sand: {p}"
+            );
             for rock in &world.tank.rocks {
-                prop_assert!(p.distance(rock.center) >= rock.radius - 1e-3, "fish {i} is inside a rock");
+                prop_assert!(
+                    p.distance(rock.center) >= rock.radius - 1e-3,
+                    "fish {i} is inside a rock"
+                );
             }
         }
     }

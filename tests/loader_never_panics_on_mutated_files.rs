@@ -190,7 +190,10 @@ impl Mutation {
                 format!("{}{extra}{}", &text[..at], &text[at..])
             }
             Self::InString { nth, text: extra } => {
-                let quotes: Vec<_> = text.match_indices("= \"").map(|(i, m)| i + m.len()).collect();
+                let quotes: Vec<_> = text
+                    .match_indices("= \"")
+                    .map(|(i, m)| i + m.len())
+                    .collect();
                 if quotes.is_empty() {
                     return text.to_owned();
                 }
@@ -319,8 +322,18 @@ fn noise() -> impl Strategy<Value = String> {
 /// no longer points at the same character of the file.
 fn escapes() -> impl Strategy<Value = String> {
     let escape = prop::sample::select(vec![
-        "\\t", "\\n", "\\\\", "\\\"", "\\u00e9", "\\U0001F41F", "\\u0041", "\\x41", "\\e", "\\q",
-        "\\\n   ", "",
+        "\\t",
+        "\\n",
+        "\\\\",
+        "\\\"",
+        "\\u00e9",
+        "\\U0001F41F",
+        "\\u0041",
+        "\\x41",
+        "\\e",
+        "\\q",
+        "\\\n   ",
+        "",
     ]);
     let odd = prop::sample::select(vec![
         "é", "→", "🐟", "ß", "\u{feff}", "?", "$", "=", "(", " fear", " > ", "",

@@ -74,7 +74,8 @@ when = "time_in_state > 3"
 
 #[test]
 fn lanternfish_migrates_up_and_down() {
-    let (report, species) = shoal_schema::parse_species(Path::new("tests/lanternfish.toml"), LANTERNFISH);
+    let (report, species) =
+        shoal_schema::parse_species(Path::new("tests/lanternfish.toml"), LANTERNFISH);
     let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
     let mut world = common::open_world(Vec3::new(12.0, 10.0, 12.0), &[species], 4);
     let fish = common::spawn_ball(&mut world, 0, 12, Vec3::new(0.0, 5.0, 0.0), 2.0);

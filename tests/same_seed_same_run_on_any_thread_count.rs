@@ -7,7 +7,10 @@ use shoal_runtime::World;
 
 fn trajectory(threads: usize, seed: u64) -> Vec<u32> {
     let scene = common::scene("species/scenes/default.toml");
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("pool");
     pool.install(|| {
         let mut world = World::from_scene_with_seed(&scene, seed).expect("world");
         let mut bits = Vec::new();
@@ -37,5 +40,8 @@ fn one_and_two_threads_agree_bit_for_bit() {
 #[test]
 fn twice_in_a_row_agree_and_seeds_matter() {
     assert!(trajectory(2, 9) == trajectory(2, 9));
-    assert!(trajectory(2, 9) != trajectory(2, 10), "a different seed gives a different run");
+    assert!(
+        trajectory(2, 9) != trajectory(2, 10),
+        "a different seed gives a different run"
+    );
 }

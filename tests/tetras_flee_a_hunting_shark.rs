@@ -14,14 +14,27 @@ fn tetras_flee_tighten_scatter_and_regroup() {
     common::run(&mut world, 15.0, |_| {});
     let calm_nn = metrics::mean_nearest_neighbour(&world, &tetras);
     let calm_groups = metrics::groups(&world, &tetras, 2.0).len();
-    assert!(tetras.iter().all(|&i| world.state_name(i) != "flee"), "nothing to fear yet");
+    assert!(
+        tetras.iter().all(|&i| world.state_name(i) != "flee"),
+        "nothing to fear yet"
+    );
 
     // A starving shark arrives at the school's side, heading for it.
     let school = metrics::centroid(&world, &tetras);
     let attack = school + Vec3::new(-7.0, 0.0, 0.0);
-    let shark = world.spawn(1, attack.clamp(world.tank.min + 1.0, world.tank.max - 1.0), Vec3::X * 4.0);
+    let shark = world.spawn(
+        1,
+        attack.clamp(world.tank.min + 1.0, world.tank.max - 1.0),
+        Vec3::X * 4.0,
+    );
     world.set_motivation(shark, "hunger", 1.0).expect("hunger");
-    let alive = |w: &shoal_runtime::World| tetras.iter().copied().filter(|&i| w.fish.alive[i]).collect::<Vec<_>>();
+    let alive = |w: &shoal_runtime::World| {
+        tetras
+            .iter()
+            .copied()
+            .filter(|&i| w.fish.alive[i])
+            .collect::<Vec<_>>()
+    };
 
     let mut most_fled = 0;
     let mut tight_nn = f32::INFINITY;
@@ -36,10 +49,20 @@ fn tetras_flee_tighten_scatter_and_regroup() {
         }
     });
     assert!(shark_hunted, "the starving shark hunted");
-    assert!(most_fled >= 60, "most tetras fled a hunting shark: {most_fled}%");
-    assert!(tight_nn < calm_nn, "the school tightened with the predator in view: {tight_nn} vs {calm_nn}");
+    assert!(
+        most_fled >= 60,
+        "most tetras fled a hunting shark: {most_fled}%"
+    );
+    assert!(
+        tight_nn < calm_nn,
+        "the school tightened with the predator in view: {tight_nn} vs {calm_nn}"
+    );
     let live = alive(&world);
-    let spread_from_attack = live.iter().map(|&i| world.fish.pos[i].distance(attack)).sum::<f32>() / live.len() as f32;
+    let spread_from_attack = live
+        .iter()
+        .map(|&i| world.fish.pos[i].distance(attack))
+        .sum::<f32>()
+        / f32::from(u16::try_from(live.len()).unwrap_or(u16::MAX));
     assert!(
         spread_from_attack > school.distance(attack),
         "the school moved away from the attack point: {spread_from_attack} vs {}",
@@ -51,7 +74,13 @@ fn tetras_flee_tighten_scatter_and_regroup() {
     common::run(&mut world, 30.0, |_| {});
     let live = alive(&world);
     let groups = metrics::groups(&world, &live, 2.0).len();
-    let fleeing = live.iter().filter(|&&i| world.state_name(i) == "flee").count();
+    let fleeing = live
+        .iter()
+        .filter(|&&i| world.state_name(i) == "flee")
+        .count();
     assert_eq!(fleeing, 0, "fear subsides once the shark is gone");
-    assert!(groups <= calm_groups.max(1) + 2, "regrouped: {groups} groups (before the attack {calm_groups})");
+    assert!(
+        groups <= calm_groups.max(1) + 2,
+        "regrouped: {groups} groups (before the attack {calm_groups})"
+    );
 }

@@ -43,19 +43,21 @@ pub fn mean_nearest_neighbour(world: &World, fish: &[usize]) -> f32 {
     total / n
 }
 
+/// Union-find root with path halving.
+fn root(parent: &mut [usize], mut a: usize) -> usize {
+    while parent[a] != a {
+        parent[a] = parent[parent[a]];
+        a = parent[a];
+    }
+    a
+}
+
 /// Groups of fish linked by chains of neighbours closer than `link` (single linkage),
 /// largest first, as sizes.
 #[must_use]
 pub fn groups(world: &World, fish: &[usize], link: f32) -> Vec<usize> {
     let n = fish.len();
     let mut parent: Vec<usize> = (0..n).collect();
-    fn root(parent: &mut [usize], mut a: usize) -> usize {
-        while parent[a] != a {
-            parent[a] = parent[parent[a]];
-            a = parent[a];
-        }
-        a
-    }
     for a in 0..n {
         for b in a + 1..n {
             if world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link {
@@ -92,7 +94,9 @@ pub fn group_members(world: &World, fish: &[usize], link: f32) -> Vec<Vec<usize>
         let mut stack = vec![start];
         while let Some(a) = stack.pop() {
             for b in 0..n {
-                if label[b] == usize::MAX && world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link {
+                if label[b] == usize::MAX
+                    && world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link
+                {
                     label[b] = g;
                     members.push(fish[b]);
                     stack.push(b);
@@ -115,7 +119,11 @@ pub fn school_polarisation(world: &World, fish: &[usize], link: f32) -> f32 {
     }
     let groups = group_members(world, fish, link);
     #[expect(clippy::cast_precision_loss, reason = "fish counts")]
-    let total: f32 = groups.iter().map(|g| polarisation(world, g) * g.len() as f32).sum::<f32>() / fish.len() as f32;
+    let total: f32 = groups
+        .iter()
+        .map(|g| polarisation(world, g) * g.len() as f32)
+        .sum::<f32>()
+        / fish.len() as f32;
     total
 }
 

@@ -170,8 +170,7 @@ impl<'s> Doc<'s> {
             } else {
                 prop.get("default")
                     .filter(|d| !d.is_null())
-                    .map(|d| format!("`{d}`"))
-                    .unwrap_or_else(|| "—".into())
+                    .map_or_else(|| "—".into(), |d| format!("`{d}`"))
             };
             let mut allowed = Self::range(resolved);
             if let Some(items) = resolved.get("items").map(|i| self.resolve(i)) {

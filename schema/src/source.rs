@@ -213,19 +213,15 @@ impl SourceDoc {
             exact: true,
         };
         for seg in &path.0 {
-            match node.child(seg) {
-                Some((key, child)) => {
-                    node = child;
-                    found.key = key.or(found.key);
-                    found.value = child.span().or(found.value);
-                    if matches!(seg, Seg::Index(_)) {
-                        found.key = None;
-                    }
-                }
-                None => {
-                    found.exact = false;
-                    break;
-                }
+            let Some((key, child)) = node.child(seg) else {
+                found.exact = false;
+                break;
+            };
+            node = child;
+            found.key = key.or(found.key);
+            found.value = child.span().or(found.value);
+            if matches!(seg, Seg::Index(_)) {
+                found.key = None;
             }
         }
         found

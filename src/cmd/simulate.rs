@@ -121,26 +121,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         if let Some(t) = traj_csv.as_mut()
             && step % args.every.max(1) == 0
         {
-            for i in 0..world.fish_count() {
-                if !world.fish.alive[i] {
-                    continue;
-                }
-                let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
-                let s = usize::from(world.fish.species[i]);
-                t.write_record([
-                    step.to_string(),
-                    format!("{:.4}", world.time()),
-                    i.to_string(),
-                    names[s].clone(),
-                    world.state_name(i).to_owned(),
-                    format!("{:.4}", p.x),
-                    format!("{:.4}", p.y),
-                    format!("{:.4}", p.z),
-                    format!("{:.4}", v.x),
-                    format!("{:.4}", v.y),
-                    format!("{:.4}", v.z),
-                ])?;
-            }
+            write_positions(t, &world, step, &names)?;
         }
         bar.inc(1);
     }
@@ -163,6 +144,36 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One trajectory row per living fish.
+fn write_positions(
+    t: &mut csv::Writer<File>,
+    world: &World,
+    step: u64,
+    names: &[String],
+) -> Result<()> {
+    for i in 0..world.fish_count() {
+        if !world.fish.alive[i] {
+            continue;
+        }
+        let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
+        let s = usize::from(world.fish.species[i]);
+        t.write_record([
+            step.to_string(),
+            format!("{:.4}", world.time()),
+            i.to_string(),
+            names[s].clone(),
+            world.state_name(i).to_owned(),
+            format!("{:.4}", p.x),
+            format!("{:.4}", p.y),
+            format!("{:.4}", p.z),
+            format!("{:.4}", v.x),
+            format!("{:.4}", v.y),
+            format!("{:.4}", v.z),
+        ])?;
+    }
+    Ok(())
 }
 
 /// The human summary and its JSON twin.
@@ -196,7 +207,7 @@ fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
             groups
         );
         let total: f64 = stats.state_time[s].iter().sum();
-        let mut states = serde_json::Map::new();
+        let mut shares = serde_json::Map::new();
         let mut line = String::from("               time in state:");
         for (k, st) in species.machine.states.iter().enumerate() {
             let share = if total > 0.0 {
@@ -205,12 +216,12 @@ fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
                 0.0
             };
             let _ = write!(line, " {} {:.0}%", st.name, share * 100.0);
-            states.insert(st.name.clone(), serde_json::json!(share));
+            shares.insert(st.name.clone(), serde_json::json!(share));
         }
         let _ = writeln!(text, "{line}");
         json.push(serde_json::json!({
             "species": names[s], "alive": members.len(), "ate": stats.kills[s], "eaten": stats.eaten[s],
-            "polarisation": pol, "groups": groups, "time_in_state": states,
+            "polarisation": pol, "groups": groups, "time_in_state": shares,
         }));
     }
     (

@@ -15,7 +15,8 @@ pub fn repo(rel: &str) -> PathBuf {
 
 /// A shipped species by file stem, e.g. `neon_tetra`.
 pub fn species(name: &str) -> Species {
-    shoal_schema::load_species(&repo(&format!("species/{name}.toml"))).unwrap_or_else(|e| panic!("{e:?}"))
+    shoal_schema::load_species(&repo(&format!("species/{name}.toml")))
+        .unwrap_or_else(|e| panic!("{e:?}"))
 }
 
 /// A scene by path relative to the repository.
@@ -30,7 +31,11 @@ pub fn open_world(size: Vec3, species: &[Species], seed: u64) -> World {
 
 /// Steps `world` for `seconds` at 60 Hz, calling `each` after every step.
 pub fn run(world: &mut World, seconds: f32, mut each: impl FnMut(&World)) {
-    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "test durations")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "test durations"
+    )]
     let steps = (seconds * 60.0).round() as usize;
     for _ in 0..steps {
         world.step(1.0 / 60.0);
@@ -39,14 +44,29 @@ pub fn run(world: &mut World, seconds: f32, mut each: impl FnMut(&World)) {
 }
 
 /// A loose ball of `count` fish of `species` around `center`, headings spread.
-pub fn spawn_ball(world: &mut World, species: usize, count: usize, center: Vec3, radius: f32) -> Vec<usize> {
+pub fn spawn_ball(
+    world: &mut World,
+    species: usize,
+    count: usize,
+    center: Vec3,
+    radius: f32,
+) -> Vec<usize> {
     (0..count)
         .map(|k| {
             #[expect(clippy::cast_precision_loss, reason = "test layout")]
             let t = k as f32;
-            let dir = Vec3::new((t * 2.399).cos(), ((t * 0.618) % 1.0) * 2.0 - 1.0, (t * 2.399).sin()).normalize();
+            let dir = Vec3::new(
+                (t * 2.399).cos(),
+                ((t * 0.618) % 1.0) * 2.0 - 1.0,
+                (t * 2.399).sin(),
+            )
+            .normalize();
             let pos = center + dir * radius * ((t * 0.37) % 1.0);
-            world.spawn(species, pos, Vec3::new((t * 1.3).cos(), 0.0, (t * 1.3).sin()))
+            world.spawn(
+                species,
+                pos,
+                Vec3::new((t * 1.3).cos(), 0.0, (t * 1.3).sin()),
+            )
         })
         .collect()
 }

@@ -133,25 +133,25 @@ impl Senses {
     /// Sum of a field over the slots in `mask`.
     #[must_use]
     pub fn total(&self, mask: u8, f: impl Fn(&SlotSense) -> f32) -> f32 {
-        self.bits(mask).map(|s| f(&self.slots[s])).sum()
+        Self::bits(mask).map(|s| f(&self.slots[s])).sum()
     }
 
     /// Vector sum of a field over the slots in `mask`.
     #[must_use]
     pub fn total_vec(&self, mask: u8, f: impl Fn(&SlotSense) -> Vec3) -> Vec3 {
-        self.bits(mask).map(|s| f(&self.slots[s])).sum()
+        Self::bits(mask).map(|s| f(&self.slots[s])).sum()
     }
 
     /// Nearest `(distance, index)` over the slots in `mask`.
     #[must_use]
     pub fn nearest(&self, mask: u8) -> Option<(f32, u32)> {
-        self.bits(mask)
+        Self::bits(mask)
             .map(|s| (self.slots[s].nearest, self.slots[s].nearest_index))
             .filter(|(_, i)| *i != u32::MAX)
             .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
-    fn bits(&self, mask: u8) -> impl Iterator<Item = usize> + '_ {
+    fn bits(mask: u8) -> impl Iterator<Item = usize> {
         (0..MAX_SLOTS).filter(move |s| mask & (1 << s) != 0)
     }
 

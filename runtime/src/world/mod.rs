@@ -87,7 +87,7 @@ pub struct World {
     seed: u64,
 }
 
-/// SplitMix64: decorrelates per-fish seeds derived from one scene seed.
+/// `SplitMix64`: decorrelates per-fish seeds derived from one scene seed.
 fn mix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -341,6 +341,7 @@ impl World {
     }
 
     /// The species, in population order.
+    #[must_use]
     pub fn species(&self) -> impl ExactSizeIterator<Item = &Species> {
         self.plans.iter().map(|p| &p.species)
     }

@@ -99,6 +99,10 @@ impl World {
     }
 
     /// Perceives, thinks and acts for fish `i`, reading only the previous step.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "one sense-think-act pass reads best in order"
+    )]
     fn update(&self, i: usize, dt: f32) -> Update {
         let f = &self.fish;
         let stride = f.stride;
@@ -424,7 +428,7 @@ impl World {
                 }
                 let new = u.seen & !f.seen[i];
                 let kin = self.plans[species].kin_slot.map_or(0, |k| 1u8 << k);
-                for slot in 0..8 {
+                for slot in 0..8_u8 {
                     if new & !kin & (1 << slot) != 0 {
                         #[expect(
                             clippy::cast_possible_truncation,
@@ -432,7 +436,7 @@ impl World {
                         )]
                         self.events.push(Event::Sighted {
                             fish: i as u32,
-                            slot: slot as u8,
+                            slot,
                         });
                     }
                 }

@@ -7,6 +7,7 @@ use crate::scene::SceneFile;
 use crate::source::{KeyPath, SourceDoc};
 
 /// Runs the scene's own checks.
+#[must_use]
 pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     let mut error = |code, at: KeyPath, message: String| {

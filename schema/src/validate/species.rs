@@ -315,60 +315,7 @@ impl<'a> Checker<'a> {
         };
         let initial = find_state(self, &file.initial_state, path("initial_state"));
 
-        let mut states = Vec::new();
-        let mut used = HashSet::new();
-        for (name, state) in &file.states {
-            let at = path("states").key(name).key("behaviours");
-            let mut blend = Vec::new();
-            for (behaviour, weight) in &state.behaviours {
-                let w_at = at.key(behaviour);
-                match file.behaviours.get_index_of(behaviour) {
-                    Some(i) => {
-                        used.insert(i);
-                        blend.push((i, *weight));
-                    }
-                    None => {
-                        let help = suggest(behaviour, file.behaviours.keys().map(String::as_str))
-                            .or_else(|| Some(format!("declare it under [behaviours.{behaviour}]")));
-                        self.out.push(
-                            Diagnostic::error(
-                                "unknown-behaviour",
-                                w_at.to_string(),
-                                format!("state `{name}` uses behaviour `{behaviour}`, which is not declared"),
-                            )
-                            .at(self.doc.key_span(&w_at))
-                            .help(help),
-                        );
-                    }
-                }
-                if *weight < 0.0 {
-                    self.error(
-                        "out-of-range",
-                        &w_at,
-                        format!("weight of `{behaviour}` in state `{name}` is {weight}, but must be at least 0"),
-                    );
-                } else if *weight == 0.0 {
-                    self.warn(
-                        "zero-weight",
-                        &w_at,
-                        format!("behaviour `{behaviour}` has weight 0 in state `{name}`, so it does nothing there"),
-                    );
-                }
-            }
-            states.push(CompiledState {
-                name: name.clone(),
-                behaviours: blend,
-            });
-        }
-        for (i, name) in file.behaviours.keys().enumerate() {
-            if !used.contains(&i) {
-                self.warn(
-                    "unused-behaviour",
-                    &path("behaviours").key(name),
-                    format!("behaviour `{name}` is not used by any state"),
-                );
-            }
-        }
+        let states = self.states();
 
         let mut transitions = Vec::new();
         // Every transition whose states resolve, even when its guard is broken: the graph
@@ -422,6 +369,66 @@ impl<'a> Checker<'a> {
 
     /// Reachability from the initial state and, with `require_exits`, a way out of every
     /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
+    /// Resolves each state's behaviour blend, reporting unknown names and odd weights.
+    fn states(&mut self) -> Vec<CompiledState> {
+        let file = self.file;
+        let mut states = Vec::new();
+        let mut used = HashSet::new();
+        for (name, state) in &file.states {
+            let at = path("states").key(name).key("behaviours");
+            let mut blend = Vec::new();
+            for (behaviour, weight) in &state.behaviours {
+                let w_at = at.key(behaviour);
+                if let Some(i) = file.behaviours.get_index_of(behaviour) {
+                    used.insert(i);
+                    blend.push((i, *weight));
+                } else {
+                    {
+                        let help = suggest(behaviour, file.behaviours.keys().map(String::as_str))
+                            .or_else(|| Some(format!("declare it under [behaviours.{behaviour}]")));
+                        self.out.push(
+                            Diagnostic::error(
+                                "unknown-behaviour",
+                                w_at.to_string(),
+                                format!("state `{name}` uses behaviour `{behaviour}`, which is not declared"),
+                            )
+                            .at(self.doc.key_span(&w_at))
+                            .help(help),
+                        );
+                    }
+                }
+                if *weight < 0.0 {
+                    self.error(
+                        "out-of-range",
+                        &w_at,
+                        format!("weight of `{behaviour}` in state `{name}` is {weight}, but must be at least 0"),
+                    );
+                } else if *weight == 0.0 {
+                    self.warn(
+                        "zero-weight",
+                        &w_at,
+                        format!("behaviour `{behaviour}` has weight 0 in state `{name}`, so it does nothing there"),
+                    );
+                }
+            }
+            states.push(CompiledState {
+                name: name.clone(),
+                behaviours: blend,
+            });
+        }
+        for (i, name) in file.behaviours.keys().enumerate() {
+            if !used.contains(&i) {
+                self.warn(
+                    "unused-behaviour",
+                    &path("behaviours").key(name),
+                    format!("behaviour `{name}` is not used by any state"),
+                );
+            }
+        }
+
+        states
+    }
+
     fn graph(&mut self, machine: &Machine, edges: &[(Option<usize>, usize)]) {
         let n = machine.states.len();
         let mut reached = vec![false; n];
