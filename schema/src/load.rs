@@ -83,6 +83,18 @@ pub fn scene_schema() -> &'static Json {
     SCHEMA.get_or_init(|| schemars::schema_for!(SceneFile).to_value())
 }
 
+/// The species schema with tagged-enum variants merged, for the key walk.
+fn species_walk_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(|| keys::normalise(species_schema()))
+}
+
+/// The scene schema with tagged-enum variants merged, for the key walk.
+fn scene_walk_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(|| keys::normalise(scene_schema()))
+}
+
 /// Guesses the kind from the text: scenes have a `population`.
 #[must_use]
 pub fn detect_kind(text: &str) -> FileKind {
@@ -194,7 +206,7 @@ fn path_diagnostic(
 #[must_use]
 pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));
-    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_schema(), &mut report) else {
+    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report) else {
         report.sort();
         return (report, None);
     };
@@ -307,7 +319,7 @@ impl Loader {
     pub fn scene(&mut self, path: &Path) -> Result<Scene, LoadError> {
         let text = Self::read(path)?;
         let mut report = FileReport::new(path, Arc::from(text.as_str()));
-        let parsed = parse_typed::<SceneFile>(&text, scene_schema(), &mut report);
+        let parsed = parse_typed::<SceneFile>(&text, scene_walk_schema(), &mut report);
         let mut species = Vec::new();
         let mut failed = None;
         if let Some((file, doc)) = &parsed {

@@ -15,8 +15,10 @@ pub fn markdown() -> String {
          and meaning. Keys marked **required** must be present. Numbers must be finite \
          (no `nan` or `inf`).\n\n",
     );
-    section(&mut out, "Species file", crate::species_schema());
-    section(&mut out, "Scene file", crate::scene_schema());
+    let species = crate::validate::keys::normalise(crate::species_schema());
+    let scene = crate::validate::keys::normalise(crate::scene_schema());
+    section(&mut out, "Species file", &species);
+    section(&mut out, "Scene file", &scene);
     out
 }
 
@@ -143,7 +145,7 @@ impl<'s> Doc<'s> {
                         })
                     })
                     .unwrap_or_default();
-                self.object(out, &format!("{name} with `{tag}`"), branch, level);
+                self.object(out, &format!("{name} ({tag})"), branch, level);
             }
             return;
         }

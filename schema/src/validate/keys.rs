@@ -19,6 +19,51 @@ pub fn primary_type(schema: &Json) -> Option<&str> {
     }
 }
 
+/// Merges each `$ref` that has sibling `properties` (how schemars writes the variants of
+/// an internally tagged enum) into one object schema, so a walk sees the tag and the
+/// variant's own keys together.
+#[must_use]
+pub fn normalise(schema: &Json) -> Json {
+    fn go(node: &Json, defs: Option<&Map<String, Json>>) -> Json {
+        match node {
+            Json::Object(map) => {
+                let mut out: Map<String, Json> =
+                    map.iter().map(|(k, v)| (k.clone(), go(v, defs))).collect();
+                let target = map
+                    .get("$ref")
+                    .and_then(Json::as_str)
+                    .and_then(|r| r.strip_prefix("#/$defs/"))
+                    .and_then(|name| defs.and_then(|d| d.get(name)));
+                if let (Some(target), true) = (target, map.contains_key("properties")) {
+                    out.remove("$ref");
+                    let target = go(target, defs);
+                    for key in ["properties", "required"] {
+                        merge(&mut out, &target, key);
+                    }
+                }
+                Json::Object(out)
+            }
+            Json::Array(items) => Json::Array(items.iter().map(|v| go(v, defs)).collect()),
+            other => other.clone(),
+        }
+    }
+    fn merge(out: &mut Map<String, Json>, from: &Json, key: &str) {
+        match (out.get_mut(key), from.get(key)) {
+            (Some(Json::Object(a)), Some(Json::Object(b))) => {
+                for (k, v) in b {
+                    a.entry(k.clone()).or_insert_with(|| v.clone());
+                }
+            }
+            (Some(Json::Array(a)), Some(Json::Array(b))) => a.extend(b.iter().cloned()),
+            (None, Some(b)) => {
+                out.insert(key.to_owned(), b.clone());
+            }
+            _ => {}
+        }
+    }
+    go(schema, schema.get("$defs").and_then(Json::as_object))
+}
+
 /// Walks `doc` against `schema` and reports every unknown key and bad number.
 pub fn check(doc: &SourceDoc, schema: &Json) -> Vec<Diagnostic> {
     let mut walker = Walker {
