@@ -64,15 +64,13 @@ fn expected_code(rel: &Path) -> String {
     let text = std::fs::read_to_string(root().join(rel))
         .unwrap_or_else(|e| panic!("could not read `{}`: {e}", rel.display()));
     let first = text.lines().next().unwrap_or_default();
-    first
-        .strip_prefix("# expect: ")
-        .map(|code| code.trim().to_owned())
-        .unwrap_or_else(|| {
-            panic!(
-                "`{}` must start with `# expect: CODE`, not `{first}`",
-                rel.display()
-            )
-        })
+    let Some(code) = first.strip_prefix("# expect: ") else {
+        panic!(
+            "`{}` must start with `# expect: CODE`, not `{first}`",
+            rel.display()
+        );
+    };
+    code.trim().to_owned()
 }
 
 /// The snapshot name of a corpus file: its stem, unique across the corpus.

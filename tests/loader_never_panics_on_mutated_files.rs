@@ -341,7 +341,7 @@ fn escapes() -> impl Strategy<Value = String> {
     prop::collection::vec((escape, odd), 1..4).prop_map(|pieces| {
         pieces
             .into_iter()
-            .map(|(escape, odd)| format!("{escape}{odd}"))
+            .flat_map(|(escape, odd)| [escape, odd])
             .collect()
     })
 }

@@ -75,7 +75,7 @@ mod tests {
 
     #[test]
     fn a_fish_never_stops_dead() {
-        let (v, up) = integrate(Vec3::X * 0.6, Vec3::Y, Vec3::X * -4.0, &LIMITS, 1.0);
+        let (v, up) = integrate(Vec3::X * 0.6, Vec3::Y, Vec3::X * -4.0, &LIMITS, 0.1);
         assert!((v.length() - 0.5).abs() < 1e-5, "{v}");
         assert!(up.dot(v).abs() < 1e-5);
     }
