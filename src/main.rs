@@ -23,6 +23,8 @@ enum Command {
     Schema(cmd::schema::Args),
     /// Run a scene headless and summarise it; write CSV/JSON for analysis with --out.
     Simulate(cmd::simulate::Args),
+    /// Measure throughput at growing crowd sizes (use a release build).
+    Bench(cmd::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +33,7 @@ fn main() -> ExitCode {
         Command::Validate(args) => cmd::validate::run(&args),
         Command::Schema(args) => cmd::schema::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
+        Command::Bench(args) => cmd::bench::run(&args),
     };
     match result {
         Ok(code) => code,

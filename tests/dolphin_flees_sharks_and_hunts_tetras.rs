@@ -46,7 +46,7 @@ fn fear_comes_before_hunger() {
     w.set_motivation(shark, "hunger", 1.0).expect("hunger");
     let mut states = Vec::new();
     common::run(&mut w, 2.0, |w| {
-        states.push(w.state_name(dolphin).to_owned())
+        states.push(w.state_name(dolphin).to_owned());
     });
     assert_eq!(
         states[0], "flee",

@@ -234,10 +234,7 @@ mod tests {
     fn line_col_counts_characters_from_one() {
         let text = "a = 1\nbé = 2\n";
         assert_eq!(line_col(text, 0), LineCol { line: 1, column: 1 });
-        let e = text
-            .find('=')
-            .map(|_| text.rfind('=').unwrap_or(0))
-            .unwrap_or(0);
+        let e = text.rfind('=').unwrap_or(0);
         assert_eq!(line_col(text, e), LineCol { line: 2, column: 4 });
         assert_eq!(line_col(text, 10_000).line, 3);
     }

@@ -206,7 +206,8 @@ fn path_diagnostic(
 #[must_use]
 pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));
-    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report) else {
+    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report)
+    else {
         report.sort();
         return (report, None);
     };

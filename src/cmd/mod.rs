@@ -1,5 +1,6 @@
 //! One module per subcommand.
 
+pub mod bench;
 pub mod schema;
 pub mod simulate;
 pub mod validate;

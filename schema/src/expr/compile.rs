@@ -190,13 +190,13 @@ mod tests {
             ["hunger", "fear"]
                 .iter()
                 .position(|n| *n == name)
-                .map(|i| i as u16)
+                .and_then(|i| u16::try_from(i).ok())
         }
         fn tag(&self, name: &str) -> Option<u16> {
             ["prey", "predator"]
                 .iter()
                 .position(|n| *n == name)
-                .map(|i| i as u16)
+                .and_then(|i| u16::try_from(i).ok())
         }
         fn guard(&self, name: &str) -> Option<Result<Program, String>> {
             (name == "scared").then(|| {
@@ -251,11 +251,18 @@ mod tests {
             fear: 0.0,
             prey: 2.0,
         };
-        assert_eq!(run("hunger > 0.7 and visible(prey) > 0", &hungry), 1.0);
-        assert_eq!(run("scared or nearest(predator) < 3", &hungry), 0.0);
-        assert_eq!(run("not scared && time_in_state >= 3", &hungry), 1.0);
-        assert_eq!(run("-(hunger - 1) * 10", &hungry), -(0.9_f32 - 1.0) * 10.0);
-        assert_eq!(run("nearest(prey) + speed", &hungry), 2.0);
+        let close = |a: f32, b: f32| (a - b).abs() < 1e-6;
+        assert!(close(
+            run("hunger > 0.7 and visible(prey) > 0", &hungry),
+            1.0
+        ));
+        assert!(close(run("scared or nearest(predator) < 3", &hungry), 0.0));
+        assert!(close(run("not scared && time_in_state >= 3", &hungry), 1.0));
+        assert!(close(
+            run("-(hunger - 1) * 10", &hungry),
+            -(0.9_f32 - 1.0) * 10.0
+        ));
+        assert!(close(run("nearest(prey) + speed", &hungry), 2.0));
     }
 
     #[test]

@@ -367,8 +367,6 @@ impl<'a> Checker<'a> {
         Some(machine)
     }
 
-    /// Reachability from the initial state and, with `require_exits`, a way out of every
-    /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
     /// Resolves each state's behaviour blend, reporting unknown names and odd weights.
     fn states(&mut self) -> Vec<CompiledState> {
         let file = self.file;
@@ -429,6 +427,8 @@ impl<'a> Checker<'a> {
         states
     }
 
+    /// Reachability from the initial state and, with `require_exits`, a way out of every
+    /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
     fn graph(&mut self, machine: &Machine, edges: &[(Option<usize>, usize)]) {
         let n = machine.states.len();
         let mut reached = vec![false; n];
