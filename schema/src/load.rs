@@ -181,9 +181,11 @@ fn path_diagnostic(
             key.to_string(),
             format!("{what} path is absolute; it must be relative to this file"),
         )
-        .help(Some(
-            "write it relative to this file, e.g. \"../assets/fish.glb\"".into(),
-        )),
+        .help(Some(if what == "species" {
+            "write it relative to this scene file, e.g. \"../neon_tetra.toml\"".into()
+        } else {
+            "write it relative to this file, e.g. \"../assets/fish.glb\"".into()
+        })),
         PathProblem::Escapes(root) => Diagnostic::error(
             "asset-path",
             key.to_string(),

@@ -260,6 +260,8 @@ impl<'a> Checker<'a> {
                 Err(e) => {
                     let code = if e.message.starts_with("unknown tag") {
                         "unknown-tag"
+                    } else if e.message.contains("refers to itself") {
+                        "guard-cycle"
                     } else {
                         "unknown-name"
                     };
