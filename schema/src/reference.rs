@@ -44,30 +44,8 @@ fn one_line(text: &str) -> String {
 }
 
 impl<'s> Doc<'s> {
-    fn resolve(&self, mut schema: &'s Json) -> &'s Json {
-        for _ in 0..16 {
-            if let Some(name) = schema
-                .get("$ref")
-                .and_then(Json::as_str)
-                .and_then(|r| r.strip_prefix("#/$defs/"))
-                && let Some(target) = self.defs.and_then(|d| d.get(name))
-            {
-                schema = target;
-                continue;
-            }
-            if let Some(any) = schema.get("anyOf").and_then(Json::as_array) {
-                let real: Vec<_> = any
-                    .iter()
-                    .filter(|s| crate::validate::keys::primary_type(s) != Some("null"))
-                    .collect();
-                if let [only] = real.as_slice() {
-                    schema = only;
-                    continue;
-                }
-            }
-            break;
-        }
-        schema
+    fn resolve(&self, schema: &'s Json) -> &'s Json {
+        crate::validate::keys::resolve(self.defs, schema)
     }
 
     fn type_name(&self, schema: &'s Json) -> String {

@@ -64,6 +64,34 @@ pub fn normalise(schema: &Json) -> Json {
     go(schema, schema.get("$defs").and_then(Json::as_object))
 }
 
+/// Follows `$ref`s into `defs` and drops the `null` branch of optional values.
+#[must_use]
+pub fn resolve<'s>(defs: Option<&'s Map<String, Json>>, mut schema: &'s Json) -> &'s Json {
+    for _ in 0..16 {
+        if let Some(name) = schema
+            .get("$ref")
+            .and_then(Json::as_str)
+            .and_then(|r| r.strip_prefix("#/$defs/"))
+            && let Some(target) = defs.and_then(|d| d.get(name))
+        {
+            schema = target;
+            continue;
+        }
+        if let Some(any) = schema.get("anyOf").and_then(Json::as_array) {
+            let real: Vec<_> = any
+                .iter()
+                .filter(|s| primary_type(s) != Some("null"))
+                .collect();
+            if let [only] = real.as_slice() {
+                schema = only;
+                continue;
+            }
+        }
+        break;
+    }
+    schema
+}
+
 /// Walks `doc` against `schema` and reports every unknown key and bad number.
 pub fn check(doc: &SourceDoc, schema: &Json) -> Vec<Diagnostic> {
     let mut walker = Walker {
@@ -80,31 +108,8 @@ struct Walker<'s> {
 }
 
 impl<'s> Walker<'s> {
-    /// Follows `$ref`s and drops the `null` branch of optional values.
-    fn resolve(&self, mut schema: &'s Json) -> &'s Json {
-        for _ in 0..16 {
-            if let Some(name) = schema
-                .get("$ref")
-                .and_then(Json::as_str)
-                .and_then(|r| r.strip_prefix("#/$defs/"))
-                && let Some(target) = self.defs.and_then(|d| d.get(name))
-            {
-                schema = target;
-                continue;
-            }
-            if let Some(any) = schema.get("anyOf").and_then(Json::as_array) {
-                let real: Vec<_> = any
-                    .iter()
-                    .filter(|s| crate::validate::keys::primary_type(s) != Some("null"))
-                    .collect();
-                if let [only] = real.as_slice() {
-                    schema = only;
-                    continue;
-                }
-            }
-            break;
-        }
-        schema
+    fn resolve(&self, schema: &'s Json) -> &'s Json {
+        resolve(self.defs, schema)
     }
 
     /// Picks the branch of an internally tagged enum that the node's tag names.
