@@ -55,6 +55,24 @@ pub enum MotivationPlan {
     },
 }
 
+impl MotivationPlan {
+    /// The model of a declared motivation, its tags turned into slots of `sees`.
+    #[must_use]
+    pub fn new(m: &Motivation, sees: &[String]) -> Self {
+        match m {
+            Motivation::DecayTopup(d) => Self::DecayTopup {
+                digest_rate: d.digest_rate,
+                appetite: d.appetite,
+            },
+            Motivation::Proximity(p) => Self::Proximity {
+                comfort_zone: p.comfort_zone,
+                feeding_multiplier: p.feeding_multiplier,
+                slots: mask(sees, &p.fears),
+            },
+        }
+    }
+}
+
 /// A behaviour with its tag lists turned into slot masks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BehaviourPlan {
@@ -89,6 +107,10 @@ pub struct SpeciesPlan {
     pub school_slots: u8,
     /// Slots it eats.
     pub eats_slots: u8,
+    /// The first hunt behaviour's `straggler_bias` (0 without one).
+    pub straggler_bias: f32,
+    /// The first hunt behaviour's `switch_ratio` (1 without one).
+    pub switch_ratio: f32,
     /// Swim parameters.
     pub swim: SwimParams,
 }
@@ -144,17 +166,7 @@ impl SpeciesPlan {
         let motivations = file
             .motivations
             .values()
-            .map(|m| match m {
-                Motivation::DecayTopup(d) => MotivationPlan::DecayTopup {
-                    digest_rate: d.digest_rate,
-                    appetite: d.appetite,
-                },
-                Motivation::Proximity(p) => MotivationPlan::Proximity {
-                    comfort_zone: p.comfort_zone,
-                    feeding_multiplier: p.feeding_multiplier,
-                    slots: mask(sees, &p.fears),
-                },
-            })
+            .map(|m| MotivationPlan::new(m, sees))
             .collect();
         let kin_slot = sees.iter().position(|t| t == KIN_TAG);
         let behaviours: Vec<BehaviourPlan> = file
@@ -196,6 +208,12 @@ impl SpeciesPlan {
         };
         let school_slots = slots_of(|b| matches!(b, Behaviour::School(_)));
         let eats_slots = slots_of(|b| matches!(b, Behaviour::Hunt(_)));
+        let hunt = behaviours.iter().find_map(|b| match &b.behaviour {
+            Behaviour::Hunt(h) => Some(h),
+            _ => None,
+        });
+        let straggler_bias = hunt.map_or(0.0, |h| h.straggler_bias);
+        let switch_ratio = hunt.map_or(1.0, |h| h.switch_ratio);
         let fov = file.perception.fov.clamp(0.0, 360.0);
         let cos_half_fov = if fov >= 360.0 {
             -1.0
@@ -214,6 +232,8 @@ impl SpeciesPlan {
             spacing,
             school_slots,
             eats_slots,
+            straggler_bias,
+            switch_ratio,
             swim: species.swim,
         })
     }

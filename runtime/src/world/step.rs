@@ -183,14 +183,7 @@ impl World {
         u.target = if senses.best_prey == NO_FISH {
             NO_FISH
         } else {
-            let switch = plan
-                .behaviours
-                .iter()
-                .find_map(|b| match &b.behaviour {
-                    Behaviour::Hunt(h) => Some(h.switch_ratio),
-                    _ => None,
-                })
-                .unwrap_or(1.0);
+            let switch = plan.switch_ratio;
             match senses.target_score {
                 Some(current) if current <= senses.best_score * switch => u.target,
                 _ => senses.best_prey,
@@ -266,14 +259,7 @@ impl World {
         let range2 = range * range;
         let radius = plan.species.file.body.radius;
         let n_species = self.plans.len();
-        let bias = plan
-            .behaviours
-            .iter()
-            .find_map(|b| match &b.behaviour {
-                Behaviour::Hunt(h) => Some(h.straggler_bias),
-                _ => None,
-            })
-            .unwrap_or(0.0);
+        let bias = plan.straggler_bias;
         let mut senses = Senses::default();
         self.grid.for_each_near(pos, range, |j, pj| {
             let ju = j as usize;
