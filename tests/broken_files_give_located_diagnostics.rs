@@ -9,6 +9,8 @@
 //! the `shoal validate` binary exits 1 on a broken file, 0 on the shipped folder, 2 on a
 //! path that does not exist, and prints located JSON with `--format json`.
 
+mod common;
+
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -29,24 +31,12 @@ fn root() -> &'static Path {
     Path::new(ROOT)
 }
 
-/// Every `.toml` file under `dir` (relative to the root), recursively, sorted.
+/// Every `.toml` file under `dir`, as paths relative to the root.
 fn toml_files(dir: &str) -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        let entries = std::fs::read_dir(dir)
-            .unwrap_or_else(|e| panic!("could not list `{}`: {e}", dir.display()));
-        for entry in entries {
-            let path = entry.expect("a readable folder entry").path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "toml") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(&root().join(dir), &mut out);
-    out.sort();
-    out.into_iter().map(|p| relative(&p).to_owned()).collect()
+    common::toml_files(dir)
+        .iter()
+        .map(|p| relative(p).to_owned())
+        .collect()
 }
 
 /// `path` relative to the root when it lies inside it.

@@ -4,6 +4,8 @@
 //! them. Every shipped species and scene file starts with a `#:schema ` line naming a schema
 //! file that exists, so editors pick the schema up.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -61,20 +63,7 @@ fn species_reference_on_disk_is_generated() {
 
 /// Every `.toml` file under `species/`, recursively, sorted.
 fn shipped_files() -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in std::fs::read_dir(dir).expect("a readable folder") {
-            let path = entry.expect("a readable folder entry").path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "toml") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(&Path::new(ROOT).join("species"), &mut out);
-    out.sort();
-    out
+    common::toml_files("species")
 }
 
 #[test]

@@ -43,42 +43,18 @@ pub fn mean_nearest_neighbour(world: &World, fish: &[usize]) -> f32 {
     total / n
 }
 
-/// Union-find root with path halving.
-fn root(parent: &mut [usize], mut a: usize) -> usize {
-    while parent[a] != a {
-        parent[a] = parent[parent[a]];
-        a = parent[a];
-    }
-    a
-}
-
-/// Groups of fish linked by chains of neighbours closer than `link` (single linkage),
-/// largest first, as sizes.
+/// Sizes of the groups of fish linked by chains of neighbours closer than `link`
+/// (single linkage), largest first.
 #[must_use]
 pub fn groups(world: &World, fish: &[usize], link: f32) -> Vec<usize> {
-    let n = fish.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    for a in 0..n {
-        for b in a + 1..n {
-            if world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link {
-                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
-                if ra != rb {
-                    parent[ra.max(rb)] = ra.min(rb);
-                }
-            }
-        }
-    }
-    let mut sizes = vec![0; n];
-    for a in 0..n {
-        let r = root(&mut parent, a);
-        sizes[r] += 1;
-    }
-    let mut out: Vec<usize> = sizes.into_iter().filter(|&s| s > 0).collect();
-    out.sort_unstable_by(|a, b| b.cmp(a));
-    out
+    group_members(world, fish, link)
+        .iter()
+        .map(Vec::len)
+        .collect()
 }
 
-/// Members of each group (as in [`groups`]), largest first.
+/// Members of each group of fish linked by chains of neighbours closer than `link`,
+/// largest first.
 #[must_use]
 pub fn group_members(world: &World, fish: &[usize], link: f32) -> Vec<Vec<usize>> {
     let n = fish.len();

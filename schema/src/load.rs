@@ -350,7 +350,7 @@ impl Loader {
                     },
                 }
             }
-            self.scene_wide(file, doc, &species, &mut report);
+            Self::scene_wide(file, doc, &species, &mut report);
         }
         report.sort();
         let ok = !report.has_errors();
@@ -371,14 +371,7 @@ impl Loader {
     }
 
     /// Checks across the scene's species: unique names, tags someone actually has.
-    fn scene_wide(
-        &self,
-        file: &SceneFile,
-        doc: &SourceDoc,
-        species: &[Species],
-        report: &mut FileReport,
-    ) {
-        let _ = self;
+    fn scene_wide(file: &SceneFile, doc: &SourceDoc, species: &[Species], report: &mut FileReport) {
         if species.len() != file.population.len() {
             return;
         }

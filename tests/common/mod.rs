@@ -13,6 +13,26 @@ pub fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
+/// Every `.toml` file under `rel` (relative to the repository), recursively, sorted.
+pub fn toml_files(rel: &str) -> Vec<PathBuf> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        let entries = std::fs::read_dir(dir)
+            .unwrap_or_else(|e| panic!("could not list `{}`: {e}", dir.display()));
+        for entry in entries {
+            let path = entry.expect("a readable folder entry").path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&repo(rel), &mut out);
+    out.sort();
+    out
+}
+
 /// A shipped species by file stem, e.g. `neon_tetra`.
 pub fn species(name: &str) -> Species {
     shoal_schema::load_species(&repo(&format!("species/{name}.toml")))

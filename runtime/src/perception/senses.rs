@@ -136,6 +136,12 @@ impl Senses {
         Self::bits(mask).map(|s| f(&self.slots[s])).sum()
     }
 
+    /// How many fish are visible over the slots in `mask` (a fish in two slots counts twice).
+    #[must_use]
+    pub fn count(&self, mask: u8) -> u32 {
+        Self::bits(mask).map(|s| self.slots[s].count).sum()
+    }
+
     /// Vector sum of a field over the slots in `mask`.
     #[must_use]
     pub fn total_vec(&self, mask: u8, f: impl Fn(&SlotSense) -> Vec3) -> Vec3 {

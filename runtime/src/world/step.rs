@@ -331,13 +331,7 @@ impl World {
                 )
             }
             Behaviour::School(s) => {
-                let count = senses
-                    .slots
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, _)| slots & (1 << k) != 0)
-                    .map(|(_, s)| s.count)
-                    .sum();
+                let count = senses.count(slots);
                 steering::school(
                     agent,
                     count,

@@ -223,8 +223,7 @@ impl Parser<'_> {
         let left = self.sum()?;
         if let Some(op) = self.eat_op(&CMP) {
             let right = self.sum()?;
-            if let Some(again) = self.eat_op(&CMP) {
-                let _ = again;
+            if self.eat_op(&CMP).is_some() {
                 return Err(ParseError {
                     message: "comparisons do not chain: join them with `and`".into(),
                     span: self.tokens[self.pos - 1].span.clone(),

@@ -41,20 +41,20 @@ fn path(text: &str) -> KeyPath {
 }
 
 impl<'a> Checker<'a> {
-    fn error(&mut self, code: &'static str, at: &KeyPath, message: String) -> &mut Diagnostic {
+    /// Records a finding at the value of `at` and returns it for a help line.
+    fn push(&mut self, diagnostic: Diagnostic, at: &KeyPath) -> &mut Diagnostic {
         let span = self.doc.value_span(at);
-        self.out
-            .push(Diagnostic::error(code, at.to_string(), message).at(span));
+        self.out.push(diagnostic.at(span));
         let last = self.out.len() - 1;
         &mut self.out[last]
     }
 
+    fn error(&mut self, code: &'static str, at: &KeyPath, message: String) -> &mut Diagnostic {
+        self.push(Diagnostic::error(code, at.to_string(), message), at)
+    }
+
     fn warn(&mut self, code: &'static str, at: &KeyPath, message: String) -> &mut Diagnostic {
-        let span = self.doc.value_span(at);
-        self.out
-            .push(Diagnostic::warning(code, at.to_string(), message).at(span));
-        let last = self.out.len() - 1;
-        &mut self.out[last]
+        self.push(Diagnostic::warning(code, at.to_string(), message), at)
     }
 
     fn identity(&mut self) {
