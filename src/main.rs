@@ -23,6 +23,9 @@ enum Command {
     Schema(cmd::schema::Args),
     /// Run a scene headless and summarise it; write CSV/JSON for analysis with --out.
     Simulate(cmd::simulate::Args),
+    /// Generate the shipped species' glTF models from their `look` (or check them).
+    #[cfg(feature = "render")]
+    Assets(cmd::assets::Args),
     /// Measure throughput at growing crowd sizes (use a release build).
     Bench(cmd::bench::Args),
 }
@@ -34,6 +37,8 @@ fn main() -> ExitCode {
         Command::Schema(args) => cmd::schema::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
+        #[cfg(feature = "render")]
+        Command::Assets(args) => cmd::assets::run(&args),
     };
     match result {
         Ok(code) => code,

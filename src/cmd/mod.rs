@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+#[cfg(feature = "render")]
+pub mod assets;
 pub mod bench;
 pub mod schema;
 pub mod simulate;

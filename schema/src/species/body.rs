@@ -56,6 +56,70 @@ pub struct Look {
     /// Colour of a lateral stripe, if the species has one (the neon tetra's blue line).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stripe: Option<Color>,
+    /// Colour of the rear belly, if it differs (the neon tetra's red).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rear_belly: Option<Color>,
+    /// The body's proportions, from which Shoal builds a skinned glTF fish when there is no
+    /// `model` (and which `shoal assets` bakes into the shipped models).
+    #[serde(default)]
+    pub shape: BodyShape,
+}
+
+/// Proportions of a generated fish body, as fractions of its length (nose to tail tip).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct BodyShape {
+    /// Greatest body height.
+    #[serde(default = "default_height")]
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 1.0))]
+    pub height: f32,
+    /// Greatest body width.
+    #[serde(default = "default_width")]
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 1.0))]
+    pub width: f32,
+    /// Where along the body, from the nose, it is deepest.
+    #[serde(default = "default_peak")]
+    #[schemars(range(min = 0.05, max = 0.95))]
+    pub peak: f32,
+    /// Height of the tail fin.
+    #[serde(default = "default_tail")]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub tail: f32,
+    /// Height of the dorsal fin.
+    #[serde(default = "default_dorsal")]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub dorsal: f32,
+    /// Whether the tail fin is horizontal (flukes, as on a dolphin) rather than vertical.
+    #[serde(default)]
+    pub flukes: bool,
+}
+
+fn default_height() -> f32 {
+    0.25
+}
+fn default_width() -> f32 {
+    0.14
+}
+fn default_peak() -> f32 {
+    0.35
+}
+fn default_tail() -> f32 {
+    0.3
+}
+fn default_dorsal() -> f32 {
+    0.1
+}
+
+impl Default for BodyShape {
+    fn default() -> Self {
+        Self {
+            height: default_height(),
+            width: default_width(),
+            peak: default_peak(),
+            tail: default_tail(),
+            dorsal: default_dorsal(),
+            flukes: false,
+        }
+    }
 }
 
 impl Default for Look {
@@ -65,6 +129,8 @@ impl Default for Look {
             back: default_back(),
             belly: default_belly(),
             stripe: None,
+            rear_belly: None,
+            shape: BodyShape::default(),
         }
     }
 }

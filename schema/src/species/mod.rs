@@ -7,7 +7,7 @@ mod motivation;
 mod perception;
 
 pub use behaviour::{Arrive, Avoid, Behaviour, Flee, Hunt, Mob, School, Seek, Wander};
-pub use body::{Body, Look, Swim, SwimParams, SwimPreset};
+pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
 pub use mind::{ANY_STATE, State, Transition};
 pub use motivation::{DecayTopup, Motivation, Proximity};
 pub use perception::Perception;

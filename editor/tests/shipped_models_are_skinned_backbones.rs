@@ -1,0 +1,104 @@
+//! The shipped `.glb` fish load with the `gltf` crate as skinned meshes over a backbone
+//! chain, weights sum to 1, they pose from the runtime's joint angles, and they are up to
+//! date with the species files they are baked from.
+
+use std::path::{Path, PathBuf};
+
+use glam::Vec3;
+use shoal_editor::model::{FishModel, ModelError};
+use shoal_runtime::body::swim;
+
+fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
+}
+
+const SHIPPED: [&str; 3] = ["neon_tetra", "bull_shark", "dolphin"];
+
+#[test]
+fn shipped_models_are_skinned_chains_with_normalised_weights() {
+    for name in SHIPPED {
+        let species = shoal_schema::load_species(&repo(&format!("species/{name}.toml")))
+            .expect("valid species");
+        let model = FishModel::for_species(&species).expect("loads");
+        assert!(model.skinned, "{name} has a skin");
+        assert_eq!(
+            model.joint_x.len(),
+            species.swim.bones as usize,
+            "{name}: one joint per bone"
+        );
+        assert!(
+            model.joint_x.windows(2).all(|w| w[1] > w[0]),
+            "{name}: joints run along +x"
+        );
+        for v in &model.vertices {
+            let sum: f32 = v.weights.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-5, "{name}: weights sum to {sum}");
+        }
+        assert!(
+            model
+                .indices
+                .iter()
+                .all(|&i| (i as usize) < model.vertices.len())
+        );
+    }
+}
+
+#[test]
+fn models_pose_from_the_runtime_joint_angles() {
+    let species = shoal_schema::load_species(&repo("species/bull_shark.toml")).expect("valid");
+    let model = FishModel::for_species(&species).expect("loads");
+    let rest = model.pose(&vec![0.0; model.joint_x.len()]);
+    for (posed, v) in rest.iter().zip(&model.vertices) {
+        assert!(
+            posed.distance(Vec3::from(v.position)) < 1e-5,
+            "zero angles give the rest pose"
+        );
+    }
+    let mut angles = vec![0.0; model.joint_x.len()];
+    swim::joint_angles(&species.swim, 1.3, &mut angles);
+    let bent = model.pose(&angles);
+    let moved = |lo: f32, hi: f32| {
+        model
+            .vertices
+            .iter()
+            .zip(&bent)
+            .filter(|(v, _)| (lo..hi).contains(&v.position[0]))
+            .map(|(v, p)| (p.z - v.position[2]).abs())
+            .fold(0.0_f32, f32::max)
+    };
+    let (head, tail) = (moved(0.0, 0.2), moved(0.85, 1.01));
+    assert!(head < 1e-4, "a carangiform head stays still: {head}");
+    assert!(tail > 0.02, "the tail swings sideways: {tail}");
+}
+
+#[test]
+fn shipped_models_are_up_to_date_with_their_species() {
+    for name in SHIPPED {
+        let text =
+            std::fs::read_to_string(repo(&format!("species/{name}.toml"))).expect("species file");
+        let file: shoal_schema::SpeciesFile = toml::from_str(&text).expect("typed");
+        let fresh = shoal_editor::assets::generate(&file).expect("generates");
+        let on_disk = std::fs::read(repo(&format!("assets/{name}.glb"))).expect("shipped model");
+        assert!(
+            fresh == on_disk,
+            "assets/{name}.glb is stale: run `cargo run -- assets`"
+        );
+    }
+}
+
+#[test]
+fn bad_models_give_clear_errors() {
+    let missing = FishModel::load(&repo("assets/no_such_fish.glb"), 8).expect_err("missing");
+    assert!(matches!(missing, ModelError::Read { .. }));
+    assert!(missing.to_string().contains("no_such_fish.glb"));
+    let dir = std::env::temp_dir().join(format!("shoal-models-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let empty = dir.join("empty.gltf");
+    std::fs::write(
+        &empty,
+        r#"{"asset":{"version":"2.0"},"nodes":[{"name":"nothing"}],"scenes":[{"nodes":[0]}]}"#,
+    )
+    .expect("write");
+    let err = FishModel::load(&empty, 8).expect_err("no mesh");
+    assert!(matches!(err, ModelError::NoMesh { .. }), "{err}");
+}

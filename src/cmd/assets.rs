@@ -1,0 +1,89 @@
+//! `shoal assets [--check]`: bakes each shipped species' `look` into its glTF model.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use shoal_schema::SpeciesFile;
+
+/// Arguments of `shoal assets`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Check the models on disk are up to date instead of writing them (for CI).
+    #[arg(long)]
+    check: bool,
+    /// Folder of species files whose `look.model` to generate.
+    #[arg(long, default_value = "species")]
+    species: PathBuf,
+}
+
+/// Every species file in `dir` that names a model, with the model's path and fresh bytes.
+///
+/// # Errors
+/// A species file that cannot be read or typed.
+pub fn generated(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+    let mut out = Vec::new();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("could not list `{}`", dir.display()))?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    for file in files {
+        let text = std::fs::read_to_string(&file)
+            .with_context(|| format!("could not read `{}`", file.display()))?;
+        let species: SpeciesFile = toml::from_str(&text).with_context(|| {
+            format!(
+                "`{}` is not a species file (run `shoal validate`)",
+                file.display()
+            )
+        })?;
+        let Some(model) = &species.look.model else {
+            continue;
+        };
+        let path = file.parent().unwrap_or(Path::new(".")).join(model);
+        let bytes = shoal_editor::assets::generate(&species)
+            .with_context(|| format!("could not generate the model of `{}`", species.name))?;
+        out.push((path, bytes));
+    }
+    Ok(out)
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// A species file that cannot be read, or a model that cannot be written.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let mut stale = 0;
+    for (path, bytes) in generated(&args.species)? {
+        let current = std::fs::read(&path).unwrap_or_default();
+        if current == bytes {
+            continue;
+        }
+        if args.check {
+            eprintln!(
+                "error: `{}` is out of date: run `cargo run -- assets`",
+                path.display()
+            );
+            stale += 1;
+        } else {
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir)?;
+            }
+            let tmp = path.with_extension("glb.tmp");
+            std::fs::write(&tmp, &bytes)
+                .with_context(|| format!("could not write `{}`", tmp.display()))?;
+            std::fs::rename(&tmp, &path)
+                .with_context(|| format!("could not replace `{}`", path.display()))?;
+            eprintln!("wrote {} ({} bytes)", path.display(), bytes.len());
+        }
+    }
+    if stale > 0 {
+        return Ok(ExitCode::from(1));
+    }
+    if args.check {
+        eprintln!("ok: models are up to date");
+    }
+    Ok(ExitCode::SUCCESS)
+}
