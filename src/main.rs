@@ -23,6 +23,9 @@ enum Command {
     Schema(cmd::schema::Args),
     /// Run a scene headless and summarise it; write CSV/JSON for analysis with --out.
     Simulate(cmd::simulate::Args),
+    /// Step a scene and render it to PNG frames or a GIF, headless.
+    #[cfg(feature = "render")]
+    Render(cmd::render::Args),
     /// Generate the shipped species' glTF models from their `look` (or check them).
     #[cfg(feature = "render")]
     Assets(cmd::assets::Args),
@@ -39,6 +42,8 @@ fn main() -> ExitCode {
         Command::Bench(args) => cmd::bench::run(&args),
         #[cfg(feature = "render")]
         Command::Assets(args) => cmd::assets::run(&args),
+        #[cfg(feature = "render")]
+        Command::Render(args) => cmd::render::run(&args),
     };
     match result {
         Ok(code) => code,

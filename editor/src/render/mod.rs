@@ -1,0 +1,32 @@
+//! The wgpu renderer, shared by `shoal render` (headless, to PNG) and the editor.
+
+mod camera;
+mod frame;
+mod gpu;
+mod meshes;
+mod renderer;
+
+pub use camera::Camera;
+pub use frame::Frame;
+pub use gpu::{Gpu, RenderError};
+pub use renderer::{Overlays, Renderer, WATER};
+
+use shoal_runtime::World;
+
+/// Renders one picture of `world` headless.
+///
+/// # Errors
+/// Rendering or reading back failed.
+pub fn snapshot(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    world: &World,
+    camera: &Camera,
+    overlays: &Overlays,
+    width: u32,
+    height: u32,
+) -> Result<image::RgbaImage, RenderError> {
+    let frame = Frame::new(&gpu.device, width, height);
+    renderer.render(&gpu.device, &gpu.queue, &frame, world, camera, overlays);
+    frame.read(&gpu.device, &gpu.queue)
+}
