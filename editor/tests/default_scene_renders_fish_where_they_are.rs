@@ -2,7 +2,10 @@
 //! each species' fish show their own colours where their projected positions say, the
 //! frame has real content, and it matches a golden image within a tolerance.
 
-#![expect(clippy::many_single_char_names, reason = "pixel maths reads best as x, y, r, g, b")]
+#![expect(
+    clippy::many_single_char_names,
+    reason = "pixel maths reads best as x, y, r, g, b"
+)]
 
 use std::path::{Path, PathBuf};
 

@@ -101,4 +101,41 @@ fn bad_models_give_clear_errors() {
     .expect("write");
     let err = FishModel::load(&empty, 8).expect_err("no mesh");
     assert!(matches!(err, ModelError::NoMesh { .. }), "{err}");
+
+    // A triangle skinned to two joints that are siblings, not parent and child.
+    let broken = dir.join("not_a_chain.gltf");
+    let buffer =
+        "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
+    let doc = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "buffers": [{ "byteLength": 36, "uri": buffer }],
+        "bufferViews": [{ "buffer": 0, "byteLength": 36 }],
+        "accessors": [{ "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                        "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 0.0] }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 } }] }],
+        "nodes": [
+            { "mesh": 0, "skin": 0 },
+            { "name": "spine.00" },
+            { "name": "spine.01", "translation": [0.5, 0.0, 0.0] }
+        ],
+        "skins": [{ "joints": [1, 2] }],
+        "scenes": [{ "nodes": [0, 1, 2] }]
+    });
+    std::fs::write(&broken, doc.to_string()).expect("write");
+    let err = FishModel::load(&broken, 8).expect_err("not a chain");
+    assert!(
+        matches!(&err, ModelError::NotAChain { joint, .. } if joint == "spine.01"),
+        "{err}"
+    );
+
+    // The same triangle without the skin still loads, bent along x by derived weights.
+    let mut plain = doc.clone();
+    plain["nodes"][0] = serde_json::json!({ "mesh": 0 });
+    let unskinned = dir.join("unskinned.gltf");
+    std::fs::write(&unskinned, plain.to_string()).expect("write");
+    let model = FishModel::load(&unskinned, 4).expect("a mesh without a skin loads");
+    assert!(!model.skinned);
+    assert_eq!(model.joint_x.len(), 4);
+    let posed = model.pose(&[0.0, 0.0, 0.0, 0.5]);
+    assert!(posed.iter().any(|p| p.z.abs() > 1e-3), "the tail end bends");
 }
