@@ -23,6 +23,9 @@ enum Command {
     Schema(cmd::schema::Args),
     /// Run a scene headless and summarise it; write CSV/JSON for analysis with --out.
     Simulate(cmd::simulate::Args),
+    /// Open the graph editor with the live preview on a scene.
+    #[cfg(feature = "editor")]
+    Edit(cmd::edit::Args),
     /// Step a scene and render it to PNG frames or a GIF, headless.
     #[cfg(feature = "render")]
     Render(cmd::render::Args),
@@ -44,6 +47,8 @@ fn main() -> ExitCode {
         Command::Assets(args) => cmd::assets::run(&args),
         #[cfg(feature = "render")]
         Command::Render(args) => cmd::render::run(&args),
+        #[cfg(feature = "editor")]
+        Command::Edit(args) => cmd::edit::run(&args),
     };
     match result {
         Ok(code) => code,

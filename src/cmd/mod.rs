@@ -3,6 +3,8 @@
 #[cfg(feature = "render")]
 pub mod assets;
 pub mod bench;
+#[cfg(feature = "editor")]
+pub mod edit;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod schema;

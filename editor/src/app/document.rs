@@ -1,0 +1,294 @@
+//! One open species file: its text (the source of truth), validation, undo history, node
+//! layout, and saving that is atomic and never loses an unsaved or external change.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use shoal_schema::{FileReport, Species};
+use toml_edit::DocumentMut;
+
+use super::edit::{Edit, EditError};
+
+/// Where each state's node sits on the graph canvas, kept beside the species file (not in
+/// its comments) as `NAME.layout.json`.
+pub type Layout = BTreeMap<String, [f32; 2]>;
+
+/// An open species file.
+#[derive(Debug)]
+pub struct SpeciesDoc {
+    /// The file.
+    pub path: PathBuf,
+    /// The editable document, or `None` while the text is not valid TOML.
+    doc: Option<DocumentMut>,
+    /// The current text.
+    text: String,
+    /// The text as last read from or written to disk.
+    saved: String,
+    /// Diagnostics of the current text.
+    pub report: FileReport,
+    /// The species, when the text is valid.
+    pub species: Option<Species>,
+    /// Node positions.
+    pub layout: Layout,
+    undo: Vec<(String, Option<String>)>,
+    redo: Vec<String>,
+    /// Text found on disk that differs from ours while we have unsaved edits.
+    pub conflict: Option<String>,
+}
+
+fn layout_path(path: &Path) -> PathBuf {
+    path.with_extension("layout.json")
+}
+
+impl SpeciesDoc {
+    /// Opens a species file (a broken one opens too, showing its errors).
+    ///
+    /// # Errors
+    /// The file cannot be read.
+    pub fn open(path: &Path) -> std::io::Result<Self> {
+        let text = std::fs::read_to_string(path)?;
+        let layout = std::fs::read_to_string(layout_path(path))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        let mut doc = Self {
+            path: path.to_owned(),
+            doc: None,
+            text: String::new(),
+            saved: text.clone(),
+            report: FileReport::new(path, "".into()),
+            species: None,
+            layout,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            conflict: None,
+        };
+        doc.set_text(text);
+        Ok(doc)
+    }
+
+    /// The species' machine name from the file name.
+    #[must_use]
+    pub fn stem(&self) -> String {
+        self.path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("species")
+            .to_owned()
+    }
+
+    /// The current text.
+    #[must_use]
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Whether there are unsaved edits.
+    #[must_use]
+    pub fn is_dirty(&self) -> bool {
+        self.text != self.saved
+    }
+
+    fn set_text(&mut self, text: String) {
+        self.doc = text.parse().ok();
+        let (report, species) = shoal_schema::parse_species(&self.path, &text);
+        self.report = report;
+        self.species = species;
+        self.text = text;
+    }
+
+    /// Applies an edit; it becomes one undo step (typing in one field merges).
+    ///
+    /// # Errors
+    /// The edit does not fit the file, or the file is not valid TOML right now.
+    pub fn apply(&mut self, edit: &Edit) -> Result<(), EditError> {
+        let Some(doc) = self.doc.as_mut() else {
+            return Err(EditError("fix the TOML syntax error first".into()));
+        };
+        let before = doc.to_string();
+        let mut draft = doc.clone();
+        edit.apply(&mut draft)?;
+        let target = edit.target();
+        let merge = target.is_some() && self.undo.last().is_some_and(|(_, t)| *t == target);
+        if !merge {
+            self.undo.push((before, target));
+        }
+        self.redo.clear();
+        self.set_text(draft.to_string());
+        Ok(())
+    }
+
+    /// Undoes the last edit; `false` if there is none.
+    pub fn undo(&mut self) -> bool {
+        let Some((text, _)) = self.undo.pop() else {
+            return false;
+        };
+        self.redo.push(std::mem::take(&mut self.text));
+        self.set_text(text);
+        true
+    }
+
+    /// Redoes the last undone edit; `false` if there is none.
+    pub fn redo(&mut self) -> bool {
+        let Some(text) = self.redo.pop() else {
+            return false;
+        };
+        self.undo.push((std::mem::take(&mut self.text), None));
+        self.set_text(text);
+        true
+    }
+
+    /// Whether there is something to undo.
+    #[must_use]
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    /// Whether there is something to redo.
+    #[must_use]
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// Writes the text (and the layout) atomically: a temporary file, then a rename.
+    ///
+    /// # Errors
+    /// The file could not be written.
+    pub fn save(&mut self) -> std::io::Result<()> {
+        write_atomic(&self.path, &self.text)?;
+        if !self.layout.is_empty() {
+            let json = serde_json::to_string_pretty(&self.layout).unwrap_or_default();
+            write_atomic(&layout_path(&self.path), &(json + "\n"))?;
+        }
+        self.saved.clone_from(&self.text);
+        self.conflict = None;
+        Ok(())
+    }
+
+    /// Looks at the file on disk: reloads it when we have no unsaved edits, or records a
+    /// conflict to offer the user when we do. Returns whether anything changed.
+    pub fn check_disk(&mut self) -> bool {
+        let Ok(disk) = std::fs::read_to_string(&self.path) else {
+            return false;
+        };
+        if disk == self.saved || Some(&disk) == self.conflict.as_ref() {
+            return false;
+        }
+        if self.is_dirty() {
+            self.conflict = Some(disk);
+        } else {
+            self.undo.push((std::mem::take(&mut self.text), None));
+            self.saved.clone_from(&disk);
+            self.set_text(disk);
+        }
+        true
+    }
+
+    /// Resolves a conflict by taking the disk version (our edits stay undoable).
+    pub fn take_disk(&mut self) {
+        if let Some(disk) = self.conflict.take() {
+            self.undo.push((std::mem::take(&mut self.text), None));
+            self.saved.clone_from(&disk);
+            self.set_text(disk);
+        }
+    }
+
+    /// Resolves a conflict by keeping our version (the next save overwrites the disk).
+    pub fn keep_mine(&mut self) {
+        if let Some(disk) = self.conflict.take() {
+            self.saved = disk;
+        }
+    }
+}
+
+/// Writes through a temporary file in the same folder and renames it into place, so a
+/// crash never leaves a half-written species file.
+///
+/// # Errors
+/// The write or the rename failed.
+pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    std::fs::write(&tmp, text)?;
+    std::fs::rename(&tmp, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_copy(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("shoal-doc-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join("neon_tetra.toml");
+        let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/neon_tetra.toml");
+        let text = std::fs::read_to_string(shipped).expect("shipped tetra");
+        // Drop the model line: the copy lives outside the project's assets.
+        let text: String = text
+            .lines()
+            .filter(|l| !l.starts_with("model ="))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        std::fs::write(&path, text).expect("write");
+        path
+    }
+
+    #[test]
+    fn undo_restores_the_text_exactly_and_typing_merges() {
+        let path = temp_copy("undo");
+        let mut doc = SpeciesDoc::open(&path).expect("opens");
+        let original = doc.text().to_owned();
+        for w in [0.5, 0.55, 0.6] {
+            doc.apply(&Edit::SetWeight {
+                state: "school".into(),
+                behaviour: "cruise".into(),
+                weight: w,
+            })
+            .expect("applies");
+        }
+        doc.apply(&Edit::AddState("rest".into())).expect("applies");
+        assert!(
+            doc.undo() && doc.undo(),
+            "two steps: the add and the merged slider drag"
+        );
+        assert_eq!(doc.text(), original);
+        assert!(!doc.undo());
+        assert!(doc.redo());
+        assert!(doc.text().contains("cruise = 0.6"));
+    }
+
+    #[test]
+    fn an_external_change_reloads_or_becomes_a_conflict() {
+        let path = temp_copy("watch");
+        let mut doc = SpeciesDoc::open(&path).expect("opens");
+        let edited = doc.text().replace("max_speed = 4.2", "max_speed = 4.4");
+        std::fs::write(&path, &edited).expect("external write");
+        assert!(doc.check_disk());
+        assert_eq!(doc.text(), edited, "no unsaved edits: reloaded");
+        doc.apply(&Edit::SetNumber {
+            key: "body.mass".into(),
+            number: 2.0,
+        })
+        .expect("edit");
+        std::fs::write(
+            &path,
+            doc.text()
+                .replace("mass = 2.0", "mass = 3.0")
+                .replace("mass = 2", "mass = 3"),
+        )
+        .expect("write");
+        assert!(doc.check_disk());
+        assert!(
+            doc.conflict.is_some(),
+            "unsaved edits are never silently replaced"
+        );
+        assert!(doc.text().contains("mass = 2"));
+        doc.keep_mine();
+        doc.save().expect("save");
+        assert!(
+            std::fs::read_to_string(&path)
+                .expect("read")
+                .contains("mass = 2")
+        );
+    }
+}

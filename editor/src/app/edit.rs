@@ -1,0 +1,430 @@
+//! Edits to a species file, applied with `toml_edit` so everything the user did not touch
+//! (comments, order, spacing) stays byte for byte.
+
+use toml_edit::{DocumentMut, Item, Table, Value, value};
+
+/// One change the editor can make to a species file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// Add an empty state.
+    AddState(String),
+    /// Add a copy of another state's table under a new name (paste).
+    CopyState {
+        /// The state copied.
+        from: String,
+        /// The new state's name.
+        to: String,
+    },
+    /// Remove a state and every transition into or out of it.
+    RemoveState(String),
+    /// Rename a state everywhere it is named.
+    RenameState {
+        /// Old name.
+        from: String,
+        /// New name.
+        to: String,
+    },
+    /// Make a state the initial one.
+    SetInitial(String),
+    /// Set (or add) a behaviour's weight in a state.
+    SetWeight {
+        /// The state.
+        state: String,
+        /// The behaviour.
+        behaviour: String,
+        /// The weight.
+        weight: f32,
+    },
+    /// Take a behaviour out of a state.
+    RemoveWeight {
+        /// The state.
+        state: String,
+        /// The behaviour.
+        behaviour: String,
+    },
+    /// Append a transition.
+    AddTransition {
+        /// From (a state or `any`).
+        from: String,
+        /// To.
+        to: String,
+        /// Guard.
+        when: String,
+    },
+    /// Delete the transition at this index of `[[transitions]]`.
+    RemoveTransition(usize),
+    /// Point a transition at another state.
+    Retarget {
+        /// Index in `[[transitions]]`.
+        index: usize,
+        /// New target.
+        to: String,
+    },
+    /// Change a transition's guard text.
+    SetGuard {
+        /// Index in `[[transitions]]`.
+        index: usize,
+        /// New guard.
+        when: String,
+    },
+    /// Change a transition's priority.
+    SetPriority {
+        /// Index in `[[transitions]]`.
+        index: usize,
+        /// New priority.
+        priority: i32,
+    },
+    /// Set a number at a dotted key path, e.g. `body.max_speed`.
+    SetNumber {
+        /// Dotted path.
+        key: String,
+        /// New value.
+        number: f32,
+    },
+    /// Set a string at a dotted key path, e.g. `display_name`.
+    SetString {
+        /// Dotted path.
+        key: String,
+        /// New value.
+        text: String,
+    },
+    /// Replace a list of strings at a dotted key path, e.g. `tags`.
+    SetList {
+        /// Dotted path.
+        key: String,
+        /// New items.
+        items: Vec<String>,
+    },
+}
+
+/// Why an edit could not be applied.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct EditError(pub String);
+
+impl Edit {
+    /// A key identifying what the edit changes, so typing in one field is one undo step.
+    #[must_use]
+    pub fn target(&self) -> Option<String> {
+        match self {
+            Self::SetWeight {
+                state, behaviour, ..
+            } => Some(format!("w:{state}.{behaviour}")),
+            Self::SetGuard { index, .. } => Some(format!("g:{index}")),
+            Self::SetPriority { index, .. } => Some(format!("p:{index}")),
+            Self::SetNumber { key, .. }
+            | Self::SetString { key, .. }
+            | Self::SetList { key, .. } => Some(format!("k:{key}")),
+            _ => None,
+        }
+    }
+
+    /// Applies the edit to `doc`.
+    ///
+    /// # Errors
+    /// The edit names something the file does not have.
+    pub fn apply(&self, doc: &mut DocumentMut) -> Result<(), EditError> {
+        match self {
+            Self::AddState(name) => {
+                let states = states(doc)?;
+                if states.contains_key(name) {
+                    return Err(EditError(format!("there is already a state `{name}`")));
+                }
+                let mut table = Table::new();
+                table.insert("behaviours", value(toml_edit::InlineTable::new()));
+                states.insert(name, Item::Table(table));
+            }
+            Self::CopyState { from, to } => {
+                let states = states(doc)?;
+                let mut table = states
+                    .get(from)
+                    .and_then(Item::as_table)
+                    .cloned()
+                    .ok_or_else(|| missing_state(from))?;
+                if states.contains_key(to) {
+                    return Err(EditError(format!("there is already a state `{to}`")));
+                }
+                table.decor_mut().clear();
+                states.insert(to, Item::Table(table));
+            }
+            Self::RemoveState(name) => {
+                states(doc)?
+                    .remove(name)
+                    .ok_or_else(|| missing_state(name))?;
+                if let Some(list) = transitions(doc) {
+                    list.retain(|t| {
+                        str_of(t, "from") != Some(name.as_str())
+                            && str_of(t, "to") != Some(name.as_str())
+                    });
+                }
+            }
+            Self::RenameState { from, to } => {
+                let states = states(doc)?;
+                if states.contains_key(to) {
+                    return Err(EditError(format!("there is already a state `{to}`")));
+                }
+                let table = states.remove(from).ok_or_else(|| missing_state(from))?;
+                states.insert(to, table);
+                if let Some(list) = transitions(doc) {
+                    for t in list.iter_mut() {
+                        for key in ["from", "to"] {
+                            if str_of(t, key) == Some(from.as_str()) {
+                                set_str(t, key, to);
+                            }
+                        }
+                    }
+                }
+                if doc.get("initial_state").and_then(Item::as_str) == Some(from.as_str()) {
+                    set_str(doc.as_table_mut(), "initial_state", to);
+                }
+            }
+            Self::SetInitial(name) => set_str(doc.as_table_mut(), "initial_state", name),
+            Self::SetWeight {
+                state,
+                behaviour,
+                weight,
+            } => {
+                let blend = behaviours_of(doc, state)?;
+                let number = Value::from(round(*weight));
+                match blend.get_mut(behaviour).and_then(Item::as_value_mut) {
+                    Some(v) => replace(v, number),
+                    None => {
+                        blend.insert(behaviour, Item::Value(number));
+                    }
+                }
+            }
+            Self::RemoveWeight { state, behaviour } => {
+                behaviours_of(doc, state)?.remove(behaviour);
+            }
+            Self::AddTransition { from, to, when } => {
+                let mut t = Table::new();
+                t.insert("from", value(from.as_str()));
+                t.insert("to", value(to.as_str()));
+                t.insert("when", value(when.as_str()));
+                match doc
+                    .get_mut("transitions")
+                    .and_then(Item::as_array_of_tables_mut)
+                {
+                    Some(list) => list.push(t),
+                    None => {
+                        let mut list = toml_edit::ArrayOfTables::new();
+                        list.push(t);
+                        doc.insert("transitions", Item::ArrayOfTables(list));
+                    }
+                }
+            }
+            Self::RemoveTransition(index) => {
+                let list = transitions(doc).ok_or_else(|| missing_transition(*index))?;
+                if *index >= list.len() {
+                    return Err(missing_transition(*index));
+                }
+                list.remove(*index);
+            }
+            Self::Retarget { index, to } => set_str(transition(doc, *index)?, "to", to),
+            Self::SetGuard { index, when } => set_str(transition(doc, *index)?, "when", when),
+            Self::SetPriority { index, priority } => {
+                let t = transition(doc, *index)?;
+                match t.get_mut("priority").and_then(Item::as_value_mut) {
+                    Some(v) => replace(v, Value::from(i64::from(*priority))),
+                    None => {
+                        t.insert("priority", value(i64::from(*priority)));
+                    }
+                }
+            }
+            Self::SetNumber { key, number } => set_at(doc, key, Value::from(round(*number)))?,
+            Self::SetString { key, text } => set_at(doc, key, Value::from(text.as_str()))?,
+            Self::SetList { key, items } => set_at(
+                doc,
+                key,
+                Value::Array(items.iter().map(String::as_str).collect()),
+            )?,
+        }
+        Ok(())
+    }
+}
+
+/// A weight as a short decimal: 0.8, not 0.800000011920929.
+fn round(x: f32) -> f64 {
+    format!("{x}").parse().unwrap_or(f64::from(x))
+}
+
+/// Replaces a value, keeping the spaces and comments around it.
+fn replace(slot: &mut Value, mut new: Value) {
+    *new.decor_mut() = slot.decor().clone();
+    *slot = new;
+}
+
+fn set_str(table: &mut dyn toml_edit::TableLike, key: &str, text: &str) {
+    match table.get_mut(key).and_then(Item::as_value_mut) {
+        Some(v) => replace(v, Value::from(text)),
+        None => {
+            table.insert(key, value(text));
+        }
+    }
+}
+
+fn str_of<'a>(table: &'a Table, key: &str) -> Option<&'a str> {
+    table.get(key).and_then(Item::as_str)
+}
+
+fn missing_state(name: &str) -> EditError {
+    EditError(format!("there is no state `{name}`"))
+}
+
+fn missing_transition(index: usize) -> EditError {
+    EditError(format!("there is no transition {index}"))
+}
+
+fn states(doc: &mut DocumentMut) -> Result<&mut Table, EditError> {
+    if !doc.contains_key("states") {
+        let mut t = Table::new();
+        t.set_implicit(true);
+        doc.insert("states", Item::Table(t));
+    }
+    doc.get_mut("states")
+        .and_then(Item::as_table_mut)
+        .ok_or_else(|| EditError("`states` is not a table".into()))
+}
+
+fn transitions(doc: &mut DocumentMut) -> Option<&mut toml_edit::ArrayOfTables> {
+    doc.get_mut("transitions")
+        .and_then(Item::as_array_of_tables_mut)
+}
+
+fn transition(doc: &mut DocumentMut, index: usize) -> Result<&mut Table, EditError> {
+    transitions(doc)
+        .and_then(|l| l.get_mut(index))
+        .ok_or_else(|| missing_transition(index))
+}
+
+fn behaviours_of<'a>(
+    doc: &'a mut DocumentMut,
+    state: &str,
+) -> Result<&'a mut dyn toml_edit::TableLike, EditError> {
+    let table = states(doc)?
+        .get_mut(state)
+        .and_then(Item::as_table_like_mut)
+        .ok_or_else(|| missing_state(state))?;
+    if !table.contains_key("behaviours") {
+        table.insert("behaviours", value(toml_edit::InlineTable::new()));
+    }
+    table
+        .get_mut("behaviours")
+        .and_then(Item::as_table_like_mut)
+        .ok_or_else(|| EditError(format!("`states.{state}.behaviours` is not a table")))
+}
+
+/// Sets a value at a dotted path, creating inline parents as needed.
+fn set_at(doc: &mut DocumentMut, key: &str, new: Value) -> Result<(), EditError> {
+    let parts: Vec<&str> = key.split('.').collect();
+    let Some((last, parents)) = parts.split_last() else {
+        return Err(EditError("empty key".into()));
+    };
+    let mut table: &mut dyn toml_edit::TableLike = doc.as_table_mut();
+    for part in parents {
+        if !table.contains_key(part) {
+            table.insert(part, Item::Table(Table::new()));
+        }
+        table = table
+            .get_mut(part)
+            .and_then(Item::as_table_like_mut)
+            .ok_or_else(|| EditError(format!("`{part}` in `{key}` is not a table")))?;
+    }
+    match table.get_mut(last).and_then(Item::as_value_mut) {
+        Some(v) => replace(v, new),
+        None => {
+            table.insert(last, Item::Value(new));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str = r#"# a comment that must survive
+name = "x"   # trailing comment
+initial_state = "a"
+
+[states.a]
+behaviours = { cruise = 1.0, school = 0.5 }   # blend
+
+[states.b]
+behaviours = { cruise = 1.0 }
+
+[[transitions]]
+from = "a"
+to = "b"
+when = "fear > 0.5"
+"#;
+
+    fn apply(edits: &[Edit]) -> String {
+        let mut doc: DocumentMut = TEXT.parse().expect("parses");
+        for e in edits {
+            e.apply(&mut doc).expect("applies");
+        }
+        doc.to_string()
+    }
+
+    #[test]
+    fn a_weight_change_touches_one_number() {
+        let out = apply(&[Edit::SetWeight {
+            state: "a".into(),
+            behaviour: "school".into(),
+            weight: 0.8,
+        }]);
+        assert_eq!(out, TEXT.replace("school = 0.5", "school = 0.8"));
+    }
+
+    #[test]
+    fn renaming_a_state_renames_its_transitions_and_the_initial_state() {
+        let out = apply(&[Edit::RenameState {
+            from: "a".into(),
+            to: "calm".into(),
+        }]);
+        assert!(out.contains("initial_state = \"calm\""));
+        assert!(out.contains("from = \"calm\""));
+        assert!(out.contains("[states.calm]"));
+        assert!(
+            out.starts_with("# a comment that must survive\nname = \"x\"   # trailing comment\n")
+        );
+    }
+
+    #[test]
+    fn adding_and_removing_keeps_the_rest() {
+        let out = apply(&[
+            Edit::AddState("c".into()),
+            Edit::AddTransition {
+                from: "b".into(),
+                to: "c".into(),
+                when: "time_in_state > 2".into(),
+            },
+            Edit::SetPriority {
+                index: 1,
+                priority: 3,
+            },
+        ]);
+        assert!(out.starts_with(TEXT), "{out}");
+        assert!(out.contains("[states.c]") && out.contains("priority = 3"));
+        let removed = apply(&[Edit::RemoveState("b".into())]);
+        assert!(!removed.contains("[[transitions]]") && !removed.contains("[states.b]"));
+        assert!(removed.contains("# a comment that must survive"));
+    }
+
+    #[test]
+    fn bad_edits_are_refused() {
+        let mut doc: DocumentMut = TEXT.parse().expect("parses");
+        assert!(Edit::RemoveTransition(7).apply(&mut doc).is_err());
+        assert!(Edit::AddState("a".into()).apply(&mut doc).is_err());
+        assert!(
+            Edit::RenameState {
+                from: "zz".into(),
+                to: "y".into()
+            }
+            .apply(&mut doc)
+            .is_err()
+        );
+        assert_eq!(doc.to_string(), TEXT);
+    }
+}

@@ -1,0 +1,238 @@
+//! Forms for the selected species and state: every number of the body, perception,
+//! motivations and behaviours; tags; state weights as sliders; transitions.
+
+use egui::{Color32, RichText};
+use toml_edit::{DocumentMut, Item, Value};
+
+use super::edit::Edit;
+use super::graph::read_machine;
+
+/// Number fields of one table, as `(dotted key, value)`.
+fn numbers(doc: &DocumentMut, path: &[&str]) -> Vec<(String, f64)> {
+    let mut item = doc.as_item();
+    for p in path {
+        match item.get(p) {
+            Some(i) => item = i,
+            None => return Vec::new(),
+        }
+    }
+    let Some(table) = item.as_table_like() else {
+        return Vec::new();
+    };
+    table
+        .iter()
+        .filter_map(|(k, v)| {
+            let n = match v.as_value()? {
+                Value::Float(f) => *f.value(),
+                #[expect(
+                    clippy::cast_precision_loss,
+                    reason = "small integers in species files"
+                )]
+                Value::Integer(i) => *i.value() as f64,
+                _ => return None,
+            };
+            Some((format!("{}.{k}", path.join(".")), n))
+        })
+        .collect()
+}
+
+fn number_row(ui: &mut egui::Ui, key: &str, value: f64, edits: &mut Vec<Edit>) {
+    let label = key.rsplit('.').next().unwrap_or(key);
+    #[expect(clippy::cast_possible_truncation, reason = "species numbers are f32")]
+    let mut v = value as f32;
+    ui.horizontal(|ui| {
+        let l = ui.label(label);
+        let speed = (v.abs() * 0.01).max(0.001);
+        if ui
+            .add(egui::DragValue::new(&mut v).speed(speed))
+            .labelled_by(l.id)
+            .changed()
+        {
+            edits.push(Edit::SetNumber {
+                key: key.to_owned(),
+                number: v,
+            });
+        }
+    });
+}
+
+/// The species form: name, tags and every number of its tables.
+pub fn species_form(ui: &mut egui::Ui, doc: &DocumentMut, edits: &mut Vec<Edit>) {
+    let mut display = doc
+        .get("display_name")
+        .and_then(Item::as_str)
+        .unwrap_or_default()
+        .to_owned();
+    ui.horizontal(|ui| {
+        let l = ui.label("Display name");
+        if ui
+            .text_edit_singleline(&mut display)
+            .labelled_by(l.id)
+            .changed()
+        {
+            edits.push(Edit::SetString {
+                key: "display_name".into(),
+                text: display.clone(),
+            });
+        }
+    });
+    let mut tags = doc
+        .get("tags")
+        .and_then(Item::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(Value::as_str)
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
+    ui.horizontal(|ui| {
+        let l = ui.label("Tags");
+        if ui
+            .text_edit_singleline(&mut tags)
+            .labelled_by(l.id)
+            .on_hover_text("comma separated, e.g. prey, tetra")
+            .changed()
+        {
+            let items = tags
+                .split(',')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(str::to_owned)
+                .collect();
+            edits.push(Edit::SetList {
+                key: "tags".into(),
+                items,
+            });
+        }
+    });
+    for section in ["body", "perception"] {
+        egui::CollapsingHeader::new(section)
+            .default_open(section == "body")
+            .show(ui, |ui| {
+                for (key, v) in numbers(doc, &[section]) {
+                    number_row(ui, &key, v, edits);
+                }
+            });
+    }
+    for group in ["motivations", "behaviours"] {
+        egui::CollapsingHeader::new(group).show(ui, |ui| {
+            let names: Vec<String> = doc
+                .get(group)
+                .and_then(Item::as_table_like)
+                .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
+                .unwrap_or_default();
+            for name in names {
+                let kind = doc
+                    .get(group)
+                    .and_then(|g| g.get(&name))
+                    .and_then(|t| t.get("model").or_else(|| t.get("kind")))
+                    .and_then(Item::as_str)
+                    .unwrap_or("?")
+                    .to_owned();
+                ui.label(RichText::new(format!("{name} ({kind})")).strong());
+                for (key, v) in numbers(doc, &[group, &name]) {
+                    number_row(ui, &key, v, edits);
+                }
+            }
+        });
+    }
+}
+
+/// The state form: behaviour weights as sliders, and the transitions out of it.
+pub fn state_form(
+    ui: &mut egui::Ui,
+    doc: &DocumentMut,
+    state: &str,
+    errors: &std::collections::HashMap<usize, String>,
+    edits: &mut Vec<Edit>,
+) {
+    ui.heading(format!("State `{state}`"));
+    let weights: Vec<(String, f64)> = numbers(doc, &["states", state, "behaviours"]);
+    for (key, w) in &weights {
+        let behaviour = key.rsplit('.').next().unwrap_or_default().to_owned();
+        #[expect(clippy::cast_possible_truncation, reason = "weights are f32")]
+        let mut v = *w as f32;
+        ui.horizontal(|ui| {
+            let l = ui.label(format!("weight of {behaviour}"));
+            if ui
+                .add(egui::Slider::new(&mut v, 0.0..=5.0))
+                .labelled_by(l.id)
+                .changed()
+            {
+                edits.push(Edit::SetWeight {
+                    state: state.to_owned(),
+                    behaviour: behaviour.clone(),
+                    weight: v,
+                });
+            }
+            if ui
+                .small_button("x")
+                .on_hover_text("remove from this state")
+                .clicked()
+            {
+                edits.push(Edit::RemoveWeight {
+                    state: state.to_owned(),
+                    behaviour: behaviour.clone(),
+                });
+            }
+        });
+    }
+    let all: Vec<String> = doc
+        .get("behaviours")
+        .and_then(Item::as_table_like)
+        .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
+        .unwrap_or_default();
+    let missing: Vec<&String> = all
+        .iter()
+        .filter(|b| !weights.iter().any(|(k, _)| k.ends_with(&format!(".{b}"))))
+        .collect();
+    if !missing.is_empty() {
+        ui.horizontal(|ui| {
+            ui.label("Blend in");
+            for b in missing {
+                if ui.small_button(format!("+ {b}")).clicked() {
+                    edits.push(Edit::SetWeight {
+                        state: state.to_owned(),
+                        behaviour: b.clone(),
+                        weight: 1.0,
+                    });
+                }
+            }
+        });
+    }
+    ui.separator();
+    let (states, transitions) = read_machine(doc);
+    ui.label(RichText::new("Transitions out").strong());
+    for (from, edge) in transitions.iter().filter(|(f, _)| f == state || f == "any") {
+        ui.horizontal(|ui| {
+            ui.label(format!(
+                "{from} -> {} when `{}` (p {})",
+                edge.to, edge.when, edge.priority
+            ));
+            if from == state
+                && ui
+                    .small_button("x")
+                    .on_hover_text("delete this transition")
+                    .clicked()
+            {
+                edits.push(Edit::RemoveTransition(edge.index));
+            }
+        });
+        if let Some(e) = errors.get(&edge.index) {
+            ui.label(RichText::new(e).color(Color32::LIGHT_RED).small());
+        }
+    }
+    ui.horizontal(|ui| {
+        ui.label("Add transition to");
+        for target in &states {
+            if ui.small_button(format!("to {target}")).clicked() {
+                edits.push(Edit::AddTransition {
+                    from: state.to_owned(),
+                    to: target.clone(),
+                    when: "time_in_state > 5".into(),
+                });
+            }
+        }
+    });
+}

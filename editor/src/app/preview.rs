@@ -1,0 +1,315 @@
+//! The live preview: the scene's world stepping in real time, drawn by the renderer into
+//! an image in the editor, with timeline controls, fish picking and a follow camera.
+
+use std::collections::VecDeque;
+
+use glam::Vec3;
+use shoal_runtime::{Event, World};
+use shoal_schema::{Scene, Species};
+
+use crate::render::{Camera, Frame, Gpu, Overlays, Renderer};
+
+/// Seconds of motivation history kept for the plot.
+const HISTORY: usize = 600;
+
+/// The simulation and its picture.
+pub struct Preview {
+    /// The scene the world was built from.
+    pub scene: Scene,
+    /// The running world.
+    pub world: World,
+    /// The species in the world, by index (the scene's, plus any new one).
+    pub species: Vec<Species>,
+    /// Whether time runs.
+    pub playing: bool,
+    /// Time multiplier.
+    pub speed: f32,
+    /// Seed of the next reset.
+    pub seed: u64,
+    /// The fish being inspected.
+    pub selected: Option<usize>,
+    /// Follow the selected fish with the camera.
+    pub follow: bool,
+    /// Overlays drawn on the picture.
+    pub overlays: Overlays,
+    /// Recent `(time, values)` of the selected fish's motivations.
+    pub history: VecDeque<(f64, Vec<f32>)>,
+    /// The last transition the selected fish took, and when.
+    pub last_transition: Option<(usize, f64)>,
+    gpu: Option<(Gpu, Renderer)>,
+    /// Why there is no picture, when there is none.
+    pub no_picture: Option<String>,
+    texture: Option<egui::TextureHandle>,
+    accumulator: f32,
+    yaw: f32,
+    pitch: f32,
+    zoom: f32,
+}
+
+impl std::fmt::Debug for Preview {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Preview")
+            .field("fish", &self.world.fish_count())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Preview {
+    /// A preview of `scene`.
+    #[must_use]
+    pub fn new(scene: Scene) -> Self {
+        let world = Self::empty_world(&scene);
+        let species = scene.species.clone();
+        let seed = scene.file.seed;
+        let mut preview = Self {
+            scene,
+            world,
+            species,
+            playing: true,
+            speed: 1.0,
+            seed,
+            selected: None,
+            follow: false,
+            overlays: Overlays {
+                state_colors: true,
+                ..Overlays::default()
+            },
+            history: VecDeque::new(),
+            last_transition: None,
+            gpu: None,
+            no_picture: None,
+            texture: None,
+            accumulator: 0.0,
+            yaw: 0.9,
+            pitch: 0.32,
+            zoom: 0.5,
+        };
+        preview.reset();
+        preview
+    }
+
+    fn empty_world(scene: &Scene) -> World {
+        World::empty(shoal_runtime::Tank::from_scene(&scene.file), &[], 0)
+            .expect("a world with no species always builds")
+    }
+
+    /// Rebuilds the world from the scene (and any extra species) with the current seed:
+    /// the scene's populations, plus 20 fish of each species the scene does not list.
+    pub fn reset(&mut self) {
+        let n = self.scene.species.len();
+        let mut scene = self.scene.clone();
+        scene.species = self.species[..n].to_vec();
+        let world = if self.species.len() == n {
+            World::from_scene_with_seed(&scene, self.seed)
+        } else {
+            let tank = shoal_runtime::Tank::from_scene(&scene.file);
+            World::empty(tank, &self.species, self.seed).map(|mut w| {
+                for (s, p) in scene.file.population.iter().enumerate() {
+                    for _ in 0..p.count {
+                        w.spawn_random(s);
+                    }
+                }
+                for s in n..self.species.len() {
+                    for _ in 0..20 {
+                        w.spawn_random(s);
+                    }
+                }
+                w
+            })
+        };
+        self.world = world.unwrap_or_else(|_| Self::empty_world(&self.scene));
+        self.history.clear();
+        self.last_transition = None;
+        self.renderer_stale();
+        if self.selected.is_some_and(|s| s >= self.world.fish_count()) {
+            self.selected = None;
+        }
+    }
+
+    fn renderer_stale(&mut self) {
+        if let Some((gpu, _)) = self.gpu.take() {
+            match Renderer::new(&gpu.device, Frame::COLOR, &self.world) {
+                Ok(r) => self.gpu = Some((gpu, r)),
+                Err(e) => self.no_picture = Some(e.to_string()),
+            }
+        }
+    }
+
+    /// Takes a new version of a species: live, without a restart. A species the world
+    /// does not have yet joins it.
+    pub fn update_species(&mut self, species: &Species) {
+        if let Some(i) = self.species.iter().position(|s| s.name() == species.name()) {
+            self.species[i] = species.clone();
+            if self.world.replace_species(i, species).is_ok() {
+                self.renderer_stale();
+            }
+        } else {
+            self.species.push(species.clone());
+            self.reset();
+        }
+    }
+
+    /// Index of a species in the world.
+    #[must_use]
+    pub fn species_index(&self, name: &str) -> Option<usize> {
+        self.species.iter().position(|s| s.name() == name)
+    }
+
+    /// Advances by `dt` seconds of wall time (scaled by `speed`), in fixed steps.
+    pub fn advance(&mut self, dt: f32) {
+        if !self.playing {
+            return;
+        }
+        self.accumulator += dt * self.speed;
+        let step = self.scene.file.dt;
+        let mut steps = 0;
+        while self.accumulator >= step && steps < 16 {
+            self.step_once();
+            self.accumulator -= step;
+            steps += 1;
+        }
+        self.accumulator = self.accumulator.min(step * 4.0);
+    }
+
+    /// One fixed step.
+    pub fn step_once(&mut self) {
+        self.world.step(self.scene.file.dt);
+        if let Some(fish) = self.selected {
+            for e in self.world.events() {
+                if let Event::StateChanged {
+                    fish: f,
+                    transition,
+                    ..
+                } = *e
+                    && f as usize == fish
+                {
+                    self.last_transition = Some((usize::from(transition), self.world.time()));
+                }
+            }
+            let s = usize::from(self.world.fish.species[fish]);
+            let n = self.world.plan(s).motivations.len();
+            let values = (0..n).map(|m| self.world.motivation(fish, m)).collect();
+            self.history.push_back((self.world.time(), values));
+            while self.history.len() > HISTORY {
+                self.history.pop_front();
+            }
+        }
+    }
+
+    /// Selects a fish (clearing its history).
+    pub fn select(&mut self, fish: Option<usize>) {
+        if self.selected != fish {
+            self.selected = fish;
+            self.history.clear();
+            self.last_transition = None;
+        }
+    }
+
+    fn camera(&self) -> Camera {
+        match self.selected.filter(|_| self.follow) {
+            Some(f) if self.world.fish.alive[f] => Camera::follow(
+                &self.world,
+                f,
+                self.world
+                    .plan(usize::from(self.world.fish.species[f]))
+                    .species
+                    .file
+                    .body
+                    .radius
+                    * 10.0,
+            ),
+            _ => {
+                let (lo, hi) = (self.world.tank.min, self.world.tank.max);
+                Camera::orbit(
+                    (lo + hi) * 0.5,
+                    self.yaw,
+                    self.pitch,
+                    (hi - lo).length() * self.zoom,
+                )
+            }
+        }
+    }
+
+    /// Draws the picture; clicking picks the nearest fish, dragging orbits, scrolling zooms.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let size = ui.available_size().max(egui::vec2(64.0, 48.0));
+        if self.gpu.is_none() && self.no_picture.is_none() {
+            match Gpu::headless() {
+                Ok(gpu) => match Renderer::new(&gpu.device, Frame::COLOR, &self.world) {
+                    Ok(r) => self.gpu = Some((gpu, r)),
+                    Err(e) => self.no_picture = Some(e.to_string()),
+                },
+                Err(e) => self.no_picture = Some(e.to_string()),
+            }
+        }
+        let camera = self.camera();
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "a panel's size in pixels"
+        )]
+        let (w, h) = (size.x as u32, size.y as u32);
+        if let Some((gpu, renderer)) = &mut self.gpu {
+            let mut overlays = self.overlays;
+            overlays.perception_of = self.selected;
+            match crate::render::snapshot(gpu, renderer, &self.world, &camera, &overlays, w, h) {
+                Ok(image) => {
+                    let colour = egui::ColorImage::from_rgba_unmultiplied(
+                        [image.width() as usize, image.height() as usize],
+                        image.as_raw(),
+                    );
+                    match &mut self.texture {
+                        Some(t) => t.set(colour, egui::TextureOptions::LINEAR),
+                        None => {
+                            self.texture = Some(ui.ctx().load_texture(
+                                "preview",
+                                colour,
+                                egui::TextureOptions::LINEAR,
+                            ))
+                        }
+                    }
+                }
+                Err(e) => self.no_picture = Some(e.to_string()),
+            }
+        }
+        let response = if let Some(t) = &self.texture {
+            ui.add(egui::Image::new((t.id(), size)).sense(egui::Sense::click_and_drag()))
+        } else {
+            let text = self
+                .no_picture
+                .clone()
+                .unwrap_or_else(|| "no picture yet".into());
+            ui.label(format!("3D preview unavailable: {text}"))
+        };
+        if response.dragged() {
+            let d = response.drag_delta();
+            self.yaw += d.x * 0.01;
+            self.pitch = (self.pitch + d.y * 0.01).clamp(-1.4, 1.4);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            self.zoom = (self.zoom * (1.0 - scroll * 0.002)).clamp(0.05, 2.0);
+        }
+        if response.clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let local = p - response.rect.min;
+            self.select(self.pick(&camera, local, w, h));
+        }
+    }
+
+    /// The living fish nearest to a click, within 16 pixels.
+    #[must_use]
+    pub fn pick(&self, camera: &Camera, at: egui::Vec2, w: u32, h: u32) -> Option<usize> {
+        (0..self.world.fish_count())
+            .filter(|&i| self.world.fish.alive[i])
+            .filter_map(|i| {
+                camera
+                    .project(self.world.fish.pos[i], w, h)
+                    .map(|(x, y)| (i, Vec3::new(x - at.x, y - at.y, 0.0).length()))
+            })
+            .filter(|(_, d)| *d < 16.0)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+}

@@ -1,0 +1,237 @@
+//! The editor driven through egui_kittest by widget labels: creating a species, editing
+//! the graph and a weight while every other byte of the file stays, undo restoring the
+//! file exactly, the dolphin's active state changing live as a shark approaches, and a
+//! snapshot of the window.
+
+use std::path::{Path, PathBuf};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use shoal_editor::app::EditorApp;
+
+/// A scratch copy of the project's species (and assets) so tests never touch the repo.
+fn scratch(name: &str) -> PathBuf {
+    let root = std::env::temp_dir().join(format!("shoal-editor-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for dir in ["species", "species/scenes", "assets"] {
+        std::fs::create_dir_all(root.join(dir)).expect("scratch dir");
+        for entry in std::fs::read_dir(repo.join(dir)).expect("repo dir") {
+            let path = entry.expect("entry").path();
+            if path.is_file() {
+                std::fs::copy(&path, root.join(dir).join(path.file_name().expect("name")))
+                    .expect("copy");
+            }
+        }
+    }
+    std::fs::write(root.join("shoal.toml"), "# project root marker\n").expect("marker");
+    root
+}
+
+fn harness(root: &Path, scene: &str) -> Harness<'static, EditorApp> {
+    let scene = root.join(scene);
+    Harness::builder()
+        .with_size(egui::vec2(1500.0, 900.0))
+        .wgpu()
+        .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
+}
+
+fn pause(h: &mut Harness<'_, EditorApp>) {
+    h.state_mut().preview.playing = false;
+    h.run_steps(2);
+}
+
+#[test]
+fn a_species_created_in_the_ui_saves_and_validates() {
+    let root = scratch("create");
+    let mut h = harness(&root, "species/scenes/default.toml");
+    pause(&mut h);
+    h.get_by_label("Name").focus();
+    h.run_steps(1);
+    h.get_by_label("Name").type_text("glass_catfish");
+    h.run_steps(2);
+    h.get_by_label("Create species").click();
+    h.run_steps(3);
+    let path = root.join("species/glass_catfish.toml");
+    assert!(path.exists(), "status: {}", h.state().status);
+    // Change a body number and the tags in the forms, then save.
+    h.get_by_label("Tags").focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::End);
+    h.run_steps(1);
+    h.get_by_label("Tags").type_text(", catfish");
+    h.run_steps(3);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&path).expect("saved");
+    assert!(
+        text.contains("name = \"glass_catfish\"")
+            && text.contains("display_name = \"Glass Catfish\"")
+    );
+    assert!(
+        text.contains("\"catfish\""),
+        "tags typed in the form were saved:\n{text}"
+    );
+    assert!(
+        text.contains("# Hunger, the paper's decay-and-top-up model."),
+        "the template's comments survive"
+    );
+    let (report, species) = shoal_schema::parse_species(&path, &text);
+    assert!(
+        species.is_some(),
+        "the saved file validates:\n{}",
+        report.render(false)
+    );
+    assert!(
+        h.state().preview.species_index("glass_catfish").is_some(),
+        "the new fish swim in the preview"
+    );
+}
+
+#[test]
+fn graph_edits_keep_every_other_byte_and_undo_restores_the_file() {
+    let root = scratch("graph");
+    let path = root.join("species/neon_tetra.toml");
+    let original = std::fs::read_to_string(&path).expect("tetra");
+    let mut h = harness(&root, "species/scenes/default.toml");
+    pause(&mut h);
+    assert_eq!(h.state().doc().stem(), "neon_tetra");
+
+    // Add a state, select it, add a transition into it, and change a weight.
+    h.get_by_label("New state").focus();
+    h.run_steps(1);
+    h.get_by_label("New state").type_text("rest");
+    h.run_steps(2);
+    h.get_by_label("Add state").click();
+    h.run_steps(3);
+    h.get_by_label("+ cruise").click();
+    h.run_steps(3);
+    h.get_by_label("to wander").click();
+    h.run_steps(3);
+    h.state_mut()
+        .apply(&shoal_editor::app::Edit::AddTransition {
+            from: "wander".into(),
+            to: "rest".into(),
+            when: "time_in_state > 30".into(),
+        });
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let edited = std::fs::read_to_string(&path).expect("saved");
+    assert!(edited.contains("[states.rest]") && edited.contains("cruise = 1.0"));
+    assert!(edited.contains("from = \"rest\"") && edited.contains("to = \"rest\""));
+    // Every line of the original is still there, unchanged and in order.
+    let mut lines = edited.lines();
+    for line in original.lines() {
+        assert!(
+            lines.any(|l| l == line),
+            "lost or changed: {line:?}\n---\n{edited}"
+        );
+    }
+    assert!(
+        shoal_schema::parse_species(&path, &edited).1.is_some(),
+        "still valid"
+    );
+
+    // Undo every edit: the file is back to the byte.
+    while h.state().doc().can_undo() {
+        h.get_by_label("Undo").click();
+        h.run_steps(2);
+    }
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&path).expect("saved"), original);
+}
+
+#[test]
+fn a_weight_slider_changes_one_number_and_undo_restores_it() {
+    let root = scratch("weight");
+    let path = root.join("species/neon_tetra.toml");
+    let original = std::fs::read_to_string(&path).expect("tetra");
+    let mut h = harness(&root, "species/scenes/default.toml");
+    pause(&mut h);
+    h.state_mut().graph.selected_state = Some("school".into());
+    h.run_steps(2);
+    h.state_mut().apply(&shoal_editor::app::Edit::SetWeight {
+        state: "school".into(),
+        behaviour: "cruise".into(),
+        weight: 0.4,
+    });
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("weight of cruise").is_some(),
+        "the slider is on screen"
+    );
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let edited = std::fs::read_to_string(&path).expect("saved");
+    assert_eq!(
+        edited,
+        original.replace(
+            "behaviours = { school = 1.0, cruise = 0.15 }",
+            "behaviours = { school = 1.0, cruise = 0.4 }"
+        )
+    );
+    h.get_by_label("Undo").click();
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert_eq!(std::fs::read_to_string(&path).expect("saved"), original);
+}
+
+#[test]
+fn the_dolphins_active_state_changes_on_the_graph_as_a_shark_approaches() {
+    let root = scratch("dolphin");
+    std::fs::write(
+        root.join("species/scenes/dolphin_meets_shark.toml"),
+        r#"name = "dolphin_meets_shark"
+seed = 5
+[world]
+size = [24.0, 8.0, 24.0]
+[[population]]
+species = "../dolphin.toml"
+count = 1
+[[population]]
+species = "../bull_shark.toml"
+count = 2
+"#,
+    )
+    .expect("scene");
+    let mut h = harness(&root, "species/scenes/dolphin_meets_shark.toml");
+    pause(&mut h);
+    h.state_mut().select_species("dolphin");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("▶").is_some(),
+        "the selected dolphin's active state is highlighted"
+    );
+    assert!(
+        h.query_by_label("▶ flee").is_none(),
+        "it is not fleeing yet"
+    );
+    let mut seen_flee = false;
+    for _ in 0..300 {
+        for _ in 0..10 {
+            h.state_mut().preview.step_once();
+        }
+        h.run_steps(1);
+        if h.query_by_label("▶ flee").is_some() {
+            seen_flee = true;
+            break;
+        }
+    }
+    assert!(seen_flee, "the graph showed the dolphin fleeing");
+}
+
+#[test]
+fn the_editor_window_snapshot() {
+    let root = scratch("snapshot");
+    let mut h = harness(&root, "species/scenes/default.toml");
+    pause(&mut h);
+    for _ in 0..120 {
+        h.state_mut().preview.step_once();
+    }
+    h.state_mut().graph.selected_state = Some("flee".into());
+    h.run_steps(4);
+    h.snapshot("editor");
+}
