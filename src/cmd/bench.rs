@@ -19,6 +19,38 @@ pub struct Args {
     /// Measured steps per size (after 20 warm-up steps).
     #[arg(long, default_value_t = 60)]
     steps: u32,
+    /// Print a digest of the run instead (for checking that an optimisation changes nothing).
+    #[arg(long)]
+    digest: bool,
+}
+
+/// FNV-1a over every fish's position, velocity, state and liveness after `steps` steps.
+fn digest(scene: &Scene, steps: u32) -> Result<u64> {
+    let mut world = World::from_scene(scene).context("could not build the world")?;
+    let mut h = 0xcbf2_9ce4_8422_2325_u64;
+    let mut eat = |v: u32| {
+        for b in v.to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+        }
+    };
+    let mut events = 0_u32;
+    for _ in 0..steps {
+        world.step(scene.file.dt);
+        #[expect(clippy::cast_possible_truncation, reason = "a checksum")]
+        {
+            events = events.wrapping_add(world.events().len() as u32);
+        }
+    }
+    for i in 0..world.fish_count() {
+        let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
+        for x in [p.x, p.y, p.z, v.x, v.y, v.z] {
+            eat(x.to_bits());
+        }
+        eat(u32::from(world.fish.state[i]));
+        eat(u32::from(world.fish.alive[i]));
+    }
+    eat(events);
+    Ok(h)
 }
 
 /// The scene scaled to about `n` fish at the same density and species mix.
@@ -68,6 +100,17 @@ fn quadratic_lookup(world: &World, range: f32) -> usize {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
+    if args.digest {
+        for (n, steps) in [(0, 600), (10_000, 60)] {
+            let s = if n == 0 {
+                scene.clone()
+            } else {
+                scaled(&scene, n)
+            };
+            println!("digest {n} {steps}: {:016x}", digest(&s, steps)?);
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     println!(
         "shoal bench: scene `{}` scaled at fixed density, {cores} core(s), rayon {} thread(s)",

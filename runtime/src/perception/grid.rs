@@ -2,33 +2,77 @@
 //! touches only nearby cells: a step costs O(n·k), not the paper's O(n²).
 
 use glam::Vec3;
+use rayon::prelude::*;
 
-/// Fish indices bucketed by cell, cells in x-fastest order.
-#[derive(Debug, Clone, Default)]
-pub struct Grid {
+/// One indexed fish: where it is, which it is, and what a neighbour scan needs of it,
+/// stored together in cell order so a scan reads memory sequentially.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Entry<T> {
+    /// Position.
+    pub pos: Vec3,
+    /// Fish index.
+    pub index: u32,
+    /// What the caller stored with it.
+    pub data: T,
+}
+
+/// Fish bucketed by cell, cells in x-fastest order, each with a payload `T`.
+#[derive(Debug, Clone)]
+pub struct Grid<T> {
     origin: Vec3,
     inv_cell: f32,
     cell: f32,
     dims: [usize; 3],
     /// `starts[c]..starts[c + 1]` is cell `c`'s range in `entries`.
     starts: Vec<u32>,
-    /// Fish indices sorted by cell (and by index within a cell: the sort is stable).
-    entries: Vec<u32>,
-    /// Positions in the same order as `entries`, for cache-friendly scans.
-    positions: Vec<Vec3>,
+    /// Fish sorted by cell (and by index within a cell: the sort is stable).
+    entries: Vec<Entry<T>>,
+    /// Per fish: its cell while building, then its place in `entries` (`u32::MAX` if
+    /// not indexed).
     cell_of: Vec<u32>,
+    /// Per place in `entries`: the fish there.
+    order: Vec<u32>,
 }
 
-impl Grid {
+/// Fish per parallel job in the rebuild's simple loops.
+const PAR_MIN: usize = 4096;
+
+impl<T> Default for Grid<T> {
+    fn default() -> Self {
+        Self {
+            origin: Vec3::ZERO,
+            inv_cell: 0.0,
+            cell: 0.0,
+            dims: [0; 3],
+            starts: Vec::new(),
+            entries: Vec::new(),
+            cell_of: Vec::new(),
+            order: Vec::new(),
+        }
+    }
+}
+
+impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// Side of one cell.
     #[must_use]
     pub fn cell_size(&self) -> f32 {
         self.cell
     }
 
-    /// Rebuilds the index over the fish whose `alive` flag is set. Reuses its buffers:
-    /// no allocation in steady state.
-    pub fn rebuild(&mut self, min: Vec3, max: Vec3, cell: f32, positions: &[Vec3], alive: &[bool]) {
+    /// Rebuilds the index over the fish whose `alive` flag is set, storing `data(i)` with
+    /// fish `i`. Reuses its buffers: no allocation in steady state. The cells and the
+    /// gathering of entries run in parallel; only the counting sort itself is serial.
+    pub fn rebuild(
+        &mut self,
+        min: Vec3,
+        max: Vec3,
+        cell: f32,
+        positions: &[Vec3],
+        alive: &[bool],
+        data: impl Fn(usize) -> T + Sync,
+    ) where
+        T: Send + Sync,
+    {
         let cell = cell.max(1e-3);
         let size = (max - min).max(Vec3::splat(cell));
         #[expect(
@@ -46,13 +90,24 @@ impl Grid {
         self.inv_cell = 1.0 / cell;
         self.dims = dims;
         let cells = dims[0] * dims[1] * dims[2];
+        let n = positions.len().min(alive.len());
+        let mut cell_of = std::mem::take(&mut self.cell_of);
+        cell_of.clear();
+        cell_of.resize(n, u32::MAX);
+        {
+            let grid = &*self;
+            cell_of
+                .par_iter_mut()
+                .zip(positions.par_iter().zip(alive.par_iter()))
+                .with_min_len(PAR_MIN)
+                .for_each(|(c, (p, &live))| {
+                    *c = if live { grid.cell_index(*p) } else { u32::MAX };
+                });
+        }
         self.starts.clear();
         self.starts.resize(cells + 1, 0);
-        self.cell_of.clear();
-        for (p, &live) in positions.iter().zip(alive) {
-            let c = if live { self.cell_index(*p) } else { u32::MAX };
-            self.cell_of.push(c);
-            if live {
+        for &c in &cell_of {
+            if c != u32::MAX {
                 self.starts[c as usize + 1] += 1;
             }
         }
@@ -60,27 +115,55 @@ impl Grid {
             self.starts[c + 1] += self.starts[c];
         }
         let total = self.starts[cells] as usize;
-        self.entries.clear();
-        self.entries.resize(total, 0);
-        self.positions.clear();
-        self.positions.resize(total, Vec3::ZERO);
-        // Scatter with a running cursor per cell; `starts` is restored afterwards.
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            if c == u32::MAX {
+        // Each fish's place, with a running cursor per cell (the sort is stable);
+        // `starts` is restored afterwards.
+        self.order.clear();
+        self.order.resize(total, 0);
+        for (i, c) in cell_of.iter_mut().enumerate() {
+            if *c == u32::MAX {
                 continue;
             }
-            let slot = self.starts[c as usize] as usize;
-            self.starts[c as usize] += 1;
+            let slot = self.starts[*c as usize];
+            self.starts[*c as usize] += 1;
             #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
             {
-                self.entries[slot] = i as u32;
+                self.order[slot as usize] = i as u32;
             }
-            self.positions[slot] = positions[i];
+            *c = slot;
         }
         for c in (1..=cells).rev() {
             self.starts[c] = self.starts[c - 1];
         }
         self.starts[0] = 0;
+        self.cell_of = cell_of;
+        self.entries.clear();
+        self.entries.resize(total, Entry::default());
+        self.entries
+            .par_iter_mut()
+            .zip(self.order.par_iter())
+            .with_min_len(PAR_MIN)
+            .for_each(|(e, &i)| {
+                *e = Entry {
+                    pos: positions[i as usize],
+                    index: i,
+                    data: data(i as usize),
+                };
+            });
+    }
+
+    /// Every indexed fish, in cell order: nearby fish are near each other here.
+    #[must_use]
+    pub fn entries(&self) -> &[Entry<T>] {
+        &self.entries
+    }
+
+    /// Where fish `i` is in [`Grid::entries`], if it was indexed.
+    #[must_use]
+    pub fn slot(&self, i: usize) -> Option<usize> {
+        match self.cell_of.get(i) {
+            Some(&s) if s != u32::MAX => Some(s as usize),
+            _ => None,
+        }
     }
 
     fn coords(&self, p: Vec3) -> [usize; 3] {
@@ -106,9 +189,11 @@ impl Grid {
         }
     }
 
-    /// Calls `visit(index, position)` for every fish in the cells overlapping the cube of
-    /// half-side `radius` around `p`, in a fixed order (cell, then fish index).
-    pub fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(u32, Vec3)) {
+    /// Calls `visit` with each run of entries in the cells overlapping the cube of
+    /// half-side `radius` around `p`, in a fixed order (cell, then fish index). Cells of
+    /// one row are contiguous, so each run is one x-span of the cube.
+    #[inline]
+    pub fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(&[Entry<T>])) {
         if self.dims[0] == 0 {
             return;
         }
@@ -119,21 +204,24 @@ impl Grid {
                 let row = (z * self.dims[1] + y) * self.dims[0];
                 let start = self.starts[row + lo[0]] as usize;
                 let end = self.starts[row + hi[0] + 1] as usize;
-                // Cells of one row are contiguous, so the whole x-span is one slice.
-                for k in start..end {
-                    visit(self.entries[k], self.positions[k]);
-                }
+                visit(&self.entries[start..end]);
             }
         }
+    }
+
+    /// Calls `visit` for every entry in the cells overlapping the cube of half-side
+    /// `radius` around `p`, in a fixed order (cell, then fish index).
+    pub fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(&Entry<T>)) {
+        self.rows_near(p, radius, |row| row.iter().for_each(&mut visit));
     }
 
     /// Bytes held by the index.
     #[must_use]
     pub fn bytes(&self) -> usize {
         self.starts.capacity() * 4
-            + self.entries.capacity() * 4
-            + self.positions.capacity() * 12
+            + self.entries.capacity() * std::mem::size_of::<Entry<T>>()
             + self.cell_of.capacity() * 4
+            + self.order.capacity() * 4
     }
 }
 
@@ -156,20 +244,21 @@ mod tests {
             .map(|_| Vec3::new(rand() * 20.0 - 10.0, rand() * 8.0, rand() * 20.0 - 10.0))
             .collect();
         let alive: Vec<bool> = (0..500).map(|i| i % 7 != 0).collect();
-        let mut grid = Grid::default();
+        let mut grid = Grid::<()>::default();
         grid.rebuild(
             Vec3::new(-10.0, 0.0, -10.0),
             Vec3::new(10.0, 8.0, 10.0),
             1.5,
             &positions,
             &alive,
+            |_| (),
         );
         for probe in positions.iter().step_by(37) {
             let r = 2.5;
             let mut found = Vec::new();
-            grid.for_each_near(*probe, r, |i, p| {
-                if p.distance(*probe) <= r {
-                    found.push(i);
+            grid.for_each_near(*probe, r, |e| {
+                if e.pos.distance(*probe) <= r {
+                    found.push(e.index);
                 }
             });
             found.sort_unstable();

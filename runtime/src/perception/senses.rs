@@ -89,6 +89,18 @@ pub struct Neighbour {
 }
 
 impl Senses {
+    /// Forgets everything, for reuse by the next fish; only the first `slots` slots can
+    /// have been filled (the most any species senses).
+    pub fn reset(&mut self, slots: usize) {
+        for s in &mut self.slots[..slots.min(MAX_SLOTS)] {
+            *s = SlotSense::EMPTY;
+        }
+        self.touching = Vec3::ZERO;
+        self.best_prey = u32::MAX;
+        self.best_score = f32::INFINITY;
+        self.target_score = None;
+    }
+
     /// Adds one visible neighbour that fills the slots in `mask`.
     pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32) {
         let inv_d = 1.0 / n.distance;

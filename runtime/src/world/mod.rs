@@ -3,6 +3,7 @@
 
 mod events;
 mod fish;
+mod kinds;
 pub mod plan;
 mod step;
 mod tank;
@@ -20,6 +21,7 @@ use shoal_schema::species::Motivation;
 use shoal_schema::{Scene, Species};
 
 use crate::perception::grid::Grid;
+use kinds::{Kinds, Seen};
 use plan::{MotivationPlan, PlanError, SpeciesPlan, TagTable};
 use step::Update;
 
@@ -72,12 +74,14 @@ pub struct World {
     /// Every fish.
     pub fish: FishStore,
     plans: Vec<SpeciesPlan>,
-    /// `slot_masks[a * n + b]`: the slots of species `a` that a fish of `b` fills.
-    slot_masks: Vec<u8>,
+    /// Per observer species and neighbour kind: slots filled, touch distance.
+    kinds: Kinds,
     respawn: Vec<Respawn>,
-    grid: Grid,
+    grid: Grid<Seen>,
     cell: f32,
     updates: Vec<Update>,
+    /// `(predator, prey)` caught this step, in predator order.
+    eaters: Vec<(u32, u32)>,
     events: Vec<Event>,
     /// Whether to record events (off for benchmarks of huge crowds).
     pub record_events: bool,
@@ -155,12 +159,7 @@ impl World {
             .map(|s| SpeciesPlan::new(s, &mut tags))
             .collect::<Result<Vec<_>, _>>()?;
         let n = plans.len();
-        let mut slot_masks = vec![0; n * n];
-        for (a, pa) in plans.iter().enumerate() {
-            for (b, pb) in plans.iter().enumerate() {
-                slot_masks[a * n + b] = pa.slots_for(a, pb, b);
-            }
-        }
+        let kinds = Kinds::new(&plans);
         let stride = plans
             .iter()
             .map(|p| p.motivations.len())
@@ -200,10 +199,11 @@ impl World {
                 n
             ],
             plans,
-            slot_masks,
+            kinds,
             grid: Grid::default(),
             cell,
             updates: Vec::new(),
+            eaters: Vec::new(),
             events: Vec::new(),
             record_events: true,
             stats,
@@ -370,7 +370,7 @@ impl World {
         let rebuilt = Self::empty(self.tank.clone(), &all, self.seed)?;
         let old_stride = self.fish.stride;
         self.plans = rebuilt.plans;
-        self.slot_masks = rebuilt.slot_masks;
+        self.kinds = rebuilt.kinds;
         self.cell = rebuilt.cell;
         self.stats.state_time[index] = vec![0.0; species.machine.states.len()];
         if rebuilt.fish.stride != old_stride {

@@ -8,6 +8,9 @@ use rayon::prelude::*;
 use shoal_schema::expr::GuardInputs;
 use shoal_schema::species::Behaviour;
 
+use rand_core::SeedableRng;
+
+use super::kinds::{Kinds, Seen};
 use super::plan::{MAX_MOTIVATIONS, MotivationPlan, SpeciesPlan};
 use super::{Event, NO_FISH, World, random_direction};
 use crate::body::locomotion::{Limits, integrate};
@@ -17,7 +20,8 @@ use crate::mind::machine::next_state;
 use crate::mind::motivation;
 use crate::perception::senses::{Neighbour, Senses};
 
-/// One fish's next state, computed in parallel and applied afterwards.
+/// One fish's next state, computed in parallel (in place, into a reused buffer) and
+/// applied afterwards.
 #[derive(Debug, Clone)]
 pub(crate) struct Update {
     pos: Vec3,
@@ -39,8 +43,30 @@ pub(crate) struct Update {
     food: [f32; MAX_MOTIVATIONS],
 }
 
-/// Extra distance beyond touching at which fish start to keep apart.
-const PERSONAL_SPACE: f32 = 0.1;
+impl Default for Update {
+    fn default() -> Self {
+        Self {
+            pos: Vec3::ZERO,
+            vel: Vec3::ZERO,
+            up: Vec3::Y,
+            wander: Vec3::ZERO,
+            state: 0,
+            time_in_state: 0.0,
+            transition: u16::MAX,
+            target: NO_FISH,
+            crowd: 0,
+            seen: 0,
+            phase: 0.0,
+            eat: NO_FISH,
+            rng: Xoshiro128PlusPlus::seed_from_u64(0),
+            motivation: [0.0; MAX_MOTIVATIONS],
+            food: [0.0; MAX_MOTIVATIONS],
+        }
+    }
+}
+
+/// Fish per parallel job: enough to amortise scheduling, few enough to balance.
+const CHUNK: usize = 256;
 
 struct Inputs<'a> {
     motivation: &'a [f32],
@@ -78,63 +104,82 @@ impl World {
         } else {
             0.0
         };
+        let (plans, f) = (&self.plans, &self.fish);
         self.grid.rebuild(
             self.tank.min,
             self.tank.max,
             self.cell,
-            &self.fish.pos,
-            &self.fish.alive,
+            &f.pos,
+            &f.alive,
+            |i| Seen {
+                vel: f.vel[i],
+                kind: Kinds::of(plans, f.species[i], f.state[i]),
+                crowd: f.crowd[i],
+            },
         );
+        // Fish are updated in the grid's cell order, so that consecutive fish scan the
+        // same cells while they are still in cache; each update lands in the same place
+        // as its fish in the grid and is applied in fish order afterwards.
         let mut updates = std::mem::take(&mut self.updates);
+        updates.resize_with(self.grid.entries().len(), Update::default);
         let world = &*self;
-        (0..self.fish.len())
-            .into_par_iter()
-            .with_min_len(512)
-            .map(|i| world.update(i, dt))
-            .collect_into_vec(&mut updates);
+        // First gather each fish's own state into cell order: a plain copy loop whose
+        // scattered reads the processor overlaps, so the thinking pass reads in order.
+        updates
+            .par_iter_mut()
+            .zip(self.grid.entries().par_iter())
+            .with_min_len(CHUNK * 4)
+            .for_each(|(u, e)| world.load(e.index as usize, u));
+        updates
+            .par_iter_mut()
+            .zip(self.grid.entries().par_iter())
+            .with_min_len(CHUNK)
+            .for_each_init(Senses::default, |senses, (u, e)| {
+                world.update(e.index as usize, dt, u, senses);
+            });
         self.apply(&updates, dt);
         self.updates = updates;
         self.time += f64::from(dt);
         self.steps += 1;
     }
 
-    /// Perceives, thinks and acts for fish `i`, reading only the previous step.
+    /// Copies fish `i`'s state into its update, ready to be changed.
+    fn load(&self, i: usize, u: &mut Update) {
+        let f = &self.fish;
+        let stride = f.stride;
+        u.pos = f.pos[i];
+        u.vel = f.vel[i];
+        u.up = f.up[i];
+        u.wander = f.wander[i];
+        u.state = f.state[i];
+        u.time_in_state = f.time_in_state[i];
+        u.transition = u16::MAX;
+        u.target = f.target[i];
+        u.crowd = f.crowd[i];
+        u.seen = f.seen[i];
+        u.phase = f.phase[i];
+        u.eat = NO_FISH;
+        u.rng.clone_from(&f.rng[i]);
+        u.motivation[..stride].copy_from_slice(&f.motivation[i * stride..(i + 1) * stride]);
+        u.food[..stride].copy_from_slice(&f.food[i * stride..(i + 1) * stride]);
+    }
+
+    /// Perceives, thinks and acts for fish `i` (alive, its state loaded into `u`), reading
+    /// only the previous step.
     #[expect(
         clippy::too_many_lines,
         reason = "one sense-think-act pass reads best in order"
     )]
-    fn update(&self, i: usize, dt: f32) -> Update {
+    fn update(&self, i: usize, dt: f32, u: &mut Update, senses: &mut Senses) {
         let f = &self.fish;
-        let stride = f.stride;
-        let mut u = Update {
-            pos: f.pos[i],
-            vel: f.vel[i],
-            up: f.up[i],
-            wander: f.wander[i],
-            state: f.state[i],
-            time_in_state: f.time_in_state[i],
-            transition: u16::MAX,
-            target: f.target[i],
-            crowd: f.crowd[i],
-            seen: f.seen[i],
-            phase: f.phase[i],
-            eat: NO_FISH,
-            rng: f.rng[i].clone(),
-            motivation: [0.0; MAX_MOTIVATIONS],
-            food: [0.0; MAX_MOTIVATIONS],
-        };
-        u.motivation[..stride].copy_from_slice(&f.motivation[i * stride..(i + 1) * stride]);
-        u.food[..stride].copy_from_slice(&f.food[i * stride..(i + 1) * stride]);
-        if !f.alive[i] {
-            return u;
-        }
         let species = usize::from(f.species[i]);
         let plan = &self.plans[species];
         let body = &plan.species.file.body;
         let speed = u.vel.length();
         let heading = u.vel.try_normalize().unwrap_or(Vec3::X);
 
-        let senses = self.perceive(i, species, plan, heading, u.target);
+        self.perceive(i, species, plan, heading, u.target, senses);
+        let senses = &*senses;
 
         // Motivations.
         for (m, mp) in plan.motivations.iter().enumerate() {
@@ -163,7 +208,7 @@ impl World {
         u.time_in_state += dt;
         let inputs = Inputs {
             motivation: &u.motivation,
-            senses: &senses,
+            senses,
             time_in_state: u.time_in_state,
             speed,
         };
@@ -209,8 +254,8 @@ impl World {
         let state = &plan.species.machine.states[usize::from(u.state)];
         for &(b, weight) in &state.behaviours {
             let bp = &plan.behaviours[b];
-            force += weight
-                * self.behaviour_force(&agent, bp.slots, &bp.behaviour, &senses, &mut u, dt, plan);
+            force +=
+                weight * self.behaviour_force(&agent, bp.slots, &bp.behaviour, senses, u, dt, plan);
         }
         let range = plan.species.file.perception.range;
         let avoid = steering::avoid_tank(&agent, &self.tank, body.radius, range, true, true, true)
@@ -241,10 +286,9 @@ impl World {
         u.vel = vel;
         u.up = up;
         u.phase = advance_phase(u.phase, &plan.swim, vel.length(), body.cruise_speed, dt);
-        u
     }
 
-    /// Gathers what fish `i` can see: range, field of view, its sensed tags.
+    /// Gathers what fish `i` can see into `senses`: range, field of view, its sensed tags.
     fn perceive(
         &self,
         i: usize,
@@ -252,54 +296,66 @@ impl World {
         plan: &SpeciesPlan,
         heading: Vec3,
         target: u32,
-    ) -> Senses {
-        let f = &self.fish;
-        let pos = f.pos[i];
+        senses: &mut Senses,
+    ) {
+        let pos = self.fish.pos[i];
         let range = plan.species.file.perception.range;
         let range2 = range * range;
-        let radius = plan.species.file.body.radius;
-        let n_species = self.plans.len();
         let bias = plan.straggler_bias;
-        let mut senses = Senses::default();
-        self.grid.for_each_near(pos, range, |j, pj| {
-            let ju = j as usize;
-            if ju == i {
-                return;
-            }
-            let offset = pj - pos;
-            let d2 = offset.length_squared();
-            if d2 > range2 || d2 < 1e-12 {
-                return;
-            }
-            let d = d2.sqrt();
-            let sj = usize::from(f.species[ju]);
-            let other = &self.plans[sj];
-            let touch = radius + other.species.file.body.radius + PERSONAL_SPACE;
-            if d < touch {
-                // Felt, not seen (the lateral line): no field-of-view test.
-                senses.touching -= offset / d * (1.0 - d / touch);
-            }
-            if offset.dot(heading) < plan.cos_half_fov * d {
-                return;
-            }
-            let mask = self.slot_masks[species * n_species + sj];
-            if mask == 0 {
-                return;
-            }
-            let n = Neighbour {
-                index: j,
-                offset,
-                distance: d,
-                velocity: f.vel[ju],
-                hunting: other.hunting_states[usize::from(f.state[ju])],
-                crowd: f.crowd[ju],
-            };
-            senses.see(&n, mask, pos, plan.spacing);
-            if mask & plan.eats_slots != 0 {
-                senses.consider_prey(&n, bias, target);
+        let (cos_fov, spacing, eats) = (plan.cos_half_fov, plan.spacing, plan.eats_slots);
+        let masks = self.kinds.masks(species);
+        let touches = self.kinds.touch(species);
+        senses.reset(self.kinds.max_slots());
+        #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
+        let me = i as u32;
+        self.grid.rows_near(pos, range, |row| {
+            // Range test without branches, 32 entries at a time; then only the few in
+            // range take the branchy path, in the same order.
+            for block in row.chunks(32) {
+                let mut near = 0_u32;
+                for (k, e) in block.iter().enumerate() {
+                    let d2 = (e.pos - pos).length_squared();
+                    near |= u32::from(d2 <= range2 && d2 >= 1e-12) << k;
+                }
+                while near != 0 {
+                    let e = &block[near.trailing_zeros() as usize];
+                    near &= near - 1;
+                    if e.index == me {
+                        continue;
+                    }
+                    let offset = e.pos - pos;
+                    let d2 = offset.length_squared();
+                    let kind = usize::from(e.data.kind);
+                    let mask = masks[kind];
+                    let touch = touches[kind];
+                    // Neither sensed nor near enough to feel: no square root needed. The
+                    // margin keeps the exact `d < touch` test below for anything close.
+                    if mask == 0 && d2 > touch * touch * 1.001 {
+                        continue;
+                    }
+                    let d = d2.sqrt();
+                    if d < touch {
+                        // Felt, not seen (the lateral line): no field-of-view test.
+                        senses.touching -= offset / d * (1.0 - d / touch);
+                    }
+                    if mask == 0 || offset.dot(heading) < cos_fov * d {
+                        continue;
+                    }
+                    let n = Neighbour {
+                        index: e.index,
+                        offset,
+                        distance: d,
+                        velocity: e.data.vel,
+                        hunting: Kinds::hunting(e.data.kind),
+                        crowd: e.data.crowd,
+                    };
+                    senses.see(&n, mask, pos, spacing);
+                    if mask & eats != 0 {
+                        senses.consider_prey(&n, bias, target);
+                    }
+                }
             }
         });
-        senses
     }
 
     #[expect(
@@ -389,62 +445,30 @@ impl World {
 
     /// Writes the updates back, logs events, resolves eating in fish order and respawns.
     fn apply(&mut self, updates: &[Update], dt: f32) {
-        let stride = self.fish.stride;
-        for (i, u) in updates.iter().enumerate() {
-            let f = &mut self.fish;
-            if !f.alive[i] {
-                continue;
-            }
-            let species = usize::from(f.species[i]);
-            if self.record_events {
-                if u.transition != u16::MAX {
-                    #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
-                    self.events.push(Event::StateChanged {
-                        fish: i as u32,
-                        from: f.state[i],
-                        to: u.state,
-                        transition: u.transition,
-                    });
-                }
-                let new = u.seen & !f.seen[i];
-                let kin = self.plans[species].kin_slot.map_or(0, |k| 1u8 << k);
-                for slot in 0..8_u8 {
-                    if new & !kin & (1 << slot) != 0 {
-                        #[expect(
-                            clippy::cast_possible_truncation,
-                            reason = "fish indices fit in u32"
-                        )]
-                        self.events.push(Event::Sighted {
-                            fish: i as u32,
-                            slot,
-                        });
-                    }
-                }
+        if self.record_events {
+            self.log_events(updates);
+        }
+        // Totals and catches in cell order (the totals do not depend on the order).
+        self.eaters.clear();
+        for (u, e) in updates.iter().zip(self.grid.entries()) {
+            let species = usize::from(e.data.kind / 2);
+            if u.eat != NO_FISH {
+                self.eaters.push((e.index, u.eat));
             }
             if u.transition != u16::MAX {
                 self.stats.transitions[species] += 1;
             }
             self.stats.state_time[species][usize::from(u.state)] += f64::from(dt);
-            f.pos[i] = u.pos;
-            f.vel[i] = u.vel;
-            f.up[i] = u.up;
-            f.wander[i] = u.wander;
-            f.state[i] = u.state;
-            f.time_in_state[i] = u.time_in_state;
-            f.target[i] = u.target;
-            f.crowd[i] = u.crowd;
-            f.seen[i] = u.seen;
-            f.phase[i] = u.phase;
-            f.rng[i] = u.rng.clone();
-            f.motivation[i * stride..(i + 1) * stride].copy_from_slice(&u.motivation[..stride]);
-            f.food[i * stride..(i + 1) * stride].copy_from_slice(&u.food[..stride]);
         }
+        self.eaters.sort_unstable();
+        self.write_back(updates);
         // Eating: in fish order, first come first served, so the result is deterministic.
-        for (i, u) in updates.iter().enumerate() {
-            if u.eat == NO_FISH || !self.fish.alive[i] || !self.fish.alive[u.eat as usize] {
+        for k in 0..self.eaters.len() {
+            let (i, prey) = self.eaters[k];
+            let (i, prey) = (i as usize, prey as usize);
+            if !self.fish.alive[i] || !self.fish.alive[prey] {
                 continue;
             }
-            let prey = u.eat as usize;
             self.eat(i, prey);
         }
         // Births.
@@ -461,6 +485,105 @@ impl World {
                 self.respawn_at(i);
             }
         }
+    }
+
+    /// Logs state changes and new sightings, in fish order, before the write-back.
+    fn log_events(&mut self, updates: &[Update]) {
+        let f = &self.fish;
+        for i in 0..f.len() {
+            if !f.alive[i] {
+                continue;
+            }
+            let Some(slot) = self.grid.slot(i) else {
+                continue;
+            };
+            let u = &updates[slot];
+            #[expect(clippy::cast_possible_truncation, reason = "fish indices fit in u32")]
+            let fish = i as u32;
+            if u.transition != u16::MAX {
+                self.events.push(Event::StateChanged {
+                    fish,
+                    from: f.state[i],
+                    to: u.state,
+                    transition: u.transition,
+                });
+            }
+            let species = usize::from(f.species[i]);
+            let new = u.seen & !f.seen[i];
+            let kin = self.plans[species].kin_slot.map_or(0, |k| 1u8 << k);
+            for slot in 0..8_u8 {
+                if new & !kin & (1 << slot) != 0 {
+                    self.events.push(Event::Sighted { fish, slot });
+                }
+            }
+        }
+    }
+
+    /// Copies every living fish's update into the store, in parallel (each fish's own
+    /// slots only).
+    fn write_back(&mut self, updates: &[Update]) {
+        let grid = &self.grid;
+        let super::FishStore {
+            alive,
+            pos,
+            vel,
+            up,
+            wander,
+            state,
+            time_in_state,
+            target,
+            crowd,
+            seen,
+            phase,
+            rng,
+            motivation,
+            food,
+            stride,
+            ..
+        } = &mut self.fish;
+        let (alive, stride) = (&*alive, *stride);
+        (
+            pos.par_iter_mut(),
+            vel.par_iter_mut(),
+            up.par_iter_mut(),
+            wander.par_iter_mut(),
+            state.par_iter_mut(),
+            time_in_state.par_iter_mut(),
+            target.par_iter_mut(),
+            crowd.par_iter_mut(),
+            seen.par_iter_mut(),
+            phase.par_iter_mut(),
+            rng.par_iter_mut(),
+            motivation
+                .par_chunks_mut(stride)
+                .zip(food.par_chunks_mut(stride)),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(CHUNK * 4)
+            .for_each(|(i, fish)| {
+                if !alive[i] {
+                    return;
+                }
+                let Some(slot) = grid.slot(i) else {
+                    return;
+                };
+                let u = &updates[slot];
+                let (pos, vel, up, wander, state, time, target, crowd, seen, phase, rng, mf) = fish;
+                *pos = u.pos;
+                *vel = u.vel;
+                *up = u.up;
+                *wander = u.wander;
+                *state = u.state;
+                *time = u.time_in_state;
+                *target = u.target;
+                *crowd = u.crowd;
+                *seen = u.seen;
+                *phase = u.phase;
+                rng.clone_from(&u.rng);
+                mf.0.copy_from_slice(&u.motivation[..stride]);
+                mf.1.copy_from_slice(&u.food[..stride]);
+            });
     }
 
     fn eat(&mut self, predator: usize, prey: usize) {

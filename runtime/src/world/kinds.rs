@@ -1,0 +1,92 @@
+//! What one fish makes of another, resolved once per world: per observing species and
+//! neighbour *kind* (its species, and whether it is in a hunting state), the slots it
+//! fills and the distance at which the two touch. The neighbour scan then reads two small
+//! flat tables instead of following the species plans.
+
+use glam::Vec3;
+
+use super::plan::SpeciesPlan;
+
+/// Extra distance beyond touching at which fish start to keep apart.
+pub const PERSONAL_SPACE: f32 = 0.1;
+
+/// What a neighbour scan needs of each fish, stored in the grid beside its position.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Seen {
+    /// Velocity last step.
+    pub vel: Vec3,
+    /// `species · 2 + hunting`: see [`Kinds`].
+    pub kind: u16,
+    /// Visible kin last step.
+    pub crowd: u16,
+}
+
+/// Flat per-(observer species, neighbour kind) tables.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Kinds {
+    /// Number of kinds: two per species.
+    count: usize,
+    /// `masks[a * count + k]`: the slots of species `a` that a fish of kind `k` fills.
+    masks: Vec<u8>,
+    /// `touch[a * count + k]`: the distance under which they feel each other.
+    touch: Vec<f32>,
+    /// Most sensed slots of any species.
+    max_slots: usize,
+}
+
+impl Kinds {
+    /// Resolves the tables for a scene's species.
+    #[must_use]
+    pub fn new(plans: &[SpeciesPlan]) -> Self {
+        let count = plans.len() * 2;
+        let mut masks = vec![0; plans.len() * count];
+        let mut touch = vec![0.0; plans.len() * count];
+        for (a, pa) in plans.iter().enumerate() {
+            for k in 0..count {
+                let b = k / 2;
+                let pb = &plans[b];
+                masks[a * count + k] = pa.slots_for(a, pb, b);
+                touch[a * count + k] =
+                    pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
+            }
+        }
+        let max_slots = plans.iter().map(|p| p.slot_bits.len()).max().unwrap_or(0);
+        Self {
+            count,
+            masks,
+            touch,
+            max_slots,
+        }
+    }
+
+    /// The kind of a fish of `species` in `state`.
+    #[must_use]
+    pub fn of(plans: &[SpeciesPlan], species: u16, state: u16) -> u16 {
+        let hunting = plans[usize::from(species)].hunting_states[usize::from(state)];
+        species * 2 + u16::from(hunting)
+    }
+
+    /// Whether a kind is hunting.
+    #[must_use]
+    pub fn hunting(kind: u16) -> bool {
+        kind & 1 == 1
+    }
+
+    /// The row of slot masks of observer species `a`, indexed by kind.
+    #[must_use]
+    pub fn masks(&self, a: usize) -> &[u8] {
+        &self.masks[a * self.count..(a + 1) * self.count]
+    }
+
+    /// The row of touch distances of observer species `a`, indexed by kind.
+    #[must_use]
+    pub fn touch(&self, a: usize) -> &[f32] {
+        &self.touch[a * self.count..(a + 1) * self.count]
+    }
+
+    /// Most sensed slots of any species.
+    #[must_use]
+    pub fn max_slots(&self) -> usize {
+        self.max_slots
+    }
+}
