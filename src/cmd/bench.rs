@@ -1,5 +1,11 @@
 //! `shoal bench`: throughput of the data-driven runtime at growing crowd sizes and fixed
-//! density, its scaling, memory per fish, and the paper's O(n²) lookup as the floor.
+//! density, its scaling and memory per fish; its interpretation overhead against the same
+//! tetra and shark written by hand; and, on a flocking workload, a peer crate and the
+//! paper's O(n²) lookup. Everything is measured side by side in one run and reported as
+//! ratios, so a noisy machine moves both sides of each ratio alike.
+
+mod handwritten;
+mod peer;
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -14,11 +20,17 @@ pub struct Args {
     /// Scene whose species mix and density are scaled (default: the default scene).
     scene: Option<std::path::PathBuf>,
     /// Crowd sizes to measure.
-    #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000])]
+    #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
     sizes: Vec<usize>,
-    /// Measured steps per size (after 20 warm-up steps).
+    /// Measured steps per size (after warm-up steps; a quarter of them above 100,000 fish).
     #[arg(long, default_value_t = 60)]
     steps: u32,
+    /// Crowd sizes for the data-driven against hand-written comparison.
+    #[arg(long, value_delimiter = ',', default_values_t = [10_000_usize, 100_000])]
+    overhead_sizes: Vec<usize>,
+    /// Crowd size for the comparison with the peer crate (it is O(n²)).
+    #[arg(long, default_value_t = 1_000)]
+    peer_size: usize,
     /// Print a digest of the run instead (for checking that an optimisation changes nothing).
     #[arg(long)]
     digest: bool,
@@ -93,6 +105,185 @@ fn quadratic_lookup(world: &World, range: f32) -> usize {
         .sum()
 }
 
+/// Steps measured and warm-up steps for a crowd of `n`.
+fn steps_for(n: usize, steps: u32) -> (u32, u32) {
+    if n > 100_000 {
+        ((steps / 4).max(5), 5)
+    } else {
+        (steps, 20)
+    }
+}
+
+/// Seconds per step of `world` over `steps` steps after `warm` warm-up steps.
+fn time_world(world: &mut World, dt: f32, steps: u32, warm: u32) -> f64 {
+    world.record_events = false;
+    for _ in 0..warm {
+        world.step(dt);
+    }
+    let start = Instant::now();
+    for _ in 0..steps {
+        world.step(dt);
+    }
+    start.elapsed().as_secs_f64() / f64::from(steps.max(1))
+}
+
+/// Fish-steps per second of `fish` fish at `secs` seconds per step.
+fn rate(fish: usize, secs: f64) -> f64 {
+    #[expect(clippy::cast_precision_loss, reason = "reporting")]
+    let n = fish as f64;
+    n / secs
+}
+
+/// Throughput, scaling and memory of the default mix.
+fn throughput(scene: &Scene, args: &Args) -> Result<()> {
+    println!("\n== Throughput: the scene's mix, full state machines, perception, avoidance ==");
+    println!(
+        "{:>10} {:>14} {:>10} {:>14} {:>11} {:>10} {:>7}",
+        "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish", "MiB", "steps"
+    );
+    let mut per_fish = Vec::new();
+    for &n in &args.sizes {
+        let s = scaled(scene, n);
+        let mut world = World::from_scene(&s).context("could not build the world")?;
+        let (steps, warm) = steps_for(n, args.steps);
+        let secs = time_world(&mut world, s.file.dt, steps, warm);
+        let fish = world.fish_count();
+        let r = rate(fish, secs);
+        per_fish.push((fish, 1e9 / r));
+        #[expect(clippy::cast_precision_loss, reason = "reporting")]
+        let mib = world.bytes() as f64 / f64::from(1u32 << 20);
+        println!(
+            "{fish:>10} {r:>14.0} {:>10.1} {:>14.1} {:>11} {mib:>10.1} {steps:>7}",
+            1.0 / secs,
+            1e9 / r,
+            world.bytes() / fish.max(1),
+        );
+        if fish <= 20_000 {
+            let range = world
+                .species()
+                .map(|sp| sp.file.perception.range)
+                .fold(0.0, f32::max);
+            let start = Instant::now();
+            let pairs = quadratic_lookup(&world, range);
+            let quad = start.elapsed().as_secs_f64();
+            println!(
+                "{:>10} the paper's O(n²) lookup alone: {:.2} ms per step ({pairs} pairs) = {:.1}× a whole Shoal step ({:.2} ms)",
+                "",
+                quad * 1e3,
+                quad / secs,
+                secs * 1e3
+            );
+        }
+    }
+    let (Some(first), Some(last)) = (per_fish.first(), per_fish.last()) else {
+        return Ok(());
+    };
+    let worst = per_fish.iter().map(|p| p.1).fold(0.0, f64::max);
+    let best = per_fish.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    println!(
+        "scaling: cost per fish-step at {} fish is {:.2}× that at {} fish; worst/best over all sizes {:.2}× (target: within 1.5×)",
+        last.0,
+        last.1 / first.1,
+        first.0,
+        worst / best
+    );
+    Ok(())
+}
+
+/// The data-driven runtime against the hand-written tetra and shark, side by side.
+fn overhead(scene: &Scene, args: &Args) -> Result<()> {
+    println!(
+        "\n== Interpretation overhead: tetras and sharks, data-driven against hand-written =="
+    );
+    let names: Vec<&str> = scene
+        .species
+        .iter()
+        .map(shoal_schema::Species::name)
+        .collect();
+    if names.len() < 2 || names[0] != "neon_tetra" || names[1] != "bull_shark" {
+        println!(
+            "skipped: the hand-written baseline is the default scene's neon_tetra and bull_shark"
+        );
+        return Ok(());
+    }
+    println!(
+        "{:>10} {:>22} {:>22} {:>28}",
+        "fish", "data-driven steps/s", "hand-written steps/s", "ratio (target: ≤ 1.15×)"
+    );
+    for &n in &args.overhead_sizes {
+        let mut s = scaled(scene, n);
+        s.file.population.truncate(2);
+        s.species.truncate(2);
+        let mut world = World::from_scene(&s).context("could not build the world")?;
+        let mut hand = handwritten::HandWorld::new(&s);
+        let (steps, warm) = steps_for(n, args.steps);
+        // Interleave the two so that a busy machine slows both alike.
+        let (mut data, mut by_hand) = (0.0, 0.0);
+        for _ in 0..warm {
+            hand.step(s.file.dt);
+        }
+        for _ in 0..3 {
+            data += time_world(&mut world, s.file.dt, steps / 3 + 1, warm / 3);
+            let start = Instant::now();
+            for _ in 0..=steps / 3 {
+                hand.step(s.file.dt);
+            }
+            by_hand += start.elapsed().as_secs_f64() / f64::from(steps / 3 + 1);
+        }
+        println!(
+            "{:>10} {:>22.1} {:>22.1} {:>27.2}×",
+            world.fish_count(),
+            3.0 / data,
+            3.0 / by_hand,
+            data / by_hand
+        );
+        debug_assert_eq!(world.fish_count(), hand.len());
+    }
+    Ok(())
+}
+
+/// Shoal's schooling tetras against the peer crate and the O(n²) floor.
+fn against_peer(scene: &Scene, args: &Args) -> Result<()> {
+    println!(
+        "\n== Against a peer: schooling tetras only, {} fish, same box and density ==",
+        args.peer_size
+    );
+    let mut s = scaled(scene, args.peer_size);
+    s.file.population.truncate(1);
+    s.species.truncate(1);
+    let mut world = World::from_scene(&s).context("could not build the world")?;
+    let shoal = time_world(&mut world, s.file.dt, args.steps, 20);
+    let tetra = &s.species[0].file;
+    let spacing = tetra
+        .behaviours
+        .values()
+        .find_map(|b| match b {
+            shoal_schema::species::Behaviour::School(sc) => Some(sc.spacing),
+            _ => None,
+        })
+        .unwrap_or(0.6);
+    let range = tetra.perception.range;
+    let peer = peer::seconds_per_step(&world, spacing, range, s.file.dt, 10);
+    let start = Instant::now();
+    let pairs = quadratic_lookup(&world, range);
+    let quad = start.elapsed().as_secs_f64();
+    println!(
+        "  Shoal (data-driven tetra: grid, fov, fear, states, avoidance) {:>9.3} ms/step",
+        shoal * 1e3
+    );
+    println!(
+        "  boids 0.1.0 crate (rayon; flock-wide scans, 3 passes)     {:>9.3} ms/step = {:.1}× Shoal's time",
+        peer * 1e3,
+        peer / shoal
+    );
+    println!(
+        "  the paper's O(n²) neighbour lookup alone ({pairs} pairs)     {:>9.3} ms/step = {:.1}× Shoal's time",
+        quad * 1e3,
+        quad / shoal
+    );
+    Ok(())
+}
+
 /// Runs the command.
 ///
 /// # Errors
@@ -120,61 +311,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if cfg!(debug_assertions) {
         println!("warning: a debug build; run `cargo run --release -- bench` for real figures");
     }
-    println!(
-        "{:>10} {:>16} {:>12} {:>14} {:>12}",
-        "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish"
-    );
-    let mut per_fish = Vec::new();
-    for &n in &args.sizes {
-        let s = scaled(&scene, n);
-        let mut world = World::from_scene(&s).context("could not build the world")?;
-        world.record_events = false;
-        for _ in 0..20 {
-            world.step(s.file.dt);
-        }
-        let start = Instant::now();
-        for _ in 0..args.steps {
-            world.step(s.file.dt);
-        }
-        let secs = start.elapsed().as_secs_f64();
-        #[expect(clippy::cast_precision_loss, reason = "reporting")]
-        let fish = world.fish_count() as f64;
-        let rate = fish * f64::from(args.steps) / secs;
-        let ns = 1e9 / rate;
-        per_fish.push((world.fish_count(), ns));
-        println!(
-            "{:>10} {:>16.0} {:>12.1} {:>14.1} {:>12}",
-            world.fish_count(),
-            rate,
-            f64::from(args.steps) / secs,
-            ns,
-            world.bytes() / world.fish_count().max(1)
-        );
-        if world.fish_count() <= 20_000 {
-            let range = world
-                .species()
-                .map(|sp| sp.file.perception.range)
-                .fold(0.0, f32::max);
-            let start = Instant::now();
-            let pairs = quadratic_lookup(&world, range);
-            let quad = start.elapsed().as_secs_f64();
-            let step = secs / f64::from(args.steps);
-            println!(
-                "{:>10} O(n²) lookup alone: {:.2} ms per step ({pairs} pairs) = {:.1}× a whole Shoal step ({:.2} ms)",
-                "",
-                quad * 1e3,
-                quad / step,
-                step * 1e3
-            );
-        }
-    }
-    if let (Some(first), Some(last)) = (per_fish.first(), per_fish.last()) {
-        println!(
-            "scaling: cost per fish-step at {} fish is {:.2}× that at {} fish (flat is 1.0)",
-            last.0,
-            last.1 / first.1,
-            first.0
-        );
-    }
+    throughput(&scene, args)?;
+    overhead(&scene, args)?;
+    against_peer(&scene, args)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -18,6 +18,7 @@ use crate::body::steering::{self, Agent};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::next_state;
 use crate::mind::motivation;
+use crate::perception::grid::Entry;
 use crate::perception::senses::{Neighbour, Senses};
 
 /// One fish's next state, computed in parallel (in place, into a reused buffer) and
@@ -62,6 +63,15 @@ impl Default for Update {
             motivation: [0.0; MAX_MOTIVATIONS],
             food: [0.0; MAX_MOTIVATIONS],
         }
+    }
+}
+
+/// Copies a few motivations element by element: a `memcpy` call costs more than the
+/// copy for so few.
+#[inline]
+fn copy_small(dst: &mut [f32], src: &[f32]) {
+    for (d, s) in dst.iter_mut().zip(src).take(MAX_MOTIVATIONS) {
+        *d = *s;
     }
 }
 
@@ -129,7 +139,7 @@ impl World {
             .par_iter_mut()
             .zip(self.grid.entries().par_iter())
             .with_min_len(CHUNK * 4)
-            .for_each(|(u, e)| world.load(e.index as usize, u));
+            .for_each(|(u, e)| world.load(e, u));
         updates
             .par_iter_mut()
             .zip(self.grid.entries().par_iter())
@@ -144,24 +154,29 @@ impl World {
     }
 
     /// Copies fish `i`'s state into its update, ready to be changed.
-    fn load(&self, i: usize, u: &mut Update) {
+    fn load(&self, e: &Entry<Seen>, u: &mut Update) {
         let f = &self.fish;
         let stride = f.stride;
-        u.pos = f.pos[i];
-        u.vel = f.vel[i];
+        let i = e.index as usize;
+        // Position, velocity and crowd come with the grid entry, in order.
+        u.pos = e.pos;
+        u.vel = e.data.vel;
+        u.crowd = e.data.crowd;
         u.up = f.up[i];
         u.wander = f.wander[i];
         u.state = f.state[i];
         u.time_in_state = f.time_in_state[i];
         u.transition = u16::MAX;
         u.target = f.target[i];
-        u.crowd = f.crowd[i];
         u.seen = f.seen[i];
         u.phase = f.phase[i];
         u.eat = NO_FISH;
         u.rng.clone_from(&f.rng[i]);
-        u.motivation[..stride].copy_from_slice(&f.motivation[i * stride..(i + 1) * stride]);
-        u.food[..stride].copy_from_slice(&f.food[i * stride..(i + 1) * stride]);
+        copy_small(
+            &mut u.motivation,
+            &f.motivation[i * stride..(i + 1) * stride],
+        );
+        copy_small(&mut u.food, &f.food[i * stride..(i + 1) * stride]);
     }
 
     /// Perceives, thinks and acts for fish `i` (alive, its state loaded into `u`), reading
@@ -581,8 +596,8 @@ impl World {
                 *seen = u.seen;
                 *phase = u.phase;
                 rng.clone_from(&u.rng);
-                mf.0.copy_from_slice(&u.motivation[..stride]);
-                mf.1.copy_from_slice(&u.food[..stride]);
+                copy_small(mf.0, &u.motivation[..stride]);
+                copy_small(mf.1, &u.food[..stride]);
             });
     }
 

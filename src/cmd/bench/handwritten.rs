@@ -1,0 +1,451 @@
+//! The interpretation-overhead baseline: the neon tetra and the bull shark written by hand
+//! in Rust — their states, guards and behaviour blends hard-coded as `match`es and
+//! constants — on the runtime's own building blocks (grid, steering primitives, point-mass
+//! integrator, tank), processed the same way (cell order, in parallel, from the previous
+//! step). What it leaves out is exactly what the data-driven runtime adds: compiled guard
+//! programs, behaviour lists, tag slots and per-species plans.
+
+use glam::Vec3;
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro128PlusPlus;
+use rayon::prelude::*;
+use shoal_runtime::Tank;
+use shoal_runtime::body::locomotion::{Limits, integrate};
+use shoal_runtime::body::steering::{self, Agent};
+use shoal_runtime::body::swim::advance_phase;
+use shoal_runtime::perception::grid::Grid;
+use shoal_schema::{Scene, Species, SwimParams};
+
+const NONE: u32 = u32::MAX;
+const PERSONAL_SPACE: f32 = 0.1;
+
+/// Tetra states and shark states share the numbers 0..3.
+const WANDER: u8 = 0;
+const SCHOOL: u8 = 1;
+const FLEE: u8 = 2;
+const HUNT: u8 = 1;
+
+/// One species' numbers, copied from its file once.
+#[derive(Debug, Clone)]
+struct Kind {
+    limits: Limits,
+    cruise: f32,
+    radius: f32,
+    range: f32,
+    cos_fov: f32,
+    swim: SwimParams,
+    food_value: f32,
+}
+
+impl Kind {
+    fn new(s: &Species) -> Self {
+        let b = &s.file.body;
+        let fov = s.file.perception.fov.clamp(0.0, 360.0);
+        Self {
+            limits: Limits {
+                mass: b.mass,
+                max_force: b.max_force,
+                max_speed: b.max_speed,
+                min_speed: b.min_speed,
+                banking: b.banking,
+            },
+            cruise: b.cruise_speed,
+            radius: b.radius,
+            range: s.file.perception.range,
+            cos_fov: if fov >= 360.0 {
+                -1.0
+            } else {
+                (fov.to_radians() / 2.0).cos()
+            },
+            swim: s.swim,
+            food_value: b.food_value,
+        }
+    }
+}
+
+/// A fish, all of it in one place.
+#[derive(Debug, Clone)]
+struct Fish {
+    vel: Vec3,
+    up: Vec3,
+    wander: Vec3,
+    shark: bool,
+    alive: bool,
+    state: u8,
+    crowd: u16,
+    time_in_state: f32,
+    /// Fear for a tetra, food for a shark.
+    drive: f32,
+    target: u32,
+    phase: f32,
+    respawn_in: f32,
+    eat: u32,
+    rng: Xoshiro128PlusPlus,
+}
+
+/// What a neighbour scan needs, stored in the grid.
+#[derive(Debug, Clone, Copy, Default)]
+struct Seen {
+    vel: Vec3,
+    shark: bool,
+    hunting: bool,
+    crowd: u16,
+}
+
+/// The hand-written world.
+pub struct HandWorld {
+    tank: Tank,
+    tetra: Kind,
+    shark: Kind,
+    cell: f32,
+    pos: Vec<Vec3>,
+    fish: Vec<Fish>,
+    next: Vec<(Vec3, Fish)>,
+    grid: Grid<Seen>,
+    eats: Vec<(u32, u32)>,
+}
+
+fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
+    #[expect(clippy::cast_precision_loss, reason = "24 bits of mantissa")]
+    let v = (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+    v
+}
+
+fn direction(rng: &mut Xoshiro128PlusPlus) -> Vec3 {
+    let v = Vec3::new(unit(rng), unit(rng), unit(rng)) * 2.0 - Vec3::ONE;
+    v.try_normalize().unwrap_or(Vec3::X)
+}
+
+impl HandWorld {
+    /// The tetras and sharks of `scene` (population 0 and 1), spawned at random.
+    #[must_use]
+    pub fn new(scene: &Scene) -> Self {
+        let tank = Tank::from_scene(&scene.file);
+        let (tetra, shark) = (Kind::new(&scene.species[0]), Kind::new(&scene.species[1]));
+        let mut w = Self {
+            cell: tetra.range.min(shark.range),
+            tank,
+            tetra,
+            shark,
+            pos: Vec::new(),
+            fish: Vec::new(),
+            next: Vec::new(),
+            grid: Grid::default(),
+            eats: Vec::new(),
+        };
+        for (s, p) in scene.file.population.iter().take(2).enumerate() {
+            for _ in 0..p.count {
+                let mut rng = Xoshiro128PlusPlus::seed_from_u64(w.fish.len() as u64 * 7919 + 1);
+                let k = if s == 1 { &w.shark } else { &w.tetra };
+                let pos = w.spot(&mut rng, k.radius);
+                let vel = direction(&mut rng) * k.cruise;
+                w.pos.push(pos);
+                w.fish.push(Fish {
+                    vel,
+                    up: Vec3::Y,
+                    wander: vel.normalize_or(Vec3::X),
+                    shark: s == 1,
+                    alive: true,
+                    state: WANDER,
+                    crowd: 0,
+                    time_in_state: 0.0,
+                    drive: if s == 1 { 0.5 } else { 0.0 },
+                    target: NONE,
+                    phase: 0.0,
+                    respawn_in: 0.0,
+                    eat: NONE,
+                    rng,
+                });
+            }
+        }
+        w
+    }
+
+    fn spot(&self, rng: &mut Xoshiro128PlusPlus, radius: f32) -> Vec3 {
+        let u = Vec3::new(unit(rng), unit(rng), unit(rng));
+        self.tank
+            .constrain(
+                self.tank.min + (self.tank.max - self.tank.min) * u,
+                radius * 2.0,
+            )
+            .0
+    }
+
+    /// Number of fish.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.fish.len()
+    }
+
+    /// One step of `dt` seconds.
+    pub fn step(&mut self, dt: f32) {
+        let (fish, alive): (&[Fish], Vec<bool>) =
+            (&self.fish, self.fish.iter().map(|f| f.alive).collect());
+        self.grid.rebuild(
+            self.tank.min,
+            self.tank.max,
+            self.cell,
+            &self.pos,
+            &alive,
+            |i| {
+                let f = &fish[i];
+                Seen {
+                    vel: f.vel,
+                    shark: f.shark,
+                    hunting: f.shark && f.state == HUNT,
+                    crowd: f.crowd,
+                }
+            },
+        );
+        let mut next = std::mem::take(&mut self.next);
+        next.clear();
+        let me = &*self;
+        self.grid
+            .entries()
+            .par_iter()
+            .with_min_len(256)
+            .map(|e| me.think(e.index as usize, dt))
+            .collect_into_vec(&mut next);
+        self.eats.clear();
+        for (e, (_, f)) in self.grid.entries().iter().zip(&next) {
+            if f.eat != NONE {
+                self.eats.push((e.index, f.eat));
+            }
+        }
+        self.eats.sort_unstable();
+        let grid = &self.grid;
+        self.pos
+            .par_iter_mut()
+            .zip(self.fish.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (p, f))| {
+                if let Some(slot) = grid.slot(i) {
+                    (*p, *f) = next[slot].clone();
+                }
+            });
+        self.next = next;
+        for k in 0..self.eats.len() {
+            let (a, b) = (self.eats[k].0 as usize, self.eats[k].1 as usize);
+            if self.fish[a].alive && self.fish[b].alive {
+                let value = if self.fish[b].shark {
+                    self.shark.food_value
+                } else {
+                    self.tetra.food_value
+                };
+                self.fish[b].alive = false;
+                self.fish[b].respawn_in = 8.0;
+                self.fish[a].drive = (self.fish[a].drive + value).min(1.0);
+                self.fish[a].target = NONE;
+            }
+        }
+        for i in 0..self.fish.len() {
+            if !self.fish[i].alive && !self.fish[i].shark {
+                self.fish[i].respawn_in -= dt;
+                if self.fish[i].respawn_in <= 0.0 {
+                    let mut rng = self.fish[i].rng.clone();
+                    self.pos[i] = self.spot(&mut rng, self.tetra.radius);
+                    let f = &mut self.fish[i];
+                    f.vel = direction(&mut rng) * self.tetra.cruise;
+                    (f.rng, f.alive, f.state, f.time_in_state) = (rng, true, WANDER, 0.0);
+                    (f.drive, f.target, f.up) = (0.0, NONE, Vec3::Y);
+                }
+            }
+        }
+    }
+
+    /// Fish `i`'s next position and state, from the previous step only.
+    fn think(&self, i: usize, dt: f32) -> (Vec3, Fish) {
+        let mut f = self.fish[i].clone();
+        let pos = self.pos[i];
+        f.eat = NONE;
+        let k = if f.shark { &self.shark } else { &self.tetra };
+        let heading = f.vel.try_normalize().unwrap_or(Vec3::X);
+        let agent = Agent {
+            pos,
+            vel: f.vel,
+            heading,
+            max_speed: k.limits.max_speed,
+            cruise_speed: k.cruise,
+            max_force: k.limits.max_force,
+        };
+        f.time_in_state += dt;
+        let mut force = Vec3::ZERO;
+        let mut touching = Vec3::ZERO;
+        if f.shark {
+            force += self.shark_mind(i, &mut f, &agent, &mut touching, dt);
+        } else {
+            force += self.tetra_mind(i, &mut f, &agent, &mut touching, dt);
+        }
+        let avoid = steering::avoid_tank(&agent, &self.tank, k.radius, k.range, true, true, true)
+            + steering::avoid_fish(&agent, touching);
+        force += 3.0 * avoid;
+        let (mut vel, up) = integrate(f.vel, f.up, force, &k.limits, dt);
+        let (pos, normal) = self.tank.constrain(pos + vel * dt, k.radius);
+        if let Some(n) = normal {
+            let into = vel.dot(n);
+            if into < 0.0 {
+                vel -= n * into;
+            }
+            if vel.length() < k.limits.min_speed {
+                vel = (vel + n * k.limits.min_speed).normalize_or(n) * k.limits.min_speed;
+            }
+        }
+        (f.vel, f.up) = (vel, up);
+        f.phase = advance_phase(f.phase, &k.swim, vel.length(), k.cruise, dt);
+        (pos, f)
+    }
+
+    fn set_state(f: &mut Fish, state: u8) {
+        f.state = state;
+        f.time_in_state = 0.0;
+    }
+
+    /// Fear, wander ⇄ school, any → flee; cruise, school, escape + huddle.
+    fn tetra_mind(
+        &self,
+        i: usize,
+        me: &mut Fish,
+        agent: &Agent,
+        touching: &mut Vec3,
+        dt: f32,
+    ) -> Vec3 {
+        let (kind, pos) = (&self.tetra, agent.pos);
+        let (mut mates, mut sum_pos, mut sum_vel, mut crowding) =
+            (0_u32, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        let (mut calm, mut hunting, mut away) = (0.0_f32, 0.0_f32, Vec3::ZERO);
+        let range2 = kind.range * kind.range;
+        self.grid.for_each_near(pos, kind.range, |e| {
+            let offset = e.pos - pos;
+            let d2 = offset.length_squared();
+            if e.index as usize == i || d2 > range2 || d2 < 1e-12 {
+                return;
+            }
+            let d = d2.sqrt();
+            let other = if e.data.shark {
+                self.shark.radius
+            } else {
+                kind.radius
+            };
+            let touch = kind.radius + other + PERSONAL_SPACE;
+            if d < touch {
+                *touching -= offset / d * (1.0 - d / touch);
+            }
+            if offset.dot(agent.heading) < kind.cos_fov * d {
+                return;
+            }
+            let push = -offset / d2;
+            if e.data.shark {
+                away += push;
+                if e.data.hunting {
+                    hunting += 1.0 / d;
+                } else {
+                    calm += 1.0 / d;
+                }
+            } else {
+                mates += 1;
+                sum_pos += e.pos;
+                sum_vel += e.data.vel;
+                if d < 0.6 {
+                    crowding += push;
+                }
+            }
+        });
+        me.drive = (calm + 2.5 * hunting).min(1.0);
+        me.crowd = u16::try_from(mates).unwrap_or(u16::MAX);
+        let next = match me.state {
+            s if s != FLEE && me.drive > 0.4 => FLEE,
+            FLEE if me.drive < 0.1 && mates > 0 => SCHOOL,
+            FLEE if me.drive < 0.1 => WANDER,
+            WANDER if mates > 0 => SCHOOL,
+            SCHOOL if mates == 0 && me.time_in_state > 2.0 => WANDER,
+            s => s,
+        };
+        if next != me.state {
+            Self::set_state(me, next);
+        }
+        let school = |w: [f32; 3]| steering::school(agent, mates, sum_pos, sum_vel, crowding, w);
+        match me.state {
+            WANDER => Self::cruise(me, agent, 1.0, 2.0, 0.6, dt),
+            SCHOOL => school([1.2, 3.0, 2.0]) + 0.15 * Self::cruise(me, agent, 1.0, 2.0, 0.6, dt),
+            _ => 2.0 * steering::flee(agent, away) + 0.8 * school([0.8, 2.0, 2.0]),
+        }
+    }
+
+    /// Hunger, wander ⇄ hunt; cruise, chase the best prey and eat it.
+    fn shark_mind(
+        &self,
+        i: usize,
+        me: &mut Fish,
+        agent: &Agent,
+        touching: &mut Vec3,
+        dt: f32,
+    ) -> Vec3 {
+        let (kind, pos) = (&self.shark, agent.pos);
+        let (mut prey, mut best, mut best_score, mut target_score) =
+            (0_u32, NONE, f32::INFINITY, None);
+        let range2 = kind.range * kind.range;
+        self.grid.for_each_near(pos, kind.range, |e| {
+            let offset = e.pos - pos;
+            let d2 = offset.length_squared();
+            if e.index as usize == i || d2 > range2 || d2 < 1e-12 {
+                return;
+            }
+            let d = d2.sqrt();
+            let other = if e.data.shark {
+                kind.radius
+            } else {
+                self.tetra.radius
+            };
+            let touch = kind.radius + other + PERSONAL_SPACE;
+            if d < touch {
+                *touching -= offset / d * (1.0 - d / touch);
+            }
+            if e.data.shark || offset.dot(agent.heading) < kind.cos_fov * d {
+                return;
+            }
+            prey += 1;
+            let score = steering::score_prey(d, e.data.crowd, 0.8);
+            if score < best_score {
+                (best_score, best) = (score, e.index);
+            }
+            if e.index == me.target {
+                target_score = Some(score);
+            }
+        });
+        me.drive = (me.drive - 0.03 * dt * me.drive).max(0.0);
+        let hunger = (1.0 - me.drive).clamp(0.0, 1.0);
+        let next = match me.state {
+            HUNT if hunger < 0.05 => WANDER,
+            HUNT if prey == 0 && me.time_in_state > 4.0 => WANDER,
+            WANDER if hunger > 0.6 && prey > 0 => HUNT,
+            s => s,
+        };
+        if next != me.state {
+            Self::set_state(me, next);
+        }
+        me.target = match target_score {
+            _ if best == NONE => NONE,
+            Some(current) if current <= best_score * 1.5 => me.target,
+            _ => best,
+        };
+        if me.state == WANDER {
+            return Self::cruise(me, agent, 1.5, 4.0, 0.4, dt);
+        }
+        let mut force = 0.1 * Self::cruise(me, agent, 1.5, 4.0, 0.4, dt);
+        if me.target != NONE {
+            let t = me.target as usize;
+            let (tp, tv) = (self.pos[t], self.fish[t].vel);
+            if pos.distance(tp) <= (kind.radius + self.tetra.radius) * 1.1 {
+                me.eat = me.target;
+            }
+            force += steering::pursue(agent, tp, tv, 0.3);
+        }
+        force
+    }
+
+    fn cruise(f: &mut Fish, a: &Agent, radius: f32, distance: f32, jitter: f32, dt: f32) -> Vec3 {
+        let jolt = direction(&mut f.rng);
+        steering::wander(a, &mut f.wander, jolt, radius, distance, jitter, dt)
+    }
+}
