@@ -30,8 +30,6 @@ pub struct Grid<T> {
     /// Per fish: its cell while building, then its place in `entries` (`u32::MAX` if
     /// not indexed).
     cell_of: Vec<u32>,
-    /// Per place in `entries`: the fish there.
-    order: Vec<u32>,
 }
 
 /// Fish per parallel job in the rebuild's simple loops.
@@ -47,7 +45,6 @@ impl<T> Default for Grid<T> {
             starts: Vec::new(),
             entries: Vec::new(),
             cell_of: Vec::new(),
-            order: Vec::new(),
         }
     }
 }
@@ -60,8 +57,8 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     }
 
     /// Rebuilds the index over the fish whose `alive` flag is set, storing `data(i)` with
-    /// fish `i`. Reuses its buffers: no allocation in steady state. The cells and the
-    /// gathering of entries run in parallel; only the counting sort itself is serial.
+    /// fish `i`. Reuses its buffers: no allocation in steady state. The cells are found
+    /// in parallel; the counting sort and its scatter run in fish order.
     pub fn rebuild(
         &mut self,
         min: Vec3,
@@ -117,18 +114,12 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         let total = self.starts[cells] as usize;
         // Each fish's place, with a running cursor per cell (the sort is stable);
         // `starts` is restored afterwards.
-        self.order.clear();
-        self.order.resize(total, 0);
-        for (i, c) in cell_of.iter_mut().enumerate() {
+        for c in &mut cell_of {
             if *c == u32::MAX {
                 continue;
             }
             let slot = self.starts[*c as usize];
             self.starts[*c as usize] += 1;
-            #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
-            {
-                self.order[slot as usize] = i as u32;
-            }
             *c = slot;
         }
         for c in (1..=cells).rev() {
@@ -136,19 +127,22 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         }
         self.starts[0] = 0;
         self.cell_of = cell_of;
+        // Scatter in fish order: the fish arrays are read in order and each entry is
+        // written once, which costs far less than gathering from scattered fish.
         self.entries.clear();
         self.entries.resize(total, Entry::default());
-        self.entries
-            .par_iter_mut()
-            .zip(self.order.par_iter())
-            .with_min_len(PAR_MIN)
-            .for_each(|(e, &i)| {
-                *e = Entry {
-                    pos: positions[i as usize],
-                    index: i,
-                    data: data(i as usize),
-                };
-            });
+        for (i, &slot) in self.cell_of.iter().enumerate() {
+            if slot != u32::MAX {
+                #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
+                {
+                    self.entries[slot as usize] = Entry {
+                        pos: positions[i],
+                        index: i as u32,
+                        data: data(i),
+                    };
+                }
+            }
+        }
     }
 
     /// Every indexed fish, in cell order: nearby fish are near each other here.
@@ -221,7 +215,6 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         self.starts.capacity() * 4
             + self.entries.capacity() * std::mem::size_of::<Entry<T>>()
             + self.cell_of.capacity() * 4
-            + self.order.capacity() * 4
     }
 }
 

@@ -133,19 +133,21 @@ impl World {
         let mut updates = std::mem::take(&mut self.updates);
         updates.resize_with(self.grid.entries().len(), Update::default);
         let world = &*self;
-        // First gather each fish's own state into cell order: a plain copy loop whose
-        // scattered reads the processor overlaps, so the thinking pass reads in order.
-        updates
-            .par_iter_mut()
-            .zip(self.grid.entries().par_iter())
-            .with_min_len(CHUNK * 4)
-            .for_each(|(u, e)| world.load(e, u));
+        // First scatter each fish's own state into cell order, reading the store in
+        // order (cheaper than gathering from scattered fish), so the thinking pass reads
+        // its input in order.
+        for i in 0..self.fish.len() {
+            if let Some(slot) = self.grid.slot(i) {
+                let e = self.grid.entries()[slot];
+                world.load(&e, &mut updates[slot]);
+            }
+        }
         updates
             .par_iter_mut()
             .zip(self.grid.entries().par_iter())
             .with_min_len(CHUNK)
             .for_each_init(Senses::default, |senses, (u, e)| {
-                world.update(e.index as usize, dt, u, senses);
+                world.update(e, dt, u, senses);
             });
         self.apply(&updates, dt);
         self.updates = updates;
@@ -185,15 +187,16 @@ impl World {
         clippy::too_many_lines,
         reason = "one sense-think-act pass reads best in order"
     )]
-    fn update(&self, i: usize, dt: f32, u: &mut Update, senses: &mut Senses) {
-        let f = &self.fish;
-        let species = usize::from(f.species[i]);
+    fn update(&self, e: &Entry<Seen>, dt: f32, u: &mut Update, senses: &mut Senses) {
+        let i = e.index as usize;
+        // The species comes with the grid entry (its kind), read in order.
+        let species = usize::from(e.data.kind / 2);
         let plan = &self.plans[species];
         let body = &plan.species.file.body;
         let speed = u.vel.length();
         let heading = u.vel.try_normalize().unwrap_or(Vec3::X);
 
-        self.perceive(i, species, plan, heading, u.target, senses);
+        self.perceive(i, u.pos, species, plan, heading, u.target, senses);
         let senses = &*senses;
 
         // Motivations.
@@ -304,16 +307,20 @@ impl World {
     }
 
     /// Gathers what fish `i` can see into `senses`: range, field of view, its sensed tags.
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the per-fish context of one scan"
+    )]
     fn perceive(
         &self,
         i: usize,
+        pos: Vec3,
         species: usize,
         plan: &SpeciesPlan,
         heading: Vec3,
         target: u32,
         senses: &mut Senses,
     ) {
-        let pos = self.fish.pos[i];
         let range = plan.species.file.perception.range;
         let range2 = range * range;
         let bias = plan.straggler_bias;
