@@ -51,13 +51,13 @@ mod tests {
 
     #[test]
     fn priority_and_any_decide() {
-        let text = std::fs::read_to_string(concat!(
+        // The real path, so that the file's asset paths resolve.
+        let path = Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../species/neon_tetra.toml"
-        ))
-        .expect("shipped tetra");
-        let (report, species) =
-            shoal_schema::parse_species(Path::new("species/neon_tetra.toml"), &text);
+        ));
+        let text = std::fs::read_to_string(path).expect("shipped tetra");
+        let (report, species) = shoal_schema::parse_species(path, &text);
         let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
         let m = &species.machine;
         let (wander, school, flee) = (m.state("wander"), m.state("school"), m.state("flee"));
