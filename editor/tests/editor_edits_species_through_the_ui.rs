@@ -1,4 +1,4 @@
-//! The editor driven through egui_kittest by widget labels: creating a species, editing
+//! The editor driven through `egui_kittest` by widget labels: creating a species, editing
 //! the graph and a weight while every other byte of the file stays, undo restoring the
 //! file exactly, the dolphin's active state changing live as a shark approaches, and a
 //! snapshot of the window.

@@ -227,7 +227,12 @@ mod tests {
         let text: String = text
             .lines()
             .filter(|l| !l.starts_with("model ="))
-            .map(|l| format!("{l}\n"))
+            .flat_map(|l| {
+                [
+                    l, "
+",
+                ]
+            })
             .collect();
         std::fs::write(&path, text).expect("write");
         path

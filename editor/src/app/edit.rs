@@ -123,6 +123,10 @@ impl Edit {
     ///
     /// # Errors
     /// The edit names something the file does not have.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "one arm per edit kind reads best as one match"
+    )]
     pub fn apply(&self, doc: &mut DocumentMut) -> Result<(), EditError> {
         match self {
             Self::AddState(name) => {
@@ -201,12 +205,13 @@ impl Edit {
                 t.insert("from", value(from.as_str()));
                 t.insert("to", value(to.as_str()));
                 t.insert("when", value(when.as_str()));
-                match doc
+                if let Some(list) = doc
                     .get_mut("transitions")
                     .and_then(Item::as_array_of_tables_mut)
                 {
-                    Some(list) => list.push(t),
-                    None => {
+                    list.push(t);
+                } else {
+                    {
                         let mut list = toml_edit::ArrayOfTables::new();
                         list.push(t);
                         doc.insert("transitions", Item::ArrayOfTables(list));
@@ -405,7 +410,11 @@ when = "fear > 0.5"
                 priority: 3,
             },
         ]);
-        assert!(out.starts_with(TEXT), "{out}");
+        // toml_edit files the new state beside the others; every old line stays, in order.
+        let mut lines = out.lines();
+        for line in TEXT.lines() {
+            assert!(lines.any(|l| l == line), "lost {line:?} in\n{out}");
+        }
         assert!(out.contains("[states.c]") && out.contains("priority = 3"));
         let removed = apply(&[Edit::RemoveState("b".into())]);
         assert!(!removed.contains("[[transitions]]") && !removed.contains("[states.b]"));

@@ -113,7 +113,7 @@ impl GraphView {
         if self.built_from == doc.text() {
             return;
         }
-        self.built_from = doc.text().to_owned();
+        doc.text().clone_into(&mut self.built_from);
         let Ok(parsed) = doc.text().parse::<DocumentMut>() else {
             return;
         };
@@ -191,7 +191,7 @@ impl GraphView {
 fn default_position(k: usize, n: usize) -> egui::Pos2 {
     #[expect(clippy::cast_precision_loss, reason = "a handful of nodes")]
     let a = std::f32::consts::TAU * k as f32 / n.max(1) as f32;
-    egui::pos2(140.0 + 130.0 * a.cos(), 220.0 + 170.0 * a.sin())
+    egui::pos2(170.0 * a.cos() - 110.0, 170.0 * a.sin())
 }
 
 struct Viewer<'a> {
@@ -281,36 +281,35 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         };
         let flashing = self.info.flash == Some(edge.index);
         let error = self.info.transition_errors.get(&edge.index);
-        ui.vertical(|ui| {
-            ui.horizontal(|ui| {
-                if edge.to == node.name {
-                    ui.label("self").on_hover_text(
-                        "a self-transition: re-enters the state, resetting time_in_state",
-                    );
-                }
-                let guard = ui.add(
-                    egui::TextEdit::singleline(&mut edge.when)
-                        .desired_width(170.0)
-                        .hint_text("guard"),
-                );
-                if guard.changed() {
-                    self.edits.push(Edit::SetGuard {
-                        index: edge.index,
-                        when: edge.when.clone(),
-                    });
-                }
-                let priority = ui.add(egui::DragValue::new(&mut edge.priority).prefix("p "));
-                if priority.changed() {
-                    self.edits.push(Edit::SetPriority {
-                        index: edge.index,
-                        priority: edge.priority,
-                    });
-                }
+        // Outputs lay out right to left: the priority sits by the pin, the guard before it.
+        let priority = ui.add(egui::DragValue::new(&mut edge.priority).prefix("p "));
+        if priority.changed() {
+            self.edits.push(Edit::SetPriority {
+                index: edge.index,
+                priority: edge.priority,
             });
-            if let Some(e) = error {
-                ui.label(RichText::new(e).color(Color32::LIGHT_RED).small());
-            }
-        });
+        }
+        let mut field = egui::TextEdit::singleline(&mut edge.when)
+            .desired_width(150.0)
+            .hint_text("guard");
+        if error.is_some() {
+            field = field.text_color(Color32::LIGHT_RED);
+        }
+        let guard = ui.add(field);
+        if guard.changed() {
+            self.edits.push(Edit::SetGuard {
+                index: edge.index,
+                when: edge.when.clone(),
+            });
+        }
+        if let Some(e) = error {
+            guard.on_hover_text(e);
+            ui.label(RichText::new("⚠").color(Color32::LIGHT_RED));
+        }
+        if edge.to == node.name {
+            ui.label("self")
+                .on_hover_text("a self-transition: re-enters the state, resetting time_in_state");
+        }
         let pin_info = PinInfo::circle();
         if flashing {
             pin_info.with_fill(FLASH)
@@ -401,7 +400,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
     ) {
         if ui.button("Add state").clicked() {
             let taken: Vec<String> = snarl.nodes().map(|n| n.name.clone()).collect();
-            let name = (1..)
+            let name = (1..=taken.len() + 1)
                 .map(|i| format!("state_{i}"))
                 .find(|n| !taken.contains(n))
                 .unwrap_or_default();

@@ -548,7 +548,7 @@ impl EditorApp {
     fn preview_panel(&mut self, ui: &mut egui::Ui, edits: &mut Vec<Edit>) {
         let height = (ui.available_width() * 0.6).max(120.0);
         ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
-            self.preview.ui(ui)
+            self.preview.ui(ui);
         });
         let p = &mut self.preview;
         ui.horizontal(|ui| {

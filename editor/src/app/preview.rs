@@ -265,7 +265,7 @@ impl Preview {
                                 "preview",
                                 colour,
                                 egui::TextureOptions::LINEAR,
-                            ))
+                            ));
                         }
                     }
                 }
