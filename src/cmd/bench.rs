@@ -5,6 +5,7 @@
 //! ratios, so a noisy machine moves both sides of each ratio alike.
 
 mod handwritten;
+#[cfg(feature = "peer-bench")]
 mod peer;
 
 use std::process::ExitCode;
@@ -242,6 +243,27 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// Seconds per step of the peer crate on the same fish, when built with `peer-bench`.
+#[cfg(feature = "peer-bench")]
+#[expect(clippy::unnecessary_wraps, reason = "the same signature as without the feature")]
+fn peer_seconds(world: &World, tetra: &shoal_schema::SpeciesFile, dt: f32) -> Option<f64> {
+    let spacing = tetra
+        .behaviours
+        .values()
+        .find_map(|b| match b {
+            shoal_schema::species::Behaviour::School(sc) => Some(sc.spacing),
+            _ => None,
+        })
+        .unwrap_or(0.6);
+    Some(peer::seconds_per_step(world, spacing, tetra.perception.range, dt, 10))
+}
+
+/// Without `peer-bench` there is no peer to run.
+#[cfg(not(feature = "peer-bench"))]
+fn peer_seconds(_: &World, _: &shoal_schema::SpeciesFile, _: f32) -> Option<f64> {
+    None
+}
+
 /// Shoal's schooling tetras against the peer crate and the O(n²) floor.
 fn against_peer(scene: &Scene, args: &Args) -> Result<()> {
     println!(
@@ -254,16 +276,8 @@ fn against_peer(scene: &Scene, args: &Args) -> Result<()> {
     let mut world = World::from_scene(&s).context("could not build the world")?;
     let shoal = time_world(&mut world, s.file.dt, args.steps, 20);
     let tetra = &s.species[0].file;
-    let spacing = tetra
-        .behaviours
-        .values()
-        .find_map(|b| match b {
-            shoal_schema::species::Behaviour::School(sc) => Some(sc.spacing),
-            _ => None,
-        })
-        .unwrap_or(0.6);
     let range = tetra.perception.range;
-    let peer = peer::seconds_per_step(&world, spacing, range, s.file.dt, 10);
+    let peer = peer_seconds(&world, tetra, s.file.dt);
     let start = Instant::now();
     let pairs = quadratic_lookup(&world, range);
     let quad = start.elapsed().as_secs_f64();
@@ -271,11 +285,14 @@ fn against_peer(scene: &Scene, args: &Args) -> Result<()> {
         "  Shoal (data-driven tetra: grid, fov, fear, states, avoidance) {:>9.3} ms/step",
         shoal * 1e3
     );
-    println!(
-        "  boids 0.1.0 crate (rayon; flock-wide scans, 3 passes)     {:>9.3} ms/step = {:.1}× Shoal's time",
-        peer * 1e3,
-        peer / shoal
-    );
+    match peer {
+        Some(peer) => println!(
+            "  boids 0.1.0 crate (rayon; flock-wide scans, 3 passes)     {:>9.3} ms/step = {:.1}× Shoal's time",
+            peer * 1e3,
+            peer / shoal
+        ),
+        None => println!("  boids 0.1.0 crate: build with `--features peer-bench` (GPL-3.0, so not in the default build)"),
+    }
     println!(
         "  the paper's O(n²) neighbour lookup alone ({pairs} pairs)     {:>9.3} ms/step = {:.1}× Shoal's time",
         quad * 1e3,
