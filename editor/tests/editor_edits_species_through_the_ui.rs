@@ -29,9 +29,13 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn harness(root: &Path, scene: &str) -> Harness<'static, EditorApp> {
+    harness_sized(root, scene, 900.0)
+}
+
+fn harness_sized(root: &Path, scene: &str, height: f32) -> Harness<'static, EditorApp> {
     let scene = root.join(scene);
     Harness::builder()
-        .with_size(egui::vec2(1500.0, 900.0))
+        .with_size(egui::vec2(1500.0, height))
         .wgpu()
         .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
 }
@@ -234,4 +238,90 @@ fn the_editor_window_snapshot() {
     h.state_mut().graph.selected_state = Some("flee".into());
     h.run_steps(4);
     h.snapshot("editor");
+}
+
+/// Types into the field with this label (after focusing it, at the end of its text).
+fn type_into(h: &mut Harness<'_, EditorApp>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run_steps(1);
+    h.key_press(egui::Key::End);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(2);
+}
+
+#[test]
+fn a_predator_and_prey_species_is_built_from_the_tetra_in_the_editor() {
+    let root = scratch("porpoise");
+    // Tall enough that every form of the species panel is on screen at once.
+    let mut h = harness_sized(&root, "species/scenes/default.toml", 2000.0);
+    pause(&mut h);
+    // Story 4: start from the tetra (fear, school, flee) and add hunger and a hunt.
+    h.state_mut().select_species("neon_tetra");
+    h.run_steps(1);
+    let tetra = h
+        .state()
+        .docs
+        .iter()
+        .position(|d| d.stem() == "neon_tetra")
+        .expect("tetra");
+    h.state_mut().create_species("porpoise", tetra);
+    h.run_steps(2);
+    for section in ["motivations", "behaviours", "perception"] {
+        h.get_by_label(section).click();
+        h.run_steps(2);
+    }
+    type_into(&mut h, "Motivation name", "hunger");
+    h.get_by_label("Add motivation").click();
+    h.run_steps(2);
+    type_into(&mut h, "Behaviour name", "chase");
+    h.get_by_label("kind").click();
+    h.run_steps(1);
+    h.get_by_label("hunt").click();
+    h.run_steps(1);
+    h.get_by_label("Add behaviour").click();
+    h.run_steps(2);
+    type_into(&mut h, "eats", "tetra");
+    type_into(&mut h, "sees", ", tetra");
+    type_into(&mut h, "New state", "hunt");
+    h.get_by_label("Add state").click();
+    h.run_steps(2);
+    h.get_by_label("+ chase").click();
+    h.run_steps(2);
+    h.get_by_label("to school").click();
+    h.run_steps(2);
+    h.state_mut()
+        .apply(&shoal_editor::app::Edit::AddTransition {
+            from: "school".into(),
+            to: "hunt".into(),
+            when: "hunger > 0.3 and visible(tetra) > 0".into(),
+        });
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let path = root.join("species/porpoise.toml");
+    let text = std::fs::read_to_string(&path).expect("saved");
+    let (report, species) = shoal_schema::parse_species(&path, &text);
+    let species = species
+        .unwrap_or_else(|| panic!("the porpoise validates:\n{}\n{text}", report.render(false)));
+    assert!(
+        species.file.motivations.contains_key("hunger")
+            && species.file.motivations.contains_key("fear"),
+        "both hunger and fear"
+    );
+    assert!(
+        matches!(species.file.behaviours.get("chase"), Some(shoal_schema::species::Behaviour::Hunt(h)) if h.eats == ["tetra"])
+    );
+    // In the preview it hunts tetras (and still flees predators, from the tetra).
+    let mut hunted = false;
+    for _ in 0..40 {
+        for _ in 0..30 {
+            h.state_mut().preview.step_once();
+        }
+        h.run_steps(1);
+        hunted |= h.state().state_counts().get("hunt").copied().unwrap_or(0) > 0;
+        if hunted {
+            break;
+        }
+    }
+    assert!(hunted, "some porpoise went hunting in the preview");
 }

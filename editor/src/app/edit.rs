@@ -8,6 +8,20 @@ use toml_edit::{DocumentMut, Item, Table, Value, value};
 pub enum Edit {
     /// Add an empty state.
     AddState(String),
+    /// Add a behaviour of a built-in kind with its required keys.
+    AddBehaviour {
+        /// Its name.
+        name: String,
+        /// `wander`, `school`, `hunt`, `flee`, `evade`, `mob`, `seek`, `arrive` or `avoid`.
+        kind: String,
+    },
+    /// Add a motivation of a model with its required keys.
+    AddMotivation {
+        /// Its name.
+        name: String,
+        /// `decay_topup` or `proximity`.
+        model: String,
+    },
     /// Add a copy of another state's table under a new name (paste).
     CopyState {
         /// The state copied.
@@ -137,6 +151,38 @@ impl Edit {
                 let mut table = Table::new();
                 table.insert("behaviours", value(toml_edit::InlineTable::new()));
                 states.insert(name, Item::Table(table));
+            }
+            Self::AddBehaviour { name, kind } => {
+                let mut t = Table::new();
+                t.insert("kind", value(kind.as_str()));
+                match kind.as_str() {
+                    "hunt" => {
+                        t.insert("eats", value(toml_edit::Array::new()));
+                    }
+                    "flee" | "evade" => {
+                        t.insert("from", value(toml_edit::Array::new()));
+                    }
+                    "mob" => {
+                        t.insert("targets", value(toml_edit::Array::new()));
+                    }
+                    "seek" | "arrive" => {
+                        t.insert("point", value(toml_edit::Array::from_iter([0.0, 2.0, 0.0])));
+                    }
+                    _ => {}
+                }
+                insert_named(doc, "behaviours", name, t)?;
+            }
+            Self::AddMotivation { name, model } => {
+                let mut t = Table::new();
+                t.insert("model", value(model.as_str()));
+                if model == "decay_topup" {
+                    t.insert("digest_rate", value(0.03));
+                    t.insert("appetite", value(1.0));
+                } else {
+                    t.insert("comfort_zone", value(1.0));
+                    t.insert("fears", value(toml_edit::Array::new()));
+                }
+                insert_named(doc, "motivations", name, t)?;
             }
             Self::CopyState { from, to } => {
                 let states = states(doc)?;
@@ -289,6 +335,29 @@ fn states(doc: &mut DocumentMut) -> Result<&mut Table, EditError> {
     doc.get_mut("states")
         .and_then(Item::as_table_mut)
         .ok_or_else(|| EditError("`states` is not a table".into()))
+}
+
+/// Adds `[group.name]`, refusing a name already taken.
+fn insert_named(
+    doc: &mut DocumentMut,
+    group: &str,
+    name: &str,
+    table: Table,
+) -> Result<(), EditError> {
+    if !doc.contains_key(group) {
+        let mut t = Table::new();
+        t.set_implicit(true);
+        doc.insert(group, Item::Table(t));
+    }
+    let parent = doc
+        .get_mut(group)
+        .and_then(Item::as_table_mut)
+        .ok_or_else(|| EditError(format!("`{group}` is not a table")))?;
+    if parent.contains_key(name) {
+        return Err(EditError(format!("there is already a `{group}.{name}`")));
+    }
+    parent.insert(name, Item::Table(table));
+    Ok(())
 }
 
 fn transitions(doc: &mut DocumentMut) -> Option<&mut toml_edit::ArrayOfTables> {

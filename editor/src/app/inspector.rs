@@ -36,6 +36,78 @@ fn numbers(doc: &DocumentMut, path: &[&str]) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// String-list fields of one table (`sees`, `fears`, `eats`…), as `(dotted key, items)`.
+fn lists(doc: &DocumentMut, path: &[&str]) -> Vec<(String, String)> {
+    let mut item = doc.as_item();
+    for p in path {
+        match item.get(p) {
+            Some(i) => item = i,
+            None => return Vec::new(),
+        }
+    }
+    let Some(table) = item.as_table_like() else {
+        return Vec::new();
+    };
+    table
+        .iter()
+        .filter_map(|(k, v)| {
+            let array = v.as_array()?;
+            if array.iter().any(|x| x.as_str().is_none()) && !array.is_empty() {
+                return None;
+            }
+            let text = array
+                .iter()
+                .filter_map(Value::as_str)
+                .collect::<Vec<_>>()
+                .join(", ");
+            Some((format!("{}.{k}", path.join(".")), text))
+        })
+        .collect()
+}
+
+fn list_row(ui: &mut egui::Ui, key: &str, mut text: String, edits: &mut Vec<Edit>) {
+    let label = key.rsplit('.').next().unwrap_or(key);
+    ui.horizontal(|ui| {
+        let l = ui.label(label);
+        if ui
+            .text_edit_singleline(&mut text)
+            .labelled_by(l.id)
+            .on_hover_text("tags, comma separated")
+            .changed()
+        {
+            let items = text
+                .split(',')
+                .map(str::trim)
+                .filter(|t| !t.is_empty())
+                .map(str::to_owned)
+                .collect();
+            edits.push(Edit::SetList {
+                key: key.to_owned(),
+                items,
+            });
+        }
+    });
+}
+
+/// The kinds of behaviour and models of motivation the runtime knows.
+const BEHAVIOUR_KINDS: [&str; 9] = [
+    "wander", "school", "hunt", "flee", "evade", "mob", "seek", "arrive", "avoid",
+];
+const MOTIVATION_MODELS: [&str; 2] = ["decay_topup", "proximity"];
+
+/// State of the "add a behaviour / motivation" rows, kept between frames.
+#[derive(Debug, Default)]
+pub struct AddForm {
+    /// Name typed for a new behaviour.
+    pub behaviour: String,
+    /// Its kind.
+    pub kind: usize,
+    /// Name typed for a new motivation.
+    pub motivation: String,
+    /// Its model.
+    pub model: usize,
+}
+
 fn number_row(ui: &mut egui::Ui, key: &str, value: f64, edits: &mut Vec<Edit>) {
     let label = key.rsplit('.').next().unwrap_or(key);
     #[expect(clippy::cast_possible_truncation, reason = "species numbers are f32")]
@@ -56,8 +128,68 @@ fn number_row(ui: &mut egui::Ui, key: &str, value: f64, edits: &mut Vec<Edit>) {
     });
 }
 
+/// The "add a behaviour / motivation" row of one group.
+fn add_row(ui: &mut egui::Ui, group: &str, add: &mut AddForm, edits: &mut Vec<Edit>) {
+    let (name, choice, options, button): (&mut String, &mut usize, &[&str], &str) =
+        if group == "behaviours" {
+            (
+                &mut add.behaviour,
+                &mut add.kind,
+                &BEHAVIOUR_KINDS,
+                "Add behaviour",
+            )
+        } else {
+            (
+                &mut add.motivation,
+                &mut add.model,
+                &MOTIVATION_MODELS,
+                "Add motivation",
+            )
+        };
+    ui.horizontal(|ui| {
+        let l = ui.label(if group == "behaviours" {
+            "Behaviour name"
+        } else {
+            "Motivation name"
+        });
+        ui.add(egui::TextEdit::singleline(name).desired_width(90.0))
+            .labelled_by(l.id);
+        egui::ComboBox::from_label(if group == "behaviours" {
+            "kind"
+        } else {
+            "model"
+        })
+        .selected_text(options[*choice])
+        .show_ui(ui, |ui| {
+            for (i, o) in options.iter().enumerate() {
+                ui.selectable_value(choice, i, *o);
+            }
+        });
+    });
+    if ui.button(button).clicked() && !name.trim().is_empty() {
+        let n = name.trim().to_owned();
+        edits.push(if group == "behaviours" {
+            Edit::AddBehaviour {
+                name: n,
+                kind: options[*choice].to_owned(),
+            }
+        } else {
+            Edit::AddMotivation {
+                name: n,
+                model: options[*choice].to_owned(),
+            }
+        });
+        name.clear();
+    }
+}
+
 /// The species form: name, tags and every number of its tables.
-pub fn species_form(ui: &mut egui::Ui, doc: &DocumentMut, edits: &mut Vec<Edit>) {
+pub fn species_form(
+    ui: &mut egui::Ui,
+    doc: &DocumentMut,
+    add: &mut AddForm,
+    edits: &mut Vec<Edit>,
+) {
     let mut display = doc
         .get("display_name")
         .and_then(Item::as_str)
@@ -113,6 +245,9 @@ pub fn species_form(ui: &mut egui::Ui, doc: &DocumentMut, edits: &mut Vec<Edit>)
                 for (key, v) in numbers(doc, &[section]) {
                     number_row(ui, &key, v, edits);
                 }
+                for (key, items) in lists(doc, &[section]) {
+                    list_row(ui, &key, items, edits);
+                }
             });
     }
     for group in ["motivations", "behaviours"] {
@@ -134,7 +269,11 @@ pub fn species_form(ui: &mut egui::Ui, doc: &DocumentMut, edits: &mut Vec<Edit>)
                 for (key, v) in numbers(doc, &[group, &name]) {
                     number_row(ui, &key, v, edits);
                 }
+                for (key, items) in lists(doc, &[group, &name]) {
+                    list_row(ui, &key, items, edits);
+                }
             }
+            add_row(ui, group, add, edits);
         });
     }
 }

@@ -54,6 +54,7 @@ pub struct EditorApp {
     new_name: String,
     template: usize,
     new_state: String,
+    add: inspector::AddForm,
     /// The last thing that happened, for the status bar.
     pub status: String,
     changes: Option<(
@@ -117,6 +118,7 @@ impl EditorApp {
             new_name: String::new(),
             template: 0,
             new_state: String::new(),
+            add: inspector::AddForm::default(),
             status: String::new(),
             changes,
         };
@@ -515,7 +517,7 @@ impl EditorApp {
         }
         ui.separator();
         if let Ok(doc) = self.doc().text().parse::<toml_edit::DocumentMut>() {
-            inspector::species_form(ui, &doc, edits);
+            inspector::species_form(ui, &doc, &mut self.add, edits);
         }
         ui.separator();
         self.diagnostics(ui);
