@@ -245,7 +245,10 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
 
 /// Seconds per step of the peer crate on the same fish, when built with `peer-bench`.
 #[cfg(feature = "peer-bench")]
-#[expect(clippy::unnecessary_wraps, reason = "the same signature as without the feature")]
+#[expect(
+    clippy::unnecessary_wraps,
+    reason = "the same signature as without the feature"
+)]
 fn peer_seconds(world: &World, tetra: &shoal_schema::SpeciesFile, dt: f32) -> Option<f64> {
     let spacing = tetra
         .behaviours
@@ -255,7 +258,13 @@ fn peer_seconds(world: &World, tetra: &shoal_schema::SpeciesFile, dt: f32) -> Op
             _ => None,
         })
         .unwrap_or(0.6);
-    Some(peer::seconds_per_step(world, spacing, tetra.perception.range, dt, 10))
+    Some(peer::seconds_per_step(
+        world,
+        spacing,
+        tetra.perception.range,
+        dt,
+        10,
+    ))
 }
 
 /// Without `peer-bench` there is no peer to run.
@@ -291,7 +300,9 @@ fn against_peer(scene: &Scene, args: &Args) -> Result<()> {
             peer * 1e3,
             peer / shoal
         ),
-        None => println!("  boids 0.1.0 crate: build with `--features peer-bench` (GPL-3.0, so not in the default build)"),
+        None => println!(
+            "  boids 0.1.0 crate: build with `--features peer-bench` (GPL-3.0, so not in the default build)"
+        ),
     }
     println!(
         "  the paper's O(n²) neighbour lookup alone ({pairs} pairs)     {:>9.3} ms/step = {:.1}× Shoal's time",
