@@ -29,7 +29,7 @@ pub enum LoadError {
         source: std::io::Error,
     },
     /// The file was read but is not valid.
-    #[error("`{}` is not a valid {kind} file ({} error(s))", report.path.display(), report.diagnostics.iter().filter(|d| d.is_error()).count())]
+    #[error("`{}` is not a valid {kind} file ({} error(s))", report.path.display(), report.error_count())]
     Invalid {
         /// `species` or `scene`.
         kind: &'static str,

@@ -7,16 +7,16 @@ use toml_edit::{DocumentMut, Item, Value};
 use super::edit::Edit;
 use super::graph::read_machine;
 
+/// The table at a key path, if there is one.
+fn table_at<'d>(doc: &'d DocumentMut, path: &[&str]) -> Option<&'d dyn toml_edit::TableLike> {
+    path.iter()
+        .try_fold(doc.as_item(), |item, p| item.get(p))?
+        .as_table_like()
+}
+
 /// Number fields of one table, as `(dotted key, value)`.
 fn numbers(doc: &DocumentMut, path: &[&str]) -> Vec<(String, f64)> {
-    let mut item = doc.as_item();
-    for p in path {
-        match item.get(p) {
-            Some(i) => item = i,
-            None => return Vec::new(),
-        }
-    }
-    let Some(table) = item.as_table_like() else {
+    let Some(table) = table_at(doc, path) else {
         return Vec::new();
     };
     table
@@ -38,14 +38,7 @@ fn numbers(doc: &DocumentMut, path: &[&str]) -> Vec<(String, f64)> {
 
 /// String-list fields of one table (`sees`, `fears`, `eats`…), as `(dotted key, items)`.
 fn lists(doc: &DocumentMut, path: &[&str]) -> Vec<(String, String)> {
-    let mut item = doc.as_item();
-    for p in path {
-        match item.get(p) {
-            Some(i) => item = i,
-            None => return Vec::new(),
-        }
-    }
-    let Some(table) = item.as_table_like() else {
+    let Some(table) = table_at(doc, path) else {
         return Vec::new();
     };
     table

@@ -179,12 +179,7 @@ impl EditorApp {
     /// Saves the current document (an invalid one too, flagged in the status).
     pub fn save(&mut self) {
         let doc = &mut self.docs[self.current];
-        let errors = doc
-            .report
-            .diagnostics
-            .iter()
-            .filter(|d| d.is_error())
-            .count();
+        let errors = doc.report.error_count();
         self.status = match doc.save() {
             Ok(()) if errors > 0 => format!(
                 "saved {} with {errors} error(s): it will not load until fixed",
@@ -389,12 +384,7 @@ impl EditorApp {
         egui::Panel::top("toolbar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 let doc = &self.docs[self.current];
-                let errors = doc
-                    .report
-                    .diagnostics
-                    .iter()
-                    .filter(|d| d.is_error())
-                    .count();
+                let errors = doc.report.error_count();
                 let dirty = doc.is_dirty();
                 let (can_undo, can_redo) = (doc.can_undo(), doc.can_redo());
                 if ui
