@@ -577,11 +577,17 @@ impl EditorApp {
         ));
         if let Some(f) = p.selected.filter(|&f| f < p.world.fish_count()) {
             let s = usize::from(p.world.fish.species[f]);
-            ui.label(format!(
-                "selected fish #{f}: {} in `{}`",
-                p.world.plan(s).species.name(),
-                p.world.state_name(f)
-            ));
+            if p.world.fish.alive[f] {
+                ui.label(format!(
+                    "selected fish #{f}: {} in `{}`",
+                    p.world.plan(s).species.name(),
+                    p.world.state_name(f)
+                ));
+            } else {
+                ui.label(format!(
+                    "selected fish #{f} was eaten; click another fish, or wait for it to respawn"
+                ));
+            }
             self.plot(ui);
         } else {
             ui.label("click a fish to follow its state and motivations");
