@@ -336,8 +336,9 @@ impl EditorApp {
         info
     }
 
-    /// Draws one frame of the editor into `ui`.
-    pub fn frame(&mut self, ui: &mut egui::Ui) {
+    /// Draws one frame of the editor into `ui`; `wgpu` is eframe's render state, when it
+    /// runs on wgpu, so the preview shares its device.
+    pub fn frame(&mut self, ui: &mut egui::Ui, wgpu: Option<&egui_wgpu::RenderState>) {
         self.poll_disk();
         let dt = ui.input(|i| i.stable_dt).min(0.1);
         self.preview.advance(dt);
@@ -356,7 +357,8 @@ impl EditorApp {
             .resizable(true)
             .default_size(520.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.preview_panel(ui, &mut edits));
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
             });
         egui::CentralPanel::default().show(ui, |ui| {
             let info = self.graph_info();
@@ -537,10 +539,15 @@ impl EditorApp {
         }
     }
 
-    fn preview_panel(&mut self, ui: &mut egui::Ui, edits: &mut Vec<Edit>) {
+    fn preview_panel(
+        &mut self,
+        ui: &mut egui::Ui,
+        edits: &mut Vec<Edit>,
+        wgpu: Option<&egui_wgpu::RenderState>,
+    ) {
         let height = (ui.available_width() * 0.6).max(120.0);
         ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
-            self.preview.ui(ui);
+            self.preview.ui(ui, wgpu);
         });
         let p = &mut self.preview;
         ui.horizontal(|ui| {
@@ -644,7 +651,7 @@ impl EditorApp {
 }
 
 impl eframe::App for EditorApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        self.frame(ui);
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame(ui, frame.wgpu_render_state());
     }
 }

@@ -7,7 +7,9 @@ use glam::Vec3;
 use shoal_runtime::{Event, World};
 use shoal_schema::{Scene, Species};
 
-use crate::render::{Camera, Frame, Gpu, Overlays, Renderer};
+use std::sync::Arc;
+
+use crate::render::{Camera, Frame, Gpu, Overlays, RenderError, Renderer};
 
 /// Seconds of motivation history kept for the plot.
 const HISTORY: usize = 600;
@@ -36,10 +38,9 @@ pub struct Preview {
     pub history: VecDeque<(f64, Vec<f32>)>,
     /// The last transition the selected fish took, and when.
     pub last_transition: Option<(usize, f64)>,
-    gpu: Option<(Gpu, Renderer)>,
+    painter: Option<Painter>,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
-    texture: Option<egui::TextureHandle>,
     accumulator: f32,
     yaw: f32,
     pitch: f32,
@@ -76,9 +77,8 @@ impl Preview {
             },
             history: VecDeque::new(),
             last_transition: None,
-            gpu: None,
+            painter: None,
             no_picture: None,
-            texture: None,
             accumulator: 0.0,
             yaw: 0.9,
             pitch: 0.32,
@@ -127,10 +127,13 @@ impl Preview {
     }
 
     fn renderer_stale(&mut self) {
-        if let Some((gpu, _)) = self.gpu.take() {
-            match Renderer::new(&gpu.device, Frame::COLOR, &self.world) {
-                Ok(r) => self.gpu = Some((gpu, r)),
-                Err(e) => self.no_picture = Some(e.to_string()),
+        if let Some(p) = &mut self.painter {
+            match Renderer::new(&p.device, Frame::COLOR, &self.world) {
+                Ok(r) => p.renderer = r,
+                Err(e) => {
+                    self.no_picture = Some(e.to_string());
+                    self.painter = None;
+                }
             }
         }
     }
@@ -231,14 +234,13 @@ impl Preview {
     }
 
     /// Draws the picture; clicking picks the nearest fish, dragging orbits, scrolling zooms.
-    pub fn ui(&mut self, ui: &mut egui::Ui) {
+    /// With eframe's wgpu state the picture is drawn on eframe's own device into a texture
+    /// egui samples directly; without it (no wgpu backend) on a device of its own, read back.
+    pub fn ui(&mut self, ui: &mut egui::Ui, shared: Option<&egui_wgpu::RenderState>) {
         let size = ui.available_size().max(egui::vec2(64.0, 48.0));
-        if self.gpu.is_none() && self.no_picture.is_none() {
-            match Gpu::headless() {
-                Ok(gpu) => match Renderer::new(&gpu.device, Frame::COLOR, &self.world) {
-                    Ok(r) => self.gpu = Some((gpu, r)),
-                    Err(e) => self.no_picture = Some(e.to_string()),
-                },
+        if self.painter.is_none() && self.no_picture.is_none() {
+            match Painter::new(shared, &self.world) {
+                Ok(p) => self.painter = Some(p),
                 Err(e) => self.no_picture = Some(e.to_string()),
             }
         }
@@ -249,31 +251,20 @@ impl Preview {
             reason = "a panel's size in pixels"
         )]
         let (w, h) = (size.x as u32, size.y as u32);
-        if let Some((gpu, renderer)) = &mut self.gpu {
-            let mut overlays = self.overlays;
-            overlays.perception_of = self.selected;
-            match crate::render::snapshot(gpu, renderer, &self.world, &camera, &overlays, w, h) {
-                Ok(image) => {
-                    let colour = egui::ColorImage::from_rgba_unmultiplied(
-                        [image.width() as usize, image.height() as usize],
-                        image.as_raw(),
-                    );
-                    match &mut self.texture {
-                        Some(t) => t.set(colour, egui::TextureOptions::LINEAR),
-                        None => {
-                            self.texture = Some(ui.ctx().load_texture(
-                                "preview",
-                                colour,
-                                egui::TextureOptions::LINEAR,
-                            ));
-                        }
-                    }
+        let mut overlays = self.overlays;
+        overlays.perception_of = self.selected;
+        let texture = match &mut self.painter {
+            Some(p) => match p.paint(ui.ctx(), &self.world, &camera, &overlays, w, h) {
+                Ok(id) => Some(id),
+                Err(e) => {
+                    self.no_picture = Some(e.to_string());
+                    None
                 }
-                Err(e) => self.no_picture = Some(e.to_string()),
-            }
-        }
-        let response = if let Some(t) = &self.texture {
-            ui.add(egui::Image::new((t.id(), size)).sense(egui::Sense::click_and_drag()))
+            },
+            None => None,
+        };
+        let response = if let Some(id) = texture {
+            ui.add(egui::Image::new((id, size)).sense(egui::Sense::click_and_drag()))
         } else {
             let text = self
                 .no_picture
@@ -311,5 +302,109 @@ impl Preview {
             .filter(|(_, d)| *d < 16.0)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
+    }
+}
+
+/// Draws the preview, on eframe's device when it has one.
+struct Painter {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    renderer: Renderer,
+    target: Target,
+}
+
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one painter per editor, built once"
+)]
+enum Target {
+    /// eframe's device: render into a texture registered with egui-wgpu (no copy).
+    Shared {
+        egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
+        frame: Option<(Frame, egui::TextureId)>,
+    },
+    /// A device of our own: render, read back, upload as an egui image.
+    Readback(Option<egui::TextureHandle>),
+}
+
+impl Painter {
+    fn new(shared: Option<&egui_wgpu::RenderState>, world: &World) -> Result<Self, RenderError> {
+        let (device, queue, target) = if let Some(rs) = shared {
+            let target = Target::Shared {
+                egui: rs.renderer.clone(),
+                frame: None,
+            };
+            (rs.device.clone(), rs.queue.clone(), target)
+        } else {
+            let gpu = Gpu::headless()?;
+            (gpu.device, gpu.queue, Target::Readback(None))
+        };
+        let renderer = Renderer::new(&device, Frame::COLOR, world)?;
+        Ok(Self {
+            device,
+            queue,
+            renderer,
+            target,
+        })
+    }
+
+    fn paint(
+        &mut self,
+        ctx: &egui::Context,
+        world: &World,
+        camera: &Camera,
+        overlays: &Overlays,
+        w: u32,
+        h: u32,
+    ) -> Result<egui::TextureId, RenderError> {
+        match &mut self.target {
+            Target::Shared { egui, frame } => {
+                let stale = frame
+                    .as_ref()
+                    .is_none_or(|(f, _)| f.width != w.max(1) || f.height != h.max(1));
+                if stale {
+                    let new = Frame::new(&self.device, w, h);
+                    let mut egui = egui.write();
+                    let id = match frame.take() {
+                        Some((_, id)) => {
+                            egui.update_egui_texture_from_wgpu_texture(
+                                &self.device,
+                                &new.gamma_view,
+                                wgpu::FilterMode::Linear,
+                                id,
+                            );
+                            id
+                        }
+                        None => egui.register_native_texture(
+                            &self.device,
+                            &new.gamma_view,
+                            wgpu::FilterMode::Linear,
+                        ),
+                    };
+                    *frame = Some((new, id));
+                }
+                let Some((target, id)) = frame.as_ref() else {
+                    return Err(RenderError::Readback("no target".into()));
+                };
+                self.renderer
+                    .render(&self.device, &self.queue, target, world, camera, overlays);
+                Ok(*id)
+            }
+            Target::Readback(texture) => {
+                let target = Frame::new(&self.device, w, h);
+                self.renderer
+                    .render(&self.device, &self.queue, &target, world, camera, overlays);
+                let image = target.read(&self.device, &self.queue)?;
+                let colour = egui::ColorImage::from_rgba_unmultiplied(
+                    [image.width() as usize, image.height() as usize],
+                    image.as_raw(),
+                );
+                let handle = texture.get_or_insert_with(|| {
+                    ctx.load_texture("preview", colour.clone(), egui::TextureOptions::LINEAR)
+                });
+                handle.set(colour, egui::TextureOptions::LINEAR);
+                Ok(handle.id())
+            }
+        }
     }
 }

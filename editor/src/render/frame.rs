@@ -9,6 +9,9 @@ pub struct Frame {
     pub color: wgpu::Texture,
     /// Its view.
     pub color_view: wgpu::TextureView,
+    /// The colour as stored bytes (a non-sRGB view), for UIs that blend in gamma space
+    /// such as egui: sampling it gives the sRGB values unchanged.
+    pub gamma_view: wgpu::TextureView,
     /// Depth view.
     pub depth_view: wgpu::TextureView,
     /// Width in pixels.
@@ -31,7 +34,7 @@ impl Frame {
             height: height.max(1),
             depth_or_array_layers: 1,
         };
-        let texture = |label, format, usage| {
+        let texture = |label, format, usage, view_formats: &[wgpu::TextureFormat]| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size,
@@ -40,7 +43,7 @@ impl Frame {
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage,
-                view_formats: &[],
+                view_formats,
             })
         };
         let color = texture(
@@ -49,9 +52,19 @@ impl Frame {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
+            &[wgpu::TextureFormat::Rgba8Unorm],
         );
-        let depth = texture("depth", Self::DEPTH, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let depth = texture(
+            "depth",
+            Self::DEPTH,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            &[],
+        );
         Self {
+            gamma_view: color.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(wgpu::TextureFormat::Rgba8Unorm),
+                ..Default::default()
+            }),
             color_view: color.create_view(&wgpu::TextureViewDescriptor::default()),
             depth_view: depth.create_view(&wgpu::TextureViewDescriptor::default()),
             color,
