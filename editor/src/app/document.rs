@@ -77,6 +77,12 @@ impl SpeciesDoc {
             .to_owned()
     }
 
+    /// The parsed document, while the text is valid TOML.
+    #[must_use]
+    pub fn document(&self) -> Option<&DocumentMut> {
+        self.doc.as_ref()
+    }
+
     /// The current text.
     #[must_use]
     pub fn text(&self) -> &str {

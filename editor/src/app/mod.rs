@@ -281,6 +281,22 @@ impl EditorApp {
         }
     }
 
+    /// The first diagnostic of each `[[transitions]]` entry, by index.
+    fn transition_errors(&self) -> HashMap<usize, String> {
+        let mut out = HashMap::new();
+        for d in &self.doc().report.diagnostics {
+            let index = d
+                .key
+                .strip_prefix("transitions[")
+                .and_then(|rest| rest.split(']').next())
+                .and_then(|n| n.parse().ok());
+            if let Some(i) = index {
+                out.entry(i).or_insert_with(|| d.message.clone());
+            }
+        }
+        out
+    }
+
     fn graph_info(&self) -> GraphInfo {
         let doc = self.doc();
         let mut info = GraphInfo::default();
@@ -314,15 +330,10 @@ impl EditorApp {
                     });
             }
         }
+        info.transition_errors = self.transition_errors();
         for d in &doc.report.diagnostics {
             let parts: Vec<&str> = d.key.split('.').collect();
-            if let Some(rest) = d.key.strip_prefix("transitions[") {
-                if let Some(i) = rest.split(']').next().and_then(|n| n.parse().ok()) {
-                    info.transition_errors
-                        .entry(i)
-                        .or_insert_with(|| d.message.clone());
-                }
-            } else if parts.first() == Some(&"states") && parts.len() > 1 {
+            if parts.first() == Some(&"states") && parts.len() > 1 {
                 info.state_errors
                     .entry(parts[1].to_owned())
                     .or_insert_with(|| d.message.clone());
@@ -508,8 +519,8 @@ impl EditorApp {
             self.new_state.clear();
         }
         ui.separator();
-        if let Ok(doc) = self.doc().text().parse::<toml_edit::DocumentMut>() {
-            inspector::species_form(ui, &doc, &mut self.add, edits);
+        if let Some(doc) = self.docs[self.current].document() {
+            inspector::species_form(ui, doc, &mut self.add, edits);
         }
         ui.separator();
         self.diagnostics(ui);
@@ -601,10 +612,10 @@ impl EditorApp {
         }
         ui.separator();
         if let Some(state) = self.graph.selected_state.clone()
-            && let Ok(doc) = self.doc().text().parse::<toml_edit::DocumentMut>()
+            && let Some(doc) = self.docs[self.current].document()
         {
-            let info = self.graph_info();
-            inspector::state_form(ui, &doc, &state, &info.transition_errors, edits);
+            let errors = self.transition_errors();
+            inspector::state_form(ui, doc, &state, &errors, edits);
         } else {
             ui.label("click a state's title in the graph to edit its weights and transitions");
         }
