@@ -17,12 +17,12 @@ fn run_checked(scene: &shoal_schema::Scene, seconds: f32) -> Result<(), TestCase
     for _ in 0..(seconds * 60.0) as usize {
         world.step(scene.file.dt);
         for i in 0..world.fish_count() {
-            if !world.fish.alive[i] {
+            if !world.fish.alive(i) {
                 continue;
             }
-            let p = world.fish.pos[i];
+            let p = world.fish.pos(i);
             prop_assert!(
-                p.is_finite() && world.fish.vel[i].is_finite(),
+                p.is_finite() && world.fish.vel(i).is_finite(),
                 "fish {i} went NaN"
             );
             prop_assert!(

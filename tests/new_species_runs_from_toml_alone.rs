@@ -87,7 +87,7 @@ fn lanternfish_migrates_up_and_down() {
         if order.last() != Some(&s) {
             order.push(s.clone());
         }
-        let y = w.fish.pos[fish[0]].y;
+        let y = w.fish.pos(fish[0]).y;
         if s == "rise" {
             top = top.max(y);
         } else if s == "sink" {

@@ -18,10 +18,10 @@ fn trajectory(threads: usize, seed: u64) -> Vec<u32> {
             world.step(scene.file.dt);
             if step % 100 == 99 {
                 for i in 0..world.fish_count() {
-                    let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
+                    let (p, v) = (world.fish.pos(i), world.fish.vel(i));
                     bits.extend([p.x, p.y, p.z, v.x, v.y, v.z].map(f32::to_bits));
-                    bits.push(u32::from(world.fish.state[i]));
-                    bits.push(u32::from(world.fish.alive[i]));
+                    bits.push(u32::try_from(world.fish.state(i)).expect("few states"));
+                    bits.push(u32::from(world.fish.alive(i)));
                 }
             }
         }

@@ -32,7 +32,7 @@ fn tetras_flee_tighten_scatter_and_regroup() {
         tetras
             .iter()
             .copied()
-            .filter(|&i| w.fish.alive[i])
+            .filter(|&i| w.fish.alive(i))
             .collect::<Vec<_>>()
     };
 
@@ -60,7 +60,7 @@ fn tetras_flee_tighten_scatter_and_regroup() {
     let live = alive(&world);
     let spread_from_attack = live
         .iter()
-        .map(|&i| world.fish.pos[i].distance(attack))
+        .map(|&i| world.fish.pos(i).distance(attack))
         .sum::<f32>()
         / f32::from(u16::try_from(live.len()).unwrap_or(u16::MAX));
     assert!(
@@ -70,7 +70,7 @@ fn tetras_flee_tighten_scatter_and_regroup() {
     );
 
     // The shark leaves; the tetras calm down and regroup.
-    world.fish.alive[shark] = false;
+    world.fish.get_mut(shark).alive = false;
     common::run(&mut world, 30.0, |_| {});
     let live = alive(&world);
     let groups = metrics::groups(&world, &live, 2.0).len();

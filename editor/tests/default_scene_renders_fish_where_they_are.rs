@@ -84,7 +84,7 @@ fn each_species_shows_its_colours_where_its_fish_are() {
             let image =
                 snapshot(&gpu, &mut renderer, &world, &camera, &flat, w, h).expect("renders");
             let (x, y) = camera
-                .project(world.fish.pos[fish], w, h)
+                .project(world.fish.pos(fish), w, h)
                 .expect("the followed fish is in front");
             let near = (-2..=2)
                 .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))

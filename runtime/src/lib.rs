@@ -40,5 +40,5 @@ pub mod perception;
 pub mod world;
 
 pub use world::{
-    Event, FishStore, Heightfield, NO_FISH, Respawn, Rock, Stats, Tank, World, WorldError,
+    Event, Fish, FishStore, Heightfield, NO_FISH, Respawn, Rock, Stats, Tank, World, WorldError,
 };

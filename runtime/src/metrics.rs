@@ -13,7 +13,7 @@ pub fn polarisation(world: &World, fish: &[usize]) -> f32 {
     }
     let sum: Vec3 = fish
         .iter()
-        .map(|&i| world.fish.vel[i].normalize_or_zero())
+        .map(|&i| world.fish.vel(i).normalize_or_zero())
         .sum();
     #[expect(clippy::cast_precision_loss, reason = "fish counts")]
     let n = fish.len() as f32;
@@ -26,7 +26,7 @@ pub fn mean_nearest_neighbour(world: &World, fish: &[usize]) -> f32 {
     if fish.len() < 2 {
         return 0.0;
     }
-    let pos: Vec<Vec3> = fish.iter().map(|&i| world.fish.pos[i]).collect();
+    let pos: Vec<Vec3> = fish.iter().map(|&i| world.fish.pos(i)).collect();
     let total: f32 = pos
         .iter()
         .enumerate()
@@ -71,7 +71,7 @@ pub fn group_members(world: &World, fish: &[usize], link: f32) -> Vec<Vec<usize>
         while let Some(a) = stack.pop() {
             for b in 0..n {
                 if label[b] == usize::MAX
-                    && world.fish.pos[fish[a]].distance(world.fish.pos[fish[b]]) < link
+                    && world.fish.pos(fish[a]).distance(world.fish.pos(fish[b])) < link
                 {
                     label[b] = g;
                     members.push(fish[b]);
@@ -111,7 +111,7 @@ pub fn centroid(world: &World, fish: &[usize]) -> Vec3 {
     }
     #[expect(clippy::cast_precision_loss, reason = "fish counts")]
     let n = fish.len() as f32;
-    fish.iter().map(|&i| world.fish.pos[i]).sum::<Vec3>() / n
+    fish.iter().map(|&i| world.fish.pos(i)).sum::<Vec3>() / n
 }
 
 /// Distance from `from` to the nearest of `others`.
@@ -120,6 +120,6 @@ pub fn nearest_distance(world: &World, from: usize, others: &[usize]) -> f32 {
     others
         .iter()
         .filter(|&&o| o != from)
-        .map(|&o| world.fish.pos[from].distance(world.fish.pos[o]))
+        .map(|&o| world.fish.pos(from).distance(world.fish.pos(o)))
         .fold(f32::INFINITY, f32::min)
 }

@@ -55,12 +55,12 @@ fn digest(scene: &Scene, steps: u32) -> Result<u64> {
         }
     }
     for i in 0..world.fish_count() {
-        let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
+        let (p, v) = (world.fish.pos(i), world.fish.vel(i));
         for x in [p.x, p.y, p.z, v.x, v.y, v.z] {
             eat(x.to_bits());
         }
-        eat(u32::from(world.fish.state[i]));
-        eat(u32::from(world.fish.alive[i]));
+        eat(u32::from(world.fish.get(i).state));
+        eat(u32::from(world.fish.alive(i)));
     }
     eat(events);
     Ok(h)
@@ -99,7 +99,7 @@ fn scaled(scene: &Scene, n: usize) -> Scene {
 
 /// The paper's lookup: every fish tests every other fish (one step of it).
 fn quadratic_lookup(world: &World, range: f32) -> usize {
-    let pos = &world.fish.pos;
+    let pos: Vec<glam::Vec3> = world.fish.iter().map(|f| f.pos).collect();
     let r2 = range * range;
     pos.iter()
         .map(|p| pos.iter().filter(|q| p.distance_squared(**q) <= r2).count())

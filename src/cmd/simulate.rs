@@ -154,11 +154,11 @@ fn write_positions(
     names: &[String],
 ) -> Result<()> {
     for i in 0..world.fish_count() {
-        if !world.fish.alive[i] {
+        if !world.fish.alive(i) {
             continue;
         }
-        let (p, v) = (world.fish.pos[i], world.fish.vel[i]);
-        let s = usize::from(world.fish.species[i]);
+        let (p, v) = (world.fish.pos(i), world.fish.vel(i));
+        let s = world.fish.species(i);
         t.write_record([
             step.to_string(),
             format!("{:.4}", world.time()),

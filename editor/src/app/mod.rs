@@ -312,7 +312,7 @@ impl EditorApp {
             if let Some(f) = self
                 .preview
                 .selected
-                .filter(|&f| usize::from(world.fish.species[f]) == s && world.fish.alive[f])
+                .filter(|&f| world.fish.species(f) == s && world.fish.alive(f))
             {
                 info.active = Some(world.state_name(f).to_owned());
                 info.flash = self
@@ -594,8 +594,8 @@ impl EditorApp {
             p.world.fish_count()
         ));
         if let Some(f) = p.selected.filter(|&f| f < p.world.fish_count()) {
-            let s = usize::from(p.world.fish.species[f]);
-            if p.world.fish.alive[f] {
+            let s = p.world.fish.species(f);
+            if p.world.fish.alive(f) {
                 ui.label(format!(
                     "selected fish #{f}: {} in `{}`",
                     p.world.plan(s).species.name(),
@@ -624,7 +624,7 @@ impl EditorApp {
     fn plot(&self, ui: &mut egui::Ui) {
         let p = &self.preview;
         let Some(f) = p.selected else { return };
-        let s = usize::from(p.world.fish.species[f]);
+        let s = p.world.fish.species(f);
         let names: Vec<String> = p
             .world
             .plan(s)

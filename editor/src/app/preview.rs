@@ -189,7 +189,7 @@ impl Preview {
                     self.last_transition = Some((usize::from(transition), self.world.time()));
                 }
             }
-            let s = usize::from(self.world.fish.species[fish]);
+            let s = self.world.fish.species(fish);
             let n = self.world.plan(s).motivations.len();
             let values = (0..n).map(|m| self.world.motivation(fish, m)).collect();
             self.history.push_back((self.world.time(), values));
@@ -210,11 +210,11 @@ impl Preview {
 
     fn camera(&self) -> Camera {
         match self.selected.filter(|_| self.follow) {
-            Some(f) if self.world.fish.alive[f] => Camera::follow(
+            Some(f) if self.world.fish.alive(f) => Camera::follow(
                 &self.world,
                 f,
                 self.world
-                    .plan(usize::from(self.world.fish.species[f]))
+                    .plan(self.world.fish.species(f))
                     .species
                     .file
                     .body
@@ -293,10 +293,10 @@ impl Preview {
     #[must_use]
     pub fn pick(&self, camera: &Camera, at: egui::Vec2, w: u32, h: u32) -> Option<usize> {
         (0..self.world.fish_count())
-            .filter(|&i| self.world.fish.alive[i])
+            .filter(|&i| self.world.fish.alive(i))
             .filter_map(|i| {
                 camera
-                    .project(self.world.fish.pos[i], w, h)
+                    .project(self.world.fish.pos(i), w, h)
                     .map(|(x, y)| (i, Vec3::new(x - at.x, y - at.y, 0.0).length()))
             })
             .filter(|(_, d)| *d < 16.0)

@@ -42,8 +42,8 @@ impl Camera {
     /// Behind and a little above fish `fish`, looking where it swims.
     #[must_use]
     pub fn follow(world: &World, fish: usize, distance: f32) -> Self {
-        let pos = world.fish.pos[fish];
-        let heading = world.fish.vel[fish].try_normalize().unwrap_or(Vec3::X);
+        let pos = world.fish.pos(fish);
+        let heading = world.fish.vel(fish).try_normalize().unwrap_or(Vec3::X);
         Self {
             eye: pos - heading * distance
                 + heading.cross(Vec3::Y).normalize_or(Vec3::Z) * distance * 0.6

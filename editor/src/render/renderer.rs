@@ -469,7 +469,7 @@ impl Renderer {
                 joints.resize(MAX_JOINTS, [0.0; 4]);
                 chain.extend(joints);
                 let tint = states
-                    .get_index(usize::from(world.fish.state[i]))
+                    .get_index(world.fish.state(i))
                     .and_then(|(_, st)| st.color)
                     .filter(|_| overlays.state_colors)
                     .map_or([0.0; 4], |c| {
@@ -478,9 +478,9 @@ impl Renderer {
                     });
                 instances.push(Instance {
                     model: orientation(
-                        world.fish.pos[i],
-                        world.fish.vel[i],
-                        world.fish.up[i],
+                        world.fish.pos(i),
+                        world.fish.vel(i),
+                        world.fish.get(i).up,
                         sm.length,
                     )
                     .to_cols_array_2d(),
@@ -544,17 +544,17 @@ impl Renderer {
         };
         if overlays.velocities {
             for i in 0..world.fish_count() {
-                if world.fish.alive[i] {
-                    let p = world.fish.pos[i];
-                    line(p, p + world.fish.vel[i] * 0.5, [0.9, 0.8, 0.1]);
+                if world.fish.alive(i) {
+                    let p = world.fish.pos(i);
+                    line(p, p + world.fish.vel(i) * 0.5, [0.9, 0.8, 0.1]);
                 }
             }
         }
         if let Some(i) = overlays.perception_of.filter(|&i| i < world.fish_count()) {
-            let p = world.fish.pos[i];
-            let plan = world.plan(usize::from(world.fish.species[i]));
+            let p = world.fish.pos(i);
+            let plan = world.plan(world.fish.species(i));
             let perception = &plan.species.file.perception;
-            let heading = world.fish.vel[i].normalize_or(Vec3::X);
+            let heading = world.fish.vel(i).normalize_or(Vec3::X);
             let side = heading.any_orthonormal_vector();
             let half = (perception.fov.min(359.0) / 2.0).to_radians();
             let mut rim = Vec::new();

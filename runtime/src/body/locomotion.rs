@@ -18,26 +18,35 @@ pub struct Limits {
     pub banking: f32,
 }
 
-/// One integration step: returns the new velocity and the new up vector.
+/// One step of the point mass: returns the new velocity, the banked up vector and the
+/// new speed. Each length is taken once and reused: square roots and divisions are most
+/// of this function's cost, and it runs for every fish every step.
 #[must_use]
-pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> (Vec3, Vec3) {
-    let force = force.clamp_length_max(limits.max_force);
-    let acc = force / limits.mass;
-    let mut v = vel + acc * dt;
-    let speed = v.length();
-    if speed > limits.max_speed {
-        v *= limits.max_speed / speed;
-    } else if speed < limits.min_speed {
-        // Never stop dead: keep the old heading if the new one vanished.
-        let dir = v
-            .try_normalize()
-            .or_else(|| vel.try_normalize())
-            .unwrap_or(Vec3::X);
-        v = dir * limits.min_speed;
-    }
-    let heading = v.try_normalize().unwrap_or(Vec3::X);
-    // Bank: lean "up" towards the centripetal part of the acceleration, like a fish
-    // rolling into a turn, then re-orthogonalise against the heading.
+pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> (Vec3, Vec3, f32) {
+    let max_force = limits.max_force;
+    let f2 = force.length_squared();
+    let force = if f2 > max_force * max_force {
+        force * (max_force / f2.sqrt())
+    } else {
+        force
+    };
+    let acc = force * (1.0 / limits.mass);
+    let v = vel + acc * dt;
+    let raw = v.length();
+    // A fish that all but stopped keeps its old heading.
+    let heading = if raw > 1e-12 && raw.is_finite() {
+        v * (1.0 / raw)
+    } else {
+        vel.try_normalize().unwrap_or(Vec3::X)
+    };
+    let (min, max) = (limits.min_speed, limits.max_speed.max(limits.min_speed));
+    let (v, speed) = if raw > max {
+        (heading * max, max)
+    } else if raw < min || !raw.is_finite() {
+        (heading * min, min)
+    } else {
+        (v, raw)
+    };
     let lateral = acc - heading * acc.dot(heading);
     let desired_up = (Vec3::Y + lateral * 0.15)
         .try_normalize()
@@ -46,7 +55,7 @@ pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> 
     let new_up = (blended - heading * blended.dot(heading))
         .try_normalize()
         .unwrap_or_else(|| heading.any_orthonormal_vector());
-    (v, new_up)
+    (v, new_up, speed)
 }
 
 #[cfg(test)]
@@ -63,7 +72,7 @@ mod tests {
 
     #[test]
     fn force_and_speed_are_truncated() {
-        let (v, _) = integrate(Vec3::X, Vec3::Y, Vec3::X * 1000.0, &LIMITS, 0.1);
+        let (v, _, _) = integrate(Vec3::X, Vec3::Y, Vec3::X * 1000.0, &LIMITS, 0.1);
         // 4 N / 2 kg = 2 m/s² over 0.1 s: +0.2 m/s, not +50.
         assert!((v.x - 1.2).abs() < 1e-5, "{v}");
         let mut v = Vec3::X;
@@ -75,14 +84,14 @@ mod tests {
 
     #[test]
     fn a_fish_never_stops_dead() {
-        let (v, up) = integrate(Vec3::X * 0.6, Vec3::Y, Vec3::X * -4.0, &LIMITS, 0.1);
+        let (v, up, _) = integrate(Vec3::X * 0.6, Vec3::Y, Vec3::X * -4.0, &LIMITS, 0.1);
         assert!((v.length() - 0.5).abs() < 1e-5, "{v}");
         assert!(up.dot(v).abs() < 1e-5);
     }
 
     #[test]
     fn turning_banks_the_up_vector() {
-        let (v, up) = integrate(Vec3::X, Vec3::Y, Vec3::Z * 4.0, &LIMITS, 0.1);
+        let (v, up, _) = integrate(Vec3::X, Vec3::Y, Vec3::Z * 4.0, &LIMITS, 0.1);
         assert!(up.z > 0.0, "leans into the turn: {up}");
         assert!(up.dot(v.normalize()).abs() < 1e-5);
     }

@@ -1,20 +1,23 @@
-//! A uniform-grid spatial index rebuilt every step by counting sort, so a neighbour query
-//! touches only nearby cells: a step costs O(n·k), not the paper's O(n²).
+//! A uniform-grid spatial index, rebuilt every step by counting sort, so a neighbour
+//! query touches only nearby cells: a step costs O(n·k), not the paper's O(n²).
+//!
+//! The grid orders the caller's records by cell (a stable sort, so the order of fish
+//! within a cell, and with it every sum a scan makes, is fixed by the previous order
+//! alone), and keeps what a neighbour scan reads as flat arrays in that order: positions
+//! one axis per array, so the range test runs on whole lanes at once, and a small
+//! payload `T`. Fish move little in a step, so a caller that keeps its records in the
+//! last step's order reads them nearly in order when it follows the new one.
+
+use std::ops::Range;
 
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// One indexed fish: where it is, which it is, and what a neighbour scan needs of it,
-/// stored together in cell order so a scan reads memory sequentially.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Entry<T> {
-    /// Position.
-    pub pos: Vec3,
-    /// Fish index.
-    pub index: u32,
-    /// What the caller stored with it.
-    pub data: T,
-}
+/// Records per parallel job in the rebuild's loops.
+const PAR_MIN: usize = 2048;
+
+/// Padding after the position arrays, so a scan may load whole lanes past the end.
+pub const LANES: usize = 8;
 
 /// Fish bucketed by cell, cells in x-fastest order, each with a payload `T`.
 #[derive(Debug, Clone)]
@@ -23,17 +26,21 @@ pub struct Grid<T> {
     inv_cell: f32,
     cell: f32,
     dims: [usize; 3],
-    /// `starts[c]..starts[c + 1]` is cell `c`'s range in `entries`.
+    /// `starts[c]..starts[c + 1]` is cell `c`'s range of slots.
     starts: Vec<u32>,
-    /// Fish sorted by cell (and by index within a cell: the sort is stable).
-    entries: Vec<Entry<T>>,
-    /// Per fish: its cell while building, then its place in `entries` (`u32::MAX` if
-    /// not indexed).
-    cell_of: Vec<u32>,
+    /// Per slot: x, y and z of its position (`LANES` NaNs of padding at the end).
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
+    /// Per indexed slot: the payload.
+    data: Vec<T>,
+    /// Per slot (indexed or not): the record's id.
+    ids: Vec<u32>,
+    /// How many slots are indexed (they come first).
+    indexed: usize,
+    /// Scratch, per new slot: the old slot it comes from.
+    src: Vec<u32>,
 }
-
-/// Fish per parallel job in the rebuild's simple loops.
-const PAR_MIN: usize = 4096;
 
 impl<T> Default for Grid<T> {
     fn default() -> Self {
@@ -43,10 +50,36 @@ impl<T> Default for Grid<T> {
             cell: 0.0,
             dims: [0; 3],
             starts: Vec::new(),
-            entries: Vec::new(),
-            cell_of: Vec::new(),
+            xs: Vec::new(),
+            ys: Vec::new(),
+            zs: Vec::new(),
+            data: Vec::new(),
+            ids: Vec::new(),
+            indexed: 0,
+            src: Vec::new(),
         }
     }
+}
+
+/// One job's share of the scan arrays: x, y, z, payload and id.
+type Lanes<'a, T> = (
+    &'a mut [f32],
+    &'a mut [f32],
+    &'a mut [f32],
+    &'a mut [T],
+    &'a mut [u32],
+);
+
+/// The cell of a record left out of the index.
+pub const NOT_INDEXED: u32 = u32::MAX;
+
+/// What [`Grid::fill`] needs to know of one record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Key {
+    /// The record's id, below the length of the `slot_of` table.
+    pub id: u32,
+    /// Where it is, if it is indexed.
+    pub pos: Option<Vec3>,
 }
 
 impl<T: Copy + Default + Send + Sync> Grid<T> {
@@ -56,20 +89,102 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         self.cell
     }
 
-    /// Rebuilds the index over the fish whose `alive` flag is set, storing `data(i)` with
-    /// fish `i`. Reuses its buffers: no allocation in steady state. The cells are found
-    /// in parallel; the counting sort and its scatter run in fish order.
-    pub fn rebuild(
+    /// Sorts slots into cell order, by counting sort, given each record's cell (from
+    /// [`Grid::cell_of`], or [`NOT_INDEXED`]): indexed records first, in cell order, then
+    /// the rest, each group in its previous order. [`Grid::src`] then gives, per new
+    /// slot, the record it holds. Reuses its buffers: no allocation in steady state.
+    pub fn sort(&mut self, cells: &[u32]) {
+        let buckets = self.dims[0] * self.dims[1] * self.dims[2];
+        let n = cells.len();
+        self.starts.clear();
+        self.starts.resize(buckets + 2, 0);
+        for &c in cells {
+            self.starts[bucket(c, buckets) + 1] += 1;
+        }
+        for c in 0..=buckets {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.indexed = self.starts[buckets] as usize;
+        self.src.resize(n, 0);
+        for (old, &c) in cells.iter().enumerate() {
+            let b = bucket(c, buckets);
+            let slot = self.starts[b];
+            self.starts[b] += 1;
+            #[expect(clippy::cast_possible_truncation, reason = "record counts fit in u32")]
+            {
+                self.src[slot as usize] = old as u32;
+            }
+        }
+        // The cursors ended where the next bucket starts: shift them back.
+        for c in (1..=buckets + 1).rev() {
+            self.starts[c] = self.starts[c - 1];
+        }
+        self.starts[0] = 0;
+    }
+
+    /// Per new slot, the index of the record it holds (after [`Grid::sort`]).
+    #[must_use]
+    pub fn src(&self) -> &[u32] {
+        &self.src
+    }
+
+    /// Writes the scan's arrays from `records` (in their order before the sort), in
+    /// parallel: for each new slot, its record's id, position and `payload`.
+    pub fn fill<R: Sync>(
         &mut self,
-        min: Vec3,
-        max: Vec3,
-        cell: f32,
-        positions: &[Vec3],
-        alive: &[bool],
-        data: impl Fn(usize) -> T + Sync,
-    ) where
-        T: Send + Sync,
-    {
+        records: &[R],
+        key: impl Fn(&R) -> Key + Sync,
+        payload: impl Fn(&R) -> T + Sync,
+    ) {
+        let n = records.len().min(self.src.len());
+        let indexed = self.indexed;
+        self.xs.resize(n + LANES, f32::NAN);
+        self.ys.resize(n + LANES, f32::NAN);
+        self.zs.resize(n + LANES, f32::NAN);
+        self.data.resize(n, T::default());
+        self.ids.resize(n, 0);
+        let src = &self.src;
+        let work = |(c, (xs, ys, zs, data, ids)): (usize, Lanes<'_, T>)| {
+            let base = c * PAR_MIN;
+            for k in 0..ids.len() {
+                let slot = base + k;
+                let r = &records[src[slot] as usize];
+                let key = key(r);
+                ids[k] = key.id;
+                let p = match key.pos {
+                    Some(p) if slot < indexed => {
+                        data[k] = payload(r);
+                        p
+                    }
+                    _ => Vec3::NAN,
+                };
+                (xs[k], ys[k], zs[k]) = (p.x, p.y, p.z);
+            }
+        };
+        let (xs, ys, zs) = (&mut self.xs[..n], &mut self.ys[..n], &mut self.zs[..n]);
+        if n <= PAR_MIN {
+            // One job: waking a thread for it would cost more than the job.
+            work((0, (xs, ys, zs, &mut self.data[..], &mut self.ids[..])));
+        } else {
+            (
+                xs.par_chunks_mut(PAR_MIN),
+                ys.par_chunks_mut(PAR_MIN),
+                zs.par_chunks_mut(PAR_MIN),
+                self.data.par_chunks_mut(PAR_MIN),
+                self.ids.par_chunks_mut(PAR_MIN),
+            )
+                .into_par_iter()
+                .enumerate()
+                .for_each(work);
+        }
+        for v in [&mut self.xs, &mut self.ys, &mut self.zs] {
+            v[n..].fill(f32::NAN);
+        }
+    }
+
+    /// Sets the box from `min` to `max` and the cell side `cell` (before
+    /// [`Grid::cell_of`] and [`Grid::sort`]).
+    pub fn shape(&mut self, min: Vec3, max: Vec3, cell: f32) {
         let cell = cell.max(1e-3);
         let size = (max - min).max(Vec3::splat(cell));
         #[expect(
@@ -86,78 +201,48 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         self.cell = cell;
         self.inv_cell = 1.0 / cell;
         self.dims = dims;
-        let cells = dims[0] * dims[1] * dims[2];
-        let n = positions.len().min(alive.len());
-        let mut cell_of = std::mem::take(&mut self.cell_of);
-        cell_of.clear();
-        cell_of.resize(n, u32::MAX);
-        {
-            let grid = &*self;
-            cell_of
-                .par_iter_mut()
-                .zip(positions.par_iter().zip(alive.par_iter()))
-                .with_min_len(PAR_MIN)
-                .for_each(|(c, (p, &live))| {
-                    *c = if live { grid.cell_index(*p) } else { u32::MAX };
-                });
-        }
-        self.starts.clear();
-        self.starts.resize(cells + 1, 0);
-        for &c in &cell_of {
-            if c != u32::MAX {
-                self.starts[c as usize + 1] += 1;
-            }
-        }
-        for c in 0..cells {
-            self.starts[c + 1] += self.starts[c];
-        }
-        let total = self.starts[cells] as usize;
-        // Each fish's place, with a running cursor per cell (the sort is stable);
-        // `starts` is restored afterwards.
-        for c in &mut cell_of {
-            if *c == u32::MAX {
-                continue;
-            }
-            let slot = self.starts[*c as usize];
-            self.starts[*c as usize] += 1;
-            *c = slot;
-        }
-        for c in (1..=cells).rev() {
-            self.starts[c] = self.starts[c - 1];
-        }
-        self.starts[0] = 0;
-        self.cell_of = cell_of;
-        // Scatter in fish order: the fish arrays are read in order and each entry is
-        // written once, which costs far less than gathering from scattered fish.
-        self.entries.clear();
-        self.entries.resize(total, Entry::default());
-        for (i, &slot) in self.cell_of.iter().enumerate() {
-            if slot != u32::MAX {
-                #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
-                {
-                    self.entries[slot as usize] = Entry {
-                        pos: positions[i],
-                        index: i as u32,
-                        data: data(i),
-                    };
-                }
-            }
-        }
     }
 
-    /// Every indexed fish, in cell order: nearby fish are near each other here.
+    /// How many slots are indexed (the first ones).
     #[must_use]
-    pub fn entries(&self) -> &[Entry<T>] {
-        &self.entries
+    pub fn indexed(&self) -> usize {
+        self.indexed
     }
 
-    /// Where fish `i` is in [`Grid::entries`], if it was indexed.
+    /// X of each slot's position (NaN for slots not indexed), padded by [`LANES`].
     #[must_use]
-    pub fn slot(&self, i: usize) -> Option<usize> {
-        match self.cell_of.get(i) {
-            Some(&s) if s != u32::MAX => Some(s as usize),
-            _ => None,
-        }
+    pub fn xs(&self) -> &[f32] {
+        &self.xs
+    }
+
+    /// Y of each slot's position, as [`Grid::xs`].
+    #[must_use]
+    pub fn ys(&self) -> &[f32] {
+        &self.ys
+    }
+
+    /// Z of each slot's position, as [`Grid::xs`].
+    #[must_use]
+    pub fn zs(&self) -> &[f32] {
+        &self.zs
+    }
+
+    /// Position of slot `slot` when the index was built.
+    #[must_use]
+    pub fn pos(&self, slot: usize) -> Vec3 {
+        Vec3::new(self.xs[slot], self.ys[slot], self.zs[slot])
+    }
+
+    /// Payload of each indexed slot.
+    #[must_use]
+    pub fn data(&self) -> &[T] {
+        &self.data
+    }
+
+    /// Id of each slot's record.
+    #[must_use]
+    pub fn ids(&self) -> &[u32] {
+        &self.ids
     }
 
     fn coords(&self, p: Vec3) -> [usize; 3] {
@@ -175,7 +260,9 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         ]
     }
 
-    fn cell_index(&self, p: Vec3) -> u32 {
+    /// The cell holding `p` (points outside the box go to the nearest cell).
+    #[must_use]
+    pub fn cell_of(&self, p: Vec3) -> u32 {
         let [x, y, z] = self.coords(p);
         #[expect(clippy::cast_possible_truncation, reason = "cell counts fit in u32")]
         {
@@ -183,12 +270,12 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         }
     }
 
-    /// Calls `visit` with each run of entries in the cells overlapping the cube of
-    /// half-side `radius` around `p`, in a fixed order (cell, then fish index). Cells of
-    /// one row are contiguous, so each run is one x-span of the cube.
+    /// Calls `visit` with each run of slots in the cells overlapping the cube of
+    /// half-side `radius` around `p`, in a fixed order. Cells of one row are contiguous,
+    /// so each run is one x-span of the cube.
     #[inline]
-    pub fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(&[Entry<T>])) {
-        if self.dims[0] == 0 {
+    pub fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(Range<usize>)) {
+        if self.dims[0] == 0 || self.indexed == 0 {
             return;
         }
         let lo = self.coords(p - Vec3::splat(radius));
@@ -198,29 +285,100 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
                 let row = (z * self.dims[1] + y) * self.dims[0];
                 let start = self.starts[row + lo[0]] as usize;
                 let end = self.starts[row + hi[0] + 1] as usize;
-                visit(&self.entries[start..end]);
+                if start < end {
+                    visit(start..end);
+                }
             }
         }
     }
 
-    /// Calls `visit` for every entry in the cells overlapping the cube of half-side
-    /// `radius` around `p`, in a fixed order (cell, then fish index).
-    pub fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(&Entry<T>)) {
-        self.rows_near(p, radius, |row| row.iter().for_each(&mut visit));
+    /// Calls `visit(slot, offset, d²)` for every indexed fish within `radius` of `p`
+    /// (and not at `p` itself), in a fixed order: `offset` is from `p` to it.
+    #[inline]
+    pub fn for_each_in_range(
+        &self,
+        at: Vec3,
+        radius: f32,
+        mut visit: impl FnMut(usize, Vec3, f32),
+    ) {
+        let r2 = radius * radius;
+        let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
+        self.rows_near(at, radius, |row| {
+            // Range test without branches, a lane of slots at a time (the arrays are
+            // padded for the last lane); then only the few in range take the branchy
+            // path, in order.
+            let mut base = row.start;
+            while base < row.end {
+                let (lane_x, lane_y, lane_z) = (
+                    &xs[base..base + LANES],
+                    &ys[base..base + LANES],
+                    &zs[base..base + LANES],
+                );
+                let mut near = 0_u32;
+                for k in 0..LANES {
+                    let (dx, dy, dz) = (lane_x[k] - at.x, lane_y[k] - at.y, lane_z[k] - at.z);
+                    let d2 = dx * dx + dy * dy + dz * dz;
+                    near |= u32::from(d2 <= r2 && d2 >= 1e-12) << k;
+                }
+                // Lanes past the row belong to other cells.
+                near &= (1 << (row.end - base).min(LANES)) - 1;
+                while near != 0 {
+                    let lane = near.trailing_zeros() as usize;
+                    near &= near - 1;
+                    let offset = Vec3::new(
+                        lane_x[lane] - at.x,
+                        lane_y[lane] - at.y,
+                        lane_z[lane] - at.z,
+                    );
+                    visit(base + lane, offset, offset.length_squared());
+                }
+                base += LANES;
+            }
+        });
+    }
+
+    /// Calls `visit` with every slot in the cells overlapping the cube of half-side
+    /// `radius` around `p`, in a fixed order.
+    pub fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(usize)) {
+        self.rows_near(p, radius, |row| row.for_each(&mut visit));
     }
 
     /// Bytes held by the index.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        self.starts.capacity() * 4
-            + self.entries.capacity() * std::mem::size_of::<Entry<T>>()
-            + self.cell_of.capacity() * 4
+        (self.starts.capacity()
+            + self.xs.capacity()
+            + self.ys.capacity()
+            + self.zs.capacity()
+            + self.ids.capacity()
+            + self.src.capacity())
+            * 4
+            + self.data.capacity() * std::mem::size_of::<T>()
     }
+}
+
+/// The counting sort's bucket for a cell: records left out go after every cell.
+fn bucket(c: u32, cells: usize) -> usize {
+    if c == NOT_INDEXED { cells } else { c as usize }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(Debug, Clone, PartialEq)]
+    struct Rec {
+        id: u32,
+        pos: Vec3,
+        alive: bool,
+    }
+
+    fn key(r: &Rec) -> Key {
+        Key {
+            id: r.id,
+            pos: r.alive.then_some(r.pos),
+        }
+    }
 
     #[test]
     fn finds_exactly_the_fish_a_brute_force_scan_finds() {
@@ -233,30 +391,62 @@ mod tests {
             let v = state as f32 / u32::MAX as f32;
             v
         };
-        let positions: Vec<Vec3> = (0..500)
-            .map(|_| Vec3::new(rand() * 20.0 - 10.0, rand() * 8.0, rand() * 20.0 - 10.0))
+        let mut records: Vec<Rec> = (0..500)
+            .map(|i| Rec {
+                id: i,
+                pos: Vec3::new(rand() * 20.0 - 10.0, rand() * 8.0, rand() * 20.0 - 10.0),
+                alive: i % 7 != 0,
+            })
             .collect();
-        let alive: Vec<bool> = (0..500).map(|i| i % 7 != 0).collect();
-        let mut grid = Grid::<()>::default();
-        grid.rebuild(
+        let original = records.clone();
+        let mut grid = Grid::<u32>::default();
+        let mut slot_of = vec![0; 500];
+        grid.shape(
             Vec3::new(-10.0, 0.0, -10.0),
             Vec3::new(10.0, 8.0, 10.0),
             1.5,
-            &positions,
-            &alive,
-            |_| (),
         );
-        for probe in positions.iter().step_by(37) {
+        for _ in 0..2 {
+            let cells: Vec<u32> = records
+                .iter()
+                .map(|r| {
+                    if r.alive {
+                        grid.cell_of(r.pos)
+                    } else {
+                        NOT_INDEXED
+                    }
+                })
+                .collect();
+            grid.sort(&cells);
+            grid.fill(&records, key, |r| r.id);
+            records = grid
+                .src()
+                .iter()
+                .map(|&k| records[k as usize].clone())
+                .collect();
+            for (slot, &id) in grid.ids().iter().enumerate() {
+                slot_of[id as usize] = u32::try_from(slot).expect("few records");
+            }
+        }
+        // Every record is kept, and found by its id.
+        for r in &original {
+            assert_eq!(&records[slot_of[r.id as usize] as usize], r);
+        }
+        assert_eq!(grid.indexed(), original.iter().filter(|r| r.alive).count());
+        assert!(records[grid.indexed()..].iter().all(|r| !r.alive));
+        for probe in original.iter().step_by(37) {
             let r = 2.5;
             let mut found = Vec::new();
-            grid.for_each_near(*probe, r, |e| {
-                if e.pos.distance(*probe) <= r {
-                    found.push(e.index);
+            grid.for_each_near(probe.pos, r, |slot| {
+                if grid.pos(slot).distance(probe.pos) <= r {
+                    found.push(grid.data()[slot]);
                 }
             });
             found.sort_unstable();
-            let brute: Vec<u32> = (0..500u32)
-                .filter(|&i| alive[i as usize] && positions[i as usize].distance(*probe) <= r)
+            let brute: Vec<u32> = original
+                .iter()
+                .filter(|q| q.alive && q.pos.distance(probe.pos) <= r)
+                .map(|q| q.id)
                 .collect();
             assert_eq!(found, brute);
         }

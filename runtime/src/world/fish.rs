@@ -1,87 +1,195 @@
-//! Fish as plain data, structure of arrays: one vector per field, indexed by fish.
+//! Fish as plain data. Each fish's whole state is one [`Fish`] record; the records are
+//! kept in the spatial grid's cell order (re-sorted every step, living fish first), so
+//! a step reads and writes them in order, and a fish's neighbours are its neighbours in
+//! memory. A fish's *id* never changes: [`FishStore::get`] finds its record.
 
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
 
+use super::plan::MAX_MOTIVATIONS;
+
 /// "No fish": an unused target or a missing neighbour.
 pub const NO_FISH: u32 = u32::MAX;
 
-/// Every fish's state. A fish's index is its identity for the whole run: an eaten fish
-/// keeps its slot (dead) until it respawns there.
+/// "No transition fired this step."
+pub(crate) const NO_TRANSITION: u16 = u16::MAX;
+
+/// One fish's state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fish {
+    /// Its id: its index in spawn order, for the whole run.
+    pub id: u32,
+    /// Index of its species in the scene's population.
+    pub species: u16,
+    /// Active state.
+    pub state: u16,
+    /// Whether the fish is in the water (an eaten fish waits, dead, to respawn).
+    pub alive: bool,
+    /// Bitmask of sensed slots that had something in view last step.
+    pub seen: u8,
+    /// Visible kin last step: how schooled it is, for hunters' target choice.
+    pub crowd: u16,
+    /// Position.
+    pub pos: Vec3,
+    /// Velocity.
+    pub vel: Vec3,
+    /// Banked up vector.
+    pub up: Vec3,
+    /// Wander vector (Reynolds' wander).
+    pub wander: Vec3,
+    /// Seconds in the active state.
+    pub time_in_state: f32,
+    /// Swim wave phase.
+    pub phase: f32,
+    /// Seconds until respawn, for dead fish.
+    pub respawn_in: f32,
+    /// Current hunt target (a fish id), or [`NO_FISH`].
+    pub target: u32,
+    /// Motivation values, in the species' declaration order.
+    pub motivation: [f32; MAX_MOTIVATIONS],
+    /// Motivation internal state (food for hunger).
+    pub food: [f32; MAX_MOTIVATIONS],
+    /// Its random stream.
+    pub rng: Xoshiro128PlusPlus,
+    /// What the last step did, for stats and events.
+    pub(crate) outcome: Outcome,
+}
+
+/// What one step did to a fish, gathered after the parallel pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Outcome {
+    /// Index of the transition that fired, or [`NO_TRANSITION`].
+    pub transition: u16,
+    /// The state it was in before.
+    pub from: u16,
+    /// Slots newly in view.
+    pub sighted: u8,
+    /// The prey it caught, or [`NO_FISH`].
+    pub eat: u32,
+}
+
+impl Outcome {
+    pub(crate) const NONE: Self = Self {
+        transition: NO_TRANSITION,
+        from: 0,
+        sighted: 0,
+        eat: NO_FISH,
+    };
+}
+
+/// Every fish, in storage order, and where each id is.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FishStore {
-    /// Whether the fish is in the water.
-    pub alive: Vec<bool>,
-    /// Index of its species in the scene's population.
-    pub species: Vec<u16>,
-    /// Position.
-    pub pos: Vec<Vec3>,
-    /// Velocity.
-    pub vel: Vec<Vec3>,
-    /// Banked up vector.
-    pub up: Vec<Vec3>,
-    /// Wander vector (Reynolds' wander).
-    pub wander: Vec<Vec3>,
-    /// Active state.
-    pub state: Vec<u16>,
-    /// Seconds in the active state.
-    pub time_in_state: Vec<f32>,
-    /// Motivation values, `stride` per fish.
-    pub motivation: Vec<f32>,
-    /// Motivation internal state (food for hunger), `stride` per fish.
-    pub food: Vec<f32>,
-    /// Current hunt target.
-    pub target: Vec<u32>,
-    /// Visible kin last step: how schooled it is, for hunters' target choice.
-    pub crowd: Vec<u16>,
-    /// Bitmask of sensed slots that had something in view last step.
-    pub seen: Vec<u8>,
-    /// Swim wave phase.
-    pub phase: Vec<f32>,
-    /// Seconds until respawn, for dead fish.
-    pub respawn_in: Vec<f32>,
-    /// Per-fish random stream.
-    pub rng: Vec<Xoshiro128PlusPlus>,
-    /// Motivations per fish in `motivation` and `food`.
-    pub stride: usize,
+    /// The records in storage order: living fish in cell order, then the dead.
+    pub(crate) fish: Vec<Fish>,
+    /// The buffer the step's sort gathers into (then swaps with `fish`).
+    pub(crate) spare: Vec<Fish>,
+    /// Per id: its place in `fish`.
+    pub(crate) slot_of: Vec<u32>,
+    /// Per place in `fish`: its grid cell, found as the last step moved it. Emptied when
+    /// fish are changed from outside a step, so the next step finds them all again.
+    pub(crate) cells: Vec<u32>,
+    /// The cells the step being taken writes.
+    pub(crate) next_cells: Vec<u32>,
+    /// How many of `fish` are alive and indexed (they come first after a step's sort).
+    pub(crate) indexed: usize,
 }
 
 impl FishStore {
-    /// How many slots (alive or dead).
+    /// How many fish (alive or dead); ids are `0..len()`.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.alive.len()
+        self.fish.len()
     }
 
     /// Whether there are no fish at all.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.alive.is_empty()
+        self.fish.is_empty()
     }
 
-    /// Bytes held per fish slot, counting capacity.
+    /// The fish with id `id`.
+    ///
+    /// # Panics
+    /// `id` is not below [`FishStore::len`].
+    #[must_use]
+    pub fn get(&self, id: usize) -> &Fish {
+        &self.fish[self.slot_of[id] as usize]
+    }
+
+    /// The fish with id `id`, to change. Changes take effect from the next step.
+    ///
+    /// # Panics
+    /// `id` is not below [`FishStore::len`].
+    #[must_use]
+    pub fn get_mut(&mut self, id: usize) -> &mut Fish {
+        self.cells.clear();
+        &mut self.fish[self.slot_of[id] as usize]
+    }
+
+    /// The fish with id `id`, for a change that keeps it where it is (and as alive as
+    /// it is), or whose cell the caller sets itself.
+    pub(crate) fn record(&mut self, id: usize) -> &mut Fish {
+        &mut self.fish[self.slot_of[id] as usize]
+    }
+
+    /// Sets the grid cell of fish `id` after a change of place or life.
+    pub(crate) fn set_cell(&mut self, id: usize, cell: u32) {
+        let slot = self.slot_of[id] as usize;
+        if let Some(c) = self.cells.get_mut(slot) {
+            *c = cell;
+        }
+    }
+
+    /// Every fish, in storage order (not id order: see [`Fish::id`]).
+    #[must_use]
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &Fish> {
+        self.fish.iter()
+    }
+
+    /// Position of fish `id`.
+    #[must_use]
+    pub fn pos(&self, id: usize) -> Vec3 {
+        self.get(id).pos
+    }
+
+    /// Velocity of fish `id`.
+    #[must_use]
+    pub fn vel(&self, id: usize) -> Vec3 {
+        self.get(id).vel
+    }
+
+    /// Whether fish `id` is in the water.
+    #[must_use]
+    pub fn alive(&self, id: usize) -> bool {
+        self.get(id).alive
+    }
+
+    /// Species index of fish `id`.
+    #[must_use]
+    pub fn species(&self, id: usize) -> usize {
+        usize::from(self.get(id).species)
+    }
+
+    /// Active state of fish `id`.
+    #[must_use]
+    pub fn state(&self, id: usize) -> usize {
+        usize::from(self.get(id).state)
+    }
+
+    /// Adds a fish at the end; its id must be `len()`.
+    pub(crate) fn push(&mut self, fish: Fish) {
+        debug_assert_eq!(fish.id as usize, self.fish.len());
+        #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
+        self.slot_of.push(self.fish.len() as u32);
+        self.fish.push(fish);
+        self.cells.clear();
+    }
+
+    /// Bytes held per fish, counting capacity.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        let n = |v: usize, size: usize| v * size;
-        n(self.alive.capacity(), 1)
-            + n(self.species.capacity(), 2)
-            + n(
-                self.pos.capacity()
-                    + self.vel.capacity()
-                    + self.up.capacity()
-                    + self.wander.capacity(),
-                12,
-            )
-            + n(self.state.capacity(), 2)
-            + n(self.time_in_state.capacity(), 4)
-            + n(self.motivation.capacity() + self.food.capacity(), 4)
-            + n(self.target.capacity(), 4)
-            + n(self.crowd.capacity(), 2)
-            + n(self.seen.capacity(), 1)
-            + n(self.phase.capacity() + self.respawn_in.capacity(), 4)
-            + n(
-                self.rng.capacity(),
-                std::mem::size_of::<Xoshiro128PlusPlus>(),
-            )
+        (self.fish.capacity() + self.spare.capacity()) * std::mem::size_of::<Fish>()
+            + (self.slot_of.capacity() + self.cells.capacity() + self.next_cells.capacity()) * 4
     }
 }

@@ -8,9 +8,10 @@ pub mod plan;
 mod step;
 mod tank;
 mod terrain;
+mod think;
 
 pub use events::Event;
-pub use fish::{FishStore, NO_FISH};
+pub use fish::{Fish, FishStore, NO_FISH};
 pub use tank::{Rock, Tank};
 pub use terrain::Heightfield;
 
@@ -21,9 +22,10 @@ use shoal_schema::species::Motivation;
 use shoal_schema::{Scene, Species};
 
 use crate::perception::grid::Grid;
+use fish::Outcome;
 use kinds::{Kinds, Seen};
 use plan::{MotivationPlan, PlanError, SpeciesPlan, TagTable};
-use step::Update;
+use step::Tally;
 
 /// Why a world could not be built.
 #[derive(Debug, thiserror::Error)]
@@ -79,9 +81,16 @@ pub struct World {
     respawn: Vec<Respawn>,
     grid: Grid<Seen>,
     cell: f32,
-    updates: Vec<Update>,
+    /// Per parallel job of a step: what its fish did.
+    tallies: Vec<Tally>,
+    /// Per species: where its states start in the flat per-state tables.
+    state_base: Vec<usize>,
+    /// Fish-steps per state this step, flat.
+    state_counts: Vec<u64>,
     /// `(predator, prey)` caught this step, in predator order.
     eaters: Vec<(u32, u32)>,
+    /// Fish that may respawn this step.
+    dead: Vec<u32>,
     events: Vec<Event>,
     /// Whether to record events (off for benchmarks of huge crowds).
     pub record_events: bool,
@@ -160,22 +169,16 @@ impl World {
             .collect::<Result<Vec<_>, _>>()?;
         let n = plans.len();
         let kinds = Kinds::new(&plans);
-        let stride = plans
-            .iter()
-            .map(|p| p.motivations.len())
-            .max()
-            .unwrap_or(0)
-            .max(1);
-        // Cells about the size of the commonest view keep the scan near k neighbours.
-        let ranges: Vec<f32> = plans
+        // Cells half again the shortest view: a view's cube then spans two or three
+        // cells a side, few rows, and the range test (a lane at a time) is cheap enough
+        // that fewer, fuller rows beat more, emptier ones (measured: 1.0× the range was
+        // ~10 % slower at 100,000 fish, 1.4–2.0× about the same).
+        let cell = plans
             .iter()
             .map(|p| p.species.file.perception.range)
-            .collect();
-        let cell = ranges
-            .iter()
-            .copied()
             .fold(f32::INFINITY, f32::min)
-            .clamp(0.5, 1e6);
+            .clamp(0.5, 1e6)
+            * 1.5;
         let stats = Stats {
             kills: vec![0; n],
             eaten: vec![0; n],
@@ -187,10 +190,7 @@ impl World {
         };
         Ok(Self {
             tank,
-            fish: FishStore {
-                stride,
-                ..FishStore::default()
-            },
+            fish: FishStore::default(),
             respawn: vec![
                 Respawn {
                     enabled: false,
@@ -202,8 +202,11 @@ impl World {
             kinds,
             grid: Grid::default(),
             cell,
-            updates: Vec::new(),
+            tallies: Vec::new(),
+            state_base: Vec::new(),
+            state_counts: Vec::new(),
             eaters: Vec::new(),
+            dead: Vec::new(),
             events: Vec::new(),
             record_events: true,
             stats,
@@ -255,48 +258,53 @@ impl World {
         vel: Vec3,
         rng: Xoshiro128PlusPlus,
     ) -> usize {
-        let f = &mut self.fish;
-        let index = f.len();
+        let index = self.fish.len();
         let plan = &self.plans[species];
-        #[expect(clippy::cast_possible_truncation, reason = "species counts are small")]
-        f.species.push(species as u16);
-        f.alive.push(true);
-        f.pos.push(pos);
-        f.vel.push(vel);
-        f.up.push(Vec3::Y);
-        f.wander.push(vel.try_normalize().unwrap_or(Vec3::X));
-        #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
-        f.state.push(plan.species.machine.initial as u16);
-        f.time_in_state.push(0.0);
-        f.target.push(NO_FISH);
-        f.crowd.push(0);
-        f.seen.push(0);
-        f.phase.push(0.0);
-        f.respawn_in.push(0.0);
-        f.rng.push(rng);
-        let stride = f.stride;
-        f.motivation.resize(f.motivation.len() + stride, 0.0);
-        f.food.resize(f.food.len() + stride, 0.0);
+        #[expect(
+            clippy::cast_possible_truncation,
+            reason = "species, state and fish counts are small"
+        )]
+        self.fish.push(Fish {
+            id: index as u32,
+            species: species as u16,
+            state: plan.species.machine.initial as u16,
+            alive: true,
+            seen: 0,
+            crowd: 0,
+            pos,
+            vel,
+            up: Vec3::Y,
+            wander: vel.try_normalize().unwrap_or(Vec3::X),
+            time_in_state: 0.0,
+            phase: 0.0,
+            respawn_in: 0.0,
+            target: NO_FISH,
+            motivation: [0.0; plan::MAX_MOTIVATIONS],
+            food: [0.0; plan::MAX_MOTIVATIONS],
+            rng,
+            outcome: Outcome::NONE,
+        });
         self.reset_motivations(index);
         index
     }
 
     /// Puts a fish's motivations back to their declared initial values.
     fn reset_motivations(&mut self, i: usize) {
-        let s = usize::from(self.fish.species[i]);
-        let base = i * self.fish.stride;
-        for (m, (plan, decl)) in self.plans[s]
+        let s = self.fish.species(i);
+        let plan = &self.plans[s];
+        let f = self.fish.record(i);
+        for (m, (mp, decl)) in plan
             .motivations
             .iter()
-            .zip(self.plans[s].species.file.motivations.values())
+            .zip(plan.species.file.motivations.values())
             .enumerate()
         {
             let initial = match decl {
                 Motivation::DecayTopup(d) => d.initial,
                 Motivation::Proximity(_) => 0.0,
             };
-            self.fish.food[base + m] = crate::mind::motivation::initial_state(plan, initial);
-            self.fish.motivation[base + m] = initial;
+            f.food[m] = crate::mind::motivation::initial_state(mp, initial);
+            f.motivation[m] = initial;
         }
     }
 
@@ -310,8 +318,7 @@ impl World {
         name: &str,
         value: f32,
     ) -> Result<(), WorldError> {
-        let s = usize::from(self.fish.species[fish]);
-        let plan = &self.plans[s];
+        let plan = &self.plans[self.fish.species(fish)];
         let m = plan
             .species
             .file
@@ -321,11 +328,11 @@ impl World {
                 species: plan.species.name().to_owned(),
                 motivation: name.to_owned(),
             })?;
-        let base = fish * self.fish.stride;
+        let f = self.fish.record(fish);
         if let MotivationPlan::DecayTopup { appetite, .. } = plan.motivations[m] {
-            self.fish.food[base + m] = (1.0 - value) * appetite;
+            f.food[m] = (1.0 - value) * appetite;
         }
-        self.fish.motivation[base + m] = value;
+        f.motivation[m] = value;
         Ok(())
     }
 
@@ -368,32 +375,22 @@ impl World {
         let mut all: Vec<Species> = self.plans.iter().map(|p| p.species.clone()).collect();
         all[index] = species.clone();
         let rebuilt = Self::empty(self.tank.clone(), &all, self.seed)?;
-        let old_stride = self.fish.stride;
         self.plans = rebuilt.plans;
         self.kinds = rebuilt.kinds;
         self.cell = rebuilt.cell;
         self.stats.state_time[index] = vec![0.0; species.machine.states.len()];
-        if rebuilt.fish.stride != old_stride {
-            let n = self.fish.len();
-            self.fish.stride = rebuilt.fish.stride;
-            self.fish.motivation = vec![0.0; n * rebuilt.fish.stride];
-            self.fish.food = vec![0.0; n * rebuilt.fish.stride];
-            for i in 0..n {
-                self.reset_motivations(i);
-            }
-        }
         for i in 0..self.fish.len() {
-            if usize::from(self.fish.species[i]) != index {
+            if self.fish.species(i) != index {
                 continue;
             }
-            let name = &old_states[usize::from(self.fish.state[i]).min(old_states.len() - 1)];
+            let name = &old_states[self.fish.state(i).min(old_states.len() - 1)];
             let state = species
                 .machine
                 .state(name)
                 .unwrap_or(species.machine.initial);
             #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
             {
-                self.fish.state[i] = state as u16;
+                self.fish.record(i).state = state as u16;
             }
             self.reset_motivations(i);
         }
@@ -433,8 +430,9 @@ impl World {
     /// Living fish of one species.
     #[must_use]
     pub fn population(&self, species: usize) -> usize {
-        (0..self.fish.len())
-            .filter(|&i| self.fish.alive[i] && usize::from(self.fish.species[i]) == species)
+        self.fish
+            .iter()
+            .filter(|f| f.alive && usize::from(f.species) == species)
             .count()
     }
 
@@ -442,27 +440,27 @@ impl World {
     #[must_use]
     pub fn members(&self, species: usize) -> Vec<usize> {
         (0..self.fish.len())
-            .filter(|&i| self.fish.alive[i] && usize::from(self.fish.species[i]) == species)
+            .filter(|&i| self.fish.alive(i) && self.fish.species(i) == species)
             .collect()
     }
 
     /// Name of a fish's active state.
     #[must_use]
     pub fn state_name(&self, fish: usize) -> &str {
-        let plan = &self.plans[usize::from(self.fish.species[fish])];
-        &plan.species.machine.states[usize::from(self.fish.state[fish])].name
+        let plan = &self.plans[self.fish.species(fish)];
+        &plan.species.machine.states[self.fish.state(fish)].name
     }
 
     /// Value of a fish's motivation by index.
     #[must_use]
     pub fn motivation(&self, fish: usize, m: usize) -> f32 {
-        self.fish.motivation[fish * self.fish.stride + m]
+        self.fish.get(fish).motivation[m]
     }
 
     /// Value of a fish's motivation by name, if its species has it.
     #[must_use]
     pub fn motivation_named(&self, fish: usize, name: &str) -> Option<f32> {
-        let plan = &self.plans[usize::from(self.fish.species[fish])];
+        let plan = &self.plans[self.fish.species(fish)];
         plan.species
             .file
             .motivations
@@ -472,8 +470,9 @@ impl World {
 
     /// The backbone joint angles of a fish this step (MODEL.md §5.1).
     pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
-        let plan = &self.plans[usize::from(self.fish.species[fish])];
-        crate::body::swim::joint_angles(&plan.swim, self.fish.phase[fish], angles);
+        let f = self.fish.get(fish);
+        let plan = &self.plans[usize::from(f.species)];
+        crate::body::swim::joint_angles(&plan.swim, f.phase, angles);
     }
 
     /// Bytes held by the world's per-fish data and index.
@@ -481,6 +480,6 @@ impl World {
     pub fn bytes(&self) -> usize {
         self.fish.bytes()
             + self.grid.bytes()
-            + self.updates.capacity() * std::mem::size_of::<Update>()
+            + self.tallies.capacity() * std::mem::size_of::<Tally>()
     }
 }

@@ -13,7 +13,7 @@ use shoal_runtime::Tank;
 use shoal_runtime::body::locomotion::{Limits, integrate};
 use shoal_runtime::body::steering::{self, Agent};
 use shoal_runtime::body::swim::advance_phase;
-use shoal_runtime::perception::grid::Grid;
+use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED};
 use shoal_schema::{Scene, Species, SwimParams};
 
 const NONE: u32 = u32::MAX;
@@ -66,6 +66,8 @@ impl Kind {
 /// A fish, all of it in one place.
 #[derive(Debug, Clone)]
 struct Fish {
+    id: u32,
+    pos: Vec3,
     vel: Vec3,
     up: Vec3,
     wander: Vec3,
@@ -98,11 +100,16 @@ pub struct HandWorld {
     tetra: Kind,
     shark: Kind,
     cell: f32,
-    pos: Vec<Vec3>,
+    /// In cell order after each sort.
     fish: Vec<Fish>,
-    next: Vec<(Vec3, Fish)>,
+    spare: Vec<Fish>,
+    slot_of: Vec<u32>,
+    /// Per fish in `fish`: its cell, found when the last step moved it.
+    cells: Vec<u32>,
+    next_cells: Vec<u32>,
     grid: Grid<Seen>,
     eats: Vec<(u32, u32)>,
+    dead: Vec<usize>,
 }
 
 fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
@@ -123,15 +130,18 @@ impl HandWorld {
         let tank = Tank::from_scene(&scene.file);
         let (tetra, shark) = (Kind::new(&scene.species[0]), Kind::new(&scene.species[1]));
         let mut w = Self {
-            cell: tetra.range.min(shark.range),
+            cell: tetra.range.min(shark.range) * 1.5,
             tank,
             tetra,
             shark,
-            pos: Vec::new(),
             fish: Vec::new(),
-            next: Vec::new(),
+            spare: Vec::new(),
+            slot_of: Vec::new(),
+            cells: Vec::new(),
+            next_cells: Vec::new(),
             grid: Grid::default(),
             eats: Vec::new(),
+            dead: Vec::new(),
         };
         for (s, p) in scene.file.population.iter().take(2).enumerate() {
             for _ in 0..p.count {
@@ -139,8 +149,11 @@ impl HandWorld {
                 let k = if s == 1 { &w.shark } else { &w.tetra };
                 let pos = w.spot(&mut rng, k.radius);
                 let vel = direction(&mut rng) * k.cruise;
-                w.pos.push(pos);
+                let id = u32::try_from(w.fish.len()).unwrap_or(u32::MAX);
+                w.slot_of.push(id);
                 w.fish.push(Fish {
+                    id,
+                    pos,
                     vel,
                     up: Vec3::Y,
                     wander: vel.normalize_or(Vec3::X),
@@ -179,54 +192,88 @@ impl HandWorld {
 
     /// One step of `dt` seconds.
     pub fn step(&mut self, dt: f32) {
-        let (fish, alive): (&[Fish], Vec<bool>) =
-            (&self.fish, self.fish.iter().map(|f| f.alive).collect());
-        self.grid.rebuild(
-            self.tank.min,
-            self.tank.max,
-            self.cell,
-            &self.pos,
-            &alive,
-            |i| {
-                let f = &fish[i];
-                Seen {
-                    vel: f.vel,
-                    shark: f.shark,
-                    hunting: f.shark && f.state == HUNT,
-                    crowd: f.crowd,
-                }
+        let n = self.fish.len();
+        let grid = &mut self.grid;
+        grid.shape(self.tank.min, self.tank.max, self.cell);
+        if self.cells.len() != n {
+            self.cells = self
+                .fish
+                .iter()
+                .map(|f| {
+                    if f.alive {
+                        grid.cell_of(f.pos)
+                    } else {
+                        NOT_INDEXED
+                    }
+                })
+                .collect();
+        }
+        grid.sort(&self.cells);
+        grid.fill(
+            &self.fish,
+            |f| Key {
+                id: f.id,
+                pos: f.alive.then_some(f.pos),
+            },
+            |f| Seen {
+                vel: f.vel,
+                shark: f.shark,
+                hunting: f.shark && f.state == HUNT,
+                crowd: f.crowd,
             },
         );
-        let mut next = std::mem::take(&mut self.next);
-        next.clear();
-        let me = &*self;
-        self.grid
-            .entries()
-            .par_iter()
-            .with_min_len(256)
-            .map(|e| me.think(e.index as usize, dt))
-            .collect_into_vec(&mut next);
-        self.eats.clear();
-        for (e, (_, f)) in self.grid.entries().iter().zip(&next) {
-            if f.eat != NONE {
-                self.eats.push((e.index, f.eat));
-            }
+        for (slot, &id) in grid.ids().iter().enumerate() {
+            self.slot_of[id as usize] = u32::try_from(slot).unwrap_or(u32::MAX);
         }
-        self.eats.sort_unstable();
-        let grid = &self.grid;
-        self.pos
-            .par_iter_mut()
-            .zip(self.fish.par_iter_mut())
+        let indexed = grid.indexed();
+        let me = Thinker {
+            tank: &self.tank,
+            tetra: &self.tetra,
+            shark: &self.shark,
+            grid: &self.grid,
+            slot_of: &self.slot_of,
+        };
+        let (old, src, grid) = (&self.fish, self.grid.src(), &self.grid);
+        if self.spare.len() != n {
+            self.spare.clone_from(old);
+        }
+        self.next_cells.resize(n, NOT_INDEXED);
+        self.spare[..indexed]
+            .par_chunks_mut(256)
+            .zip(self.next_cells[..indexed].par_chunks_mut(256))
             .enumerate()
-            .with_min_len(1024)
-            .for_each(|(i, (p, f))| {
-                if let Some(slot) = grid.slot(i) {
-                    (*p, *f) = next[slot].clone();
+            .for_each(|(job, (chunk, cells))| {
+                for (k, (f, c)) in chunk.iter_mut().zip(cells).enumerate() {
+                    let slot = job * 256 + k;
+                    f.clone_from(&old[src[slot] as usize]);
+                    me.think(slot, f, dt);
+                    *c = grid.cell_of(f.pos);
                 }
             });
-        self.next = next;
+        for slot in indexed..n {
+            self.spare[slot].clone_from(&old[src[slot] as usize]);
+            self.next_cells[slot] = NOT_INDEXED;
+        }
+        std::mem::swap(&mut self.fish, &mut self.spare);
+        std::mem::swap(&mut self.cells, &mut self.next_cells);
+        self.settle(indexed, dt);
+    }
+
+    /// Eating in predator order, then births.
+    fn settle(&mut self, indexed: usize, dt: f32) {
+        let n = self.fish.len();
+        self.eats.clear();
+        self.eats.extend(
+            self.fish[..indexed]
+                .iter()
+                .filter(|f| f.eat != NONE)
+                .map(|f| (f.id, f.eat)),
+        );
+        self.eats.sort_unstable();
+        self.dead.clear();
         for k in 0..self.eats.len() {
             let (a, b) = (self.eats[k].0 as usize, self.eats[k].1 as usize);
+            let (a, b) = (self.slot_of[a] as usize, self.slot_of[b] as usize);
             if self.fish[a].alive && self.fish[b].alive {
                 let value = if self.fish[b].shark {
                     self.shark.food_value
@@ -235,32 +282,54 @@ impl HandWorld {
                 };
                 self.fish[b].alive = false;
                 self.fish[b].respawn_in = 8.0;
+                self.cells[b] = NOT_INDEXED;
+                self.dead.push(b);
                 self.fish[a].drive = (self.fish[a].drive + value).min(1.0);
                 self.fish[a].target = NONE;
             }
         }
-        for i in 0..self.fish.len() {
+        // Births: the fish left out of this step's index, and those eaten just now.
+        self.dead.extend(indexed..n);
+        for k in 0..self.dead.len() {
+            let i = self.dead[k];
             if !self.fish[i].alive && !self.fish[i].shark {
                 self.fish[i].respawn_in -= dt;
                 if self.fish[i].respawn_in <= 0.0 {
                     let mut rng = self.fish[i].rng.clone();
-                    self.pos[i] = self.spot(&mut rng, self.tetra.radius);
+                    let pos = self.spot(&mut rng, self.tetra.radius);
                     let f = &mut self.fish[i];
+                    f.pos = pos;
                     f.vel = direction(&mut rng) * self.tetra.cruise;
                     (f.rng, f.alive, f.state, f.time_in_state) = (rng, true, WANDER, 0.0);
                     (f.drive, f.target, f.up) = (0.0, NONE, Vec3::Y);
+                    self.cells[i] = self.grid.cell_of(pos);
                 }
             }
         }
     }
+}
 
-    /// Fish `i`'s next position and state, from the previous step only.
-    fn think(&self, i: usize, dt: f32) -> (Vec3, Fish) {
-        let mut f = self.fish[i].clone();
-        let pos = self.pos[i];
+/// What every fish's pass reads: the index of the step and the two species.
+struct Thinker<'a> {
+    tank: &'a Tank,
+    tetra: &'a Kind,
+    shark: &'a Kind,
+    grid: &'a Grid<Seen>,
+    slot_of: &'a [u32],
+}
+
+impl Thinker<'_> {
+    /// Moves the fish in slot `i` on by a step, reading only the step's index.
+    fn think(&self, i: usize, f: &mut Fish, dt: f32) {
+        let pos = f.pos;
         f.eat = NONE;
         let k = if f.shark { &self.shark } else { &self.tetra };
-        let heading = f.vel.try_normalize().unwrap_or(Vec3::X);
+        let speed = f.vel.length();
+        let heading = if speed > 1e-12 && speed.is_finite() {
+            f.vel * (1.0 / speed)
+        } else {
+            Vec3::X
+        };
         let agent = Agent {
             pos,
             vel: f.vel,
@@ -273,14 +342,14 @@ impl HandWorld {
         let mut force = Vec3::ZERO;
         let mut touching = Vec3::ZERO;
         if f.shark {
-            force += self.shark_mind(i, &mut f, &agent, &mut touching, dt);
+            force += self.shark_mind(i, f, &agent, &mut touching, dt);
         } else {
-            force += self.tetra_mind(i, &mut f, &agent, &mut touching, dt);
+            force += self.tetra_mind(i, f, &agent, &mut touching, dt);
         }
-        let avoid = steering::avoid_tank(&agent, &self.tank, k.radius, k.range, true, true, true)
+        let avoid = steering::avoid_tank(&agent, self.tank, k.radius, k.range, true, true, true)
             + steering::avoid_fish(&agent, touching);
         force += 3.0 * avoid;
-        let (mut vel, up) = integrate(f.vel, f.up, force, &k.limits, dt);
+        let (mut vel, up, mut speed) = integrate(f.vel, f.up, force, &k.limits, dt);
         let (pos, normal) = self.tank.constrain(pos + vel * dt, k.radius);
         if let Some(n) = normal {
             let into = vel.dot(n);
@@ -290,10 +359,10 @@ impl HandWorld {
             if vel.length() < k.limits.min_speed {
                 vel = (vel + n * k.limits.min_speed).normalize_or(n) * k.limits.min_speed;
             }
+            speed = vel.length();
         }
-        (f.vel, f.up) = (vel, up);
-        f.phase = advance_phase(f.phase, &k.swim, vel.length(), k.cruise, dt);
-        (pos, f)
+        (f.pos, f.vel, f.up) = (pos, vel, up);
+        f.phase = advance_phase(f.phase, &k.swim, speed, k.cruise, dt);
     }
 
     fn set_state(f: &mut Fish, state: u8) {
@@ -314,43 +383,43 @@ impl HandWorld {
         let (mut mates, mut sum_pos, mut sum_vel, mut crowding) =
             (0_u32, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         let (mut calm, mut hunting, mut away) = (0.0_f32, 0.0_f32, Vec3::ZERO);
-        let range2 = kind.range * kind.range;
-        self.grid.for_each_near(pos, kind.range, |e| {
-            let offset = e.pos - pos;
-            let d2 = offset.length_squared();
-            if e.index as usize == i || d2 > range2 || d2 < 1e-12 {
-                return;
-            }
-            let d = d2.sqrt();
-            let other = if e.data.shark {
-                self.shark.radius
-            } else {
-                kind.radius
-            };
-            let touch = kind.radius + other + PERSONAL_SPACE;
-            if d < touch {
-                *touching -= offset / d * (1.0 - d / touch);
-            }
-            if offset.dot(agent.heading) < kind.cos_fov * d {
-                return;
-            }
-            let push = -offset / d2;
-            if e.data.shark {
-                away += push;
-                if e.data.hunting {
-                    hunting += 1.0 / d;
+        let data = self.grid.data();
+        self.grid
+            .for_each_in_range(pos, kind.range, |s, offset, d2| {
+                if s == i {
+                    return;
+                }
+                let e = &data[s];
+                let d = d2.sqrt();
+                let other = if e.shark {
+                    self.shark.radius
                 } else {
-                    calm += 1.0 / d;
+                    kind.radius
+                };
+                let touch = kind.radius + other + PERSONAL_SPACE;
+                if d < touch {
+                    *touching -= offset / d * (1.0 - d / touch);
                 }
-            } else {
-                mates += 1;
-                sum_pos += e.pos;
-                sum_vel += e.data.vel;
-                if d < 0.6 {
-                    crowding += push;
+                if offset.dot(agent.heading) < kind.cos_fov * d {
+                    return;
                 }
-            }
-        });
+                let push = -offset / d2;
+                if e.shark {
+                    away += push;
+                    if e.hunting {
+                        hunting += 1.0 / d;
+                    } else {
+                        calm += 1.0 / d;
+                    }
+                } else {
+                    mates += 1;
+                    sum_pos += pos + offset;
+                    sum_vel += e.vel;
+                    if d < 0.6 {
+                        crowding += push;
+                    }
+                }
+            });
         me.drive = (calm + 2.5 * hunting).min(1.0);
         me.crowd = u16::try_from(mates).unwrap_or(u16::MAX);
         let next = match me.state {
@@ -384,35 +453,35 @@ impl HandWorld {
         let (kind, pos) = (&self.shark, agent.pos);
         let (mut prey, mut best, mut best_score, mut target_score) =
             (0_u32, NONE, f32::INFINITY, None);
-        let range2 = kind.range * kind.range;
-        self.grid.for_each_near(pos, kind.range, |e| {
-            let offset = e.pos - pos;
-            let d2 = offset.length_squared();
-            if e.index as usize == i || d2 > range2 || d2 < 1e-12 {
-                return;
-            }
-            let d = d2.sqrt();
-            let other = if e.data.shark {
-                kind.radius
-            } else {
-                self.tetra.radius
-            };
-            let touch = kind.radius + other + PERSONAL_SPACE;
-            if d < touch {
-                *touching -= offset / d * (1.0 - d / touch);
-            }
-            if e.data.shark || offset.dot(agent.heading) < kind.cos_fov * d {
-                return;
-            }
-            prey += 1;
-            let score = steering::score_prey(d, e.data.crowd, 0.8);
-            if score < best_score {
-                (best_score, best) = (score, e.index);
-            }
-            if e.index == me.target {
-                target_score = Some(score);
-            }
-        });
+        let (data, ids) = (self.grid.data(), self.grid.ids());
+        self.grid
+            .for_each_in_range(pos, kind.range, |s, offset, d2| {
+                if s == i {
+                    return;
+                }
+                let e = &data[s];
+                let d = d2.sqrt();
+                let other = if e.shark {
+                    kind.radius
+                } else {
+                    self.tetra.radius
+                };
+                let touch = kind.radius + other + PERSONAL_SPACE;
+                if d < touch {
+                    *touching -= offset / d * (1.0 - d / touch);
+                }
+                if e.shark || offset.dot(agent.heading) < kind.cos_fov * d {
+                    return;
+                }
+                prey += 1;
+                let score = steering::score_prey(d, e.crowd, 0.8);
+                if score < best_score {
+                    (best_score, best) = (score, ids[s]);
+                }
+                if ids[s] == me.target {
+                    target_score = Some(score);
+                }
+            });
         me.drive = (me.drive - 0.03 * dt * me.drive).max(0.0);
         let hunger = (1.0 - me.drive).clamp(0.0, 1.0);
         let next = match me.state {
@@ -434,8 +503,8 @@ impl HandWorld {
         }
         let mut force = 0.1 * Self::cruise(me, agent, 1.5, 4.0, 0.4, dt);
         if me.target != NONE {
-            let t = me.target as usize;
-            let (tp, tv) = (self.pos[t], self.fish[t].vel);
+            let t = self.slot_of[me.target as usize] as usize;
+            let (tp, tv) = (self.grid.pos(t), self.grid.data()[t].vel);
             if pos.distance(tp) <= (kind.radius + self.tetra.radius) * 1.1 {
                 me.eat = me.target;
             }

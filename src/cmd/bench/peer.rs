@@ -20,7 +20,7 @@ pub fn seconds_per_step(world: &World, spacing: f32, range: f32, dt: f32, steps:
         goal_cohesion: range,
         ..Flock::default()
     };
-    for (p, v) in world.fish.pos.iter().zip(&world.fish.vel) {
+    for (p, v) in world.fish.iter().map(|f| (f.pos, f.vel)) {
         let mut b = Boid3D::new_with_angle(Vector3::new(p.x, p.y, p.z), 0.0);
         // The crate moves a boid by its velocity each update: velocities per step.
         b.velocity = Vector3::new(v.x, v.y, v.z) * dt;

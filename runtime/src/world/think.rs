@@ -1,0 +1,373 @@
+//! One fish's sense-think-act pass: perceive → motivations → transitions → blended
+//! steering → integrate. It reads only the index built at the start of the step (the
+//! previous step's state) and writes only its own fish, so fish can be updated in any
+//! order, on any number of threads, with the same result.
+
+use glam::Vec3;
+use shoal_schema::expr::GuardInputs;
+use shoal_schema::species::Behaviour;
+
+use super::fish::{Fish, NO_TRANSITION, Outcome};
+use super::kinds::{Kinds, Seen};
+use super::plan::{MotivationPlan, SpeciesPlan};
+use super::{NO_FISH, Tank, random_direction};
+use crate::body::locomotion::{Limits, integrate};
+use crate::body::steering::{self, Agent};
+use crate::body::swim::advance_phase;
+use crate::mind::machine::next_state;
+use crate::mind::motivation;
+use crate::perception::grid::Grid;
+use crate::perception::senses::{Neighbour, Senses};
+
+/// What every fish's pass reads: the species, the tank and the index of the step.
+pub(crate) struct Pass<'a> {
+    pub plans: &'a [SpeciesPlan],
+    pub kinds: &'a Kinds,
+    pub grid: &'a Grid<Seen>,
+    pub tank: &'a Tank,
+    /// Per fish id: its slot in the index.
+    pub slot_of: &'a [u32],
+    pub dt: f32,
+}
+
+/// What the guards read of one fish.
+struct Inputs<'a> {
+    motivation: &'a [f32],
+    senses: &'a Senses,
+    time_in_state: f32,
+    speed: f32,
+}
+
+impl GuardInputs for Inputs<'_> {
+    fn motivation(&self, index: usize) -> f32 {
+        self.motivation[index]
+    }
+    fn visible(&self, slot: usize) -> f32 {
+        #[expect(clippy::cast_precision_loss, reason = "neighbour counts are small")]
+        let n = self.senses.slots[slot].count as f32;
+        n
+    }
+    fn nearest(&self, slot: usize) -> f32 {
+        self.senses.slots[slot].nearest
+    }
+    fn time_in_state(&self) -> f32 {
+        self.time_in_state
+    }
+    fn speed(&self) -> f32 {
+        self.speed
+    }
+}
+
+impl Pass<'_> {
+    /// Perceives, thinks and acts for the fish in slot `slot` (alive and indexed).
+    pub fn update(&self, slot: usize, u: &mut Fish, senses: &mut Senses) {
+        let dt = self.dt;
+        let species = usize::from(u.species);
+        let plan = &self.plans[species];
+        let body = &plan.species.file.body;
+        let speed = u.vel.length();
+        let heading = if speed > 1e-12 && speed.is_finite() {
+            u.vel * (1.0 / speed)
+        } else {
+            Vec3::X
+        };
+        let mut outcome = Outcome {
+            from: u.state,
+            ..Outcome::NONE
+        };
+
+        self.perceive(slot, u.pos, species, plan, heading, u.target, senses);
+        let senses = &*senses;
+        self.think(u, plan, senses, speed, &mut outcome);
+
+        // Steering.
+        let agent = Agent {
+            pos: u.pos,
+            vel: u.vel,
+            heading,
+            max_speed: body.max_speed,
+            cruise_speed: body.cruise_speed,
+            max_force: body.max_force,
+        };
+        let mut force = Vec3::ZERO;
+        let state = &plan.species.machine.states[usize::from(u.state)];
+        for &(b, weight) in &state.behaviours {
+            let bp = &plan.behaviours[b];
+            force += weight
+                * self.behaviour_force(
+                    &agent,
+                    bp.slots,
+                    &bp.behaviour,
+                    senses,
+                    u,
+                    plan,
+                    &mut outcome,
+                );
+        }
+        let range = plan.species.file.perception.range;
+        let avoid = steering::avoid_tank(&agent, self.tank, body.radius, range, true, true, true)
+            + steering::avoid_fish(&agent, senses.touching);
+        force += plan.species.file.avoidance.weight * avoid;
+
+        // Body.
+        let limits = Limits {
+            mass: body.mass,
+            max_force: body.max_force,
+            max_speed: body.max_speed,
+            min_speed: body.min_speed,
+            banking: body.banking,
+        };
+        let (mut vel, up, mut speed) = integrate(u.vel, u.up, force, &limits, dt);
+        let (pos, normal) = self.tank.constrain(u.pos + vel * dt, body.radius);
+        if let Some(n) = normal {
+            // Slide along what was hit instead of pushing into it.
+            let into = vel.dot(n);
+            if into < 0.0 {
+                vel -= n * into;
+            }
+            if vel.length() < body.min_speed {
+                vel = (vel + n * body.min_speed).normalize_or(n) * body.min_speed;
+            }
+            speed = vel.length();
+        }
+        u.pos = pos;
+        u.vel = vel;
+        u.up = up;
+        u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, dt);
+        u.outcome = outcome;
+    }
+
+    /// Motivations, the state machine, the choice of prey and what the fish remembers
+    /// of this step's view.
+    fn think(
+        &self,
+        u: &mut Fish,
+        plan: &SpeciesPlan,
+        senses: &Senses,
+        speed: f32,
+        outcome: &mut Outcome,
+    ) {
+        let dt = self.dt;
+        for (m, mp) in plan.motivations.iter().enumerate() {
+            match *mp {
+                MotivationPlan::DecayTopup {
+                    digest_rate,
+                    appetite,
+                } => {
+                    u.food[m] = motivation::digest(u.food[m], digest_rate, dt);
+                    u.motivation[m] = motivation::hunger(u.food[m], appetite);
+                }
+                MotivationPlan::Proximity {
+                    comfort_zone,
+                    feeding_multiplier,
+                    slots,
+                } => {
+                    let calm = senses.total(slots, |s| s.inv_d_calm);
+                    let hunting = senses.total(slots, |s| s.inv_d_hunting);
+                    u.motivation[m] =
+                        motivation::fear(comfort_zone, feeding_multiplier, calm, hunting);
+                }
+            }
+        }
+
+        // Behaviour selection.
+        u.time_in_state += dt;
+        let inputs = Inputs {
+            motivation: &u.motivation,
+            senses,
+            time_in_state: u.time_in_state,
+            speed,
+        };
+        if let Some((to, t)) = next_state(&plan.species.machine, usize::from(u.state), &inputs) {
+            #[expect(
+                clippy::cast_possible_truncation,
+                reason = "state and transition counts are small"
+            )]
+            {
+                u.state = to as u16;
+                outcome.transition = t as u16;
+            }
+            u.time_in_state = 0.0;
+        }
+        debug_assert!(outcome.transition == NO_TRANSITION || u.time_in_state == 0.0);
+
+        // Target choice: keep the current prey unless another is better by switch_ratio.
+        u.target = if senses.best_prey == NO_FISH {
+            NO_FISH
+        } else {
+            match senses.target_score {
+                Some(current) if current <= senses.best_score * plan.switch_ratio => u.target,
+                _ => senses.best_prey,
+            }
+        };
+        u.crowd = plan.kin_slot.map_or(0, |k| {
+            #[expect(clippy::cast_possible_truncation, reason = "saturated")]
+            let n = senses.slots[k].count.min(u32::from(u16::MAX)) as u16;
+            n
+        });
+        let seen = senses.seen_mask();
+        let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
+        outcome.sighted = seen & !u.seen & !kin;
+        u.seen = seen;
+    }
+
+    /// Gathers what the fish in `slot` can see into `senses`: range, field of view, its
+    /// sensed tags.
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the per-fish context of one scan"
+    )]
+    fn perceive(
+        &self,
+        slot: usize,
+        pos: Vec3,
+        species: usize,
+        plan: &SpeciesPlan,
+        heading: Vec3,
+        target: u32,
+        senses: &mut Senses,
+    ) {
+        let range = plan.species.file.perception.range;
+        let bias = plan.straggler_bias;
+        let (cos_fov, spacing, eats) = (plan.cos_half_fov, plan.spacing, plan.eats_slots);
+        let masks = self.kinds.masks(species);
+        let touches = self.kinds.touch(species);
+        senses.reset(self.kinds.max_slots());
+        let (data, ids) = (self.grid.data(), self.grid.ids());
+        self.grid.for_each_in_range(pos, range, |s, offset, d2| {
+            if s == slot {
+                return;
+            }
+            let e = &data[s];
+            let kind = usize::from(e.kind);
+            let mask = masks[kind];
+            let touch = touches[kind];
+            // Neither sensed nor near enough to feel: no square root needed. The margin
+            // keeps the exact `d < touch` test below for anything close.
+            if mask == 0 && d2 > touch * touch * 1.001 {
+                return;
+            }
+            let d = d2.sqrt();
+            if d < touch {
+                // Felt, not seen (the lateral line): no field-of-view test.
+                senses.touching -= offset / d * (1.0 - d / touch);
+            }
+            if mask == 0 || offset.dot(heading) < cos_fov * d {
+                return;
+            }
+            let n = Neighbour {
+                index: ids[s],
+                offset,
+                distance: d,
+                velocity: e.vel,
+                hunting: Kinds::hunting(e.kind),
+                crowd: e.crowd,
+            };
+            senses.see(&n, mask, pos, spacing);
+            if mask & eats != 0 {
+                senses.consider_prey(&n, bias, target);
+            }
+        });
+    }
+
+    /// Position and velocity of fish `id` at the start of the step, and its species, if
+    /// it is in the index.
+    fn other(&self, id: u32) -> Option<(Vec3, Vec3, usize)> {
+        let slot = *self.slot_of.get(id as usize)? as usize;
+        (slot < self.grid.indexed()).then(|| {
+            let seen = &self.grid.data()[slot];
+            (self.grid.pos(slot), seen.vel, usize::from(seen.kind / 2))
+        })
+    }
+
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the per-fish context of one behaviour"
+    )]
+    fn behaviour_force(
+        &self,
+        agent: &Agent,
+        slots: u8,
+        behaviour: &Behaviour,
+        senses: &Senses,
+        u: &mut Fish,
+        plan: &SpeciesPlan,
+        outcome: &mut Outcome,
+    ) -> Vec3 {
+        let dt = self.dt;
+        match behaviour {
+            Behaviour::Wander(w) => {
+                let jolt = random_direction(&mut u.rng);
+                steering::wander(
+                    agent,
+                    &mut u.wander,
+                    jolt,
+                    w.radius,
+                    w.distance,
+                    w.jitter,
+                    dt,
+                )
+            }
+            Behaviour::School(s) => {
+                let count = senses.count(slots);
+                steering::school(
+                    agent,
+                    count,
+                    senses.total_vec(slots, |s| s.sum_pos),
+                    senses.total_vec(slots, |s| s.sum_vel),
+                    senses.total_vec(slots, |s| s.crowding),
+                    [s.separation, s.alignment, s.cohesion],
+                )
+            }
+            Behaviour::Hunt(h) => {
+                let Some((tp, tv, ts)) = self.other(u.target) else {
+                    return Vec3::ZERO;
+                };
+                let reach = plan.species.file.body.radius + self.plans[ts].species.file.body.radius;
+                if agent.pos.distance(tp) <= reach * 1.1 {
+                    outcome.eat = u.target;
+                }
+                steering::pursue(agent, tp, tv, h.prediction)
+            }
+            Behaviour::Flee(_) => steering::flee(agent, senses.total_vec(slots, |s| s.away)),
+            Behaviour::Evade(e) => senses
+                .nearest(slots)
+                .and_then(|(_, j)| self.other(j))
+                .map_or(Vec3::ZERO, |(p, v, _)| {
+                    steering::evade(agent, p, v, e.prediction)
+                }),
+            Behaviour::Mob(m) => senses
+                .nearest(slots)
+                .and_then(|(_, j)| self.other(j))
+                .map_or(Vec3::ZERO, |(p, _, _)| steering::mob(agent, p, m.distance)),
+            Behaviour::Seek(s) => steering::seek(agent, Vec3::from(s.point)),
+            Behaviour::Arrive(a) => steering::arrive(agent, Vec3::from(a.point), a.slowing_radius),
+            Behaviour::Avoid(a) => {
+                let range = plan.species.file.perception.range;
+                let radius = plan.species.file.body.radius;
+                let mut force = steering::avoid_tank(
+                    agent,
+                    self.tank,
+                    radius,
+                    range,
+                    a.obstacles,
+                    a.walls,
+                    a.terrain,
+                );
+                if a.fish {
+                    force += steering::avoid_fish(agent, senses.touching);
+                }
+                force
+            }
+        }
+    }
+}
+
+/// The scan payload of one fish.
+pub(crate) fn seen(plans: &[SpeciesPlan], f: &Fish) -> Seen {
+    Seen {
+        vel: f.vel,
+        kind: Kinds::of(plans, f.species, f.state),
+        crowd: f.crowd,
+    }
+}
