@@ -12,6 +12,7 @@ use std::ops::Range;
 
 use glam::Vec3;
 use rayon::prelude::*;
+use wide::f32x8;
 
 /// Records per parallel job in the rebuild's loops.
 const PAR_MIN: usize = 2048;
@@ -301,7 +302,9 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         radius: f32,
         mut visit: impl FnMut(usize, Vec3, f32),
     ) {
-        let r2 = radius * radius;
+        let r2 = f32x8::splat(radius * radius);
+        let (px, py, pz) = (f32x8::splat(at.x), f32x8::splat(at.y), f32x8::splat(at.z));
+        let tiny = f32x8::splat(1e-12);
         let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
         self.rows_near(at, radius, |row| {
             // Range test without branches, a lane of slots at a time (the arrays are
@@ -314,12 +317,10 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
                     &ys[base..base + LANES],
                     &zs[base..base + LANES],
                 );
-                let mut near = 0_u32;
-                for k in 0..LANES {
-                    let (dx, dy, dz) = (lane_x[k] - at.x, lane_y[k] - at.y, lane_z[k] - at.z);
-                    let d2 = dx * dx + dy * dy + dz * dz;
-                    near |= u32::from(d2 <= r2 && d2 >= 1e-12) << k;
-                }
+                let (dx, dy, dz) = (lane(lane_x) - px, lane(lane_y) - py, lane(lane_z) - pz);
+                let d2 = dx * dx + dy * dy + dz * dz;
+                // NaN padding and the slots of dead fish compare false.
+                let mut near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask();
                 // Lanes past the row belong to other cells.
                 near &= (1 << (row.end - base).min(LANES)) - 1;
                 while near != 0 {
@@ -355,6 +356,14 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
             * 4
             + self.data.capacity() * std::mem::size_of::<T>()
     }
+}
+
+/// Eight consecutive floats as one SIMD value.
+#[inline]
+fn lane(v: &[f32]) -> f32x8 {
+    let mut a = [f32::NAN; LANES];
+    a.copy_from_slice(&v[..LANES]);
+    f32x8::new(a)
 }
 
 /// The counting sort's bucket for a cell: records left out go after every cell.

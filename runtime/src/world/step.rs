@@ -161,10 +161,14 @@ impl World {
             .for_each(|(job, ((fish, cells), tally))| {
                 tally.reset(states, plans.len());
                 let mut senses = Senses::default();
-                for (k, (f, c)) in fish.iter_mut().zip(cells).enumerate() {
+                let mut forces = [Vec3::ZERO; CHUNK];
+                for (k, (f, force)) in fish.iter_mut().zip(&mut forces).enumerate() {
                     let slot = job * CHUNK + k;
                     f.clone_from(&old[src[slot] as usize]);
-                    pass.update(slot, f, &mut senses);
+                    *force = pass.decide(slot, f, &mut senses);
+                }
+                for ((f, c), &force) in fish.iter_mut().zip(cells).zip(&forces) {
+                    pass.act(f, force);
                     *c = grid.cell_of(f.pos);
                     tally.add(f, state_base, record);
                 }

@@ -59,9 +59,11 @@ impl GuardInputs for Inputs<'_> {
 }
 
 impl Pass<'_> {
-    /// Perceives, thinks and acts for the fish in slot `slot` (alive and indexed).
-    pub fn update(&self, slot: usize, u: &mut Fish, senses: &mut Senses) {
-        let dt = self.dt;
+    /// Perceives and thinks for the fish in slot `slot` (alive and indexed): returns the
+    /// steering force, to be applied by [`Pass::act`]. The two halves run as separate
+    /// loops over a job's fish: the body's chain of square roots and divisions then
+    /// overlaps from one fish to the next instead of stalling each fish's pass.
+    pub fn decide(&self, slot: usize, u: &mut Fish, senses: &mut Senses) -> Vec3 {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
         let body = &plan.species.file.body;
@@ -108,8 +110,16 @@ impl Pass<'_> {
         let avoid = steering::avoid_tank(&agent, self.tank, body.radius, range, true, true, true)
             + steering::avoid_fish(&agent, senses.touching);
         force += plan.species.file.avoidance.weight * avoid;
+        u.outcome = outcome;
+        force
+    }
 
-        // Body.
+    /// Moves the fish on by one step under the force `decide` chose: integrate, keep it
+    /// in the water, advance its swim.
+    pub fn act(&self, u: &mut Fish, force: Vec3) {
+        let dt = self.dt;
+        let plan = &self.plans[usize::from(u.species)];
+        let body = &plan.species.file.body;
         let limits = Limits {
             mass: body.mass,
             max_force: body.max_force,
@@ -134,11 +144,11 @@ impl Pass<'_> {
         u.vel = vel;
         u.up = up;
         u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, dt);
-        u.outcome = outcome;
     }
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
+    #[inline(never)]
     fn think(
         &self,
         u: &mut Fish,
@@ -217,6 +227,7 @@ impl Pass<'_> {
         clippy::too_many_arguments,
         reason = "the per-fish context of one scan"
     )]
+    #[inline(never)]
     fn perceive(
         &self,
         slot: usize,
@@ -284,6 +295,7 @@ impl Pass<'_> {
         clippy::too_many_arguments,
         reason = "the per-fish context of one behaviour"
     )]
+    #[inline(never)]
     fn behaviour_force(
         &self,
         agent: &Agent,
