@@ -101,32 +101,35 @@ impl Senses {
         self.target_score = None;
     }
 
-    /// Adds one visible neighbour that fills the slots in `mask`.
-    pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32) {
+    /// Adds one neighbour that fills the slots in `mask`, if `visible` (one out of view
+    /// goes through the same arithmetic with no weight: cheaper than a branch that goes
+    /// either way from one neighbour to the next).
+    pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32, visible: bool) {
         let inv_d = 1.0 / n.distance;
         let inv_d2 = inv_d * inv_d;
         let push = -n.offset * inv_d2;
+        // Multiplied in rather than branched on: which way each goes is a coin toss per
+        // neighbour, and a mispredicted branch costs more than the arithmetic.
+        let w = f32::from(u8::from(visible));
+        let close = f32::from(u8::from(n.distance < spacing)) * w;
+        let hunting = f32::from(u8::from(n.hunting)) * w;
+        let calm = w - hunting;
+        let push = push * w;
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let slot = &mut self.slots[s];
-            slot.count += 1;
-            if n.distance < slot.nearest {
-                slot.nearest = n.distance;
-                slot.nearest_index = n.index;
-            }
-            slot.sum_pos += pos + n.offset;
-            slot.sum_vel += n.velocity;
-            if n.distance < spacing {
-                slot.crowding += push;
-            }
+            slot.count += u32::from(visible);
+            let nearer = visible && n.distance < slot.nearest;
+            slot.nearest = if nearer { n.distance } else { slot.nearest };
+            slot.nearest_index = if nearer { n.index } else { slot.nearest_index };
+            slot.sum_pos += (pos + n.offset) * w;
+            slot.sum_vel += n.velocity * w;
+            slot.crowding += push * close;
             slot.away += push;
-            if n.hunting {
-                slot.inv_d_hunting += inv_d;
-            } else {
-                slot.inv_d_calm += inv_d;
-            }
+            slot.inv_d_hunting += inv_d * hunting;
+            slot.inv_d_calm += inv_d * calm;
         }
     }
 
@@ -207,12 +210,14 @@ mod tests {
             0b01,
             Vec3::ZERO,
             1.0,
+            true,
         );
         s.see(
             &neighbour(7, Vec3::new(0.0, 0.5, 0.0), true),
             0b11,
             Vec3::ZERO,
             1.0,
+            true,
         );
         assert_eq!(s.slots[0].count, 2);
         assert_eq!(s.slots[1].count, 1);

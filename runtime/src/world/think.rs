@@ -7,7 +7,7 @@ use glam::Vec3;
 use shoal_schema::expr::GuardInputs;
 use shoal_schema::species::Behaviour;
 
-use super::fish::{Fish, NO_TRANSITION, Outcome};
+use super::fish::{Fish, Outcome};
 use super::kinds::{Kinds, Seen};
 use super::plan::{MotivationPlan, SpeciesPlan};
 use super::{NO_FISH, Tank, random_direction};
@@ -59,30 +59,28 @@ impl GuardInputs for Inputs<'_> {
 }
 
 impl Pass<'_> {
-    /// Perceives and thinks for the fish in slot `slot` (alive and indexed): returns the
-    /// steering force, to be applied by [`Pass::act`]. The two halves run as separate
-    /// loops over a job's fish: the body's chain of square roots and divisions then
-    /// overlaps from one fish to the next instead of stalling each fish's pass.
-    pub fn decide(&self, slot: usize, u: &mut Fish, senses: &mut Senses) -> Vec3 {
+    /// Perceives and thinks for the fish in slot `slot` (alive and indexed), leaving
+    /// what it sensed in `senses` for [`Pass::steer`].
+    pub fn sense(&self, slot: usize, u: &mut Fish, senses: &mut Senses) {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
-        let body = &plan.species.file.body;
-        let speed = u.vel.length();
-        let heading = if speed > 1e-12 && speed.is_finite() {
-            u.vel * (1.0 / speed)
-        } else {
-            Vec3::X
-        };
-        let mut outcome = Outcome {
+        let (speed, heading) = speed_heading(u.vel);
+        u.outcome = Outcome {
             from: u.state,
             ..Outcome::NONE
         };
-
         self.perceive(slot, u.pos, species, plan, heading, u.target, senses);
-        let senses = &*senses;
-        self.think(u, plan, senses, speed, &mut outcome);
+        self.think(u, plan, senses, speed);
+    }
 
-        // Steering.
+    /// The blended force of the fish's active state and its avoidance, from what it
+    /// sensed, to be applied by [`Pass::act`]. Moving runs as a separate loop over a
+    /// job's fish: the body's chain of square roots and divisions then overlaps from one
+    /// fish to the next instead of stalling behind each fish's mispredicted branches.
+    pub fn steer(&self, u: &mut Fish, senses: &Senses) -> Vec3 {
+        let plan = &self.plans[usize::from(u.species)];
+        let body = &plan.species.file.body;
+        let (_, heading) = speed_heading(u.vel);
         let agent = Agent {
             pos: u.pos,
             vel: u.vel,
@@ -95,23 +93,12 @@ impl Pass<'_> {
         let state = &plan.species.machine.states[usize::from(u.state)];
         for &(b, weight) in &state.behaviours {
             let bp = &plan.behaviours[b];
-            force += weight
-                * self.behaviour_force(
-                    &agent,
-                    bp.slots,
-                    &bp.behaviour,
-                    senses,
-                    u,
-                    plan,
-                    &mut outcome,
-                );
+            force += weight * self.behaviour_force(&agent, bp.slots, &bp.behaviour, senses, u, plan);
         }
         let range = plan.species.file.perception.range;
         let avoid = steering::avoid_tank(&agent, self.tank, body.radius, range, true, true, true)
             + steering::avoid_fish(&agent, senses.touching);
-        force += plan.species.file.avoidance.weight * avoid;
-        u.outcome = outcome;
-        force
+        force + plan.species.file.avoidance.weight * avoid
     }
 
     /// Moves the fish on by one step under the force `decide` chose: integrate, keep it
@@ -149,14 +136,7 @@ impl Pass<'_> {
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
     #[inline(never)]
-    fn think(
-        &self,
-        u: &mut Fish,
-        plan: &SpeciesPlan,
-        senses: &Senses,
-        speed: f32,
-        outcome: &mut Outcome,
-    ) {
+    fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32) {
         let dt = self.dt;
         for (m, mp) in plan.motivations.iter().enumerate() {
             match *mp {
@@ -195,11 +175,10 @@ impl Pass<'_> {
             )]
             {
                 u.state = to as u16;
-                outcome.transition = t as u16;
+                u.outcome.transition = t as u16;
             }
             u.time_in_state = 0.0;
         }
-        debug_assert!(outcome.transition == NO_TRANSITION || u.time_in_state == 0.0);
 
         // Target choice: keep the current prey unless another is better by switch_ratio.
         u.target = if senses.best_prey == NO_FISH {
@@ -217,7 +196,7 @@ impl Pass<'_> {
         });
         let seen = senses.seen_mask();
         let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
-        outcome.sighted = seen & !u.seen & !kin;
+        u.outcome.sighted = seen & !u.seen & !kin;
         u.seen = seen;
     }
 
@@ -263,9 +242,10 @@ impl Pass<'_> {
                 // Felt, not seen (the lateral line): no field-of-view test.
                 senses.touching -= offset / d * (1.0 - d / touch);
             }
-            if mask == 0 || offset.dot(heading) < cos_fov * d {
+            if mask == 0 {
                 return;
             }
+            let visible = offset.dot(heading) >= cos_fov * d;
             let n = Neighbour {
                 index: ids[s],
                 offset,
@@ -274,8 +254,8 @@ impl Pass<'_> {
                 hunting: Kinds::hunting(e.kind),
                 crowd: e.crowd,
             };
-            senses.see(&n, mask, pos, spacing);
-            if mask & eats != 0 {
+            senses.see(&n, mask, pos, spacing, visible);
+            if visible && mask & eats != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });
@@ -304,7 +284,6 @@ impl Pass<'_> {
         senses: &Senses,
         u: &mut Fish,
         plan: &SpeciesPlan,
-        outcome: &mut Outcome,
     ) -> Vec3 {
         let dt = self.dt;
         match behaviour {
@@ -337,7 +316,7 @@ impl Pass<'_> {
                 };
                 let reach = plan.species.file.body.radius + self.plans[ts].species.file.body.radius;
                 if agent.pos.distance(tp) <= reach * 1.1 {
-                    outcome.eat = u.target;
+                    u.outcome.eat = u.target;
                 }
                 steering::pursue(agent, tp, tv, h.prediction)
             }
@@ -372,6 +351,16 @@ impl Pass<'_> {
                 force
             }
         }
+    }
+}
+
+/// Speed and unit heading of a velocity (+x when it has none).
+fn speed_heading(vel: Vec3) -> (f32, Vec3) {
+    let speed = vel.length();
+    if speed > 1e-12 && speed.is_finite() {
+        (speed, vel * (1.0 / speed))
+    } else {
+        (speed, Vec3::X)
     }
 }
 
