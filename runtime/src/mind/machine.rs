@@ -4,6 +4,57 @@
 use shoal_schema::Machine;
 use shoal_schema::expr::GuardInputs;
 
+use super::guard::Guard;
+
+/// Per state, the transitions that can leave it (its own and the `any` ones that do
+/// not target it), in priority order: resolved once per species, so a step tries only
+/// those.
+#[must_use]
+pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
+    (0..machine.states.len())
+        .map(|state| {
+            machine
+                .transitions
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| match t.from {
+                    Some(from) => from == state,
+                    None => t.to != state,
+                })
+                .filter_map(|(i, _)| u16::try_from(i).ok())
+                .collect()
+        })
+        .collect()
+}
+
+/// The transition that fires among `exits` (one state's, from [`exits`]), if any:
+/// `(target, transition index)`. `guards` are the transitions' guards in the runtime's
+/// form, one per transition of `machine`.
+#[must_use]
+pub fn fire(
+    machine: &Machine,
+    guards: &[Guard],
+    exits: &[u16],
+    inputs: &impl GuardInputs,
+) -> Option<(usize, usize)> {
+    exits.iter().find_map(|&i| {
+        let i = usize::from(i);
+        guards[i]
+            .holds(inputs)
+            .then_some((machine.transitions[i].to, i))
+    })
+}
+
+/// The runtime's form of every transition's guard, in transition order.
+#[must_use]
+pub fn guards(machine: &Machine) -> Vec<Guard> {
+    machine
+        .transitions
+        .iter()
+        .map(|t| Guard::new(&t.guard))
+        .collect()
+}
+
 /// The transition that fires for a fish in `state`, if any: `(target, transition index)`.
 #[must_use]
 pub fn next_state(
@@ -11,18 +62,9 @@ pub fn next_state(
     state: usize,
     inputs: &impl GuardInputs,
 ) -> Option<(usize, usize)> {
-    machine
-        .transitions
-        .iter()
-        .enumerate()
-        .find(|(_, t)| {
-            let applies = match t.from {
-                Some(from) => from == state,
-                None => t.to != state,
-            };
-            applies && t.guard.holds(inputs)
-        })
-        .map(|(i, t)| (t.to, i))
+    exits(machine)
+        .get(state)
+        .and_then(|exits| fire(machine, &guards(machine), exits, inputs))
 }
 
 #[cfg(test)]

@@ -99,6 +99,10 @@ pub struct SpeciesPlan {
     pub behaviours: Vec<BehaviourPlan>,
     /// Per state: does it hunt (for the feeding multiplier of others' fear)?
     pub hunting_states: Vec<bool>,
+    /// Per state, the transitions that can leave it, in priority order.
+    pub exits: Vec<Vec<u16>>,
+    /// Every transition's guard, in the runtime's form.
+    pub guards: Vec<crate::mind::guard::Guard>,
     /// Cosine of half the field of view (−1 for all round).
     pub cos_half_fov: f32,
     /// Largest separation spacing of its school behaviours.
@@ -228,6 +232,8 @@ impl SpeciesPlan {
             motivations,
             behaviours,
             hunting_states,
+            exits: crate::mind::machine::exits(machine),
+            guards: crate::mind::machine::guards(machine),
             cos_half_fov,
             spacing,
             school_slots,

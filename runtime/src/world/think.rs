@@ -14,7 +14,7 @@ use super::{NO_FISH, Tank, random_direction};
 use crate::body::locomotion::{Limits, integrate};
 use crate::body::steering::{self, Agent};
 use crate::body::swim::advance_phase;
-use crate::mind::machine::next_state;
+use crate::mind::machine::fire;
 use crate::mind::motivation;
 use crate::perception::grid::Grid;
 use crate::perception::senses::{Neighbour, Senses};
@@ -93,7 +93,8 @@ impl Pass<'_> {
         let state = &plan.species.machine.states[usize::from(u.state)];
         for &(b, weight) in &state.behaviours {
             let bp = &plan.behaviours[b];
-            force += weight * self.behaviour_force(&agent, bp.slots, &bp.behaviour, senses, u, plan);
+            force +=
+                weight * self.behaviour_force(&agent, bp.slots, &bp.behaviour, senses, u, plan);
         }
         let range = plan.species.file.perception.range;
         let avoid = steering::avoid_tank(&agent, self.tank, body.radius, range, true, true, true)
@@ -135,7 +136,6 @@ impl Pass<'_> {
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
-    #[inline(never)]
     fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32) {
         let dt = self.dt;
         for (m, mp) in plan.motivations.iter().enumerate() {
@@ -168,7 +168,8 @@ impl Pass<'_> {
             time_in_state: u.time_in_state,
             speed,
         };
-        if let Some((to, t)) = next_state(&plan.species.machine, usize::from(u.state), &inputs) {
+        let exits = &plan.exits[usize::from(u.state)];
+        if let Some((to, t)) = fire(&plan.species.machine, &plan.guards, exits, &inputs) {
             #[expect(
                 clippy::cast_possible_truncation,
                 reason = "state and transition counts are small"
@@ -206,7 +207,6 @@ impl Pass<'_> {
         clippy::too_many_arguments,
         reason = "the per-fish context of one scan"
     )]
-    #[inline(never)]
     fn perceive(
         &self,
         slot: usize,
@@ -271,11 +271,6 @@ impl Pass<'_> {
         })
     }
 
-    #[expect(
-        clippy::too_many_arguments,
-        reason = "the per-fish context of one behaviour"
-    )]
-    #[inline(never)]
     fn behaviour_force(
         &self,
         agent: &Agent,

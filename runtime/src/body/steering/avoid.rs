@@ -21,7 +21,11 @@ pub fn avoid_tank(
     let mut push = Vec3::ZERO;
     let margin = radius * 2.0 + 0.5;
     let ahead = agent.pos + agent.heading * lookahead.min(agent.vel.length() * 2.0 + margin);
-    if walls {
+    // Clearance to the nearest wall, now and ahead, per axis: most fish are far from
+    // every wall, and one test tells them so.
+    let clear_lo = (agent.pos - tank.min).min(ahead - tank.min);
+    let clear_hi = (tank.max - agent.pos).min(tank.max - ahead);
+    if walls && clear_lo.min(clear_hi).min_element() < margin {
         for axis in 0..3 {
             for (wall, inward) in [(tank.min[axis], 1.0_f32), (tank.max[axis], -1.0)] {
                 // Distance inside the wall of the current and the predicted position.

@@ -1,0 +1,268 @@
+//! Guards as the runtime evaluates them. Most guards are comparisons of one input with
+//! one constant, joined by `and`, `or` and `not` (`fear > 0.4`, `calm and sees_mates`):
+//! those are rebuilt from the compiled stack program into a small tree of comparisons,
+//! which reads its inputs directly and needs no stack, one decision per comparison
+//! rather than one per instruction. Anything else (arithmetic, a bare number used as a
+//! truth value) keeps the stack program. Both give the same answer, bit for bit.
+
+use shoal_schema::expr::{GuardInputs, Op, Program};
+
+/// One input or constant a comparison reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Operand {
+    Const(f32),
+    Motivation(u16),
+    Visible(u16),
+    Nearest(u16),
+    TimeInState,
+    Speed,
+}
+
+impl Operand {
+    fn of(op: Op) -> Option<Self> {
+        Some(match op {
+            Op::Const(c) => Self::Const(c),
+            Op::Motivation(i) => Self::Motivation(i),
+            Op::Visible(i) => Self::Visible(i),
+            Op::Nearest(i) => Self::Nearest(i),
+            Op::TimeInState => Self::TimeInState,
+            Op::Speed => Self::Speed,
+            _ => return None,
+        })
+    }
+
+    #[inline]
+    fn value(self, inputs: &impl GuardInputs) -> f32 {
+        match self {
+            Self::Const(c) => c,
+            Self::Motivation(i) => inputs.motivation(usize::from(i)),
+            Self::Visible(i) => inputs.visible(usize::from(i)),
+            Self::Nearest(i) => inputs.nearest(usize::from(i)),
+            Self::TimeInState => inputs.time_in_state(),
+            Self::Speed => inputs.speed(),
+        }
+    }
+}
+
+/// A node of the comparison tree; children are indices into the tree's nodes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Node {
+    /// `a op b`, `op` one of the comparison instructions.
+    Compare(Operand, Op, Operand),
+    Not(u16),
+    And(u16, u16),
+    Or(u16, u16),
+}
+
+/// A guard, in the fastest form that gives the stack program's answers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guard(Form);
+
+#[derive(Debug, Clone, PartialEq)]
+enum Form {
+    /// A tree of comparisons; the root is the last node.
+    Tree(Vec<Node>),
+    /// The stack program.
+    Program(Program),
+}
+
+impl Guard {
+    /// The fastest form of `program`.
+    #[must_use]
+    pub fn new(program: &Program) -> Self {
+        Self(tree(program).map_or_else(|| Form::Program(program.clone()), Form::Tree))
+    }
+
+    /// Whether the guard holds (as [`Program::holds`]).
+    #[must_use]
+    pub fn holds(&self, inputs: &impl GuardInputs) -> bool {
+        match &self.0 {
+            Form::Tree(nodes) => nodes
+                .len()
+                .checked_sub(1)
+                .is_some_and(|root| eval(nodes, root, inputs)),
+            Form::Program(p) => p.holds(inputs),
+        }
+    }
+
+    /// Whether the guard was rebuilt as a comparison tree.
+    #[must_use]
+    pub fn is_tree(&self) -> bool {
+        matches!(self.0, Form::Tree(_))
+    }
+}
+
+fn eval(nodes: &[Node], at: usize, inputs: &impl GuardInputs) -> bool {
+    match nodes[at] {
+        Node::Compare(a, op, b) => compare(a.value(inputs), op, b.value(inputs)),
+        Node::Not(x) => !eval(nodes, usize::from(x), inputs),
+        Node::And(x, y) => {
+            eval(nodes, usize::from(x), inputs) && eval(nodes, usize::from(y), inputs)
+        }
+        Node::Or(x, y) => {
+            eval(nodes, usize::from(x), inputs) || eval(nodes, usize::from(y), inputs)
+        }
+    }
+}
+
+/// The comparison instructions, exactly as the stack program computes them.
+#[inline]
+fn compare(a: f32, op: Op, b: f32) -> bool {
+    match op {
+        Op::Lt => a < b,
+        Op::Le => a <= b,
+        Op::Gt => a > b,
+        Op::Ge => a >= b,
+        Op::Eq => (a - b).abs() <= f32::EPSILON * a.abs().max(1.0),
+        _ => (a - b).abs() > f32::EPSILON * a.abs().max(1.0),
+    }
+}
+
+/// Rebuilds a program as a comparison tree, if it is one.
+fn tree(program: &Program) -> Option<Vec<Node>> {
+    /// What the rebuild's stack holds: an operand not yet compared, or a node.
+    enum Item {
+        Operand(Operand),
+        Node(u16),
+    }
+    let mut nodes = Vec::new();
+    let mut stack = Vec::new();
+    let push = |nodes: &mut Vec<Node>, node: Node| -> Option<Item> {
+        nodes.push(node);
+        u16::try_from(nodes.len() - 1).ok().map(Item::Node)
+    };
+    for op in &program.ops {
+        if let Some(operand) = Operand::of(*op) {
+            stack.push(Item::Operand(operand));
+            continue;
+        }
+        let item = match op {
+            Op::Lt | Op::Le | Op::Gt | Op::Ge | Op::Eq | Op::Ne => {
+                let (Some(Item::Operand(b)), Some(Item::Operand(a))) = (stack.pop(), stack.pop())
+                else {
+                    return None;
+                };
+                push(&mut nodes, Node::Compare(a, *op, b))?
+            }
+            Op::Not => {
+                let Some(Item::Node(x)) = stack.pop() else {
+                    return None;
+                };
+                push(&mut nodes, Node::Not(x))?
+            }
+            Op::And | Op::Or => {
+                let (Some(Item::Node(y)), Some(Item::Node(x))) = (stack.pop(), stack.pop()) else {
+                    return None;
+                };
+                let node = if *op == Op::And {
+                    Node::And(x, y)
+                } else {
+                    Node::Or(x, y)
+                };
+                push(&mut nodes, node)?
+            }
+            _ => return None,
+        };
+        stack.push(item);
+    }
+    // One comparison result left, and it is the last node built.
+    match stack.as_slice() {
+        [Item::Node(root)] if usize::from(*root) + 1 == nodes.len() => Some(nodes),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    struct Inputs([f32; 6]);
+    impl GuardInputs for Inputs {
+        fn motivation(&self, index: usize) -> f32 {
+            self.0[index % 2]
+        }
+        fn visible(&self, slot: usize) -> f32 {
+            self.0[2 + slot % 2]
+        }
+        fn nearest(&self, _: usize) -> f32 {
+            self.0[4]
+        }
+        fn time_in_state(&self) -> f32 {
+            self.0[5]
+        }
+        fn speed(&self) -> f32 {
+            self.0[0] + self.0[5]
+        }
+    }
+
+    struct Names;
+    impl shoal_schema::expr::Resolver for Names {
+        fn motivation(&self, name: &str) -> Option<u16> {
+            ["hunger", "fear"]
+                .iter()
+                .position(|n| *n == name)
+                .and_then(|i| u16::try_from(i).ok())
+        }
+        fn tag(&self, name: &str) -> Option<u16> {
+            ["kin", "prey"]
+                .iter()
+                .position(|n| *n == name)
+                .and_then(|i| u16::try_from(i).ok())
+        }
+        fn guard(&self, _: &str) -> Option<Result<Program, String>> {
+            None
+        }
+        fn names(&self) -> Vec<String> {
+            Vec::new()
+        }
+        fn tags(&self) -> Vec<String> {
+            Vec::new()
+        }
+    }
+
+    fn compile(text: &str) -> Program {
+        let expr = shoal_schema::expr::parse(text).unwrap_or_else(|e| panic!("{text}: {e:?}"));
+        shoal_schema::expr::compile(&expr, &Names).unwrap_or_else(|e| panic!("{text}: {e:?}"))
+    }
+
+    const GUARDS: [&str; 9] = [
+        "fear > 0.4",
+        "fear < 0.1 and visible(kin) > 0",
+        "not visible(kin) > 0 and time_in_state > 2",
+        "hunger >= 0.6 or nearest(prey) <= 3",
+        "not (fear == 0.5 or speed != 1)",
+        "hunger + fear > 1",
+        "visible(kin)",
+        "-fear < -0.5",
+        "hunger > 0.7 and (visible(prey) > 0 or time_in_state < 4)",
+    ];
+
+    #[test]
+    fn comparisons_become_trees_and_arithmetic_keeps_the_program() {
+        let trees: Vec<bool> = GUARDS
+            .iter()
+            .map(|g| Guard::new(&compile(g)).is_tree())
+            .collect();
+        assert_eq!(
+            trees,
+            [true, true, true, true, true, false, false, false, true]
+        );
+    }
+
+    proptest! {
+        #[test]
+        fn trees_answer_as_the_program_does(
+            values in proptest::array::uniform6(prop_oneof![
+                Just(0.0_f32), Just(0.1), Just(0.4), Just(0.5), Just(1.0), Just(2.0),
+                Just(3.0), Just(f32::INFINITY), Just(f32::NAN), -5.0_f32..5.0,
+            ])
+        ) {
+            let inputs = Inputs(values);
+            for g in GUARDS {
+                let program = compile(g);
+                prop_assert_eq!(Guard::new(&program).holds(&inputs), program.holds(&inputs), "{}", g);
+            }
+        }
+    }
+}
