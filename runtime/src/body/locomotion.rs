@@ -48,9 +48,10 @@ pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> 
         (v, raw)
     };
     let lateral = acc - heading * acc.dot(heading);
-    let desired_up = (Vec3::Y + lateral * 0.15)
-        .try_normalize()
-        .unwrap_or(Vec3::Y);
+    // Not normalised (one root less per fish): the blend is normalised below, so the
+    // lean has the same direction; a hard turn only makes "up" follow it a little faster.
+    // "Up" is only drawn, never steered by.
+    let desired_up = Vec3::Y + lateral * 0.15;
     let blended = up.lerp(desired_up, limits.banking.clamp(0.0, 1.0));
     let new_up = (blended - heading * blended.dot(heading))
         .try_normalize()

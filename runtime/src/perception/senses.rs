@@ -172,14 +172,23 @@ impl Senses {
             .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
+    /// The set bits of `mask`, lowest first: one step per slot in the mask, not one per
+    /// slot there could be.
     fn bits(mask: u8) -> impl Iterator<Item = usize> {
-        (0..MAX_SLOTS).filter(move |s| mask & (1 << s) != 0)
+        let mut rest = mask;
+        std::iter::from_fn(move || {
+            (rest != 0).then(|| {
+                let s = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                s
+            })
+        })
     }
 
-    /// Bitmask of the slots with anything visible.
+    /// Bitmask of the first `slots` slots with anything visible.
     #[must_use]
-    pub fn seen_mask(&self) -> u8 {
-        self.slots
+    pub fn seen_mask(&self, slots: usize) -> u8 {
+        self.slots[..slots.min(MAX_SLOTS)]
             .iter()
             .enumerate()
             .filter(|(_, s)| s.count > 0)
@@ -227,6 +236,6 @@ mod tests {
         // Only the close one crowds; both push away.
         assert!(s.slots[0].crowding.y < 0.0 && s.slots[0].crowding.x == 0.0);
         assert!(s.slots[0].away.x < 0.0);
-        assert_eq!(s.seen_mask(), 0b11);
+        assert_eq!(s.seen_mask(MAX_SLOTS), 0b11);
     }
 }

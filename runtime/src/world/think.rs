@@ -195,7 +195,7 @@ impl Pass<'_> {
             let n = senses.slots[k].count.min(u32::from(u16::MAX)) as u16;
             n
         });
-        let seen = senses.seen_mask();
+        let seen = senses.seen_mask(plan.slot_bits.len());
         let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
         u.outcome.sighted = seen & !u.seen & !kin;
         u.seen = seen;
