@@ -62,6 +62,23 @@ impl<T> Default for Grid<T> {
     }
 }
 
+/// One fish found by [`Grid::for_each_in_range`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Near {
+    /// Its slot.
+    pub slot: usize,
+    /// From the point asked about to it.
+    pub offset: Vec3,
+    /// Squared distance.
+    pub d2: f32,
+    /// Distance.
+    pub distance: f32,
+    /// 1 / distance.
+    pub inv_distance: f32,
+    /// `offset · heading`: how far ahead it is.
+    pub ahead: f32,
+}
+
 /// One job's share of the scan arrays: x, y, z, payload and id.
 type Lanes<'a, T> = (
     &'a mut [f32],
@@ -293,18 +310,25 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         }
     }
 
-    /// Calls `visit(slot, offset, d²)` for every indexed fish within `radius` of `p`
-    /// (and not at `p` itself), in a fixed order: `offset` is from `p` to it.
-    #[inline]
+    /// Calls `visit` for every indexed fish within `radius` of `at` (and not at `at`
+    /// itself), in a fixed order, with its offset, distance, inverse distance and how far
+    /// ahead of `at` along `heading` it is, all found a lane of eight slots at a time
+    /// (the square roots and divisions too).
     pub fn for_each_in_range(
         &self,
         at: Vec3,
         radius: f32,
-        mut visit: impl FnMut(usize, Vec3, f32),
+        heading: Vec3,
+        mut visit: impl FnMut(&Near),
     ) {
         let r2 = f32x8::splat(radius * radius);
         let (px, py, pz) = (f32x8::splat(at.x), f32x8::splat(at.y), f32x8::splat(at.z));
-        let tiny = f32x8::splat(1e-12);
+        let (hx, hy, hz) = (
+            f32x8::splat(heading.x),
+            f32x8::splat(heading.y),
+            f32x8::splat(heading.z),
+        );
+        let (tiny, one) = (f32x8::splat(1e-12), f32x8::splat(1.0));
         let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
         self.rows_near(at, radius, |row| {
             // Range test without branches, a lane of slots at a time (the arrays are
@@ -312,26 +336,32 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
             // path, in order.
             let mut base = row.start;
             while base < row.end {
-                let (lane_x, lane_y, lane_z) = (
-                    &xs[base..base + LANES],
-                    &ys[base..base + LANES],
-                    &zs[base..base + LANES],
-                );
-                let (dx, dy, dz) = (lane(lane_x) - px, lane(lane_y) - py, lane(lane_z) - pz);
+                let dx = lane(&xs[base..]) - px;
+                let dy = lane(&ys[base..]) - py;
+                let dz = lane(&zs[base..]) - pz;
                 let d2 = dx * dx + dy * dy + dz * dz;
-                // NaN padding and the slots of dead fish compare false.
-                let mut near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask();
-                // Lanes past the row belong to other cells.
-                near &= (1 << (row.end - base).min(LANES)) - 1;
-                while near != 0 {
-                    let lane = near.trailing_zeros() as usize;
-                    near &= near - 1;
-                    let offset = Vec3::new(
-                        lane_x[lane] - at.x,
-                        lane_y[lane] - at.y,
-                        lane_z[lane] - at.z,
-                    );
-                    visit(base + lane, offset, offset.length_squared());
+                // NaN padding and the slots of dead fish compare false; lanes past the
+                // row belong to other cells.
+                let mut near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask()
+                    & ((1 << (row.end - base).min(LANES)) - 1);
+                if near != 0 {
+                    let d = d2.sqrt();
+                    let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
+                    let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
+                    let (d2, d, inv, ahead) =
+                        (d2.to_array(), d.to_array(), inv.to_array(), ahead.to_array());
+                    while near != 0 {
+                        let k = near.trailing_zeros() as usize;
+                        near &= near - 1;
+                        visit(&Near {
+                            slot: base + k,
+                            offset: Vec3::new(dx[k], dy[k], dz[k]),
+                            d2: d2[k],
+                            distance: d[k],
+                            inv_distance: inv[k],
+                            ahead: ahead[k],
+                        });
+                    }
                 }
                 base += LANES;
             }

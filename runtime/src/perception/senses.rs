@@ -80,6 +80,8 @@ pub struct Neighbour {
     pub offset: Vec3,
     /// Its distance.
     pub distance: f32,
+    /// 1 / distance.
+    pub inv_distance: f32,
     /// Its velocity.
     pub velocity: Vec3,
     /// Whether it is in a hunting state.
@@ -105,7 +107,7 @@ impl Senses {
     /// goes through the same arithmetic with no weight: cheaper than a branch that goes
     /// either way from one neighbour to the next).
     pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32, visible: bool) {
-        let inv_d = 1.0 / n.distance;
+        let inv_d = n.inv_distance;
         let inv_d2 = inv_d * inv_d;
         let push = -n.offset * inv_d2;
         // Multiplied in rather than branched on: which way each goes is a coin toss per
@@ -205,6 +207,7 @@ mod tests {
             index,
             offset,
             distance: offset.length(),
+            inv_distance: 1.0 / offset.length(),
             velocity: Vec3::X,
             hunting,
             crowd: 0,

@@ -224,32 +224,28 @@ impl Pass<'_> {
         let touches = self.kinds.touch(species);
         senses.reset(self.kinds.max_slots());
         let (data, ids) = (self.grid.data(), self.grid.ids());
-        self.grid.for_each_in_range(pos, range, |s, offset, d2| {
+        self.grid.for_each_in_range(pos, range, heading, |near| {
+            let s = near.slot;
             if s == slot {
                 return;
             }
             let e = &data[s];
             let kind = usize::from(e.kind);
-            let mask = masks[kind];
-            let touch = touches[kind];
-            // Neither sensed nor near enough to feel: no square root needed. The margin
-            // keeps the exact `d < touch` test below for anything close.
-            if mask == 0 && d2 > touch * touch * 1.001 {
-                return;
-            }
-            let d = d2.sqrt();
+            let (mask, touch) = (masks[kind], touches[kind]);
+            let (offset, d) = (near.offset, near.distance);
             if d < touch {
                 // Felt, not seen (the lateral line): no field-of-view test.
-                senses.touching -= offset / d * (1.0 - d / touch);
+                senses.touching -= offset * near.inv_distance * (1.0 - d / touch);
             }
             if mask == 0 {
                 return;
             }
-            let visible = offset.dot(heading) >= cos_fov * d;
+            let visible = near.ahead >= cos_fov * d;
             let n = Neighbour {
                 index: ids[s],
                 offset,
                 distance: d,
+                inv_distance: near.inv_distance,
                 velocity: e.vel,
                 hunting: Kinds::hunting(e.kind),
                 crowd: e.crowd,

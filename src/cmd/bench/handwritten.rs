@@ -385,12 +385,12 @@ impl Thinker<'_> {
         let (mut calm, mut hunting, mut away) = (0.0_f32, 0.0_f32, Vec3::ZERO);
         let data = self.grid.data();
         self.grid
-            .for_each_in_range(pos, kind.range, |s, offset, d2| {
+            .for_each_in_range(pos, kind.range, agent.heading, |near| {
+                let (s, offset, d) = (near.slot, near.offset, near.distance);
                 if s == i {
                     return;
                 }
                 let e = &data[s];
-                let d = d2.sqrt();
                 let other = if e.shark {
                     self.shark.radius
                 } else {
@@ -398,18 +398,18 @@ impl Thinker<'_> {
                 };
                 let touch = kind.radius + other + PERSONAL_SPACE;
                 if d < touch {
-                    *touching -= offset / d * (1.0 - d / touch);
+                    *touching -= offset * near.inv_distance * (1.0 - d / touch);
                 }
-                if offset.dot(agent.heading) < kind.cos_fov * d {
+                if near.ahead < kind.cos_fov * d {
                     return;
                 }
-                let push = -offset / d2;
+                let push = -offset * (near.inv_distance * near.inv_distance);
                 if e.shark {
                     away += push;
                     if e.hunting {
-                        hunting += 1.0 / d;
+                        hunting += near.inv_distance;
                     } else {
-                        calm += 1.0 / d;
+                        calm += near.inv_distance;
                     }
                 } else {
                     mates += 1;
@@ -455,12 +455,12 @@ impl Thinker<'_> {
             (0_u32, NONE, f32::INFINITY, None);
         let (data, ids) = (self.grid.data(), self.grid.ids());
         self.grid
-            .for_each_in_range(pos, kind.range, |s, offset, d2| {
+            .for_each_in_range(pos, kind.range, agent.heading, |near| {
+                let (s, offset, d) = (near.slot, near.offset, near.distance);
                 if s == i {
                     return;
                 }
                 let e = &data[s];
-                let d = d2.sqrt();
                 let other = if e.shark {
                     kind.radius
                 } else {
@@ -468,9 +468,9 @@ impl Thinker<'_> {
                 };
                 let touch = kind.radius + other + PERSONAL_SPACE;
                 if d < touch {
-                    *touching -= offset / d * (1.0 - d / touch);
+                    *touching -= offset * near.inv_distance * (1.0 - d / touch);
                 }
-                if e.shark || offset.dot(agent.heading) < kind.cos_fov * d {
+                if e.shark || near.ahead < kind.cos_fov * d {
                     return;
                 }
                 prey += 1;
