@@ -6,8 +6,8 @@ use glam::Vec3;
 /// The limits of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// Mass.
-    pub mass: f32,
+    /// 1 / mass (kept inverted: a step multiplies instead of divides).
+    pub inv_mass: f32,
     /// Largest force.
     pub max_force: f32,
     /// Top speed.
@@ -30,7 +30,7 @@ pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> 
     } else {
         force
     };
-    let acc = force * (1.0 / limits.mass);
+    let acc = force * limits.inv_mass;
     let v = vel + acc * dt;
     let raw = v.length();
     // A fish that all but stopped keeps its old heading.
@@ -64,7 +64,7 @@ mod tests {
     use super::*;
 
     const LIMITS: Limits = Limits {
-        mass: 2.0,
+        inv_mass: 0.5,
         max_force: 4.0,
         max_speed: 3.0,
         min_speed: 0.5,

@@ -4,6 +4,8 @@
 use shoal_schema::species::{Behaviour, KIN_TAG, Motivation};
 use shoal_schema::{Machine, Species, SwimParams};
 
+use crate::body::locomotion::Limits;
+
 /// Most tags one species may pay attention to (bits of a `u8` mask).
 pub const MAX_SLOTS: usize = 8;
 /// Most motivations one species may declare.
@@ -117,6 +119,8 @@ pub struct SpeciesPlan {
     pub switch_ratio: f32,
     /// Swim parameters.
     pub swim: SwimParams,
+    /// The body's limits, for the integrator.
+    pub limits: Limits,
 }
 
 /// Scene-wide tag names, each a bit.
@@ -241,6 +245,13 @@ impl SpeciesPlan {
             straggler_bias,
             switch_ratio,
             swim: species.swim,
+            limits: Limits {
+                inv_mass: 1.0 / file.body.mass,
+                max_force: file.body.max_force,
+                max_speed: file.body.max_speed,
+                min_speed: file.body.min_speed,
+                banking: file.body.banking,
+            },
         })
     }
 

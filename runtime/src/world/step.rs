@@ -165,8 +165,8 @@ impl World {
                 for (k, (f, force)) in fish.iter_mut().zip(&mut forces).enumerate() {
                     let slot = job * CHUNK + k;
                     f.clone_from(&old[src[slot] as usize]);
-                    pass.sense(slot, f, &mut senses);
-                    *force = pass.steer(f, &senses);
+                    let motion = pass.sense(slot, f, &mut senses);
+                    *force = pass.steer(f, &senses, motion);
                 }
                 for ((f, c), &force) in fish.iter_mut().zip(cells).zip(&forces) {
                     pass.act(f, force);

@@ -11,7 +11,7 @@ use super::fish::{Fish, Outcome};
 use super::kinds::{Kinds, Seen};
 use super::plan::{MotivationPlan, SpeciesPlan};
 use super::{NO_FISH, Tank, random_direction};
-use crate::body::locomotion::{Limits, integrate};
+use crate::body::locomotion::integrate;
 use crate::body::steering::{self, Agent};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
@@ -60,8 +60,8 @@ impl GuardInputs for Inputs<'_> {
 
 impl Pass<'_> {
     /// Perceives and thinks for the fish in slot `slot` (alive and indexed), leaving
-    /// what it sensed in `senses` for [`Pass::steer`].
-    pub fn sense(&self, slot: usize, u: &mut Fish, senses: &mut Senses) {
+    /// what it sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
+    pub fn sense(&self, slot: usize, u: &mut Fish, senses: &mut Senses) -> (f32, Vec3) {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
         let (speed, heading) = speed_heading(u.vel);
@@ -71,19 +71,20 @@ impl Pass<'_> {
         };
         self.perceive(slot, u.pos, species, plan, heading, u.target, senses);
         self.think(u, plan, senses, speed);
+        (speed, heading)
     }
 
     /// The blended force of the fish's active state and its avoidance, from what it
     /// sensed, to be applied by [`Pass::act`]. Moving runs as a separate loop over a
     /// job's fish: the body's chain of square roots and divisions then overlaps from one
     /// fish to the next instead of stalling behind each fish's mispredicted branches.
-    pub fn steer(&self, u: &mut Fish, senses: &Senses) -> Vec3 {
+    pub fn steer(&self, u: &mut Fish, senses: &Senses, (speed, heading): (f32, Vec3)) -> Vec3 {
         let plan = &self.plans[usize::from(u.species)];
         let body = &plan.species.file.body;
-        let (_, heading) = speed_heading(u.vel);
         let agent = Agent {
             pos: u.pos,
             vel: u.vel,
+            speed,
             heading,
             max_speed: body.max_speed,
             cruise_speed: body.cruise_speed,
@@ -108,14 +109,7 @@ impl Pass<'_> {
         let dt = self.dt;
         let plan = &self.plans[usize::from(u.species)];
         let body = &plan.species.file.body;
-        let limits = Limits {
-            mass: body.mass,
-            max_force: body.max_force,
-            max_speed: body.max_speed,
-            min_speed: body.min_speed,
-            banking: body.banking,
-        };
-        let (mut vel, up, mut speed) = integrate(u.vel, u.up, force, &limits, dt);
+        let (mut vel, up, mut speed) = integrate(u.vel, u.up, force, &plan.limits, dt);
         let (pos, normal) = self.tank.constrain(u.pos + vel * dt, body.radius);
         if let Some(n) = normal {
             // Slide along what was hit instead of pushing into it.

@@ -43,7 +43,7 @@ impl Kind {
         let fov = s.file.perception.fov.clamp(0.0, 360.0);
         Self {
             limits: Limits {
-                mass: b.mass,
+                inv_mass: 1.0 / b.mass,
                 max_force: b.max_force,
                 max_speed: b.max_speed,
                 min_speed: b.min_speed,
@@ -333,6 +333,7 @@ impl Thinker<'_> {
         let agent = Agent {
             pos,
             vel: f.vel,
+            speed,
             heading,
             max_speed: k.limits.max_speed,
             cruise_speed: k.cruise,

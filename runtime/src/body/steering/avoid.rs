@@ -20,7 +20,7 @@ pub fn avoid_tank(
 ) -> Vec3 {
     let mut push = Vec3::ZERO;
     let margin = radius * 2.0 + 0.5;
-    let ahead = agent.pos + agent.heading * lookahead.min(agent.vel.length() * 2.0 + margin);
+    let ahead = agent.pos + agent.heading * lookahead.min(agent.speed * 2.0 + margin);
     // Clearance to the nearest wall, now and ahead, per axis: most fish are far from
     // every wall, and one test tells them so.
     let clear_lo = (agent.pos - tank.min).min(ahead - tank.min);

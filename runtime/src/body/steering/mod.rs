@@ -28,6 +28,8 @@ pub struct Agent {
     pub vel: Vec3,
     /// Unit heading (the direction of the velocity).
     pub heading: Vec3,
+    /// Speed, |`vel`|.
+    pub speed: f32,
     /// Top speed.
     pub max_speed: f32,
     /// Comfortable speed.
@@ -59,6 +61,7 @@ pub(crate) fn test_agent() -> Agent {
         pos: Vec3::ZERO,
         vel: Vec3::X,
         heading: Vec3::X,
+        speed: 1.0,
         max_speed: 4.0,
         cruise_speed: 1.0,
         max_force: 8.0,
