@@ -151,6 +151,10 @@ impl SpeciesPlan {
     ///
     /// # Errors
     /// More sensed tags or motivations than the runtime's fixed-size buffers hold.
+    #[expect(
+        clippy::too_many_lines,
+        reason = "one pass over the species file, in its order"
+    )]
     pub fn new(species: &Species, tags: &mut TagTable) -> Result<Self, PlanError> {
         let file = &species.file;
         let sees = &file.perception.sees;
