@@ -23,7 +23,8 @@ pub struct Args {
     /// Crowd sizes to measure.
     #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
     sizes: Vec<usize>,
-    /// Measured steps per size (after warm-up steps; a quarter of them above 100,000 fish).
+    /// Timed steps per size, after 20 untimed ones (a quarter of them above 100,000
+    /// fish); each size up to 100,000 reports the median of five fresh worlds.
     #[arg(long, default_value_t = 60)]
     steps: u32,
     /// Crowd sizes for the data-driven against hand-written comparison.
@@ -106,26 +107,67 @@ fn quadratic_lookup(world: &World, range: f32) -> usize {
         .sum()
 }
 
-/// Steps measured and warm-up steps for a crowd of `n`.
-fn steps_for(n: usize, steps: u32) -> (u32, u32) {
+/// Timed steps, warm-up steps and repetitions for a crowd of `n`. Every size is timed
+/// over the same stretch of simulated time after the same warm-up (how much the fish have
+/// schooled changes how many neighbours each one has), repeated on fresh worlds with
+/// other seeds.
+fn steps_for(n: usize, steps: u32) -> (u32, u32, usize) {
     if n > 100_000 {
-        ((steps / 4).max(5), 5)
+        ((steps / 4).max(5), 20, 1)
     } else {
-        (steps, 20)
+        (steps, 20, 5)
     }
 }
 
-/// Seconds per step of `world` over `steps` steps after `warm` warm-up steps.
+/// Steps a world of about 10,000 fish for a third of a second, so the thread pool and
+/// the clocks are up to speed before anything is timed.
+fn warm_up(scene: &Scene) -> Result<()> {
+    let s = scaled(scene, 10_000);
+    let mut world = World::from_scene(&s).context("could not build the world")?;
+    let start = Instant::now();
+    while start.elapsed().as_secs_f64() < 0.33 {
+        world.step(s.file.dt);
+    }
+    Ok(())
+}
+
+/// Seconds per step over `steps` steps.
+fn time_steps(mut step: impl FnMut(), steps: u32) -> f64 {
+    let start = Instant::now();
+    for _ in 0..steps {
+        step();
+    }
+    start.elapsed().as_secs_f64() / f64::from(steps.max(1))
+}
+
+/// The median: a busy moment on a shared machine moves one sample, not the result.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// Seconds per step of `world` over `steps` steps after `warm` untimed ones.
 fn time_world(world: &mut World, dt: f32, steps: u32, warm: u32) -> f64 {
     world.record_events = false;
     for _ in 0..warm {
         world.step(dt);
     }
-    let start = Instant::now();
-    for _ in 0..steps {
-        world.step(dt);
+    time_steps(|| world.step(dt), steps)
+}
+
+/// Seconds per step of the scene (median over `reps` fresh worlds, seeds differing) and
+/// the last world timed.
+fn time_scene(s: &Scene, (steps, warm, reps): (u32, u32, usize)) -> Result<(f64, World)> {
+    let mut times = Vec::new();
+    let mut last = None;
+    for rep in 0..reps as u64 {
+        let mut world = World::from_scene_with_seed(s, s.file.seed.wrapping_add(rep))
+            .context("could not build the world")?;
+        times.push(time_world(&mut world, s.file.dt, steps, warm));
+        last = Some(world);
     }
-    start.elapsed().as_secs_f64() / f64::from(steps.max(1))
+    let world = last.context("no repetition")?;
+    Ok((median(times), world))
 }
 
 /// Fish-steps per second of `fish` fish at `secs` seconds per step.
@@ -145,9 +187,9 @@ fn throughput(scene: &Scene, args: &Args) -> Result<()> {
     let mut per_fish = Vec::new();
     for &n in &args.sizes {
         let s = scaled(scene, n);
-        let mut world = World::from_scene(&s).context("could not build the world")?;
-        let (steps, warm) = steps_for(n, args.steps);
-        let secs = time_world(&mut world, s.file.dt, steps, warm);
+        let plan = steps_for(n, args.steps);
+        let steps = plan.0;
+        let (secs, world) = time_scene(&s, plan)?;
         let fish = world.fish_count();
         let r = rate(fish, secs);
         per_fish.push((fish, 1e9 / r));
@@ -217,25 +259,25 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
         s.species.truncate(2);
         let mut world = World::from_scene(&s).context("could not build the world")?;
         let mut hand = handwritten::HandWorld::new(&s);
-        let (steps, warm) = steps_for(n, args.steps);
-        // Interleave the two so that a busy machine slows both alike.
-        let (mut data, mut by_hand) = (0.0, 0.0);
+        let (steps, warm, batches) = steps_for(n, args.steps);
+        let dt = s.file.dt;
+        world.record_events = false;
         for _ in 0..warm {
-            hand.step(s.file.dt);
+            world.step(dt);
+            hand.step(dt);
         }
-        for _ in 0..3 {
-            data += time_world(&mut world, s.file.dt, steps / 3 + 1, warm / 3);
-            let start = Instant::now();
-            for _ in 0..=steps / 3 {
-                hand.step(s.file.dt);
-            }
-            by_hand += start.elapsed().as_secs_f64() / f64::from(steps / 3 + 1);
+        // Short stretches of the two interleaved, so that a busy moment slows both alike.
+        let (mut data, mut by_hand) = (Vec::new(), Vec::new());
+        for _ in 0..batches.max(3) {
+            data.push(time_steps(|| world.step(dt), steps / 3 + 1));
+            by_hand.push(time_steps(|| hand.step(dt), steps / 3 + 1));
         }
+        let (data, by_hand) = (median(data), median(by_hand));
         println!(
             "{:>10} {:>22.1} {:>22.1} {:>27.2}×",
             world.fish_count(),
-            3.0 / data,
-            3.0 / by_hand,
+            1.0 / data,
+            1.0 / by_hand,
             data / by_hand
         );
         debug_assert_eq!(world.fish_count(), hand.len());
@@ -339,6 +381,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if cfg!(debug_assertions) {
         println!("warning: a debug build; run `cargo run --release -- bench` for real figures");
     }
+    warm_up(&scene)?;
     throughput(&scene, args)?;
     overhead(&scene, args)?;
     against_peer(&scene, args)?;
