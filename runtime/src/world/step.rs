@@ -168,8 +168,8 @@ impl World {
                     let motion = pass.sense(slot, f, &mut senses);
                     *force = pass.steer(f, &senses, motion);
                 }
-                for ((f, c), &force) in fish.iter_mut().zip(cells).zip(&forces) {
-                    pass.act(f, force);
+                pass.act(fish, &forces[..fish.len()]);
+                for (f, c) in fish.iter_mut().zip(cells) {
                     *c = grid.cell_of(f.pos);
                     tally.add(f, state_base, record);
                 }

@@ -11,7 +11,7 @@ use super::fish::{Fish, Outcome};
 use super::kinds::{Kinds, Seen};
 use super::plan::{MotivationPlan, SpeciesPlan};
 use super::{NO_FISH, Tank, random_direction};
-use crate::body::locomotion::integrate;
+use crate::body::lanes::{LANES, integrate_lanes};
 use crate::body::steering::{self, Agent};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
@@ -103,13 +103,30 @@ impl Pass<'_> {
         force + plan.species.file.avoidance.weight * avoid
     }
 
-    /// Moves the fish on by one step under the force `decide` chose: integrate, keep it
-    /// in the water, advance its swim.
-    pub fn act(&self, u: &mut Fish, force: Vec3) {
+    /// Moves the fish on by one step under the forces [`Pass::steer`] chose, eight at a
+    /// time through the integrator: integrate, keep them in the water, advance their
+    /// swim.
+    pub fn act(&self, fish: &mut [Fish], forces: &[Vec3]) {
+        for (group, forces) in fish.chunks_mut(LANES).zip(forces.chunks(LANES)) {
+            // A short last group repeats its first fish in the spare lanes.
+            let pick = |k: usize| k.min(group.len() - 1);
+            let vel = std::array::from_fn(|k| group[pick(k)].vel);
+            let up = std::array::from_fn(|k| group[pick(k)].up);
+            let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
+            let limits = std::array::from_fn(|k| self.plans[usize::from(group[pick(k)].species)].limits);
+            let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
+            for (u, &moved) in group.iter_mut().zip(&moved) {
+                self.settle(u, moved);
+            }
+        }
+    }
+
+    /// Takes the integrated velocity, up vector and speed of one fish and keeps it in the
+    /// water, sliding along what it hit; advances its swim.
+    fn settle(&self, u: &mut Fish, (mut vel, up, mut speed): (Vec3, Vec3, f32)) {
         let dt = self.dt;
         let plan = &self.plans[usize::from(u.species)];
         let body = &plan.species.file.body;
-        let (mut vel, up, mut speed) = integrate(u.vel, u.up, force, &plan.limits, dt);
         let (pos, normal) = self.tank.constrain(u.pos + vel * dt, body.radius);
         if let Some(n) = normal {
             // Slide along what was hit instead of pushing into it.

@@ -10,7 +10,8 @@ use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
 use rayon::prelude::*;
 use shoal_runtime::Tank;
-use shoal_runtime::body::locomotion::{Limits, integrate};
+use shoal_runtime::body::lanes::{LANES, integrate_lanes};
+use shoal_runtime::body::locomotion::Limits;
 use shoal_runtime::body::steering::{self, Agent};
 use shoal_runtime::body::swim::advance_phase;
 use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED};
@@ -243,10 +244,14 @@ impl HandWorld {
             .zip(self.next_cells[..indexed].par_chunks_mut(256))
             .enumerate()
             .for_each(|(job, (chunk, cells))| {
-                for (k, (f, c)) in chunk.iter_mut().zip(cells).enumerate() {
+                let mut forces = [Vec3::ZERO; 256];
+                for (k, (f, force)) in chunk.iter_mut().zip(&mut forces).enumerate() {
                     let slot = job * 256 + k;
                     f.clone_from(&old[src[slot] as usize]);
-                    me.think(slot, f, dt);
+                    *force = me.think(slot, f, dt);
+                }
+                me.act(chunk, &forces[..chunk.len()], dt);
+                for (f, c) in chunk.iter_mut().zip(cells) {
                     *c = grid.cell_of(f.pos);
                 }
             });
@@ -320,7 +325,8 @@ struct Thinker<'a> {
 
 impl Thinker<'_> {
     /// Moves the fish in slot `i` on by a step, reading only the step's index.
-    fn think(&self, i: usize, f: &mut Fish, dt: f32) {
+    /// The force on the fish in slot `i` this step, from the previous step only.
+    fn think(&self, i: usize, f: &mut Fish, dt: f32) -> Vec3 {
         let pos = f.pos;
         f.eat = NONE;
         let k = if f.shark { &self.shark } else { &self.tetra };
@@ -349,9 +355,28 @@ impl Thinker<'_> {
         }
         let avoid = steering::avoid_tank(&agent, self.tank, k.radius, k.range, true, true, true)
             + steering::avoid_fish(&agent, touching);
-        force += 3.0 * avoid;
-        let (mut vel, up, mut speed) = integrate(f.vel, f.up, force, &k.limits, dt);
-        let (pos, normal) = self.tank.constrain(pos + vel * dt, k.radius);
+        force + 3.0 * avoid
+    }
+
+    /// Moves the fish on under their forces, eight at a time through the integrator.
+    fn act(&self, fish: &mut [Fish], forces: &[Vec3], dt: f32) {
+        for (group, forces) in fish.chunks_mut(LANES).zip(forces.chunks(LANES)) {
+            let pick = |k: usize| k.min(group.len() - 1);
+            let kind = |f: &Fish| if f.shark { &self.shark } else { &self.tetra };
+            let vel = std::array::from_fn(|k| group[pick(k)].vel);
+            let up = std::array::from_fn(|k| group[pick(k)].up);
+            let force = std::array::from_fn(|k| forces[pick(k)]);
+            let limits = std::array::from_fn(|k| kind(&group[pick(k)]).limits);
+            let moved = integrate_lanes(&vel, &up, &force, &limits, dt);
+            for (f, &(vel, up, speed)) in group.iter_mut().zip(&moved) {
+                self.settle(f, kind(f), vel, up, speed, dt);
+            }
+        }
+    }
+
+    /// Keeps one fish in the water and advances its swim.
+    fn settle(&self, f: &mut Fish, k: &Kind, mut vel: Vec3, up: Vec3, mut speed: f32, dt: f32) {
+        let (pos, normal) = self.tank.constrain(f.pos + vel * dt, k.radius);
         if let Some(n) = normal {
             let into = vel.dot(n);
             if into < 0.0 {
