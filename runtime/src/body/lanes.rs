@@ -117,7 +117,11 @@ pub fn integrate_lanes(
     let heading = V::pick(moving, v.scale(one / raw), old);
     let fast = raw.simd_gt(max);
     let slow = !fast & (raw.simd_lt(min) | !raw.is_finite());
-    let v = V::pick(fast, heading.scale(max), V::pick(slow, heading.scale(min), v));
+    let v = V::pick(
+        fast,
+        heading.scale(max),
+        V::pick(slow, heading.scale(min), v),
+    );
     let speed = fast.bitselect(max, slow.bitselect(min, raw));
     let lateral = acc.sub(heading.scale(acc.dot(heading)));
     let lean = lateral.scale(f32x8::splat(0.15));
@@ -127,7 +131,12 @@ pub fn integrate_lanes(
     let rcp = one / across.dot(across).sqrt();
     let ok = rcp.is_finite() & rcp.simd_gt(zero);
     let new_up = V::pick(ok, across.scale(rcp), across).store();
-    let (v, heading, speed, ok) = (v.store(), heading.store(), speed.to_array(), ok.to_bitmask());
+    let (v, heading, speed, ok) = (
+        v.store(),
+        heading.store(),
+        speed.to_array(),
+        ok.to_bitmask(),
+    );
     std::array::from_fn(|k| {
         // The rare fish whose up vector lies along its heading: any perpendicular.
         let up = if ok & (1 << k) != 0 {
@@ -151,15 +160,20 @@ mod tests {
     }
 
     fn limits() -> impl Strategy<Value = Limits> {
-        (0.1_f32..10.0, 0.0_f32..20.0, 0.0_f32..5.0, 0.0_f32..2.0, -0.5_f32..1.5).prop_map(
-            |(mass, max_force, max_speed, min_speed, banking)| Limits {
+        (
+            0.1_f32..10.0,
+            0.0_f32..20.0,
+            0.0_f32..5.0,
+            0.0_f32..2.0,
+            -0.5_f32..1.5,
+        )
+            .prop_map(|(mass, max_force, max_speed, min_speed, banking)| Limits {
                 inv_mass: 1.0 / mass,
                 max_force,
                 max_speed,
                 min_speed,
                 banking,
-            },
-        )
+            })
     }
 
     proptest! {

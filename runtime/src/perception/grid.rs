@@ -348,8 +348,12 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
                     let d = d2.sqrt();
                     let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
                     let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
-                    let (d2, d, inv, ahead) =
-                        (d2.to_array(), d.to_array(), inv.to_array(), ahead.to_array());
+                    let (d2, d, inv, ahead) = (
+                        d2.to_array(),
+                        d.to_array(),
+                        inv.to_array(),
+                        ahead.to_array(),
+                    );
                     while near != 0 {
                         let k = near.trailing_zeros() as usize;
                         near &= near - 1;

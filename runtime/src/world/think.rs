@@ -113,7 +113,8 @@ impl Pass<'_> {
             let vel = std::array::from_fn(|k| group[pick(k)].vel);
             let up = std::array::from_fn(|k| group[pick(k)].up);
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
-            let limits = std::array::from_fn(|k| self.plans[usize::from(group[pick(k)].species)].limits);
+            let limits =
+                std::array::from_fn(|k| self.plans[usize::from(group[pick(k)].species)].limits);
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
                 self.settle(u, moved);
