@@ -121,6 +121,8 @@ pub struct SpeciesPlan {
     pub swim: SwimParams,
     /// The body's limits, for the integrator.
     pub limits: Limits,
+    /// Its steering gain (see [`crate::body::steering::Agent::gain`]).
+    pub steer_gain: f32,
 }
 
 /// Scene-wide tag names, each a bit.
@@ -256,6 +258,10 @@ impl SpeciesPlan {
                 min_speed: file.body.min_speed,
                 banking: file.body.banking,
             },
+            steer_gain: crate::body::steering::Agent::steer_gain(
+                file.body.max_force,
+                file.body.max_speed,
+            ),
         })
     }
 

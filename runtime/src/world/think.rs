@@ -89,6 +89,7 @@ impl Pass<'_> {
             max_speed: body.max_speed,
             cruise_speed: body.cruise_speed,
             max_force: body.max_force,
+            gain: plan.steer_gain,
         };
         let mut force = Vec3::ZERO;
         let state = &plan.species.machine.states[usize::from(u.state)];

@@ -30,6 +30,7 @@ const HUNT: u8 = 1;
 #[derive(Debug, Clone)]
 struct Kind {
     limits: Limits,
+    gain: f32,
     cruise: f32,
     radius: f32,
     range: f32,
@@ -50,6 +51,7 @@ impl Kind {
                 min_speed: b.min_speed,
                 banking: b.banking,
             },
+            gain: Agent::steer_gain(b.max_force, b.max_speed),
             cruise: b.cruise_speed,
             radius: b.radius,
             range: s.file.perception.range,
@@ -344,6 +346,7 @@ impl Thinker<'_> {
             max_speed: k.limits.max_speed,
             cruise_speed: k.cruise,
             max_force: k.limits.max_force,
+            gain: k.gain,
         };
         f.time_in_state += dt;
         let mut force = Vec3::ZERO;

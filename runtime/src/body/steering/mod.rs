@@ -36,6 +36,9 @@ pub struct Agent {
     pub cruise_speed: f32,
     /// Largest force.
     pub max_force: f32,
+    /// `max_force / max_speed`: force per unit of velocity error (see
+    /// [`Agent::steer_gain`]; one division per species, not one per behaviour per fish).
+    pub gain: f32,
 }
 
 impl Agent {
@@ -43,7 +46,13 @@ impl Agent {
     /// full-speed correction is `max_force`.
     #[must_use]
     pub fn steer(&self, desired: Vec3) -> Vec3 {
-        (desired - self.vel) * (self.max_force / self.max_speed.max(1e-6))
+        (desired - self.vel) * self.gain
+    }
+
+    /// The [`Agent::gain`] of a body: a full-speed correction is `max_force`.
+    #[must_use]
+    pub fn steer_gain(max_force: f32, max_speed: f32) -> f32 {
+        max_force / max_speed.max(1e-6)
     }
 
     /// Steers towards moving along `direction` at `speed`; no force for a zero direction.
@@ -65,5 +74,6 @@ pub(crate) fn test_agent() -> Agent {
         max_speed: 4.0,
         cruise_speed: 1.0,
         max_force: 8.0,
+        gain: Agent::steer_gain(8.0, 4.0),
     }
 }

@@ -22,10 +22,11 @@ pub fn school(
     let n = count as f32;
     let [w_sep, w_align, w_coh] = weights;
     let separation = agent.steer_along(crowding, agent.max_speed);
-    let mean_vel = sum_vel / n;
+    let inv_n = 1.0 / n;
+    let mean_vel = sum_vel * inv_n;
     let alignment =
         agent.steer(mean_vel.try_normalize().unwrap_or(agent.heading) * agent.cruise_speed);
-    let cohesion = agent.steer_along(sum_pos / n - agent.pos, agent.cruise_speed);
+    let cohesion = agent.steer_along(sum_pos * inv_n - agent.pos, agent.cruise_speed);
     separation * w_sep + alignment * w_align + cohesion * w_coh
 }
 
