@@ -270,7 +270,9 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
             clippy::cast_sign_loss,
             reason = "clamped to the grid"
         )]
-        let clamp = |v: f32, n: usize| (v.max(0.0) as usize).min(n - 1);
+        // Through `u32`: the saturating float conversion to 32 bits is a few instructions
+        // shorter than to 64, and cell counts fit.
+        let clamp = |v: f32, n: usize| (v.max(0.0) as u32 as usize).min(n - 1);
         [
             clamp(f.x, self.dims[0]),
             clamp(f.y, self.dims[1]),
@@ -344,28 +346,28 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
                 // row belong to other cells.
                 let mut near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask()
                     & ((1 << (row.end - base).min(LANES)) - 1);
-                if near != 0 {
-                    let d = d2.sqrt();
-                    let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
-                    let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
-                    let (d2, d, inv, ahead) = (
-                        d2.to_array(),
-                        d.to_array(),
-                        inv.to_array(),
-                        ahead.to_array(),
-                    );
-                    while near != 0 {
-                        let k = near.trailing_zeros() as usize;
-                        near &= near - 1;
-                        visit(&Near {
-                            slot: base + k,
-                            offset: Vec3::new(dx[k], dy[k], dz[k]),
-                            d2: d2[k],
-                            distance: d[k],
-                            inv_distance: inv[k],
-                            ahead: ahead[k],
-                        });
-                    }
+                // Worked out for every lane: cheaper than a branch on whether any lane
+                // is near, which goes either way from one lane to the next.
+                let d = d2.sqrt();
+                let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
+                let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
+                let (d2, d, inv, ahead) = (
+                    d2.to_array(),
+                    d.to_array(),
+                    inv.to_array(),
+                    ahead.to_array(),
+                );
+                while near != 0 {
+                    let k = near.trailing_zeros() as usize;
+                    near &= near - 1;
+                    visit(&Near {
+                        slot: base + k,
+                        offset: Vec3::new(dx[k], dy[k], dz[k]),
+                        d2: d2[k],
+                        distance: d[k],
+                        inv_distance: inv[k],
+                        ahead: ahead[k],
+                    });
                 }
                 base += LANES;
             }

@@ -264,7 +264,8 @@ impl Pass<'_> {
                 crowd: e.crowd,
             };
             senses.see(&n, mask, pos, spacing, visible);
-            if visible && mask & eats != 0 {
+            // The species' test first: the same for every neighbour, so it predicts.
+            if mask & eats != 0 && visible {
                 senses.consider_prey(&n, bias, target);
             }
         });
