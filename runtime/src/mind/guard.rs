@@ -49,6 +49,8 @@ impl Operand {
 enum Node {
     /// `a op b`, `op` one of the comparison instructions.
     Compare(Operand, Op, Operand),
+    /// `input op constant`: the commonest comparison, with one input to read.
+    Test(Operand, Op, f32),
     Not(u16),
     And(u16, u16),
     Or(u16, u16),
@@ -92,17 +94,32 @@ impl Guard {
     }
 }
 
+/// Evaluates node `at`; comparisons are read in place (no call), so a guard of a few
+/// comparisons costs a call per `and`, `or` and `not` only.
+#[inline]
 fn eval(nodes: &[Node], at: usize, inputs: &impl GuardInputs) -> bool {
     match nodes[at] {
+        Node::Test(a, op, c) => compare(a.value(inputs), op, c),
         Node::Compare(a, op, b) => compare(a.value(inputs), op, b.value(inputs)),
-        Node::Not(x) => !eval(nodes, usize::from(x), inputs),
-        Node::And(x, y) => {
-            eval(nodes, usize::from(x), inputs) && eval(nodes, usize::from(y), inputs)
-        }
-        Node::Or(x, y) => {
-            eval(nodes, usize::from(x), inputs) || eval(nodes, usize::from(y), inputs)
-        }
+        Node::Not(x) => !branch(nodes, x, inputs),
+        Node::And(x, y) => branch(nodes, x, inputs) && branch(nodes, y, inputs),
+        Node::Or(x, y) => branch(nodes, x, inputs) || branch(nodes, y, inputs),
     }
+}
+
+/// A child of a logical node: a comparison in place, anything else by recursion.
+#[inline]
+fn branch(nodes: &[Node], at: u16, inputs: &impl GuardInputs) -> bool {
+    match nodes[usize::from(at)] {
+        Node::Test(a, op, c) => compare(a.value(inputs), op, c),
+        _ => deeper(nodes, at, inputs),
+    }
+}
+
+/// The recursive case, kept out of line so `eval` and `branch` stay small.
+#[inline(never)]
+fn deeper(nodes: &[Node], at: u16, inputs: &impl GuardInputs) -> bool {
+    eval(nodes, usize::from(at), inputs)
 }
 
 /// The comparison instructions, exactly as the stack program computes them.
@@ -142,7 +159,11 @@ fn tree(program: &Program) -> Option<Vec<Node>> {
                 else {
                     return None;
                 };
-                push(&mut nodes, Node::Compare(a, *op, b))?
+                let node = match b {
+                    Operand::Const(c) if !matches!(a, Operand::Const(_)) => Node::Test(a, *op, c),
+                    _ => Node::Compare(a, *op, b),
+                };
+                push(&mut nodes, node)?
             }
             Op::Not => {
                 let Some(Item::Node(x)) = stack.pop() else {
