@@ -14,8 +14,11 @@ pub const NO_FISH: u32 = u32::MAX;
 /// "No transition fired this step."
 pub(crate) const NO_TRANSITION: u16 = u16::MAX;
 
-/// One fish's state.
+/// One fish's state. Laid out in declaration order, with what the index reads of every
+/// fish each step (id to velocity) together at the front: one or two cache lines of
+/// each fish read for it, not three.
 #[derive(Debug, Clone, PartialEq)]
+#[repr(C)]
 pub struct Fish {
     /// Its id: its index in spawn order, for the whole run.
     pub id: u32,
