@@ -62,6 +62,9 @@ pub struct Guard(Form);
 
 #[derive(Debug, Clone, PartialEq)]
 enum Form {
+    /// Comparisons that must all hold (each possibly negated): `calm and not sees_mates`.
+    /// Most guards are this; it is checked in a plain loop.
+    All(Vec<Literal>),
     /// A tree of comparisons; the root is the last node.
     Tree(Vec<Node>),
     /// The stack program.
@@ -72,13 +75,24 @@ impl Guard {
     /// The fastest form of `program`.
     #[must_use]
     pub fn new(program: &Program) -> Self {
-        Self(tree(program).map_or_else(|| Form::Program(program.clone()), Form::Tree))
+        Self(match tree(program) {
+            Some(nodes) => {
+                let mut all = Vec::new();
+                if conjunction(&nodes, nodes.len() - 1, false, &mut all) {
+                    Form::All(all)
+                } else {
+                    Form::Tree(nodes)
+                }
+            }
+            None => Form::Program(program.clone()),
+        })
     }
 
     /// Whether the guard holds (as [`Program::holds`]).
     #[must_use]
     pub fn holds(&self, inputs: &impl GuardInputs) -> bool {
         match &self.0 {
+            Form::All(all) => all.iter().all(|l| l.holds(inputs)),
             Form::Tree(nodes) => nodes
                 .len()
                 .checked_sub(1)
@@ -87,11 +101,50 @@ impl Guard {
         }
     }
 
-    /// Whether the guard was rebuilt as a comparison tree.
+    /// Whether the guard was rebuilt as comparisons (a tree or a conjunction).
     #[must_use]
     pub fn is_tree(&self) -> bool {
-        matches!(self.0, Form::Tree(_))
+        matches!(self.0, Form::Tree(_) | Form::All(_))
     }
+}
+
+/// One comparison of a conjunction, possibly negated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Literal {
+    a: Operand,
+    op: Op,
+    b: Operand,
+    negated: bool,
+}
+
+impl Literal {
+    #[inline]
+    fn holds(self, inputs: &impl GuardInputs) -> bool {
+        compare(self.a.value(inputs), self.op, self.b.value(inputs)) != self.negated
+    }
+}
+
+/// Collects node `at` (negated if `negated`) as literals that must all hold, if it is a
+/// conjunction of possibly negated comparisons.
+fn conjunction(nodes: &[Node], at: usize, negated: bool, all: &mut Vec<Literal>) -> bool {
+    let literal = |a, op, b| Literal { a, op, b, negated };
+    match nodes[at] {
+        Node::Test(a, op, c) => all.push(literal(a, op, Operand::Const(c))),
+        Node::Compare(a, op, b) => all.push(literal(a, op, b)),
+        Node::Not(x) => match nodes[usize::from(x)] {
+            Node::Test(..) | Node::Compare(..) | Node::Not(_) => {
+                return conjunction(nodes, usize::from(x), !negated, all);
+            }
+            // not (a and b) is no conjunction.
+            _ => return false,
+        },
+        Node::And(x, y) if !negated => {
+            return conjunction(nodes, usize::from(x), false, all)
+                && conjunction(nodes, usize::from(y), false, all);
+        }
+        _ => return false,
+    }
+    true
 }
 
 /// Evaluates node `at`; comparisons are read in place (no call), so a guard of a few

@@ -71,6 +71,19 @@ impl Default for Senses {
     }
 }
 
+/// What [`Senses::see`] needs of the fish that sees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observer {
+    /// Where it is.
+    pub pos: Vec3,
+    /// Its schooling spacing: closer mates crowd it.
+    pub spacing: f32,
+    /// Whether its species reads the nearest fish of a tag at all (evade, mob,
+    /// `nearest(tag)`); when not, the nearest is not kept, which saves a branch that goes
+    /// either way from one neighbour to the next.
+    pub nearest: bool,
+}
+
 /// One neighbour as the pass sees it.
 #[derive(Debug, Clone, Copy)]
 pub struct Neighbour {
@@ -106,7 +119,8 @@ impl Senses {
     /// Adds one neighbour that fills the slots in `mask`, if `visible` (one out of view
     /// goes through the same arithmetic with no weight: cheaper than a branch that goes
     /// either way from one neighbour to the next).
-    pub fn see(&mut self, n: &Neighbour, mask: u8, pos: Vec3, spacing: f32, visible: bool) {
+    pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer, visible: bool) {
+        let (pos, spacing) = (me.pos, me.spacing);
         let inv_d = n.inv_distance;
         let inv_d2 = inv_d * inv_d;
         let push = -n.offset * inv_d2;
@@ -123,9 +137,11 @@ impl Senses {
             bits &= bits - 1;
             let slot = &mut self.slots[s];
             slot.count += u32::from(visible);
-            let nearer = visible && n.distance < slot.nearest;
-            slot.nearest = if nearer { n.distance } else { slot.nearest };
-            slot.nearest_index = if nearer { n.index } else { slot.nearest_index };
+            if me.nearest {
+                let nearer = visible && n.distance < slot.nearest;
+                slot.nearest = if nearer { n.distance } else { slot.nearest };
+                slot.nearest_index = if nearer { n.index } else { slot.nearest_index };
+            }
             slot.sum_pos += (pos + n.offset) * w;
             slot.sum_vel += n.velocity * w;
             slot.crowding += push * close;
@@ -202,6 +218,12 @@ impl Senses {
 mod tests {
     use super::*;
 
+    const ME: Observer = Observer {
+        pos: Vec3::ZERO,
+        spacing: 1.0,
+        nearest: true,
+    };
+
     fn neighbour(index: u32, offset: Vec3, hunting: bool) -> Neighbour {
         Neighbour {
             index,
@@ -220,15 +242,13 @@ mod tests {
         s.see(
             &neighbour(4, Vec3::new(2.0, 0.0, 0.0), false),
             0b01,
-            Vec3::ZERO,
-            1.0,
+            &ME,
             true,
         );
         s.see(
             &neighbour(7, Vec3::new(0.0, 0.5, 0.0), true),
             0b11,
-            Vec3::ZERO,
-            1.0,
+            &ME,
             true,
         );
         assert_eq!(s.slots[0].count, 2);

@@ -119,6 +119,8 @@ pub struct SpeciesPlan {
     pub switch_ratio: f32,
     /// Swim parameters.
     pub swim: SwimParams,
+    /// Whether anything reads the nearest fish of a slot (evade, mob, `nearest(tag)`).
+    pub reads_nearest: bool,
     /// The body's limits, for the integrator.
     pub limits: Limits,
     /// Its steering gain (see [`crate::body::steering::Agent::gain`]).
@@ -222,6 +224,14 @@ impl SpeciesPlan {
         };
         let school_slots = slots_of(|b| matches!(b, Behaviour::School(_)));
         let eats_slots = slots_of(|b| matches!(b, Behaviour::Hunt(_)));
+        let reads_nearest = behaviours
+            .iter()
+            .any(|b| matches!(b.behaviour, Behaviour::Evade(_) | Behaviour::Mob(_)))
+            || machine
+                .transitions
+                .iter()
+                .flat_map(|t| &t.guard.ops)
+                .any(|op| matches!(op, shoal_schema::expr::Op::Nearest(_)));
         let hunt = behaviours.iter().find_map(|b| match &b.behaviour {
             Behaviour::Hunt(h) => Some(h),
             _ => None,
@@ -248,6 +258,7 @@ impl SpeciesPlan {
             spacing,
             school_slots,
             eats_slots,
+            reads_nearest,
             straggler_bias,
             switch_ratio,
             swim: species.swim,

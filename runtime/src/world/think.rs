@@ -17,7 +17,7 @@ use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
 use crate::mind::motivation;
 use crate::perception::grid::Grid;
-use crate::perception::senses::{Neighbour, Senses};
+use crate::perception::senses::{Neighbour, Observer, Senses};
 
 /// What every fish's pass reads: the species, the tank and the index of the step.
 pub(crate) struct Pass<'a> {
@@ -237,6 +237,11 @@ impl Pass<'_> {
         let touches = self.kinds.touch(species);
         senses.reset(self.kinds.max_slots());
         let (data, ids) = (self.grid.data(), self.grid.ids());
+        let me = Observer {
+            pos,
+            spacing,
+            nearest: plan.reads_nearest,
+        };
         self.grid.for_each_in_range(pos, range, heading, |near| {
             let s = near.slot;
             if s == slot {
@@ -263,7 +268,7 @@ impl Pass<'_> {
                 hunting: Kinds::hunting(e.kind),
                 crowd: e.crowd,
             };
-            senses.see(&n, mask, pos, spacing, visible);
+            senses.see(&n, mask, &me, visible);
             // The species' test first: the same for every neighbour, so it predicts.
             if mask & eats != 0 && visible {
                 senses.consider_prey(&n, bias, target);
