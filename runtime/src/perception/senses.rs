@@ -104,8 +104,8 @@ pub struct Neighbour {
 }
 
 impl Senses {
-    /// Forgets everything, for reuse by the next fish; only the first `slots` slots can
-    /// have been filled (the most any species senses).
+    /// Forgets everything the next fish will read, for reuse: the first `slots` slots
+    /// (its species' own); any beyond keep what an earlier fish saw, unread.
     pub fn reset(&mut self, slots: usize) {
         for s in &mut self.slots[..slots.min(MAX_SLOTS)] {
             *s = SlotSense::EMPTY;

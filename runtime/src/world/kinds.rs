@@ -30,8 +30,6 @@ pub struct Kinds {
     masks: Vec<u8>,
     /// `touch[a * count + k]`: the distance under which they feel each other.
     touch: Vec<f32>,
-    /// Most sensed slots of any species.
-    max_slots: usize,
 }
 
 impl Kinds {
@@ -50,12 +48,10 @@ impl Kinds {
                     pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
             }
         }
-        let max_slots = plans.iter().map(|p| p.slot_bits.len()).max().unwrap_or(0);
         Self {
             count,
             masks,
             touch,
-            max_slots,
         }
     }
 
@@ -82,11 +78,5 @@ impl Kinds {
     #[must_use]
     pub fn touch(&self, a: usize) -> &[f32] {
         &self.touch[a * self.count..(a + 1) * self.count]
-    }
-
-    /// Most sensed slots of any species.
-    #[must_use]
-    pub fn max_slots(&self) -> usize {
-        self.max_slots
     }
 }

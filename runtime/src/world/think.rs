@@ -235,7 +235,9 @@ impl Pass<'_> {
         let (cos_fov, spacing, eats) = (plan.cos_half_fov, plan.spacing, plan.eats_slots);
         let masks = self.kinds.masks(species);
         let touches = self.kinds.touch(species);
-        senses.reset(self.kinds.max_slots());
+        // Only its own slots: the others may hold what the last fish of another species saw,
+        // but nothing of this fish reads them.
+        senses.reset(plan.slot_bits.len());
         let (data, ids) = (self.grid.data(), self.grid.ids());
         let me = Observer {
             pos,
