@@ -56,6 +56,8 @@ pub fn guards(machine: &Machine) -> Vec<Guard> {
 }
 
 /// The transition that fires for a fish in `state`, if any: `(target, transition index)`.
+/// Resolves the exits and guards on every call, for one-off use; a world resolves them
+/// once per species and calls [`fire`].
 #[must_use]
 pub fn next_state(
     machine: &Machine,

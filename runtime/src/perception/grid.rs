@@ -96,8 +96,8 @@ pub const NOT_INDEXED: u32 = u32::MAX;
 pub struct Key {
     /// The record's id, below the length of the `slot_of` table.
     pub id: u32,
-    /// Where it is, if it is indexed.
-    pub pos: Option<Vec3>,
+    /// Where it is (read only for the records the sort indexed).
+    pub pos: Vec3,
 }
 
 impl<T: Copy + Default + Send + Sync> Grid<T> {
@@ -169,12 +169,11 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
                 let r = &records[src[slot] as usize];
                 let key = key(r);
                 ids[k] = key.id;
-                let p = match key.pos {
-                    Some(p) if slot < indexed => {
-                        data[k] = payload(r);
-                        p
-                    }
-                    _ => Vec3::NAN,
+                let p = if slot < indexed {
+                    data[k] = payload(r);
+                    key.pos
+                } else {
+                    Vec3::NAN
                 };
                 (xs[k], ys[k], zs[k]) = (p.x, p.y, p.z);
             }
@@ -421,7 +420,7 @@ mod tests {
     fn key(r: &Rec) -> Key {
         Key {
             id: r.id,
-            pos: r.alive.then_some(r.pos),
+            pos: r.pos,
         }
     }
 

@@ -94,8 +94,6 @@ pub struct FishStore {
     pub(crate) cells: Vec<u32>,
     /// The cells the step being taken writes.
     pub(crate) next_cells: Vec<u32>,
-    /// How many of `fish` are alive and indexed (they come first after a step's sort).
-    pub(crate) indexed: usize,
 }
 
 impl FishStore {

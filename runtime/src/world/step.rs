@@ -115,7 +115,7 @@ impl World {
             &store.fish,
             |f| Key {
                 id: f.id,
-                pos: f.alive.then_some(f.pos),
+                pos: f.pos,
             },
             |f| seen(plans, f),
         );
@@ -126,7 +126,6 @@ impl World {
             }
         }
         let indexed = grid.indexed();
-        store.indexed = indexed;
 
         self.state_base.clear();
         let mut states = 0;

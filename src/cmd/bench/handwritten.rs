@@ -216,7 +216,7 @@ impl HandWorld {
             &self.fish,
             |f| Key {
                 id: f.id,
-                pos: f.alive.then_some(f.pos),
+                pos: f.pos,
             },
             |f| Seen {
                 vel: f.vel,
