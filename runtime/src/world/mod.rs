@@ -178,7 +178,7 @@ impl World {
             .map(|p| p.species.file.perception.range)
             .fold(f32::INFINITY, f32::min)
             .clamp(0.5, 1e6)
-            * std::env::var("CELLF").map_or(1.5, |v| v.parse().unwrap_or(1.5));
+            * 1.5;
         let stats = Stats {
             kills: vec![0; n],
             eaten: vec![0; n],

@@ -83,6 +83,13 @@ fn event_fish(e: &Event) -> u32 {
 impl World {
     /// Advances the world by one fixed step of `dt` seconds.
     pub fn step(&mut self, dt: f32) {
+        // The whole step runs on one of rayon's threads: its parallel loops then start
+        // from inside the pool, instead of each one waking a worker, putting the calling
+        // thread to sleep and waking it again.
+        rayon::scope(|_| self.step_in_pool(dt));
+    }
+
+    fn step_in_pool(&mut self, dt: f32) {
         self.events.clear();
         let dt = if dt.is_finite() {
             dt.clamp(0.0, 1.0)

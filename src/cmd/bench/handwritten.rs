@@ -193,8 +193,12 @@ impl HandWorld {
         self.fish.len()
     }
 
-    /// One step of `dt` seconds.
+    /// One step of `dt` seconds, run inside the thread pool as the runtime's is.
     pub fn step(&mut self, dt: f32) {
+        rayon::scope(|_| self.step_in_pool(dt));
+    }
+
+    fn step_in_pool(&mut self, dt: f32) {
         let n = self.fish.len();
         let grid = &mut self.grid;
         grid.shape(self.tank.min, self.tank.max, self.cell);
