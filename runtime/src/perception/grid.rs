@@ -14,6 +14,8 @@ use glam::Vec3;
 use rayon::prelude::*;
 use wide::f32x8;
 
+use super::cell_order::CellOrder;
+
 /// Records per parallel job in the rebuild's loops.
 const PAR_MIN: usize = 2048;
 
@@ -27,8 +29,8 @@ pub struct Grid<T> {
     inv_cell: f32,
     cell: f32,
     dims: [usize; 3],
-    /// `starts[c]..starts[c + 1]` is cell `c`'s range of slots.
-    starts: Vec<u32>,
+    /// The order of the slots: which record each holds, where each cell starts.
+    order: CellOrder,
     /// Per slot: x, y and z of its position (`LANES` NaNs of padding at the end).
     xs: Vec<f32>,
     ys: Vec<f32>,
@@ -37,10 +39,6 @@ pub struct Grid<T> {
     data: Vec<T>,
     /// Per slot (indexed or not): the record's id.
     ids: Vec<u32>,
-    /// How many slots are indexed (they come first).
-    indexed: usize,
-    /// Scratch, per new slot: the old slot it comes from.
-    src: Vec<u32>,
 }
 
 impl<T> Default for Grid<T> {
@@ -50,14 +48,12 @@ impl<T> Default for Grid<T> {
             inv_cell: 0.0,
             cell: 0.0,
             dims: [0; 3],
-            starts: Vec::new(),
+            order: CellOrder::default(),
             xs: Vec::new(),
             ys: Vec::new(),
             zs: Vec::new(),
             data: Vec::new(),
             ids: Vec::new(),
-            indexed: 0,
-            src: Vec::new(),
         }
     }
 }
@@ -88,8 +84,7 @@ type Lanes<'a, T> = (
     &'a mut [u32],
 );
 
-/// The cell of a record left out of the index.
-pub const NOT_INDEXED: u32 = u32::MAX;
+pub use super::cell_order::NOT_INDEXED;
 
 /// What [`Grid::fill`] needs to know of one record.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,37 +108,19 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// slot, the record it holds. Reuses its buffers: no allocation in steady state.
     pub fn sort(&mut self, cells: &[u32]) {
         let buckets = self.dims[0] * self.dims[1] * self.dims[2];
-        let n = cells.len();
-        self.starts.clear();
-        self.starts.resize(buckets + 2, 0);
-        for &c in cells {
-            self.starts[bucket(c, buckets) + 1] += 1;
-        }
-        for c in 0..=buckets {
-            self.starts[c + 1] += self.starts[c];
-        }
-        self.indexed = self.starts[buckets] as usize;
-        self.src.resize(n, 0);
-        for (old, &c) in cells.iter().enumerate() {
-            let b = bucket(c, buckets);
-            let slot = self.starts[b];
-            self.starts[b] += 1;
-            #[expect(clippy::cast_possible_truncation, reason = "record counts fit in u32")]
-            {
-                self.src[slot as usize] = old as u32;
-            }
-        }
-        // The cursors ended where the next bucket starts: shift them back.
-        for c in (1..=buckets + 1).rev() {
-            self.starts[c] = self.starts[c - 1];
-        }
-        self.starts[0] = 0;
+        self.order.sort(cells, buckets);
+    }
+
+    /// Writes, for every slot, `slot_of[id] = slot` where `id` is the slot's record id
+    /// (after [`Grid::fill`]; ids at least `slot_of.len()` are skipped), in parallel.
+    pub fn place_ids(&mut self, slot_of: &mut [u32]) {
+        self.order.place_ids(&self.ids, slot_of);
     }
 
     /// Per new slot, the index of the record it holds (after [`Grid::sort`]).
     #[must_use]
     pub fn src(&self) -> &[u32] {
-        &self.src
+        self.order.src()
     }
 
     /// Writes the scan's arrays from `records` (in their order before the sort), in
@@ -154,14 +131,14 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         key: impl Fn(&R) -> Key + Sync,
         payload: impl Fn(&R) -> T + Sync,
     ) {
-        let n = records.len().min(self.src.len());
-        let indexed = self.indexed;
+        let n = records.len().min(self.order.src().len());
+        let indexed = self.order.indexed();
         self.xs.resize(n + LANES, f32::NAN);
         self.ys.resize(n + LANES, f32::NAN);
         self.zs.resize(n + LANES, f32::NAN);
         self.data.resize(n, T::default());
         self.ids.resize(n, 0);
-        let src = &self.src;
+        let src = self.order.src();
         let work = |(c, (xs, ys, zs, data, ids)): (usize, Lanes<'_, T>)| {
             let base = c * PAR_MIN;
             for k in 0..ids.len() {
@@ -223,7 +200,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// How many slots are indexed (the first ones).
     #[must_use]
     pub fn indexed(&self) -> usize {
-        self.indexed
+        self.order.indexed()
     }
 
     /// X of each slot's position (NaN for slots not indexed), padded by [`LANES`].
@@ -294,16 +271,17 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// so each run is one x-span of the cube.
     #[inline]
     pub fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(Range<usize>)) {
-        if self.dims[0] == 0 || self.indexed == 0 {
+        if self.dims[0] == 0 || self.order.indexed() == 0 {
             return;
         }
         let lo = self.coords(p - Vec3::splat(radius));
         let hi = self.coords(p + Vec3::splat(radius));
+        let starts = self.order.starts();
         for z in lo[2]..=hi[2] {
             for y in lo[1]..=hi[1] {
                 let row = (z * self.dims[1] + y) * self.dims[0];
-                let start = self.starts[row + lo[0]] as usize;
-                let end = self.starts[row + hi[0] + 1] as usize;
+                let start = starts[row + lo[0]] as usize;
+                let end = starts[row + hi[0] + 1] as usize;
                 if start < end {
                     visit(start..end);
                 }
@@ -382,13 +360,9 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// Bytes held by the index.
     #[must_use]
     pub fn bytes(&self) -> usize {
-        (self.starts.capacity()
-            + self.xs.capacity()
-            + self.ys.capacity()
-            + self.zs.capacity()
-            + self.ids.capacity()
-            + self.src.capacity())
-            * 4
+        self.order.bytes()
+            + (self.xs.capacity() + self.ys.capacity() + self.zs.capacity() + self.ids.capacity())
+                * 4
             + self.data.capacity() * std::mem::size_of::<T>()
     }
 }
@@ -399,11 +373,6 @@ fn lane(v: &[f32]) -> f32x8 {
     let mut a = [f32::NAN; LANES];
     a.copy_from_slice(&v[..LANES]);
     f32x8::new(a)
-}
-
-/// The counting sort's bucket for a cell: records left out go after every cell.
-fn bucket(c: u32, cells: usize) -> usize {
-    if c == NOT_INDEXED { cells } else { c as usize }
 }
 
 #[cfg(test)]

@@ -126,12 +126,7 @@ impl World {
             },
             |f| seen(plans, f),
         );
-        for (slot, &id) in grid.ids().iter().enumerate() {
-            #[expect(clippy::cast_possible_truncation, reason = "fish counts fit in u32")]
-            {
-                store.slot_of[id as usize] = slot as u32;
-            }
-        }
+        grid.place_ids(&mut store.slot_of);
         let indexed = grid.indexed();
 
         self.state_base.clear();

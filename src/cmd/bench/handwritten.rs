@@ -229,9 +229,7 @@ impl HandWorld {
                 crowd: f.crowd,
             },
         );
-        for (slot, &id) in grid.ids().iter().enumerate() {
-            self.slot_of[id as usize] = u32::try_from(slot).unwrap_or(u32::MAX);
-        }
+        grid.place_ids(&mut self.slot_of);
         let indexed = grid.indexed();
         let me = Thinker {
             tank: &self.tank,
