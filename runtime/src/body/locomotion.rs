@@ -2,6 +2,7 @@
 //! between the cruising minimum and the maximum, and bank into turns.
 
 use glam::Vec3;
+use shoal_schema::species::Body;
 
 /// The limits of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +17,20 @@ pub struct Limits {
     pub min_speed: f32,
     /// How fast "up" follows the turn, 0..1.
     pub banking: f32,
+}
+
+impl Limits {
+    /// The limits of a species' body.
+    #[must_use]
+    pub fn of(body: &Body) -> Self {
+        Self {
+            inv_mass: 1.0 / body.mass,
+            max_force: body.max_force,
+            max_speed: body.max_speed,
+            min_speed: body.min_speed,
+            banking: body.banking,
+        }
+    }
 }
 
 /// One step of the point mass: returns the new velocity, the banked up vector and the

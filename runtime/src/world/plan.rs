@@ -238,12 +238,7 @@ impl SpeciesPlan {
         });
         let straggler_bias = hunt.map_or(0.0, |h| h.straggler_bias);
         let switch_ratio = hunt.map_or(1.0, |h| h.switch_ratio);
-        let fov = file.perception.fov.clamp(0.0, 360.0);
-        let cos_half_fov = if fov >= 360.0 {
-            -1.0
-        } else {
-            (fov.to_radians() / 2.0).cos()
-        };
+        let cos_half_fov = crate::perception::cos_half_fov(file.perception.fov);
         Ok(Self {
             species: species.clone(),
             tag_bits,
@@ -262,13 +257,7 @@ impl SpeciesPlan {
             straggler_bias,
             switch_ratio,
             swim: species.swim,
-            limits: Limits {
-                inv_mass: 1.0 / file.body.mass,
-                max_force: file.body.max_force,
-                max_speed: file.body.max_speed,
-                min_speed: file.body.min_speed,
-                banking: file.body.banking,
-            },
+            limits: Limits::of(&file.body),
             steer_gain: crate::body::steering::Agent::steer_gain(
                 file.body.max_force,
                 file.body.max_speed,

@@ -14,7 +14,8 @@ use shoal_runtime::body::lanes::{LANES, integrate_lanes};
 use shoal_runtime::body::locomotion::Limits;
 use shoal_runtime::body::steering::{self, Agent};
 use shoal_runtime::body::swim::advance_phase;
-use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED};
+use shoal_runtime::perception::cos_half_fov;
+use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED, Near};
 use shoal_schema::{Scene, Species, SwimParams};
 
 const NONE: u32 = u32::MAX;
@@ -42,24 +43,13 @@ struct Kind {
 impl Kind {
     fn new(s: &Species) -> Self {
         let b = &s.file.body;
-        let fov = s.file.perception.fov.clamp(0.0, 360.0);
         Self {
-            limits: Limits {
-                inv_mass: 1.0 / b.mass,
-                max_force: b.max_force,
-                max_speed: b.max_speed,
-                min_speed: b.min_speed,
-                banking: b.banking,
-            },
+            limits: Limits::of(b),
             gain: Agent::steer_gain(b.max_force, b.max_speed),
             cruise: b.cruise_speed,
             radius: b.radius,
             range: s.file.perception.range,
-            cos_fov: if fov >= 360.0 {
-                -1.0
-            } else {
-                (fov.to_radians() / 2.0).cos()
-            },
+            cos_fov: cos_half_fov(s.file.perception.fov),
             swim: s.swim,
             food_value: b.food_value,
         }
@@ -396,6 +386,20 @@ impl Thinker<'_> {
         f.phase = advance_phase(f.phase, &k.swim, speed, k.cruise, dt);
     }
 
+    /// The lateral line: a push away from a neighbour about to touch, seen or not.
+    fn feel(&self, kind: &Kind, shark: bool, near: &Near, touching: &mut Vec3) {
+        let other = if shark {
+            self.shark.radius
+        } else {
+            self.tetra.radius
+        };
+        let touch = kind.radius + other + PERSONAL_SPACE;
+        let d = near.distance;
+        if d < touch {
+            *touching -= near.offset * near.inv_distance * (1.0 - d / touch);
+        }
+    }
+
     fn set_state(f: &mut Fish, state: u8) {
         f.state = state;
         f.time_in_state = 0.0;
@@ -422,15 +426,7 @@ impl Thinker<'_> {
                     return;
                 }
                 let e = &data[s];
-                let other = if e.shark {
-                    self.shark.radius
-                } else {
-                    kind.radius
-                };
-                let touch = kind.radius + other + PERSONAL_SPACE;
-                if d < touch {
-                    *touching -= offset * near.inv_distance * (1.0 - d / touch);
-                }
+                self.feel(kind, e.shark, near, touching);
                 if near.ahead < kind.cos_fov * d {
                     return;
                 }
@@ -487,20 +483,12 @@ impl Thinker<'_> {
         let (data, ids) = (self.grid.data(), self.grid.ids());
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
-                let (s, offset, d) = (near.slot, near.offset, near.distance);
+                let (s, d) = (near.slot, near.distance);
                 if s == i {
                     return;
                 }
                 let e = &data[s];
-                let other = if e.shark {
-                    kind.radius
-                } else {
-                    self.tetra.radius
-                };
-                let touch = kind.radius + other + PERSONAL_SPACE;
-                if d < touch {
-                    *touching -= offset * near.inv_distance * (1.0 - d / touch);
-                }
+                self.feel(kind, e.shark, near, touching);
                 if e.shark || near.ahead < kind.cos_fov * d {
                     return;
                 }
