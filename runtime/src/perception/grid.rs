@@ -22,6 +22,32 @@ const PAR_MIN: usize = 2048;
 /// Padding after the position arrays, so a scan may load whole lanes past the end.
 pub const LANES: usize = 8;
 
+/// Slots in range a scan gathers before it works out their distances (it goes on
+/// after, from an empty list).
+const HITS: usize = 64;
+
+/// Per bitmask of a lane's slots in range: the positions of its set bits, lowest first
+/// (the rest zero).
+const SET_BITS: [[u8; LANES]; 1 << LANES] = {
+    let mut table = [[0; LANES]; 1 << LANES];
+    let mut mask = 0;
+    while mask < 1 << LANES {
+        let (mut k, mut n) = (0, 0);
+        while k < LANES {
+            if mask >> k & 1 == 1 {
+                #[expect(clippy::cast_possible_truncation, reason = "k < 8")]
+                {
+                    table[mask][n] = k as u8;
+                }
+                n += 1;
+            }
+            k += 1;
+        }
+        mask += 1;
+    }
+    table
+};
+
 /// Fish bucketed by cell, cells in x-fastest order, each with a payload `T`.
 #[derive(Debug, Clone)]
 pub struct Grid<T> {
@@ -291,8 +317,15 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
 
     /// Calls `visit` for every indexed fish within `radius` of `at` (and not at `at`
     /// itself), in a fixed order, with its offset, distance, inverse distance and how far
-    /// ahead of `at` along `heading` it is, all found a lane of eight slots at a time
-    /// (the square roots and divisions too).
+    /// ahead of `at` along `heading` it is.
+    ///
+    /// Two passes, both without a branch per slot: the range test runs a lane of eight
+    /// slots at a time and appends the slots in range to a list (through a table of where
+    /// each lane's set bits are); the square roots and divisions then run on that list,
+    /// eight fish in range at a time. A fish has a few neighbours in range among some fifty
+    /// candidates, so this is a few lanes of roots instead of one per candidate lane, and
+    /// no loop whose length changes from one lane to the next (each such loop exit is a
+    /// likely misprediction).
     pub fn for_each_in_range(
         &self,
         at: Vec3,
@@ -302,53 +335,82 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     ) {
         let r2 = f32x8::splat(radius * radius);
         let (px, py, pz) = (f32x8::splat(at.x), f32x8::splat(at.y), f32x8::splat(at.z));
-        let (hx, hy, hz) = (
-            f32x8::splat(heading.x),
-            f32x8::splat(heading.y),
-            f32x8::splat(heading.z),
-        );
-        let (tiny, one) = (f32x8::splat(1e-12), f32x8::splat(1.0));
+        let tiny = f32x8::splat(1e-12);
         let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
+        let mut hits = [0_u32; HITS];
+        let mut n = 0;
         self.rows_near(at, radius, |row| {
-            // Range test without branches, a lane of slots at a time (the arrays are
-            // padded for the last lane); then only the few in range take the branchy
-            // path, in order.
             let mut base = row.start;
             while base < row.end {
+                if n > HITS - LANES {
+                    self.visit_hits(&hits[..n], at, heading, &mut visit);
+                    n = 0;
+                }
                 let dx = lane(&xs[base..]) - px;
                 let dy = lane(&ys[base..]) - py;
                 let dz = lane(&zs[base..]) - pz;
                 let d2 = dx * dx + dy * dy + dz * dz;
                 // NaN padding and the slots of dead fish compare false; lanes past the
                 // row belong to other cells.
-                let mut near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask()
+                let near = (d2.simd_le(r2) & d2.simd_ge(tiny)).to_bitmask()
                     & ((1 << (row.end - base).min(LANES)) - 1);
-                // Worked out for every lane: cheaper than a branch on whether any lane
-                // is near, which goes either way from one lane to the next.
-                let d = d2.sqrt();
-                let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
-                let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
-                let (d2, d, inv, ahead) = (
-                    d2.to_array(),
-                    d.to_array(),
-                    inv.to_array(),
-                    ahead.to_array(),
-                );
-                while near != 0 {
-                    let k = near.trailing_zeros() as usize;
-                    near &= near - 1;
-                    visit(&Near {
-                        slot: base + k,
-                        offset: Vec3::new(dx[k], dy[k], dz[k]),
-                        d2: d2[k],
-                        distance: d[k],
-                        inv_distance: inv[k],
-                        ahead: ahead[k],
-                    });
+                // All eight written, the count moved by the lanes in range: the entries
+                // past it are overwritten by the next lane.
+                let at_bits = &SET_BITS[near as usize];
+                #[expect(clippy::cast_possible_truncation, reason = "slot counts fit in u32")]
+                let first = base as u32;
+                for (h, &k) in hits[n..n + LANES].iter_mut().zip(at_bits) {
+                    *h = first + u32::from(k);
                 }
+                n += near.count_ones() as usize;
                 base += LANES;
             }
         });
+        self.visit_hits(&hits[..n], at, heading, &mut visit);
+    }
+
+    /// Visits the slots of `hits` (all in range of `at`) in order, their distances, inverse
+    /// distances and how far ahead they are worked out eight at a time. The arithmetic is
+    /// the range test's, operation for operation, so the offsets and squared distances are
+    /// the ones it tested.
+    #[inline]
+    fn visit_hits(&self, hits: &[u32], at: Vec3, heading: Vec3, visit: &mut impl FnMut(&Near)) {
+        let (px, py, pz) = (f32x8::splat(at.x), f32x8::splat(at.y), f32x8::splat(at.z));
+        let (hx, hy, hz) = (
+            f32x8::splat(heading.x),
+            f32x8::splat(heading.y),
+            f32x8::splat(heading.z),
+        );
+        let one = f32x8::splat(1.0);
+        let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
+        for group in hits.chunks(LANES) {
+            // A short group repeats its first slot in the spare lanes.
+            let slot = |j: usize| group[j.min(group.len() - 1)] as usize;
+            let gather = |v: &[f32]| f32x8::new(std::array::from_fn(|j| v[slot(j)]));
+            let dx = gather(xs) - px;
+            let dy = gather(ys) - py;
+            let dz = gather(zs) - pz;
+            let d2 = dx * dx + dy * dy + dz * dz;
+            let d = d2.sqrt();
+            let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);
+            let (dx, dy, dz) = (dx.to_array(), dy.to_array(), dz.to_array());
+            let (d2, d, inv, ahead) = (
+                d2.to_array(),
+                d.to_array(),
+                inv.to_array(),
+                ahead.to_array(),
+            );
+            for (j, &s) in group.iter().enumerate() {
+                visit(&Near {
+                    slot: s as usize,
+                    offset: Vec3::new(dx[j], dy[j], dz[j]),
+                    d2: d2[j],
+                    distance: d[j],
+                    inv_distance: inv[j],
+                    ahead: ahead[j],
+                });
+            }
+        }
     }
 
     /// Calls `visit` with every slot in the cells overlapping the cube of half-side
@@ -393,17 +455,76 @@ mod tests {
         }
     }
 
-    #[test]
-    fn finds_exactly_the_fish_a_brute_force_scan_finds() {
-        let mut state = 12_345_u32;
-        let mut rand = || {
+    /// A xorshift stream of floats in 0..1.
+    fn uniform(mut state: u32) -> impl FnMut() -> f32 {
+        move || {
             state ^= state << 13;
             state ^= state >> 17;
             state ^= state << 5;
             #[expect(clippy::cast_precision_loss, reason = "test data")]
             let v = state as f32 / u32::MAX as f32;
             v
-        };
+        }
+    }
+
+    #[test]
+    fn range_scan_visits_every_fish_in_range_once_with_its_exact_geometry() {
+        // Dense enough that some scans find more fish than the list of hits holds.
+        let mut rand = uniform(987_654);
+        let records: Vec<Rec> = (0..3000)
+            .map(|i| Rec {
+                id: i,
+                pos: Vec3::new(rand() * 12.0 - 6.0, rand() * 6.0, rand() * 12.0 - 6.0),
+                alive: i % 11 != 0,
+            })
+            .collect();
+        let mut grid = Grid::<u32>::default();
+        grid.shape(Vec3::new(-6.0, 0.0, -6.0), Vec3::new(6.0, 6.0, 6.0), 3.0);
+        let cells: Vec<u32> = records
+            .iter()
+            .map(|r| {
+                if r.alive {
+                    grid.cell_of(r.pos)
+                } else {
+                    NOT_INDEXED
+                }
+            })
+            .collect();
+        grid.sort(&cells);
+        grid.fill(&records, key, |r| r.id);
+        let (radius, heading) = (2.5, Vec3::new(0.6, 0.0, 0.8));
+        let mut most = 0;
+        for probe in records.iter().step_by(29) {
+            let mut found = Vec::new();
+            grid.for_each_in_range(probe.pos, radius, heading, |near| {
+                let offset = grid.pos(near.slot) - probe.pos;
+                let d2 = offset.x * offset.x + offset.y * offset.y + offset.z * offset.z;
+                let ahead = offset.x * heading.x + offset.y * heading.y + offset.z * heading.z;
+                assert_eq!(near.offset, offset);
+                assert_eq!(near.d2.to_bits(), d2.to_bits());
+                assert_eq!(near.distance.to_bits(), d2.sqrt().to_bits());
+                assert_eq!(near.inv_distance.to_bits(), (1.0 / d2.sqrt()).to_bits());
+                assert_eq!(near.ahead.to_bits(), ahead.to_bits());
+                found.push(grid.data()[near.slot]);
+            });
+            most = most.max(found.len());
+            found.sort_unstable();
+            let brute: Vec<u32> = records
+                .iter()
+                .filter(|q| {
+                    let d2 = q.pos.distance_squared(probe.pos);
+                    q.alive && d2 <= radius * radius && d2 >= 1e-12
+                })
+                .map(|q| q.id)
+                .collect();
+            assert_eq!(found, brute, "around fish {}", probe.id);
+        }
+        assert!(most > HITS, "some scan overflowed the list of hits: {most}");
+    }
+
+    #[test]
+    fn finds_exactly_the_fish_a_brute_force_scan_finds() {
+        let mut rand = uniform(12_345);
         let mut records: Vec<Rec> = (0..500)
             .map(|i| Rec {
                 id: i,
