@@ -24,7 +24,9 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
     sizes: Vec<usize>,
     /// Timed steps per size, after 20 untimed ones (a quarter of them above 100,000
-    /// fish); each size up to 100,000 reports the median of five fresh worlds.
+    /// fish), each timed on its own: a world's figure is its median step, and each size
+    /// up to 100,000 reports the median of five fresh worlds. The overhead comparison
+    /// times twice as many pairs of steps.
     #[arg(long, default_value_t = 60)]
     steps: u32,
     /// Crowd sizes for the data-driven against hand-written comparison.
@@ -131,13 +133,11 @@ fn warm_up(scene: &Scene) -> Result<()> {
     Ok(())
 }
 
-/// Seconds per step over `steps` steps.
-fn time_steps(mut step: impl FnMut(), steps: u32) -> f64 {
+/// Seconds taken by one call of `step`.
+fn time_one(step: impl FnOnce()) -> f64 {
     let start = Instant::now();
-    for _ in 0..steps {
-        step();
-    }
-    start.elapsed().as_secs_f64() / f64::from(steps.max(1))
+    step();
+    start.elapsed().as_secs_f64()
 }
 
 /// The median: a busy moment on a shared machine moves one sample, not the result.
@@ -146,13 +146,19 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-/// Seconds per step of `world` over `steps` steps after `warm` untimed ones.
+/// Seconds per step of `world`: the median of `steps` steps, each timed on its own,
+/// after `warm` untimed ones (a step slowed by another process on the machine is one
+/// sample, not a share of the result).
 fn time_world(world: &mut World, dt: f32, steps: u32, warm: u32) -> f64 {
     world.record_events = false;
     for _ in 0..warm {
         world.step(dt);
     }
-    time_steps(|| world.step(dt), steps)
+    median(
+        (0..steps.max(1))
+            .map(|_| time_one(|| world.step(dt)))
+            .collect(),
+    )
 }
 
 /// Seconds per step of the scene (median over `reps` fresh worlds, seeds differing) and
@@ -259,26 +265,35 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
         s.species.truncate(2);
         let mut world = World::from_scene(&s).context("could not build the world")?;
         let mut hand = handwritten::HandWorld::new(&s);
-        let (steps, warm, batches) = steps_for(n, args.steps);
+        let (steps, warm, _) = steps_for(n, args.steps);
         let dt = s.file.dt;
         world.record_events = false;
         for _ in 0..warm {
             world.step(dt);
             hand.step(dt);
         }
-        // Short stretches of the two interleaved, so that a busy moment slows both alike.
-        let (mut data, mut by_hand) = (Vec::new(), Vec::new());
-        for _ in 0..batches.max(3) {
-            data.push(time_steps(|| world.step(dt), steps / 3 + 1));
-            by_hand.push(time_steps(|| hand.step(dt), steps / 3 + 1));
+        // Step for step, each pair timed back to back (which goes first alternating), so
+        // that a busy moment on the machine slows one pair, and the median pair is the
+        // ratio.
+        let (mut data, mut by_hand, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+        for pair in 0..steps.max(15) * 2 {
+            let (d, h) = if pair % 2 == 0 {
+                let d = time_one(|| world.step(dt));
+                (d, time_one(|| hand.step(dt)))
+            } else {
+                let h = time_one(|| hand.step(dt));
+                (time_one(|| world.step(dt)), h)
+            };
+            data.push(d);
+            by_hand.push(h);
+            ratios.push(d / h);
         }
-        let (data, by_hand) = (median(data), median(by_hand));
         println!(
             "{:>10} {:>22.1} {:>22.1} {:>27.2}×",
             world.fish_count(),
-            1.0 / data,
-            1.0 / by_hand,
-            data / by_hand
+            1.0 / median(data),
+            1.0 / median(by_hand),
+            median(ratios)
         );
         debug_assert_eq!(world.fish_count(), hand.len());
     }
