@@ -382,14 +382,19 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
             f32x8::splat(heading.z),
         );
         let one = f32x8::splat(1.0);
-        let (xs, ys, zs) = (&self.xs[..], &self.ys[..], &self.zs[..]);
+        // Cut to one length, so that one bounds check covers a slot's x, y and z.
+        let len = self.xs.len();
+        let (xs, ys, zs) = (&self.xs[..], &self.ys[..len], &self.zs[..len]);
         for group in hits.chunks(LANES) {
-            // A short group repeats its first slot in the spare lanes.
-            let slot = |j: usize| group[j.min(group.len() - 1)] as usize;
-            let gather = |v: &[f32]| f32x8::new(std::array::from_fn(|j| v[slot(j)]));
-            let dx = gather(xs) - px;
-            let dy = gather(ys) - py;
-            let dz = gather(zs) - pz;
+            // A short group repeats its last slot in the spare lanes.
+            let (mut x, mut y, mut z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for j in 0..LANES {
+                let s = group[j.min(group.len() - 1)] as usize;
+                (x[j], y[j], z[j]) = (xs[s], ys[s], zs[s]);
+            }
+            let dx = f32x8::new(x) - px;
+            let dy = f32x8::new(y) - py;
+            let dz = f32x8::new(z) - pz;
             let d2 = dx * dx + dy * dy + dz * dz;
             let d = d2.sqrt();
             let (inv, ahead) = (one / d, dx * hx + dy * hy + dz * hz);

@@ -166,7 +166,7 @@ impl World {
                 for (k, (f, force)) in fish.iter_mut().zip(&mut forces).enumerate() {
                     let slot = job * CHUNK + k;
                     f.clone_from(&old[src[slot] as usize]);
-                    let motion = pass.sense(slot, f, &mut senses);
+                    let motion = pass.sense(f, &mut senses);
                     *force = pass.steer(f, &senses, motion);
                 }
                 pass.act(fish, &forces[..fish.len()]);

@@ -59,9 +59,9 @@ impl GuardInputs for Inputs<'_> {
 }
 
 impl Pass<'_> {
-    /// Perceives and thinks for the fish in slot `slot` (alive and indexed), leaving
-    /// what it sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
-    pub fn sense(&self, slot: usize, u: &mut Fish, senses: &mut Senses) -> (f32, Vec3) {
+    /// Perceives and thinks for the fish `u` (alive and indexed), leaving what it
+    /// sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
+    pub fn sense(&self, u: &mut Fish, senses: &mut Senses) -> (f32, Vec3) {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
         let (speed, heading) = speed_heading(u.vel);
@@ -69,7 +69,7 @@ impl Pass<'_> {
             from: u.state,
             ..Outcome::NONE
         };
-        self.perceive(slot, u.pos, species, plan, heading, u.target, senses);
+        self.perceive(u.pos, species, plan, heading, u.target, senses);
         self.think(u, plan, senses, speed);
         (speed, heading)
     }
@@ -214,15 +214,10 @@ impl Pass<'_> {
         u.seen = seen;
     }
 
-    /// Gathers what the fish in `slot` can see into `senses`: range, field of view, its
+    /// Gathers what the fish at `pos` can see into `senses`: range, field of view, its
     /// sensed tags.
-    #[expect(
-        clippy::too_many_arguments,
-        reason = "the per-fish context of one scan"
-    )]
     fn perceive(
         &self,
-        slot: usize,
         pos: Vec3,
         species: usize,
         plan: &SpeciesPlan,
@@ -245,10 +240,8 @@ impl Pass<'_> {
             nearest: plan.reads_nearest,
         };
         self.grid.for_each_in_range(pos, range, heading, |near| {
+            // Not itself: the scan leaves out the fish at `pos`.
             let s = near.slot;
-            if s == slot {
-                return;
-            }
             let e = &data[s];
             let kind = usize::from(e.kind);
             let (mask, touch) = (masks[kind], touches[kind]);

@@ -242,7 +242,7 @@ impl HandWorld {
                 for (k, (f, force)) in chunk.iter_mut().zip(&mut forces).enumerate() {
                     let slot = job * 256 + k;
                     f.clone_from(&old[src[slot] as usize]);
-                    *force = me.think(slot, f, dt);
+                    *force = me.think(f, dt);
                 }
                 me.act(chunk, &forces[..chunk.len()], dt);
                 for (f, c) in chunk.iter_mut().zip(cells) {
@@ -318,9 +318,8 @@ struct Thinker<'a> {
 }
 
 impl Thinker<'_> {
-    /// Moves the fish in slot `i` on by a step, reading only the step's index.
-    /// The force on the fish in slot `i` this step, from the previous step only.
-    fn think(&self, i: usize, f: &mut Fish, dt: f32) -> Vec3 {
+    /// The force on fish `f` this step, from the step's index (the previous step) only.
+    fn think(&self, f: &mut Fish, dt: f32) -> Vec3 {
         let pos = f.pos;
         f.eat = NONE;
         let k = if f.shark { &self.shark } else { &self.tetra };
@@ -344,9 +343,9 @@ impl Thinker<'_> {
         let mut force = Vec3::ZERO;
         let mut touching = Vec3::ZERO;
         if f.shark {
-            force += self.shark_mind(i, f, &agent, &mut touching, dt);
+            force += self.shark_mind(f, &agent, &mut touching, dt);
         } else {
-            force += self.tetra_mind(i, f, &agent, &mut touching, dt);
+            force += self.tetra_mind(f, &agent, &mut touching, dt);
         }
         let avoid = steering::avoid_tank(&agent, self.tank, k.radius, k.range, true, true, true)
             + steering::avoid_fish(&agent, touching);
@@ -406,14 +405,7 @@ impl Thinker<'_> {
     }
 
     /// Fear, wander ⇄ school, any → flee; cruise, school, escape + huddle.
-    fn tetra_mind(
-        &self,
-        i: usize,
-        me: &mut Fish,
-        agent: &Agent,
-        touching: &mut Vec3,
-        dt: f32,
-    ) -> Vec3 {
+    fn tetra_mind(&self, me: &mut Fish, agent: &Agent, touching: &mut Vec3, dt: f32) -> Vec3 {
         let (kind, pos) = (&self.tetra, agent.pos);
         let (mut mates, mut sum_pos, mut sum_vel, mut crowding) =
             (0_u32, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
@@ -422,9 +414,6 @@ impl Thinker<'_> {
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
                 let (s, offset, d) = (near.slot, near.offset, near.distance);
-                if s == i {
-                    return;
-                }
                 let e = &data[s];
                 self.feel(kind, e.shark, near, touching);
                 if near.ahead < kind.cos_fov * d {
@@ -469,14 +458,7 @@ impl Thinker<'_> {
     }
 
     /// Hunger, wander ⇄ hunt; cruise, chase the best prey and eat it.
-    fn shark_mind(
-        &self,
-        i: usize,
-        me: &mut Fish,
-        agent: &Agent,
-        touching: &mut Vec3,
-        dt: f32,
-    ) -> Vec3 {
+    fn shark_mind(&self, me: &mut Fish, agent: &Agent, touching: &mut Vec3, dt: f32) -> Vec3 {
         let (kind, pos) = (&self.shark, agent.pos);
         let (mut prey, mut best, mut best_score, mut target_score) =
             (0_u32, NONE, f32::INFINITY, None);
@@ -484,9 +466,6 @@ impl Thinker<'_> {
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
                 let (s, d) = (near.slot, near.distance);
-                if s == i {
-                    return;
-                }
                 let e = &data[s];
                 self.feel(kind, e.shark, near, touching);
                 if e.shark || near.ahead < kind.cos_fov * d {
