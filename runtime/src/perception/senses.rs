@@ -163,22 +163,30 @@ impl Senses {
         }
     }
 
-    /// Sum of a field over the slots in `mask`.
+    /// The sums of the slots in `mask` added up, in one pass (a fish in two slots counts
+    /// twice); each total is made as a sum of that field alone would make it (counts
+    /// from 0, distances from −0, vectors from zero), so it is the same to the bit. The
+    /// nearest is left empty: see [`Senses::nearest`].
     #[must_use]
-    pub fn total(&self, mask: u8, f: impl Fn(&SlotSense) -> f32) -> f32 {
-        Self::bits(mask).map(|s| f(&self.slots[s])).sum()
-    }
-
-    /// How many fish are visible over the slots in `mask` (a fish in two slots counts twice).
-    #[must_use]
-    pub fn count(&self, mask: u8) -> u32 {
-        Self::bits(mask).map(|s| self.slots[s].count).sum()
-    }
-
-    /// Vector sum of a field over the slots in `mask`.
-    #[must_use]
-    pub fn total_vec(&self, mask: u8, f: impl Fn(&SlotSense) -> Vec3) -> Vec3 {
-        Self::bits(mask).map(|s| f(&self.slots[s])).sum()
+    pub fn over(&self, mask: u8) -> SlotSense {
+        let mut sum = SlotSense {
+            inv_d_calm: -0.0,
+            inv_d_hunting: -0.0,
+            ..SlotSense::EMPTY
+        };
+        let mut rest = mask;
+        while rest != 0 {
+            let slot = &self.slots[rest.trailing_zeros() as usize];
+            rest &= rest - 1;
+            sum.count += slot.count;
+            sum.sum_pos += slot.sum_pos;
+            sum.sum_vel += slot.sum_vel;
+            sum.crowding += slot.crowding;
+            sum.away += slot.away;
+            sum.inv_d_calm += slot.inv_d_calm;
+            sum.inv_d_hunting += slot.inv_d_hunting;
+        }
+        sum
     }
 
     /// Nearest `(distance, index)` over the slots in `mask`.
@@ -260,5 +268,52 @@ mod tests {
         assert!(s.slots[0].crowding.y < 0.0 && s.slots[0].crowding.x == 0.0);
         assert!(s.slots[0].away.x < 0.0);
         assert_eq!(s.seen_mask(MAX_SLOTS), 0b11);
+    }
+
+    #[test]
+    fn sums_over_slots_are_the_sums_of_each_field_to_the_bit() {
+        let mut s = Senses::default();
+        s.see(
+            &neighbour(1, Vec3::new(0.3, -0.2, 0.1), false),
+            0b011,
+            &ME,
+            true,
+        );
+        s.see(
+            &neighbour(2, Vec3::new(-1.5, 0.7, 2.0), true),
+            0b110,
+            &ME,
+            true,
+        );
+        s.see(
+            &neighbour(3, Vec3::new(0.0, 4.0, -0.5), false),
+            0b100,
+            &ME,
+            false,
+        );
+        for mask in [0b001, 0b011, 0b110, 0b111, 0] {
+            let o = s.over(mask);
+            let slots = || {
+                (0..3)
+                    .filter(move |k| mask >> k & 1 == 1)
+                    .map(|k| &s.slots[k])
+            };
+            let f = |g: fn(&SlotSense) -> f32| slots().map(g).sum::<f32>().to_bits();
+            let v = |g: fn(&SlotSense) -> Vec3| slots().map(g).sum::<Vec3>();
+            assert_eq!(o.count, slots().map(|x| x.count).sum::<u32>());
+            assert_eq!(o.inv_d_calm.to_bits(), f(|x| x.inv_d_calm));
+            assert_eq!(o.inv_d_hunting.to_bits(), f(|x| x.inv_d_hunting));
+            for (a, b) in [
+                (o.sum_pos, v(|x| x.sum_pos)),
+                (o.sum_vel, v(|x| x.sum_vel)),
+                (o.crowding, v(|x| x.crowding)),
+                (o.away, v(|x| x.away)),
+            ] {
+                assert_eq!(
+                    a.to_array().map(f32::to_bits),
+                    b.to_array().map(f32::to_bits)
+                );
+            }
+        }
     }
 }

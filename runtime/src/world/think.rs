@@ -165,10 +165,13 @@ impl Pass<'_> {
                     feeding_multiplier,
                     slots,
                 } => {
-                    let calm = senses.total(slots, |s| s.inv_d_calm);
-                    let hunting = senses.total(slots, |s| s.inv_d_hunting);
-                    u.motivation[m] =
-                        motivation::fear(comfort_zone, feeding_multiplier, calm, hunting);
+                    let feared = senses.over(slots);
+                    u.motivation[m] = motivation::fear(
+                        comfort_zone,
+                        feeding_multiplier,
+                        feared.inv_d_calm,
+                        feared.inv_d_hunting,
+                    );
                 }
             }
         }
@@ -305,13 +308,13 @@ impl Pass<'_> {
                 )
             }
             Behaviour::School(s) => {
-                let count = senses.count(slots);
+                let mates = senses.over(slots);
                 steering::school(
                     agent,
-                    count,
-                    senses.total_vec(slots, |s| s.sum_pos),
-                    senses.total_vec(slots, |s| s.sum_vel),
-                    senses.total_vec(slots, |s| s.crowding),
+                    mates.count,
+                    mates.sum_pos,
+                    mates.sum_vel,
+                    mates.crowding,
                     [s.separation, s.alignment, s.cohesion],
                 )
             }
@@ -325,7 +328,7 @@ impl Pass<'_> {
                 }
                 steering::pursue(agent, tp, tv, h.prediction)
             }
-            Behaviour::Flee(_) => steering::flee(agent, senses.total_vec(slots, |s| s.away)),
+            Behaviour::Flee(_) => steering::flee(agent, senses.over(slots).away),
             Behaviour::Evade(e) => senses
                 .nearest(slots)
                 .and_then(|(_, j)| self.other(j))
