@@ -116,34 +116,29 @@ impl Senses {
         self.target_score = None;
     }
 
-    /// Adds one neighbour that fills the slots in `mask`, if `visible` (one out of view
-    /// goes through the same arithmetic with no weight: cheaper than a branch that goes
-    /// either way from one neighbour to the next).
-    pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer, visible: bool) {
-        let (pos, spacing) = (me.pos, me.spacing);
+    /// Adds one neighbour in view that fills the slots in `mask`.
+    pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
         let inv_d = n.inv_distance;
-        let inv_d2 = inv_d * inv_d;
-        let push = -n.offset * inv_d2;
-        // Multiplied in rather than branched on: which way each goes is a coin toss per
-        // neighbour, and a mispredicted branch costs more than the arithmetic.
-        let w = f32::from(u8::from(visible));
-        let close = f32::from(u8::from(n.distance < spacing)) * w;
-        let hunting = f32::from(u8::from(n.hunting)) * w;
-        let calm = w - hunting;
-        let push = push * w;
+        let push = -n.offset * (inv_d * inv_d);
+        // Multiplied in rather than branched on: whether a mate is close, or a threat
+        // hunting, is a coin toss per neighbour, and a mispredicted branch costs more
+        // than the arithmetic.
+        let close = f32::from(u8::from(n.distance < me.spacing));
+        let hunting = f32::from(u8::from(n.hunting));
+        let calm = 1.0 - hunting;
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let slot = &mut self.slots[s];
-            slot.count += u32::from(visible);
+            slot.count += 1;
             if me.nearest {
-                let nearer = visible && n.distance < slot.nearest;
+                let nearer = n.distance < slot.nearest;
                 slot.nearest = if nearer { n.distance } else { slot.nearest };
                 slot.nearest_index = if nearer { n.index } else { slot.nearest_index };
             }
-            slot.sum_pos += (pos + n.offset) * w;
-            slot.sum_vel += n.velocity * w;
+            slot.sum_pos += me.pos + n.offset;
+            slot.sum_vel += n.velocity;
             slot.crowding += push * close;
             slot.away += push;
             slot.inv_d_hunting += inv_d * hunting;
@@ -247,18 +242,8 @@ mod tests {
     #[test]
     fn slots_accumulate_counts_nearest_and_fear_terms() {
         let mut s = Senses::default();
-        s.see(
-            &neighbour(4, Vec3::new(2.0, 0.0, 0.0), false),
-            0b01,
-            &ME,
-            true,
-        );
-        s.see(
-            &neighbour(7, Vec3::new(0.0, 0.5, 0.0), true),
-            0b11,
-            &ME,
-            true,
-        );
+        s.see(&neighbour(4, Vec3::new(2.0, 0.0, 0.0), false), 0b01, &ME);
+        s.see(&neighbour(7, Vec3::new(0.0, 0.5, 0.0), true), 0b11, &ME);
         assert_eq!(s.slots[0].count, 2);
         assert_eq!(s.slots[1].count, 1);
         assert_eq!(s.nearest(0b01), Some((0.5, 7)));
@@ -273,24 +258,9 @@ mod tests {
     #[test]
     fn sums_over_slots_are_the_sums_of_each_field_to_the_bit() {
         let mut s = Senses::default();
-        s.see(
-            &neighbour(1, Vec3::new(0.3, -0.2, 0.1), false),
-            0b011,
-            &ME,
-            true,
-        );
-        s.see(
-            &neighbour(2, Vec3::new(-1.5, 0.7, 2.0), true),
-            0b110,
-            &ME,
-            true,
-        );
-        s.see(
-            &neighbour(3, Vec3::new(0.0, 4.0, -0.5), false),
-            0b100,
-            &ME,
-            false,
-        );
+        s.see(&neighbour(1, Vec3::new(0.3, -0.2, 0.1), false), 0b011, &ME);
+        s.see(&neighbour(2, Vec3::new(-1.5, 0.7, 2.0), true), 0b110, &ME);
+        s.see(&neighbour(3, Vec3::new(0.0, 4.0, -0.5), false), 0b100, &ME);
         for mask in [0b001, 0b011, 0b110, 0b111, 0] {
             let o = s.over(mask);
             let slots = || {

@@ -253,10 +253,11 @@ impl Pass<'_> {
                 // Felt, not seen (the lateral line): no field-of-view test.
                 senses.touching -= offset * near.inv_distance * (1.0 - d / touch);
             }
-            if mask == 0 {
+            // Out of view, or of no interest. Fields of view are wide (a blind spot
+            // behind), so the test goes the same way for most neighbours and predicts.
+            if mask == 0 || near.ahead < cos_fov * d {
                 return;
             }
-            let visible = near.ahead >= cos_fov * d;
             let n = Neighbour {
                 index: ids[s],
                 offset,
@@ -266,9 +267,9 @@ impl Pass<'_> {
                 hunting: Kinds::hunting(e.kind),
                 crowd: e.crowd,
             };
-            senses.see(&n, mask, &me, visible);
+            senses.see(&n, mask, &me);
             // The species' test first: the same for every neighbour, so it predicts.
-            if mask & eats != 0 && visible {
+            if mask & eats != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });
