@@ -9,7 +9,16 @@ use shoal_schema::SwimParams;
 #[must_use]
 pub fn advance_phase(phase: f32, params: &SwimParams, speed: f32, cruise: f32, dt: f32) -> f32 {
     let rate = params.frequency * (0.3 + 0.7 * speed / cruise.max(1e-3)).min(3.0);
-    (phase + std::f32::consts::TAU * rate * dt).rem_euclid(std::f32::consts::TAU)
+    let tau = std::f32::consts::TAU;
+    let next = phase + tau * rate * dt;
+    // A step moves the phase on by less than a turn: one subtraction wraps it, and gives
+    // what `rem_euclid` gives (the difference of two floats within a factor of two of
+    // each other is exact). Anything else takes the general remainder.
+    if (0.0..tau).contains(&phase) && (0.0..2.0 * tau).contains(&next) {
+        if next >= tau { next - tau } else { next }
+    } else {
+        next.rem_euclid(tau)
+    }
 }
 
 /// The envelope A(x) and its slope at `x` in body lengths (0 = head, 1 = tail).
@@ -74,6 +83,32 @@ mod tests {
         joint_angles(&p, 1.0, &mut angles);
         assert!(angles[2].abs() > 0.0);
         assert!((displacement(&p, 1.0, 0.0)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_phase_wraps_as_the_general_remainder_does() {
+        let p = SwimPreset::Subcarangiform.params();
+        let tau = std::f32::consts::TAU;
+        let mut state = 0x9e37_79b9_u32;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            #[expect(clippy::cast_precision_loss, reason = "test data")]
+            let u = state as f32 / u32::MAX as f32;
+            for (phase, speed) in [
+                (u * tau, 2.0),
+                (tau - u * 1e-3, 5.0),
+                (u * 40.0 - 10.0, 1.0),
+            ] {
+                let rate = p.frequency * (0.3 + 0.7 * speed / 1.0_f32).min(3.0);
+                let general = (phase + tau * rate * 0.016).rem_euclid(tau);
+                assert_eq!(
+                    advance_phase(phase, &p, speed, 1.0, 0.016).to_bits(),
+                    general.to_bits()
+                );
+            }
+        }
     }
 
     #[test]

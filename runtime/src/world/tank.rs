@@ -106,6 +106,12 @@ impl Tank {
                 q = q.clamp(lo, hi);
             }
         }
-        (q, normal.try_normalize())
+        // Most fish touch nothing: no square root and division to find that out.
+        let normal = if normal == Vec3::ZERO {
+            None
+        } else {
+            normal.try_normalize()
+        };
+        (q, normal)
     }
 }
