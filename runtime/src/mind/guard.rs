@@ -112,22 +112,65 @@ impl Guard {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Literal {
     a: Operand,
-    op: Op,
+    test: Test,
     b: Operand,
     negated: bool,
+}
+
+/// A comparison instruction as a literal decides it: the four orderings are one test
+/// with its operands perhaps swapped (`a > b` is `b < a`, `a >= b` is `b < a or b = a`,
+/// NaN failing all of them alike), so deciding one takes no jump table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Test {
+    /// `lo < hi`, or `lo <= hi` with `or_equal`; `(lo, hi)` is `(a, b)`, or `(b, a)`
+    /// with `swap`.
+    Order { swap: bool, or_equal: bool },
+    /// Any other (the approximate `==` and `!=`), as the program decides it.
+    Other(Op),
+}
+
+impl Test {
+    fn of(op: Op) -> Self {
+        let order = |swap, or_equal| Self::Order { swap, or_equal };
+        match op {
+            Op::Lt => order(false, false),
+            Op::Le => order(false, true),
+            Op::Gt => order(true, false),
+            Op::Ge => order(true, true),
+            op => Self::Other(op),
+        }
+    }
 }
 
 impl Literal {
     #[inline]
     fn holds(self, inputs: &impl GuardInputs) -> bool {
-        compare(self.a.value(inputs), self.op, self.b.value(inputs)) != self.negated
+        let a = self.a.value(inputs);
+        // Most literals compare with a constant: read it without the operand dispatch.
+        let b = match self.b {
+            Operand::Const(c) => c,
+            b => b.value(inputs),
+        };
+        let holds = match self.test {
+            Test::Order { swap, or_equal } => {
+                let (lo, hi) = if swap { (b, a) } else { (a, b) };
+                (lo < hi) | (or_equal & (lo == hi))
+            }
+            Test::Other(op) => compare(a, op, b),
+        };
+        holds != self.negated
     }
 }
 
 /// Collects node `at` (negated if `negated`) as literals that must all hold, if it is a
 /// conjunction of possibly negated comparisons.
 fn conjunction(nodes: &[Node], at: usize, negated: bool, all: &mut Vec<Literal>) -> bool {
-    let literal = |a, op, b| Literal { a, op, b, negated };
+    let literal = |a, op, b| Literal {
+        a,
+        test: Test::of(op),
+        b,
+        negated,
+    };
     match nodes[at] {
         Node::Test(a, op, c) => all.push(literal(a, op, Operand::Const(c))),
         Node::Compare(a, op, b) => all.push(literal(a, op, b)),
