@@ -144,6 +144,12 @@ impl Test {
 
 impl Literal {
     #[inline]
+    #[expect(
+        clippy::needless_bitwise_bool,
+        clippy::float_cmp,
+        reason = "`lo <= hi` written as `lo < hi or lo = hi` (exact equality, as `<=` has), \
+                  both sides cheap enough to take without a branch"
+    )]
     fn holds(self, inputs: &impl GuardInputs) -> bool {
         let a = self.a.value(inputs);
         // Most literals compare with a constant: read it without the operand dispatch.
