@@ -44,6 +44,32 @@ impl SlotSense {
     };
 }
 
+impl SlotSense {
+    /// Adds one neighbour in view.
+    #[inline]
+    fn add(&mut self, n: &Neighbour, me: &Observer) {
+        let inv_d = n.inv_distance;
+        let push = -n.offset * (inv_d * inv_d);
+        // Multiplied in rather than branched on: whether a mate is close, or a threat
+        // hunting, is a coin toss per neighbour, and a mispredicted branch costs more
+        // than the arithmetic.
+        let close = f32::from(u8::from(n.distance < me.spacing));
+        let hunting = f32::from(u8::from(n.hunting));
+        self.count += 1;
+        if me.nearest {
+            let nearer = n.distance < self.nearest;
+            self.nearest = if nearer { n.distance } else { self.nearest };
+            self.nearest_index = if nearer { n.index } else { self.nearest_index };
+        }
+        self.sum_pos += me.pos + n.offset;
+        self.sum_vel += n.velocity;
+        self.crowding += push * close;
+        self.away += push;
+        self.inv_d_hunting += inv_d * hunting;
+        self.inv_d_calm += inv_d * (1.0 - hunting);
+    }
+}
+
 /// Everything one fish perceived this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Senses {
@@ -117,32 +143,18 @@ impl Senses {
     }
 
     /// Adds one neighbour in view that fills the slots in `mask`.
+    #[inline]
     pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
-        let inv_d = n.inv_distance;
-        let push = -n.offset * (inv_d * inv_d);
-        // Multiplied in rather than branched on: whether a mate is close, or a threat
-        // hunting, is a coin toss per neighbour, and a mispredicted branch costs more
-        // than the arithmetic.
-        let close = f32::from(u8::from(n.distance < me.spacing));
-        let hunting = f32::from(u8::from(n.hunting));
-        let calm = 1.0 - hunting;
+        // Most neighbours fill one slot (kin, or a threat): no loop for them.
+        if mask.is_power_of_two() {
+            self.slots[mask.trailing_zeros() as usize % MAX_SLOTS].add(n, me);
+            return;
+        }
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            let slot = &mut self.slots[s];
-            slot.count += 1;
-            if me.nearest {
-                let nearer = n.distance < slot.nearest;
-                slot.nearest = if nearer { n.distance } else { slot.nearest };
-                slot.nearest_index = if nearer { n.index } else { slot.nearest_index };
-            }
-            slot.sum_pos += me.pos + n.offset;
-            slot.sum_vel += n.velocity;
-            slot.crowding += push * close;
-            slot.away += push;
-            slot.inv_d_hunting += inv_d * hunting;
-            slot.inv_d_calm += inv_d * calm;
+            self.slots[s].add(n, me);
         }
     }
 
