@@ -176,6 +176,15 @@ impl Senses {
     /// nearest is left empty: see [`Senses::nearest`].
     #[must_use]
     pub fn over(&self, mask: u8) -> SlotSense {
+        if mask.is_power_of_two() {
+            // One slot: its sums as they are. (Adding them to zero would change nothing:
+            // a sum that starts at +0 never becomes −0.)
+            return SlotSense {
+                nearest: f32::INFINITY,
+                nearest_index: u32::MAX,
+                ..self.slots[mask.trailing_zeros() as usize % MAX_SLOTS]
+            };
+        }
         let mut sum = SlotSense {
             inv_d_calm: -0.0,
             inv_d_hunting: -0.0,
