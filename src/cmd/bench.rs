@@ -24,9 +24,10 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
     sizes: Vec<usize>,
     /// Timed steps per size, after 20 untimed ones (a quarter of them above 100,000
-    /// fish), each timed on its own: a world's figure is its median step, and each size
-    /// up to 100,000 reports the median of five fresh worlds. The overhead comparison
-    /// times twice as many pairs of steps.
+    /// fish), each timed on its own: a world's figure is its median step, and a size's
+    /// the median of fresh worlds (fifteen up to 10,000 fish, five up to 100,000, one
+    /// above), the sizes taken in turn. The overhead comparison times twice as many pairs
+    /// of steps.
     #[arg(long, default_value_t = 60)]
     steps: u32,
     /// Crowd sizes for the data-driven against hand-written comparison.
@@ -112,12 +113,12 @@ fn quadratic_lookup(world: &World, range: f32) -> usize {
 /// Timed steps, warm-up steps and repetitions for a crowd of `n`. Every size is timed
 /// over the same stretch of simulated time after the same warm-up (how much the fish have
 /// schooled changes how many neighbours each one has), repeated on fresh worlds with
-/// other seeds.
+/// other seeds: more of them for the small crowds, whose runs are short.
 fn steps_for(n: usize, steps: u32) -> (u32, u32, usize) {
-    if n > 100_000 {
-        ((steps / 4).max(5), 20, 1)
-    } else {
-        (steps, 20, 5)
+    match n {
+        0..=10_000 => (steps, 20, 15),
+        10_001..=100_000 => (steps, 20, 5),
+        _ => ((steps / 4).max(5), 20, 1),
     }
 }
 
@@ -161,19 +162,44 @@ fn time_world(world: &mut World, dt: f32, steps: u32, warm: u32) -> f64 {
     )
 }
 
-/// Seconds per step of the scene (median over `reps` fresh worlds, seeds differing) and
-/// the last world timed.
-fn time_scene(s: &Scene, (steps, warm, reps): (u32, u32, usize)) -> Result<(f64, World)> {
-    let mut times = Vec::new();
-    let mut last = None;
-    for rep in 0..reps as u64 {
-        let mut world = World::from_scene_with_seed(s, s.file.seed.wrapping_add(rep))
-            .context("could not build the world")?;
-        times.push(time_world(&mut world, s.file.dt, steps, warm));
-        last = Some(world);
+/// Seconds per step of each scene (the median over its repetitions, fresh worlds with
+/// seeds differing) and the last world timed. The repetitions are taken in rounds, one
+/// of every scene in turn, so that a slow spell of a shared machine slows each scene a
+/// little rather than one of them a lot.
+fn time_scenes(scenes: &[(Scene, (u32, u32, usize))]) -> Result<Vec<(f64, World)>> {
+    let rounds = scenes
+        .iter()
+        .map(|(_, (_, _, reps))| *reps)
+        .max()
+        .unwrap_or(0);
+    let mut times = vec![Vec::new(); scenes.len()];
+    let mut last: Vec<Option<World>> = scenes.iter().map(|_| None).collect();
+    let total = scenes.iter().map(|(_, (_, _, reps))| *reps as u64).sum();
+    // On standard error, and gone when done: the table is what stays.
+    let bar = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template("{spinner} timing worlds [{bar:30}] {pos}/{len}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    for rep in 0..rounds {
+        for (k, (s, (steps, warm, reps))) in scenes.iter().enumerate() {
+            if rep >= *reps {
+                continue;
+            }
+            bar.inc(1);
+            last[k] = None;
+            let mut world = World::from_scene_with_seed(s, s.file.seed.wrapping_add(rep as u64))
+                .context("could not build the world")?;
+            times[k].push(time_world(&mut world, s.file.dt, *steps, *warm));
+            last[k] = Some(world);
+        }
     }
-    let world = last.context("no repetition")?;
-    Ok((median(times), world))
+    bar.finish_and_clear();
+    times
+        .into_iter()
+        .zip(last)
+        .map(|(t, w)| Ok((median(t), w.context("no repetition")?)))
+        .collect()
 }
 
 /// Fish-steps per second of `fish` fish at `secs` seconds per step.
@@ -191,11 +217,12 @@ fn throughput(scene: &Scene, args: &Args) -> Result<()> {
         "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish", "MiB", "steps"
     );
     let mut per_fish = Vec::new();
-    for &n in &args.sizes {
-        let s = scaled(scene, n);
-        let plan = steps_for(n, args.steps);
-        let steps = plan.0;
-        let (secs, world) = time_scene(&s, plan)?;
+    let scenes: Vec<_> = args
+        .sizes
+        .iter()
+        .map(|&n| (scaled(scene, n), steps_for(n, args.steps)))
+        .collect();
+    for ((_, (steps, _, _)), (secs, world)) in scenes.iter().zip(time_scenes(&scenes)?) {
         let fish = world.fish_count();
         let r = rate(fish, secs);
         per_fish.push((fish, 1e9 / r));
