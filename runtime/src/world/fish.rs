@@ -48,10 +48,10 @@ pub struct Fish {
     pub respawn_in: f32,
     /// Current hunt target (a fish id), or [`NO_FISH`].
     pub target: u32,
-    /// Motivation values, in the species' declaration order.
-    pub motivation: [f32; MAX_MOTIVATIONS],
-    /// Motivation internal state (food for hunger).
-    pub food: [f32; MAX_MOTIVATIONS],
+    /// Per motivation, in the species' declaration order, what it keeps from one step
+    /// to the next: the food in the gut for hunger (its value follows from it), the value
+    /// itself for fear. [`crate::World::motivation`] gives the values.
+    pub drive: [f32; MAX_MOTIVATIONS],
     /// Its random stream.
     pub rng: Xoshiro128PlusPlus,
     /// What the last step did, for stats and events.

@@ -279,8 +279,7 @@ impl World {
             phase: 0.0,
             respawn_in: 0.0,
             target: NO_FISH,
-            motivation: [0.0; plan::MAX_MOTIVATIONS],
-            food: [0.0; plan::MAX_MOTIVATIONS],
+            drive: [0.0; plan::MAX_MOTIVATIONS],
             rng,
             outcome: Outcome::NONE,
         });
@@ -303,8 +302,7 @@ impl World {
                 Motivation::DecayTopup(d) => d.initial,
                 Motivation::Proximity(_) => 0.0,
             };
-            f.food[m] = crate::mind::motivation::initial_state(mp, initial);
-            f.motivation[m] = initial;
+            f.drive[m] = crate::mind::motivation::initial_state(mp, initial);
         }
     }
 
@@ -329,10 +327,10 @@ impl World {
                 motivation: name.to_owned(),
             })?;
         let f = self.fish.record(fish);
-        if let MotivationPlan::DecayTopup { appetite, .. } = plan.motivations[m] {
-            f.food[m] = (1.0 - value) * appetite;
-        }
-        f.motivation[m] = value;
+        f.drive[m] = match plan.motivations[m] {
+            MotivationPlan::DecayTopup { appetite, .. } => (1.0 - value) * appetite,
+            MotivationPlan::Proximity { .. } => value,
+        };
         Ok(())
     }
 
@@ -451,10 +449,12 @@ impl World {
         &plan.species.machine.states[self.fish.state(fish)].name
     }
 
-    /// Value of a fish's motivation by index.
+    /// Value of a fish's motivation by index (0 past its species' motivations).
     #[must_use]
     pub fn motivation(&self, fish: usize, m: usize) -> f32 {
-        self.fish.get(fish).motivation[m]
+        let plan = &self.plans[self.fish.species(fish)];
+        let drive = self.fish.get(fish).drive.get(m).copied().unwrap_or(0.0);
+        plan.motivations.get(m).map_or(0.0, |mp| mp.value(drive))
     }
 
     /// Value of a fish's motivation by name, if its species has it.

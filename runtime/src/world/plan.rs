@@ -58,6 +58,17 @@ pub enum MotivationPlan {
 }
 
 impl MotivationPlan {
+    /// The value of this motivation given what a fish keeps of it ([`Fish::drive`]).
+    ///
+    /// [`Fish::drive`]: crate::world::Fish::drive
+    #[must_use]
+    pub fn value(&self, drive: f32) -> f32 {
+        match *self {
+            Self::DecayTopup { appetite, .. } => crate::mind::motivation::hunger(drive, appetite),
+            Self::Proximity { .. } => drive,
+        }
+    }
+
     /// The model of a declared motivation, its tags turned into slots of `sees`.
     #[must_use]
     pub fn new(m: &Motivation, sees: &[String]) -> Self {

@@ -267,8 +267,7 @@ impl World {
         let f = self.fish.record(predator);
         for (m, mp) in self.plans[species].motivations.iter().enumerate() {
             if let MotivationPlan::DecayTopup { appetite, .. } = *mp {
-                f.food[m] = motivation::eat(f.food[m], value, appetite);
-                f.motivation[m] = motivation::hunger(f.food[m], appetite);
+                f.drive[m] = motivation::eat(f.drive[m], value, appetite);
             }
         }
         f.target = NO_FISH;

@@ -9,7 +9,7 @@ use shoal_schema::species::Behaviour;
 
 use super::fish::{Fish, Outcome};
 use super::kinds::{Kinds, Seen};
-use super::plan::{MotivationPlan, SpeciesPlan};
+use super::plan::{MAX_MOTIVATIONS, MotivationPlan, SpeciesPlan};
 use super::{NO_FISH, Tank, random_direction};
 use crate::body::lanes::{LANES, integrate_lanes};
 use crate::body::steering::{self, Agent};
@@ -32,7 +32,7 @@ pub(crate) struct Pass<'a> {
 
 /// What the guards read of one fish.
 struct Inputs<'a> {
-    motivation: &'a [f32],
+    motivation: &'a [f32; MAX_MOTIVATIONS],
     senses: &'a Senses,
     time_in_state: f32,
     speed: f32,
@@ -151,14 +151,16 @@ impl Pass<'_> {
     /// of this step's view.
     fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32) {
         let dt = self.dt;
+        // This step's values, for the guards; the fish keeps its drives.
+        let mut values = [0.0; MAX_MOTIVATIONS];
         for (m, mp) in plan.motivations.iter().enumerate() {
             match *mp {
                 MotivationPlan::DecayTopup {
                     digest_rate,
                     appetite,
                 } => {
-                    u.food[m] = motivation::digest(u.food[m], digest_rate, dt);
-                    u.motivation[m] = motivation::hunger(u.food[m], appetite);
+                    u.drive[m] = motivation::digest(u.drive[m], digest_rate, dt);
+                    values[m] = motivation::hunger(u.drive[m], appetite);
                 }
                 MotivationPlan::Proximity {
                     comfort_zone,
@@ -166,12 +168,13 @@ impl Pass<'_> {
                     slots,
                 } => {
                     let feared = senses.over(slots);
-                    u.motivation[m] = motivation::fear(
+                    values[m] = motivation::fear(
                         comfort_zone,
                         feeding_multiplier,
                         feared.inv_d_calm,
                         feared.inv_d_hunting,
                     );
+                    u.drive[m] = values[m];
                 }
             }
         }
@@ -179,7 +182,7 @@ impl Pass<'_> {
         // Behaviour selection.
         u.time_in_state += dt;
         let inputs = Inputs {
-            motivation: &u.motivation,
+            motivation: &values,
             senses,
             time_in_state: u.time_in_state,
             speed,
