@@ -460,6 +460,22 @@ mod tests {
         }
     }
 
+    /// Sorts `records` (the living) into the grid and fills its arrays, ids as payload.
+    fn index(grid: &mut Grid<u32>, records: &[Rec]) {
+        let cells: Vec<u32> = records
+            .iter()
+            .map(|r| {
+                if r.alive {
+                    grid.cell_of(r.pos)
+                } else {
+                    NOT_INDEXED
+                }
+            })
+            .collect();
+        grid.sort(&cells);
+        grid.fill(records, key, |r| r.id);
+    }
+
     /// A xorshift stream of floats in 0..1.
     fn uniform(mut state: u32) -> impl FnMut() -> f32 {
         move || {
@@ -485,18 +501,7 @@ mod tests {
             .collect();
         let mut grid = Grid::<u32>::default();
         grid.shape(Vec3::new(-6.0, 0.0, -6.0), Vec3::new(6.0, 6.0, 6.0), 3.0);
-        let cells: Vec<u32> = records
-            .iter()
-            .map(|r| {
-                if r.alive {
-                    grid.cell_of(r.pos)
-                } else {
-                    NOT_INDEXED
-                }
-            })
-            .collect();
-        grid.sort(&cells);
-        grid.fill(&records, key, |r| r.id);
+        index(&mut grid, &records);
         let (radius, heading) = (2.5, Vec3::new(0.6, 0.0, 0.8));
         let mut most = 0;
         for probe in records.iter().step_by(29) {
@@ -546,18 +551,7 @@ mod tests {
             1.5,
         );
         for _ in 0..2 {
-            let cells: Vec<u32> = records
-                .iter()
-                .map(|r| {
-                    if r.alive {
-                        grid.cell_of(r.pos)
-                    } else {
-                        NOT_INDEXED
-                    }
-                })
-                .collect();
-            grid.sort(&cells);
-            grid.fill(&records, key, |r| r.id);
+            index(&mut grid, &records);
             records = grid
                 .src()
                 .iter()
