@@ -14,8 +14,8 @@ fn motivations_read_back_as_set_and_as_felt() {
         common::species("dolphin"),
     );
     let mut world = common::open_world(Vec3::new(60.0, 12.0, 60.0), &[tetra, shark, dolphin], 3);
-    let near = world.spawn(0, Vec3::new(0.0, 6.0, 0.0), Vec3::X);
-    let far = world.spawn(0, Vec3::new(25.0, 6.0, 25.0), Vec3::X);
+    let beside = world.spawn(0, Vec3::new(0.0, 6.0, 0.0), Vec3::X);
+    let across = world.spawn(0, Vec3::new(25.0, 6.0, 25.0), Vec3::X);
     let shark = world.spawn(1, Vec3::new(0.0, 6.0, 1.5), Vec3::X * 2.0);
     let dolphin = world.spawn(2, Vec3::new(-25.0, 6.0, -25.0), Vec3::Z);
 
@@ -23,8 +23,8 @@ fn motivations_read_back_as_set_and_as_felt() {
     let hunger = |w: &shoal_runtime::World, f| w.motivation_named(f, "hunger").expect("hunger");
     let fear = |w: &shoal_runtime::World, f| w.motivation_named(f, "fear").expect("fear");
     assert!((hunger(&world, shark) - 0.5).abs() < 1e-6);
-    assert_eq!(fear(&world, near), 0.0);
-    assert_eq!(world.motivation_named(near, "hunger"), None);
+    assert!(fear(&world, beside).abs() < f32::EPSILON);
+    assert_eq!(world.motivation_named(beside, "hunger"), None);
 
     // Set: read back as set, each of the dolphin's two on its own.
     world
@@ -39,9 +39,12 @@ fn motivations_read_back_as_set_and_as_felt() {
     // Felt: the tetra with the shark beside it (in view) fears it, the one across the tank does not; hunger
     // digests.
     world.step(1.0 / 60.0);
-    assert!(fear(&world, near) > 0.4, "{}", fear(&world, near));
-    assert!(fear(&world, near) <= 1.0);
-    assert_eq!(fear(&world, far), 0.0);
+    assert!(fear(&world, beside) > 0.4, "{}", fear(&world, beside));
+    assert!(fear(&world, beside) <= 1.0);
+    assert!(fear(&world, across).abs() < f32::EPSILON);
     assert!(hunger(&world, shark) > 0.5);
-    assert_eq!(fear(&world, dolphin), 0.0, "no shark near the dolphin");
+    assert!(
+        fear(&world, dolphin).abs() < f32::EPSILON,
+        "no shark near the dolphin"
+    );
 }
