@@ -175,18 +175,15 @@ fn time_scenes(scenes: &[(Scene, (u32, u32, usize))]) -> Result<Vec<(f64, World)
     let mut times = vec![Vec::new(); scenes.len()];
     let mut last: Vec<Option<World>> = scenes.iter().map(|_| None).collect();
     let total = scenes.iter().map(|(_, (_, _, reps))| *reps as u64).sum();
-    // On standard error, and gone when done: the table is what stays.
-    let bar = indicatif::ProgressBar::new(total).with_style(
-        indicatif::ProgressStyle::with_template("{spinner} timing worlds [{bar:30}] {pos}/{len}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    // Gone when done: the table is what stays.
+    let bar = super::progress_bar(total, "{spinner} timing worlds [{bar:30}] {pos}/{len}");
     for rep in 0..rounds {
         for (k, (s, (steps, warm, reps))) in scenes.iter().enumerate() {
             if rep >= *reps {
                 continue;
             }
             bar.inc(1);
+            // The last world of this size goes before the next is built: one at a time.
             last[k] = None;
             let mut world = World::from_scene_with_seed(s, s.file.seed.wrapping_add(rep as u64))
                 .context("could not build the world")?;

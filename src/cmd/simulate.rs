@@ -7,7 +7,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use shoal_runtime::{World, metrics};
 use shoal_schema::Loader;
 
@@ -85,12 +84,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         traj_csv = Some(t);
     }
 
-    let bar = ProgressBar::new(args.steps).with_style(
-        ProgressStyle::with_template(
-            "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let bar = super::progress_bar(
+        args.steps,
+        "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
     );
     eprintln!(
         "scene `{}`: {} fish of {} species, seed {seed}, dt {dt} s, {} steps ({:.1} s simulated)",

@@ -323,9 +323,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// slots at a time and appends the slots in range to a list (through a table of where
     /// each lane's set bits are); the square roots and divisions then run on that list,
     /// eight fish in range at a time. A fish has a few neighbours in range among some fifty
-    /// candidates, so this is a few lanes of roots instead of one per candidate lane, and
-    /// no loop whose length changes from one lane to the next (each such loop exit is a
-    /// likely misprediction).
+    /// candidates, so this is about one lane of roots instead of one per candidate lane.
     pub fn for_each_in_range(
         &self,
         at: Vec3,

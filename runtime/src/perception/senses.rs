@@ -42,9 +42,7 @@ impl SlotSense {
         inv_d_calm: 0.0,
         inv_d_hunting: 0.0,
     };
-}
 
-impl SlotSense {
     /// Adds one neighbour in view.
     #[inline]
     fn add(&mut self, n: &Neighbour, me: &Observer) {
