@@ -1,11 +1,668 @@
-//! Fish you can see: Shoal's glTF fish models ([`assets`], [`model`]) and a wgpu renderer
-//! ([`render`]) that draws a [`shoal_runtime::World`] into a texture, headless or in the
-//! editor, on whatever adapter exists (a software one on CI), and with the `gui` feature
-//! the egui editor ([`app`]) that edits a species' state machine as a graph and previews
-//! it live.
+//! The editor: species list and forms, the state graph, and the live preview.
+//!
+//! Files are the source of truth: every edit goes through `toml_edit` into the species
+//! file's text, is validated with the same loader as `shoal validate`, and is pushed into
+//! the running preview at once.
 
-#[cfg(feature = "gui")]
-pub mod app;
-pub mod assets;
-pub mod model;
-pub mod render;
+mod document;
+mod edit;
+mod graph;
+mod inspector;
+mod preview;
+
+pub use document::{Layout, SpeciesDoc, write_atomic};
+pub use edit::{Edit, EditError};
+pub use graph::{GraphInfo, GraphView};
+pub use preview::Preview;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, channel};
+
+use egui::{Color32, RichText};
+use notify::Watcher as _;
+use shoal_schema::Severity;
+
+/// Why the editor could not open.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// The scene is invalid.
+    #[error(transparent)]
+    Scene(#[from] shoal_schema::LoadError),
+    /// The species folder cannot be read.
+    #[error("could not read the species folder `{}`", path.display())]
+    Folder {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// The whole editor.
+pub struct EditorApp {
+    species_dir: PathBuf,
+    /// Every species file of the folder.
+    pub docs: Vec<SpeciesDoc>,
+    /// The document being edited.
+    pub current: usize,
+    /// The graph of the current document.
+    pub graph: GraphView,
+    /// The live preview.
+    pub preview: Preview,
+    new_name: String,
+    template: usize,
+    new_state: String,
+    add: inspector::AddForm,
+    /// The last thing that happened, for the status bar.
+    pub status: String,
+    changes: Option<(
+        notify::RecommendedWatcher,
+        Receiver<notify::Result<notify::Event>>,
+    )>,
+}
+
+impl std::fmt::Debug for EditorApp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EditorApp")
+            .field("species_dir", &self.species_dir)
+            .field("current", &self.current)
+            .finish_non_exhaustive()
+    }
+}
+
+impl EditorApp {
+    /// Opens the editor on a scene; every species file in the scene's species folder is
+    /// listed (the folder of the scene's first species).
+    ///
+    /// # Errors
+    /// The scene is invalid or the folder unreadable.
+    pub fn open(scene_path: &Path) -> Result<Self, OpenError> {
+        let scene = shoal_schema::load_scene(scene_path)?;
+        let species_dir = scene
+            .species
+            .first()
+            .and_then(|s| s.path.parent())
+            .map_or_else(|| PathBuf::from("species"), Path::to_owned);
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(&species_dir)
+            .map_err(|source| OpenError::Folder {
+                path: species_dir.clone(),
+                source,
+            })?
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        paths.sort();
+        let docs: Vec<SpeciesDoc> = paths
+            .iter()
+            .filter_map(|p| SpeciesDoc::open(p).ok())
+            .collect();
+        let (tx, rx) = channel();
+        let changes = notify::recommended_watcher(move |e| {
+            let _ = tx.send(e);
+        })
+        .ok()
+        .and_then(|mut w| {
+            w.watch(&species_dir, notify::RecursiveMode::NonRecursive)
+                .ok()
+                .map(|()| (w, rx))
+        });
+        let mut app = Self {
+            species_dir,
+            docs,
+            current: 0,
+            graph: GraphView::default(),
+            preview: Preview::new(scene),
+            new_name: String::new(),
+            template: 0,
+            new_state: String::new(),
+            add: inspector::AddForm::default(),
+            status: String::new(),
+            changes,
+        };
+        if let Some(first) = app.preview.species.first().map(|s| s.name().to_owned()) {
+            app.select_species(&first);
+        }
+        Ok(app)
+    }
+
+    /// Makes the species file with this stem the current one, and selects one of its fish.
+    pub fn select_species(&mut self, stem: &str) {
+        if let Some(i) = self.docs.iter().position(|d| d.stem() == stem) {
+            self.current = i;
+            self.graph = GraphView::default();
+            let fish = self
+                .preview
+                .species_index(stem)
+                .and_then(|s| self.preview.world.members(s).first().copied());
+            self.preview.select(fish);
+        }
+    }
+
+    /// The current document.
+    #[must_use]
+    pub fn doc(&self) -> &SpeciesDoc {
+        &self.docs[self.current]
+    }
+
+    /// Applies an edit to the current document and pushes the result into the preview.
+    pub fn apply(&mut self, edit: &Edit) {
+        let doc = &mut self.docs[self.current];
+        match doc.apply(edit) {
+            Ok(()) => self.push_to_preview(),
+            Err(e) => self.status = format!("could not apply: {e}"),
+        }
+    }
+
+    fn push_to_preview(&mut self) {
+        if let Some(species) = self.docs[self.current].species.clone() {
+            self.preview.update_species(&species);
+        }
+    }
+
+    /// Undo in the current document.
+    pub fn undo(&mut self) {
+        if self.docs[self.current].undo() {
+            self.push_to_preview();
+        }
+    }
+
+    /// Redo in the current document.
+    pub fn redo(&mut self) {
+        if self.docs[self.current].redo() {
+            self.push_to_preview();
+        }
+    }
+
+    /// Saves the current document (an invalid one too, flagged in the status).
+    pub fn save(&mut self) {
+        let doc = &mut self.docs[self.current];
+        let errors = doc.report.error_count();
+        self.status = match doc.save() {
+            Ok(()) if errors > 0 => format!(
+                "saved {} with {errors} error(s): it will not load until fixed",
+                doc.path.display()
+            ),
+            Ok(()) => format!("saved {}", doc.path.display()),
+            Err(e) => format!("could not save {}: {e}", doc.path.display()),
+        };
+    }
+
+    /// Creates a species from a template: its file with a new name, written to the folder.
+    pub fn create_species(&mut self, name: &str, template: usize) {
+        let name = name.trim();
+        let valid = !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !valid {
+            self.status = "a species name is snake_case: lowercase letters, digits and `_`".into();
+            return;
+        }
+        let path = self.species_dir.join(format!("{name}.toml"));
+        if path.exists() {
+            self.status = format!("{} already exists", path.display());
+            return;
+        }
+        let Some(source) = self.docs.get(template) else {
+            return;
+        };
+        let Ok(mut doc) = source.text().parse::<toml_edit::DocumentMut>() else {
+            self.status = "the template has a TOML syntax error".into();
+            return;
+        };
+        let display = name.split('_').map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+                .unwrap_or_default()
+        });
+        let display = display.collect::<Vec<_>>().join(" ");
+        let edits = [
+            Edit::SetString {
+                key: "name".into(),
+                text: name.into(),
+            },
+            Edit::SetString {
+                key: "display_name".into(),
+                text: display,
+            },
+        ];
+        for e in &edits {
+            if let Err(err) = e.apply(&mut doc) {
+                self.status = err.to_string();
+                return;
+            }
+        }
+        // The template's model belongs to the template: the new species gets a body
+        // generated from its own `look` until it has a model of its own.
+        if let Some(look) = doc
+            .get_mut("look")
+            .and_then(toml_edit::Item::as_table_like_mut)
+        {
+            look.remove("model");
+        }
+        if let Err(e) = write_atomic(&path, &doc.to_string()) {
+            self.status = format!("could not write {}: {e}", path.display());
+            return;
+        }
+        match SpeciesDoc::open(&path) {
+            Ok(new) => {
+                self.docs.push(new);
+                self.current = self.docs.len() - 1;
+                self.graph = GraphView::default();
+                self.push_to_preview();
+                self.status = format!("created {}", path.display());
+            }
+            Err(e) => self.status = format!("could not open {}: {e}", path.display()),
+        }
+    }
+
+    /// Picks up files changed on disk (by another editor, git…).
+    fn poll_disk(&mut self) {
+        let Some((_, rx)) = &self.changes else {
+            return;
+        };
+        let mut changed = false;
+        while let Ok(event) = rx.try_recv() {
+            changed |= event.is_ok();
+        }
+        if changed {
+            for i in 0..self.docs.len() {
+                if self.docs[i].check_disk() && i == self.current && self.docs[i].conflict.is_none()
+                {
+                    self.status =
+                        format!("reloaded {} (changed on disk)", self.docs[i].path.display());
+                    self.push_to_preview();
+                }
+            }
+        }
+    }
+
+    /// The first diagnostic of each `[[transitions]]` entry, by index.
+    fn transition_errors(&self) -> HashMap<usize, String> {
+        let mut out = HashMap::new();
+        for d in &self.doc().report.diagnostics {
+            let index = d
+                .key
+                .strip_prefix("transitions[")
+                .and_then(|rest| rest.split(']').next())
+                .and_then(|n| n.parse().ok());
+            if let Some(i) = index {
+                out.entry(i).or_insert_with(|| d.message.clone());
+            }
+        }
+        out
+    }
+
+    fn graph_info(&self) -> GraphInfo {
+        let doc = self.doc();
+        let mut info = GraphInfo::default();
+        let stem = doc.stem();
+        let world = &self.preview.world;
+        if let Some(s) = self.preview.species_index(&stem) {
+            for i in world.members(s) {
+                *info
+                    .counts
+                    .entry(world.state_name(i).to_owned())
+                    .or_default() += 1;
+            }
+            if let Some(f) = self
+                .preview
+                .selected
+                .filter(|&f| world.fish.species(f) == s && world.fish.alive(f))
+            {
+                info.active = Some(world.state_name(f).to_owned());
+                info.flash = self
+                    .preview
+                    .last_transition
+                    .filter(|(_, t)| world.time() - t < 0.6)
+                    .map(|(k, _)| {
+                        world
+                            .plan(s)
+                            .species
+                            .machine
+                            .transitions
+                            .get(k)
+                            .map_or(usize::MAX, |t| t.source_index)
+                    });
+            }
+        }
+        info.transition_errors = self.transition_errors();
+        for d in &doc.report.diagnostics {
+            let parts: Vec<&str> = d.key.split('.').collect();
+            if parts.first() == Some(&"states") && parts.len() > 1 {
+                info.state_errors
+                    .entry(parts[1].to_owned())
+                    .or_insert_with(|| d.message.clone());
+            }
+        }
+        info.initial = doc
+            .species
+            .as_ref()
+            .map(|s| s.file.initial_state.clone())
+            .unwrap_or_default();
+        info
+    }
+
+    /// Draws one frame of the editor into `ui`; `wgpu` is eframe's render state, when it
+    /// runs on wgpu, so the preview shares its device.
+    pub fn frame(&mut self, ui: &mut egui::Ui, wgpu: Option<&egui_wgpu::RenderState>) {
+        self.poll_disk();
+        let dt = ui.input(|i| i.stable_dt).min(0.1);
+        self.preview.advance(dt);
+        if self.preview.playing {
+            ui.ctx().request_repaint();
+        }
+        let mut edits = Vec::new();
+        self.toolbar(ui);
+        egui::Panel::left("species")
+            .resizable(true)
+            .default_size(300.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
+            });
+        egui::Panel::right("preview")
+            .resizable(true)
+            .default_size(520.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            let info = self.graph_info();
+            self.graph.sync(&self.docs[self.current]);
+            let layout = &mut self.docs[self.current].layout;
+            edits.extend(self.graph.ui(ui, &info, layout));
+        });
+        for e in &edits {
+            self.apply(e);
+        }
+        let (z, y) = ui.input(|i| {
+            (
+                i.modifiers.command && i.key_pressed(egui::Key::Z),
+                i.modifiers.command && i.key_pressed(egui::Key::Y),
+            )
+        });
+        if z {
+            self.undo();
+        } else if y {
+            self.redo();
+        }
+    }
+
+    fn toolbar(&mut self, ui: &mut egui::Ui) {
+        egui::Panel::top("toolbar").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                let doc = &self.docs[self.current];
+                let errors = doc.report.error_count();
+                let dirty = doc.is_dirty();
+                let (can_undo, can_redo) = (doc.can_undo(), doc.can_redo());
+                if ui
+                    .button("Save")
+                    .on_hover_text("write the species file (ctrl+S)")
+                    .clicked()
+                    || ui.input(|i| i.modifiers.command && i.key_pressed(egui::Key::S))
+                {
+                    self.save();
+                }
+                if ui
+                    .add_enabled(can_undo, egui::Button::new("Undo"))
+                    .clicked()
+                {
+                    self.undo();
+                }
+                if ui
+                    .add_enabled(can_redo, egui::Button::new("Redo"))
+                    .clicked()
+                {
+                    self.redo();
+                }
+                let doc = &self.docs[self.current];
+                ui.separator();
+                let name = doc
+                    .path
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                ui.label(
+                    RichText::new(if dirty {
+                        format!("{name} (unsaved)")
+                    } else {
+                        name
+                    })
+                    .monospace(),
+                );
+                if errors > 0 {
+                    ui.label(
+                        RichText::new(format!(
+                            "{errors} error(s): the preview keeps the last valid version"
+                        ))
+                        .color(Color32::LIGHT_RED),
+                    );
+                } else {
+                    ui.label(RichText::new("valid").color(Color32::LIGHT_GREEN));
+                }
+                if !self.status.is_empty() {
+                    ui.separator();
+                    ui.label(&self.status);
+                }
+            });
+            let conflict = self.docs[self.current].conflict.is_some();
+            if conflict {
+                ui.horizontal(|ui| {
+                    ui.label(
+                        RichText::new("This file changed on disk while you have unsaved edits.")
+                            .color(Color32::YELLOW),
+                    );
+                    if ui.button("Load the disk version").clicked() {
+                        self.docs[self.current].take_disk();
+                        self.push_to_preview();
+                    }
+                    if ui.button("Keep mine").clicked() {
+                        self.docs[self.current].keep_mine();
+                    }
+                });
+            }
+        });
+    }
+
+    fn species_panel(&mut self, ui: &mut egui::Ui, edits: &mut Vec<Edit>) {
+        ui.heading("Species");
+        let stems: Vec<(String, bool)> = self
+            .docs
+            .iter()
+            .map(|d| (d.stem(), d.report.has_errors()))
+            .collect();
+        for (i, (stem, bad)) in stems.iter().enumerate() {
+            let text = if *bad {
+                RichText::new(format!("{stem} ⚠")).color(Color32::LIGHT_RED)
+            } else {
+                RichText::new(stem)
+            };
+            if ui.selectable_label(i == self.current, text).clicked() {
+                self.select_species(stem);
+            }
+        }
+        egui::CollapsingHeader::new("New species")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    let l = ui.label("Name");
+                    ui.text_edit_singleline(&mut self.new_name)
+                        .labelled_by(l.id);
+                });
+                let names: Vec<String> = self.docs.iter().map(SpeciesDoc::stem).collect();
+                egui::ComboBox::from_label("Template")
+                    .selected_text(names.get(self.template).cloned().unwrap_or_default())
+                    .show_ui(ui, |ui| {
+                        for (i, n) in names.iter().enumerate() {
+                            ui.selectable_value(&mut self.template, i, n);
+                        }
+                    });
+                if ui.button("Create species").clicked() {
+                    let name = self.new_name.clone();
+                    self.create_species(&name, self.template);
+                }
+            });
+        ui.separator();
+        ui.horizontal(|ui| {
+            let l = ui.label("New state");
+            ui.text_edit_singleline(&mut self.new_state)
+                .labelled_by(l.id);
+        });
+        if ui.button("Add state").clicked() && !self.new_state.trim().is_empty() {
+            edits.push(Edit::AddState(self.new_state.trim().to_owned()));
+            self.graph.selected_state = Some(self.new_state.trim().to_owned());
+            self.new_state.clear();
+        }
+        ui.separator();
+        if let Some(doc) = self.docs[self.current].document() {
+            inspector::species_form(ui, doc, &mut self.add, edits);
+        }
+        ui.separator();
+        self.diagnostics(ui);
+    }
+
+    fn diagnostics(&self, ui: &mut egui::Ui) {
+        let report = &self.doc().report;
+        if report.diagnostics.is_empty() {
+            return;
+        }
+        ui.label(RichText::new("Diagnostics").strong());
+        for d in &report.diagnostics {
+            let at = report
+                .start_of(d)
+                .map(|lc| format!("{}:{}", lc.line, lc.column))
+                .unwrap_or_default();
+            let colour = if d.severity == Severity::Error {
+                Color32::LIGHT_RED
+            } else {
+                Color32::YELLOW
+            };
+            ui.label(
+                RichText::new(format!("{at} {}: {}", d.key, d.message))
+                    .color(colour)
+                    .small(),
+            );
+        }
+    }
+
+    fn preview_panel(
+        &mut self,
+        ui: &mut egui::Ui,
+        edits: &mut Vec<Edit>,
+        wgpu: Option<&egui_wgpu::RenderState>,
+    ) {
+        let height = (ui.available_width() * 0.6).max(120.0);
+        ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
+            self.preview.ui(ui, wgpu);
+        });
+        let p = &mut self.preview;
+        ui.horizontal(|ui| {
+            if ui
+                .button(if p.playing { "Pause" } else { "Play" })
+                .clicked()
+            {
+                p.playing = !p.playing;
+            }
+            if ui.button("Step").clicked() {
+                p.playing = false;
+                p.step_once();
+            }
+            ui.add(
+                egui::Slider::new(&mut p.speed, 0.1..=8.0)
+                    .logarithmic(true)
+                    .text("speed"),
+            );
+        });
+        ui.horizontal(|ui| {
+            let l = ui.label("Seed");
+            ui.add(egui::DragValue::new(&mut p.seed)).labelled_by(l.id);
+            if ui.button("Reset").clicked() {
+                p.reset();
+            }
+            ui.checkbox(&mut p.follow, "Follow selected");
+            ui.checkbox(&mut p.overlays.state_colors, "State colours");
+            ui.checkbox(&mut p.overlays.velocities, "Velocities");
+        });
+        ui.label(format!(
+            "t = {:.1} s, {} fish",
+            p.world.time(),
+            p.world.fish_count()
+        ));
+        if let Some(f) = p.selected.filter(|&f| f < p.world.fish_count()) {
+            let s = p.world.fish.species(f);
+            if p.world.fish.alive(f) {
+                ui.label(format!(
+                    "selected fish #{f}: {} in `{}`",
+                    p.world.plan(s).species.name(),
+                    p.world.state_name(f)
+                ));
+            } else {
+                ui.label(format!(
+                    "selected fish #{f} was eaten; click another fish, or wait for it to respawn"
+                ));
+            }
+            self.plot(ui);
+        } else {
+            ui.label("click a fish to follow its state and motivations");
+        }
+        ui.separator();
+        if let Some(state) = self.graph.selected_state.clone()
+            && let Some(doc) = self.docs[self.current].document()
+        {
+            let errors = self.transition_errors();
+            inspector::state_form(ui, doc, &state, &errors, edits);
+        } else {
+            ui.label("click a state's title in the graph to edit its weights and transitions");
+        }
+    }
+
+    fn plot(&self, ui: &mut egui::Ui) {
+        let p = &self.preview;
+        let Some(f) = p.selected else { return };
+        let s = p.world.fish.species(f);
+        let names: Vec<String> = p
+            .world
+            .plan(s)
+            .species
+            .file
+            .motivations
+            .keys()
+            .cloned()
+            .collect();
+        egui_plot::Plot::new("motivations")
+            .height(120.0)
+            .include_y(0.0)
+            .include_y(1.0)
+            .legend(egui_plot::Legend::default())
+            .show(ui, |plot| {
+                for (m, name) in names.iter().enumerate() {
+                    let points: Vec<[f64; 2]> = p
+                        .history
+                        .iter()
+                        .filter_map(|(t, v)| v.get(m).map(|v| [*t, f64::from(*v)]))
+                        .collect();
+                    plot.line(egui_plot::Line::new(
+                        name.clone(),
+                        egui_plot::PlotPoints::from(points),
+                    ));
+                }
+            });
+    }
+
+    /// Statistics of fish per state for tests and tools.
+    #[must_use]
+    pub fn state_counts(&self) -> HashMap<String, usize> {
+        self.graph_info().counts
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame(ui, frame.wgpu_render_state());
+    }
+}

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use shoal_editor::app::EditorApp;
+use shoal_editor::EditorApp;
 
 /// A scratch copy of the project's species (and assets) so tests never touch the repo.
 fn scratch(name: &str) -> PathBuf {
@@ -112,12 +112,11 @@ fn graph_edits_keep_every_other_byte_and_undo_restores_the_file() {
     h.run_steps(3);
     h.get_by_label("to wander").click();
     h.run_steps(3);
-    h.state_mut()
-        .apply(&shoal_editor::app::Edit::AddTransition {
-            from: "wander".into(),
-            to: "rest".into(),
-            when: "time_in_state > 30".into(),
-        });
+    h.state_mut().apply(&shoal_editor::Edit::AddTransition {
+        from: "wander".into(),
+        to: "rest".into(),
+        when: "time_in_state > 30".into(),
+    });
     h.run_steps(2);
     h.get_by_label("Save").click();
     h.run_steps(2);
@@ -156,7 +155,7 @@ fn a_weight_slider_changes_one_number_and_undo_restores_it() {
     pause(&mut h);
     h.state_mut().graph.selected_state = Some("school".into());
     h.run_steps(2);
-    h.state_mut().apply(&shoal_editor::app::Edit::SetWeight {
+    h.state_mut().apply(&shoal_editor::Edit::SetWeight {
         state: "school".into(),
         behaviour: "cruise".into(),
         weight: 0.4,
@@ -289,12 +288,11 @@ fn a_predator_and_prey_species_is_built_from_the_tetra_in_the_editor() {
     h.run_steps(2);
     h.get_by_label("to school").click();
     h.run_steps(2);
-    h.state_mut()
-        .apply(&shoal_editor::app::Edit::AddTransition {
-            from: "school".into(),
-            to: "hunt".into(),
-            when: "hunger > 0.3 and visible(tetra) > 0".into(),
-        });
+    h.state_mut().apply(&shoal_editor::Edit::AddTransition {
+        from: "school".into(),
+        to: "hunt".into(),
+        when: "hunger > 0.3 and visible(tetra) > 0".into(),
+    });
     h.run_steps(2);
     h.get_by_label("Save").click();
     h.run_steps(2);

@@ -3,7 +3,7 @@
 //!
 //! Each fixed [`World::step`] runs, for every fish, perceive → update motivations →
 //! evaluate transitions in priority order → blend the active state's weighted steering
-//! forces plus always-on avoidance → integrate the point mass (MODEL.md).
+//! forces plus always-on avoidance → integrate the point mass (docs/model.md).
 //!
 //! ```
 //! use std::path::Path;
@@ -37,8 +37,9 @@ pub mod body;
 pub mod metrics;
 pub mod mind;
 pub mod perception;
+pub mod random;
+pub mod tank;
 pub mod world;
 
-pub use world::{
-    Event, Fish, FishStore, Heightfield, NO_FISH, Respawn, Rock, Stats, Tank, World, WorldError,
-};
+pub use tank::{Heightfield, Rock, Tank};
+pub use world::{Event, Fish, FishStore, NO_FISH, Respawn, Stats, World, WorldError};

@@ -43,7 +43,7 @@ pub fn generated(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
             continue;
         };
         let path = file.parent().unwrap_or(Path::new(".")).join(model);
-        let bytes = shoal_editor::assets::generate(&species)
+        let bytes = shoal_render::assets::generate(&species)
             .with_context(|| format!("could not generate the model of `{}`", species.name))?;
         out.push((path, bytes));
     }

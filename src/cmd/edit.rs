@@ -19,7 +19,7 @@ pub struct Args {
 /// An invalid scene, or no window could be opened.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
-    let app = shoal_editor::app::EditorApp::open(&path)
+    let app = shoal_editor::EditorApp::open(&path)
         .with_context(|| format!("could not open the editor on `{}`", path.display()))?;
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()

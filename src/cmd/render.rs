@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use shoal_editor::render::{Camera, Gpu, Overlays, Renderer, snapshot};
+use shoal_render::{Camera, Gpu, Overlays, Renderer, snapshot};
 use shoal_runtime::World;
 
 /// Arguments of `shoal render`.
@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .context("could not build the world")?;
     let gpu = Gpu::headless().context("could not open a graphics device")?;
     eprintln!("rendering on adapter: {}", gpu.describe());
-    let mut renderer = Renderer::new(&gpu.device, shoal_editor::render::Frame::COLOR, &world)
+    let mut renderer = Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world)
         .context("could not prepare the renderer")?;
     let overlays = Overlays {
         state_colors: args.state_colors,

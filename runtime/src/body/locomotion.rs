@@ -1,8 +1,11 @@
-//! Reynolds' point mass (MODEL.md §5.3): truncate the force, integrate, clamp the speed
-//! between the cruising minimum and the maximum, and bank into turns.
+//! Reynolds' point mass (docs/model.md, "Locomotion"): truncate the force, integrate,
+//! clamp the speed between the cruising minimum and the maximum, bank into turns, and
+//! keep the fish in the water.
 
 use glam::Vec3;
 use shoal_schema::species::Body;
+
+use crate::tank::Tank;
 
 /// The limits of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,6 +75,32 @@ pub fn integrate(vel: Vec3, up: Vec3, force: Vec3, limits: &Limits, dt: f32) -> 
         .try_normalize()
         .unwrap_or_else(|| heading.any_orthonormal_vector());
     (v, new_up, speed)
+}
+
+/// Moves a fish at `pos` by its integrated `(velocity, up, speed)` for `dt` seconds and
+/// keeps it in the water: one that hits a wall, the floor or a rock slides along it
+/// instead of pushing in, never slower than its minimum speed. Returns the new position,
+/// velocity, up vector and speed.
+#[must_use]
+pub fn settle(
+    tank: &Tank,
+    body: &Body,
+    pos: Vec3,
+    (mut vel, up, mut speed): (Vec3, Vec3, f32),
+    dt: f32,
+) -> (Vec3, Vec3, Vec3, f32) {
+    let (pos, normal) = tank.constrain(pos + vel * dt, body.radius);
+    if let Some(n) = normal {
+        let into = vel.dot(n);
+        if into < 0.0 {
+            vel -= n * into;
+        }
+        if vel.length() < body.min_speed {
+            vel = (vel + n * body.min_speed).normalize_or(n) * body.min_speed;
+        }
+        speed = vel.length();
+    }
+    (pos, vel, up, speed)
 }
 
 #[cfg(test)]

@@ -1,4 +1,6 @@
-//! The body (MODEL.md §5): point-mass movement and the swimming animation.
+//! The body (docs/model.md, "Locomotion" and "Swimming"): point-mass movement, the
+//! steering behaviours, and the swimming animation. Above perception and the mind (a
+//! behaviour reads what the fish sensed), below the world.
 
 pub mod lanes;
 pub mod locomotion;

@@ -1,4 +1,4 @@
-//! The travelling-wave backbone (MODEL.md §5.1–5.2):
+//! The travelling-wave backbone (docs/model.md, "Swimming"):
 //! `F(x,t) = A(x) sin(2π/λ (x − ωt))`, `θᵢ = atan(∂F/∂x (xᵢ, t))`, with the amplitude
 //! envelope rising over the rear `reach` of the body and the beat following speed.
 

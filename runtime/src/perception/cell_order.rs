@@ -59,7 +59,7 @@ impl CellOrder {
 
     /// Per new slot, the index of the record it holds.
     #[must_use]
-    pub fn src(&self) -> &[u32] {
+    pub fn old_index(&self) -> &[u32] {
         &self.src
     }
 
@@ -177,7 +177,7 @@ mod tests {
                 // Twice: the buffers are reused.
                 for _ in 0..2 {
                     order.sort(&cells, buckets);
-                    assert_eq!(order.src(), &want_src[..], "{threads} threads");
+                    assert_eq!(order.old_index(), &want_src[..], "{threads} threads");
                     assert_eq!(order.starts(), &want_starts[..], "{threads} threads");
                 }
                 let indexed = cells.iter().filter(|&&c| c != NOT_INDEXED).count();

@@ -130,7 +130,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
 
     /// Sorts slots into cell order, by counting sort, given each record's cell (from
     /// [`Grid::cell_of`], or [`NOT_INDEXED`]): indexed records first, in cell order, then
-    /// the rest, each group in its previous order. [`Grid::src`] then gives, per new
+    /// the rest, each group in its previous order. [`Grid::old_index`] then gives, per new
     /// slot, the record it holds. Reuses its buffers: no allocation in steady state.
     pub fn sort(&mut self, cells: &[u32]) {
         let buckets = self.dims[0] * self.dims[1] * self.dims[2];
@@ -145,8 +145,8 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
 
     /// Per new slot, the index of the record it holds (after [`Grid::sort`]).
     #[must_use]
-    pub fn src(&self) -> &[u32] {
-        self.order.src()
+    pub fn old_index(&self) -> &[u32] {
+        self.order.old_index()
     }
 
     /// Writes the scan's arrays from `records` (in their order before the sort), in
@@ -157,14 +157,14 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         key: impl Fn(&R) -> Key + Sync,
         payload: impl Fn(&R) -> T + Sync,
     ) {
-        let n = records.len().min(self.order.src().len());
+        let n = records.len().min(self.order.old_index().len());
         let indexed = self.order.indexed();
         self.xs.resize(n + LANES, f32::NAN);
         self.ys.resize(n + LANES, f32::NAN);
         self.zs.resize(n + LANES, f32::NAN);
         self.data.resize(n, T::default());
         self.ids.resize(n, 0);
-        let src = self.order.src();
+        let src = self.order.old_index();
         let work = |(c, (xs, ys, zs, data, ids)): (usize, Lanes<'_, T>)| {
             let base = c * PAR_MIN;
             for k in 0..ids.len() {
@@ -204,7 +204,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
 
     /// Sets the box from `min` to `max` and the cell side `cell` (before
     /// [`Grid::cell_of`] and [`Grid::sort`]).
-    pub fn shape(&mut self, min: Vec3, max: Vec3, cell: f32) {
+    pub fn set_bounds(&mut self, min: Vec3, max: Vec3, cell: f32) {
         let cell = cell.max(1e-3);
         let size = (max - min).max(Vec3::splat(cell));
         #[expect(
@@ -255,7 +255,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
 
     /// Payload of each indexed slot.
     #[must_use]
-    pub fn data(&self) -> &[T] {
+    pub fn payloads(&self) -> &[T] {
         &self.data
     }
 
@@ -498,7 +498,7 @@ mod tests {
             })
             .collect();
         let mut grid = Grid::<u32>::default();
-        grid.shape(Vec3::new(-6.0, 0.0, -6.0), Vec3::new(6.0, 6.0, 6.0), 3.0);
+        grid.set_bounds(Vec3::new(-6.0, 0.0, -6.0), Vec3::new(6.0, 6.0, 6.0), 3.0);
         index(&mut grid, &records);
         let (radius, heading) = (2.5, Vec3::new(0.6, 0.0, 0.8));
         let mut most = 0;
@@ -513,7 +513,7 @@ mod tests {
                 assert_eq!(near.distance.to_bits(), d2.sqrt().to_bits());
                 assert_eq!(near.inv_distance.to_bits(), (1.0 / d2.sqrt()).to_bits());
                 assert_eq!(near.ahead.to_bits(), ahead.to_bits());
-                found.push(grid.data()[near.slot]);
+                found.push(grid.payloads()[near.slot]);
             });
             most = most.max(found.len());
             found.sort_unstable();
@@ -543,7 +543,7 @@ mod tests {
         let original = records.clone();
         let mut grid = Grid::<u32>::default();
         let mut slot_of = vec![0; 500];
-        grid.shape(
+        grid.set_bounds(
             Vec3::new(-10.0, 0.0, -10.0),
             Vec3::new(10.0, 8.0, 10.0),
             1.5,
@@ -551,7 +551,7 @@ mod tests {
         for _ in 0..2 {
             index(&mut grid, &records);
             records = grid
-                .src()
+                .old_index()
                 .iter()
                 .map(|&k| records[k as usize].clone())
                 .collect();
@@ -570,7 +570,7 @@ mod tests {
             let mut found = Vec::new();
             grid.for_each_near(probe.pos, r, |slot| {
                 if grid.pos(slot).distance(probe.pos) <= r {
-                    found.push(grid.data()[slot]);
+                    found.push(grid.payloads()[slot]);
                 }
             });
             found.sort_unstable();

@@ -1,9 +1,44 @@
-//! Perception (MODEL.md §6): a uniform grid for neighbour lookup and one pass per fish
-//! that gathers what it can honestly see.
+//! Perception ([docs/model.md, "Perception"](../../docs/model.md#perception)): a uniform
+//! grid for neighbour lookup and one pass per fish that gathers what it can honestly see.
+//! Below the mind and the body, which read what it gathered; above the tank only.
 
+mod appearance;
 pub mod cell_order;
 pub mod grid;
+pub mod prey;
 pub mod senses;
+
+pub use appearance::Appearance;
+
+use glam::Vec3;
+
+use grid::Grid;
+
+/// The step's index as the body reads it: where any fish was at the start of the step.
+#[derive(Debug, Clone, Copy)]
+pub struct Index<'a> {
+    /// The grid, in this step's cell order.
+    pub grid: &'a Grid<Appearance>,
+    /// Per fish id, its slot in the grid.
+    pub slot_of: &'a [u32],
+}
+
+impl Index<'_> {
+    /// Position, velocity and species of fish `id` at the start of the step, if it is in
+    /// the index (alive).
+    #[must_use]
+    pub fn fish(&self, id: u32) -> Option<(Vec3, Vec3, usize)> {
+        let slot = *self.slot_of.get(id as usize)? as usize;
+        (slot < self.grid.indexed()).then(|| {
+            let seen = &self.grid.payloads()[slot];
+            (
+                self.grid.pos(slot),
+                seen.vel,
+                Appearance::species(seen.kind),
+            )
+        })
+    }
+}
 
 /// Cosine of half a field of view of `fov_degrees` (clamped to 0–360°; −1, all round,
 /// at 360°): a neighbour at offset `o` and distance `d` is in view when

@@ -3,8 +3,18 @@
 
 use glam::Vec3;
 
-use crate::body::steering::score_prey;
-use crate::world::plan::MAX_SLOTS;
+use super::prey::score_prey;
+
+/// Most tags one species may pay attention to (bits of a `u8` mask).
+pub const MAX_SLOTS: usize = 8;
+
+/// The slots of `sees` that `tags` name, as a bitmask.
+#[must_use]
+pub fn mask(sees: &[String], tags: &[String]) -> u8 {
+    tags.iter()
+        .filter_map(|t| sees.iter().position(|s| s == t))
+        .fold(0, |m, i| m | (1 << i))
+}
 
 /// Sums over the visible fish carrying one sensed tag.
 #[derive(Debug, Clone, Copy, PartialEq)]

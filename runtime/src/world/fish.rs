@@ -6,7 +6,7 @@
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
 
-use super::plan::MAX_MOTIVATIONS;
+use crate::mind::motivation::MAX_MOTIVATIONS;
 
 /// "No fish": an unused target or a missing neighbour.
 pub const NO_FISH: u32 = u32::MAX;
@@ -48,10 +48,11 @@ pub struct Fish {
     pub respawn_in: f32,
     /// Current hunt target (a fish id), or [`NO_FISH`].
     pub target: u32,
-    /// Per motivation, in the species' declaration order, what it keeps from one step
-    /// to the next: the food in the gut for hunger (its value follows from it), the value
-    /// itself for fear. [`crate::World::motivation`] gives the values.
-    pub drive: [f32; MAX_MOTIVATIONS],
+    /// Per motivation, in the species' declaration order, its *stock*: what the model
+    /// keeps from one step to the next (the food in the gut for hunger, whose value
+    /// follows from it; the value itself for fear). [`crate::World::motivation`] gives
+    /// the values.
+    pub motivation_stock: [f32; MAX_MOTIVATIONS],
     /// Its random stream.
     pub rng: Xoshiro128PlusPlus,
     /// What the last step did, for stats and events.
@@ -129,8 +130,9 @@ impl FishStore {
     }
 
     /// The fish with id `id`, for a change that keeps it where it is (and as alive as
-    /// it is), or whose cell the caller sets itself.
-    pub(crate) fn record(&mut self, id: usize) -> &mut Fish {
+    /// it is), or whose cell the caller sets itself: unlike [`FishStore::get_mut`], the
+    /// next step does not look up every fish's cell again.
+    pub(crate) fn get_mut_in_place(&mut self, id: usize) -> &mut Fish {
         &mut self.fish[self.slot_of[id] as usize]
     }
 

@@ -3,23 +3,9 @@
 //! fills and the distance at which the two touch. The neighbour scan then reads two small
 //! flat tables instead of following the species plans.
 
-use glam::Vec3;
-
 use super::plan::SpeciesPlan;
-
-/// Extra distance beyond touching at which fish start to keep apart.
-pub const PERSONAL_SPACE: f32 = 0.1;
-
-/// What a neighbour scan needs of each fish, stored in the grid beside its position.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Seen {
-    /// Velocity last step.
-    pub vel: Vec3,
-    /// `species · 2 + hunting`: see [`Kinds`].
-    pub kind: u16,
-    /// Visible kin last step.
-    pub crowd: u16,
-}
+use crate::body::steering::PERSONAL_SPACE;
+use crate::perception::Appearance;
 
 /// Flat per-(observer species, neighbour kind) tables.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -59,13 +45,7 @@ impl Kinds {
     #[must_use]
     pub fn of(plans: &[SpeciesPlan], species: u16, state: u16) -> u16 {
         let hunting = plans[usize::from(species)].hunting_states[usize::from(state)];
-        species * 2 + u16::from(hunting)
-    }
-
-    /// Whether a kind is hunting.
-    #[must_use]
-    pub fn hunting(kind: u16) -> bool {
-        kind & 1 == 1
+        Appearance::kind_of(species, hunting)
     }
 
     /// The row of slot masks of observer species `a`, indexed by kind.

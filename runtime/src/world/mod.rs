@@ -3,28 +3,26 @@
 
 mod events;
 mod fish;
+mod fish_pass;
 mod kinds;
 pub mod plan;
 mod step;
-mod tank;
-mod terrain;
-mod think;
 
 pub use events::Event;
 pub use fish::{Fish, FishStore, NO_FISH};
-pub use tank::{Rock, Tank};
-pub use terrain::Heightfield;
 
 use glam::Vec3;
-use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro128PlusPlus;
-use shoal_schema::species::Motivation;
 use shoal_schema::{Scene, Species};
 
+use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
+use crate::perception::Appearance;
 use crate::perception::grid::Grid;
+use crate::random::{self, random_direction, unit};
+use crate::tank::Tank;
 use fish::Outcome;
-use kinds::{Kinds, Seen};
-use plan::{MotivationPlan, PlanError, SpeciesPlan, TagTable};
+use kinds::Kinds;
+use plan::{PlanError, SpeciesPlan, TagTable};
 use step::Tally;
 
 /// Why a world could not be built.
@@ -79,7 +77,7 @@ pub struct World {
     /// Per observer species and neighbour kind: slots filled, touch distance.
     kinds: Kinds,
     respawn: Vec<Respawn>,
-    grid: Grid<Seen>,
+    grid: Grid<Appearance>,
     cell: f32,
     /// Per parallel job of a step: what its fish did.
     tallies: Vec<Tally>,
@@ -98,30 +96,6 @@ pub struct World {
     time: f64,
     steps: u64,
     seed: u64,
-}
-
-/// `SplitMix64`: decorrelates per-fish seeds derived from one scene seed.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// A uniform float in [0, 1).
-pub(crate) fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
-    #[expect(
-        clippy::cast_precision_loss,
-        reason = "24 bits of mantissa, on purpose"
-    )]
-    let v = (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
-    v
-}
-
-/// A random vector in the unit ball's cube, normalised (never zero).
-pub(crate) fn random_direction(rng: &mut Xoshiro128PlusPlus) -> Vec3 {
-    let v = Vec3::new(unit(rng), unit(rng), unit(rng)) * 2.0 - Vec3::ONE;
-    v.try_normalize().unwrap_or(Vec3::X)
 }
 
 impl World {
@@ -234,7 +208,7 @@ impl World {
     /// Adds a fish of species `species` at a random spot, heading a random way.
     pub fn spawn_random(&mut self, species: usize) -> usize {
         let index = self.fish.len();
-        let mut rng = Xoshiro128PlusPlus::seed_from_u64(mix(self.seed ^ mix(index as u64)));
+        let mut rng = random::fish_stream(self.seed, index);
         let radius = self.plans[species].species.file.body.radius;
         let pos = self.random_spot(&mut rng, radius);
         let mut heading = random_direction(&mut rng);
@@ -247,7 +221,7 @@ impl World {
     /// Adds a fish at `pos` moving at `vel`; returns its index.
     pub fn spawn(&mut self, species: usize, pos: Vec3, vel: Vec3) -> usize {
         let index = self.fish.len();
-        let rng = Xoshiro128PlusPlus::seed_from_u64(mix(self.seed ^ mix(index as u64)));
+        let rng = random::fish_stream(self.seed, index);
         self.push_fish(species, pos, vel, rng)
     }
 
@@ -279,7 +253,7 @@ impl World {
             phase: 0.0,
             respawn_in: 0.0,
             target: NO_FISH,
-            drive: [0.0; plan::MAX_MOTIVATIONS],
+            motivation_stock: [0.0; MAX_MOTIVATIONS],
             rng,
             outcome: Outcome::NONE,
         });
@@ -291,18 +265,9 @@ impl World {
     fn reset_motivations(&mut self, i: usize) {
         let s = self.fish.species(i);
         let plan = &self.plans[s];
-        let f = self.fish.record(i);
-        for (m, (mp, decl)) in plan
-            .motivations
-            .iter()
-            .zip(plan.species.file.motivations.values())
-            .enumerate()
-        {
-            let initial = match decl {
-                Motivation::DecayTopup(d) => d.initial,
-                Motivation::Proximity(_) => 0.0,
-            };
-            f.drive[m] = crate::mind::motivation::initial_state(mp, initial);
+        let f = self.fish.get_mut_in_place(i);
+        for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
+            *stock = model.initial_stock();
         }
     }
 
@@ -326,11 +291,8 @@ impl World {
                 species: plan.species.name().to_owned(),
                 motivation: name.to_owned(),
             })?;
-        let f = self.fish.record(fish);
-        f.drive[m] = match plan.motivations[m] {
-            MotivationPlan::DecayTopup { appetite, .. } => (1.0 - value) * appetite,
-            MotivationPlan::Proximity { .. } => value,
-        };
+        let stock = plan.motivations[m].stock_for(value);
+        self.fish.get_mut_in_place(fish).motivation_stock[m] = stock;
         Ok(())
     }
 
@@ -388,7 +350,7 @@ impl World {
                 .unwrap_or(species.machine.initial);
             #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
             {
-                self.fish.record(i).state = state as u16;
+                self.fish.get_mut_in_place(i).state = state as u16;
             }
             self.reset_motivations(i);
         }
@@ -453,8 +415,11 @@ impl World {
     #[must_use]
     pub fn motivation(&self, fish: usize, m: usize) -> f32 {
         let plan = &self.plans[self.fish.species(fish)];
-        let drive = self.fish.get(fish).drive.get(m).copied().unwrap_or(0.0);
-        plan.motivations.get(m).map_or(0.0, |mp| mp.value(drive))
+        let stock = self.fish.get(fish).motivation_stock.get(m).copied();
+        plan.motivations
+            .get(m)
+            .zip(stock)
+            .map_or(0.0, |(model, stock)| model.value(stock))
     }
 
     /// Value of a fish's motivation by name, if its species has it.
@@ -468,7 +433,7 @@ impl World {
             .map(|m| self.motivation(fish, m))
     }
 
-    /// The backbone joint angles of a fish this step (MODEL.md §5.1).
+    /// The backbone joint angles of a fish this step (docs/model.md, "Swimming").
     pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
         let f = self.fish.get(fish);
         let plan = &self.plans[usize::from(f.species)];

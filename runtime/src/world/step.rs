@@ -6,12 +6,13 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use super::fish::{Fish, NO_TRANSITION};
-use super::plan::MotivationPlan;
-use super::think::{Pass, seen};
-use super::{Event, NO_FISH, World, random_direction};
-use crate::mind::motivation;
+use super::fish_pass::{Pass, appearance};
+use super::{Event, NO_FISH, World};
+use crate::mind::motivation::Motive;
+use crate::perception::Index;
 use crate::perception::grid::{Key, NOT_INDEXED};
 use crate::perception::senses::Senses;
+use crate::random::random_direction;
 
 /// Fish per parallel job: enough to amortise scheduling, few enough to balance.
 pub(crate) const CHUNK: usize = 256;
@@ -96,10 +97,20 @@ impl World {
         } else {
             0.0
         };
+        self.index_fish();
+        self.move_fish(dt);
+        self.apply(dt);
+        self.time += f64::from(dt);
+        self.steps += 1;
+    }
+
+    /// Phase 1: sorts the fish by the cells the last step left them in and writes the
+    /// scan's arrays (positions, appearances, ids) in the new order, then each id's slot.
+    fn index_fish(&mut self) {
         let plans = &self.plans;
         let store = &mut self.fish;
         let grid = &mut self.grid;
-        grid.shape(self.tank.min, self.tank.max, self.cell);
+        grid.set_bounds(self.tank.min, self.tank.max, self.cell);
         let n = store.fish.len();
         if store.cells.len() != n {
             // Fish were added or changed from outside: find every cell again.
@@ -124,32 +135,40 @@ impl World {
                 id: f.id,
                 pos: f.pos,
             },
-            |f| seen(plans, f),
+            |f| appearance(plans, f),
         );
         grid.place_ids(&mut store.slot_of);
-        let indexed = grid.indexed();
+    }
 
+    /// Phase 2: every indexed fish's pass, in parallel jobs of [`CHUNK`] in cell order,
+    /// from the index alone. Each fish is read from its old place and written, moved on
+    /// a step, to its new place, with the cell it is in now for the next step's sort;
+    /// each job tallies what its fish did.
+    fn move_fish(&mut self, dt: f32) {
+        let plans = &self.plans;
         self.state_base.clear();
         let mut states = 0;
         for p in plans {
             self.state_base.push(states);
             states += p.species.machine.states.len();
         }
-        let jobs = indexed.div_ceil(CHUNK);
-        self.tallies.resize_with(jobs, Tally::default);
+        let store = &mut self.fish;
+        let (n, indexed) = (store.fish.len(), self.grid.indexed());
+        self.tallies
+            .resize_with(indexed.div_ceil(CHUNK), Tally::default);
         let grid = &self.grid;
         let pass = Pass {
             plans,
             kinds: &self.kinds,
-            grid,
+            index: Index {
+                grid,
+                slot_of: &store.slot_of,
+            },
             tank: &self.tank,
-            slot_of: &store.slot_of,
             dt,
         };
         let (state_base, record) = (&self.state_base, self.record_events);
-        // Each fish is read from its old place and written, moved on a step, to its new
-        // place in cell order, with the cell it is in now for the next step's sort.
-        let (old, src) = (&store.fish, grid.src());
+        let (old, old_index) = (&store.fish, grid.old_index());
         if store.spare.len() != n {
             store.spare.clone_from(old);
         }
@@ -164,8 +183,7 @@ impl World {
                 let mut senses = Senses::default();
                 let mut forces = [Vec3::ZERO; CHUNK];
                 for (k, (f, force)) in fish.iter_mut().zip(&mut forces).enumerate() {
-                    let slot = job * CHUNK + k;
-                    f.clone_from(&old[src[slot] as usize]);
+                    f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
                     let motion = pass.sense(f, &mut senses);
                     *force = pass.steer(f, &senses, motion);
                 }
@@ -175,15 +193,13 @@ impl World {
                     tally.add(f, state_base, record);
                 }
             });
+        // The fish left out of the index (the dead) keep their order after the living.
         for slot in indexed..n {
-            store.spare[slot].clone_from(&old[src[slot] as usize]);
+            store.spare[slot].clone_from(&old[old_index[slot] as usize]);
             store.next_cells[slot] = NOT_INDEXED;
         }
         std::mem::swap(&mut store.fish, &mut store.spare);
         std::mem::swap(&mut store.cells, &mut store.next_cells);
-        self.apply(dt);
-        self.time += f64::from(dt);
-        self.steps += 1;
     }
 
     /// Merges the jobs' tallies, resolves eating in fish order and respawns.
@@ -245,7 +261,7 @@ impl World {
             if !self.respawn[s].enabled {
                 continue;
             }
-            let f = self.fish.record(i);
+            let f = self.fish.get_mut_in_place(i);
             f.respawn_in -= dt;
             if f.respawn_in <= 0.0 {
                 self.respawn_at(i);
@@ -258,17 +274,19 @@ impl World {
         let value = self.plans[prey_species].species.file.body.food_value;
         let delay = self.respawn[prey_species].delay;
         {
-            let p = self.fish.record(prey);
+            let p = self.fish.get_mut_in_place(prey);
             p.alive = false;
             p.respawn_in = delay;
         }
         self.fish.set_cell(prey, NOT_INDEXED);
         let species = self.fish.species(predator);
-        let f = self.fish.record(predator);
-        for (m, mp) in self.plans[species].motivations.iter().enumerate() {
-            if let MotivationPlan::DecayTopup { appetite, .. } = *mp {
-                f.drive[m] = motivation::eat(f.drive[m], value, appetite);
-            }
+        let f = self.fish.get_mut_in_place(predator);
+        for (stock, model) in f
+            .motivation_stock
+            .iter_mut()
+            .zip(&self.plans[species].motivations)
+        {
+            *stock = model.eaten(*stock, value);
         }
         f.target = NO_FISH;
         self.stats.kills[species] += 1;
@@ -294,7 +312,7 @@ impl World {
         let initial = plan.species.machine.initial as u16;
         let cell = self.grid.cell_of(pos);
         self.fish.set_cell(i, cell);
-        let f = self.fish.record(i);
+        let f = self.fish.get_mut_in_place(i);
         f.rng = rng;
         f.alive = true;
         f.pos = pos;

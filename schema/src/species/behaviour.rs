@@ -1,12 +1,28 @@
-//! Behaviours (MODEL.md §3.2, §7.2): steering primitives, each producing one force.
+//! Behaviours ([docs/model.md, "Behaviours"](../../../docs/model.md#behaviours)): steering
+//! primitives, each producing one force.
+//!
+//! A new kind is a variant of [`Behaviour`] with its parameter type (with a `Default`
+//! that is a valid starting point: the editor inserts it), a runtime module, and one
+//! registration there; [`BehaviourKind`] and every list of kinds derive from the enum.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One named behaviour under `[behaviours.NAME]`, an instance of a built-in steering
 /// primitive chosen by `kind`. States blend behaviours by name with weights.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, strum::EnumDiscriminants)]
 #[serde(tag = "kind", rename_all = "snake_case")]
+#[strum_discriminants(
+    name(BehaviourKind),
+    doc = "The kind of a [`Behaviour`], as written after `kind =`.",
+    derive(
+        strum::EnumIter,
+        strum::IntoStaticStr,
+        strum::EnumString,
+        strum::Display
+    ),
+    strum(serialize_all = "snake_case")
+)]
 pub enum Behaviour {
     /// Reynolds' wander: a jittered point on a sphere projected ahead of the fish.
     Wander(Wander),
@@ -17,7 +33,7 @@ pub enum Behaviour {
     /// Steer straight away from the nearest visible threats at full speed.
     Flee(Flee),
     /// Steer away from where the threats will be (`p + r·d·v`).
-    Evade(Flee),
+    Evade(Evade),
     /// Approach a threat, circle it at a distance and harass it.
     Mob(Mob),
     /// Steer towards a fixed point at full speed.
@@ -91,12 +107,24 @@ pub struct Hunt {
     pub switch_ratio: f32,
 }
 
-/// Parameters of `flee` and `evade`.
+/// Parameters of `flee`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Flee {
     /// Tags of the fish to get away from (each must be in `perception.sees`).
     pub from: Vec<String>,
-    /// Prediction ratio `r` (used by `evade`; `flee` ignores it).
+    /// Ignored by `flee` (it steers away from where threats are); accepted so that a
+    /// table can switch between `flee` and `evade` by its `kind` alone.
+    #[serde(default = "tenth")]
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub prediction: f32,
+}
+
+/// Parameters of `evade`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Evade {
+    /// Tags of the fish to get away from (each must be in `perception.sees`).
+    pub from: Vec<String>,
+    /// Prediction ratio `r`: evade the threat's position `p + r·d·v`.
     #[serde(default = "tenth")]
     #[schemars(range(min = 0.0, max = 10.0))]
     pub prediction: f32,
@@ -178,7 +206,8 @@ impl Behaviour {
         match self {
             Self::School(s) => Some(("with", &s.with)),
             Self::Hunt(h) => Some(("eats", &h.eats)),
-            Self::Flee(f) | Self::Evade(f) => Some(("from", &f.from)),
+            Self::Flee(f) => Some(("from", &f.from)),
+            Self::Evade(e) => Some(("from", &e.from)),
             Self::Mob(m) => Some(("targets", &m.targets)),
             Self::Wander(_) | Self::Seek(_) | Self::Arrive(_) | Self::Avoid(_) => None,
         }
@@ -187,16 +216,57 @@ impl Behaviour {
     /// The `kind` name as written in files.
     #[must_use]
     pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Wander(_) => "wander",
-            Self::School(_) => "school",
-            Self::Hunt(_) => "hunt",
-            Self::Flee(_) => "flee",
-            Self::Evade(_) => "evade",
-            Self::Mob(_) => "mob",
-            Self::Seek(_) => "seek",
-            Self::Arrive(_) => "arrive",
-            Self::Avoid(_) => "avoid",
+        BehaviourKind::from(self).into()
+    }
+
+    /// A behaviour of `kind` with every key at its default (tag lists empty, points at
+    /// the tank's middle height): what the editor inserts for a new behaviour.
+    #[must_use]
+    pub fn template(kind: BehaviourKind) -> Self {
+        match kind {
+            BehaviourKind::Wander => Self::Wander(Wander {
+                radius: one(),
+                distance: two(),
+                jitter: half(),
+            }),
+            BehaviourKind::School => Self::School(School {
+                separation: one(),
+                alignment: one(),
+                cohesion: one(),
+                spacing: one(),
+                with: Vec::new(),
+            }),
+            BehaviourKind::Hunt => Self::Hunt(Hunt {
+                eats: Vec::new(),
+                prediction: tenth(),
+                straggler_bias: half(),
+                switch_ratio: switch_ratio(),
+            }),
+            BehaviourKind::Flee => Self::Flee(Flee {
+                from: Vec::new(),
+                prediction: tenth(),
+            }),
+            BehaviourKind::Evade => Self::Evade(Evade {
+                from: Vec::new(),
+                prediction: tenth(),
+            }),
+            BehaviourKind::Mob => Self::Mob(Mob {
+                targets: Vec::new(),
+                distance: two(),
+            }),
+            BehaviourKind::Seek => Self::Seek(Seek {
+                point: [0.0, 2.0, 0.0],
+            }),
+            BehaviourKind::Arrive => Self::Arrive(Arrive {
+                point: [0.0, 2.0, 0.0],
+                slowing_radius: two(),
+            }),
+            BehaviourKind::Avoid => Self::Avoid(Avoid {
+                obstacles: yes(),
+                walls: yes(),
+                terrain: yes(),
+                fish: yes(),
+            }),
         }
     }
 }

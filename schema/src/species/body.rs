@@ -1,4 +1,5 @@
-//! The body of a fish: its point mass (MODEL.md §5.3), its look and its swimming style (§5.1).
+//! The body of a fish: its point mass (docs/model.md, "Locomotion"), its look and its
+//! swimming style ("Swimming").
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

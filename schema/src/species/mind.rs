@@ -1,4 +1,5 @@
-//! Behaviour selection (MODEL.md §7.3): states that blend behaviours, and guarded transitions.
+//! Behaviour selection (docs/model.md, "Behaviour selection"): states that blend
+//! behaviours, and guarded transitions.
 
 use indexmap::IndexMap;
 use schemars::JsonSchema;

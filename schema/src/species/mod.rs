@@ -6,10 +6,12 @@ mod mind;
 mod motivation;
 mod perception;
 
-pub use behaviour::{Arrive, Avoid, Behaviour, Flee, Hunt, Mob, School, Seek, Wander};
+pub use behaviour::{
+    Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Hunt, Mob, School, Seek, Wander,
+};
 pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
 pub use mind::{ANY_STATE, State, Transition};
-pub use motivation::{DecayTopup, Motivation, Proximity};
+pub use motivation::{DecayTopup, Motivation, MotivationModel, Proximity};
 pub use perception::Perception;
 
 use indexmap::IndexMap;
@@ -69,7 +71,8 @@ pub struct SpeciesFile {
     pub transitions: Vec<Transition>,
 }
 
-/// Always-on avoidance of walls, terrain, obstacles and other fish (MODEL.md §7.2).
+/// Always-on avoidance of walls, terrain, obstacles and other fish (see the fish model,
+/// docs/model.md, "Behaviours").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Avoidance {
     /// Weight of the avoidance force against the state's behaviours.

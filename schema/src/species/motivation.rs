@@ -1,12 +1,24 @@
-//! Motivations (MODEL.md §7.1): continuous values in [0, 1] that drive behaviour selection.
+//! Motivations ([docs/model.md, "Motivations"](../../../docs/model.md#motivations)):
+//! continuous values in [0, 1] that drive behaviour selection.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One motivation, chosen by its `model`. A species declares any number of them under
 /// `[motivations.NAME]`; guards read them by name.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, strum::EnumDiscriminants)]
 #[serde(tag = "model", rename_all = "snake_case")]
+#[strum_discriminants(
+    name(MotivationModel),
+    doc = "The model of a [`Motivation`], as written after `model =`.",
+    derive(
+        strum::EnumIter,
+        strum::IntoStaticStr,
+        strum::EnumString,
+        strum::Display
+    ),
+    strum(serialize_all = "snake_case")
+)]
 pub enum Motivation {
     /// Hunger, the paper's decay-and-top-up model: food decays each step
     /// (`food -= digest_rate · dt · food`), eating adds the prey's `food_value` up to
@@ -56,6 +68,30 @@ fn default_feeding_multiplier() -> f32 {
 }
 
 impl Motivation {
+    /// The `model` name as written in files.
+    #[must_use]
+    pub fn model(&self) -> &'static str {
+        MotivationModel::from(self).into()
+    }
+
+    /// A motivation of `model` with starting values (feared tags empty): what the editor
+    /// inserts for a new motivation.
+    #[must_use]
+    pub fn template(model: MotivationModel) -> Self {
+        match model {
+            MotivationModel::DecayTopup => Self::DecayTopup(DecayTopup {
+                digest_rate: 0.03,
+                appetite: 1.0,
+                initial: default_initial(),
+            }),
+            MotivationModel::Proximity => Self::Proximity(Proximity {
+                comfort_zone: 1.0,
+                feeding_multiplier: default_feeding_multiplier(),
+                fears: Vec::new(),
+            }),
+        }
+    }
+
     /// The tags this motivation reads, for validation.
     #[must_use]
     pub fn tags(&self) -> &[String] {

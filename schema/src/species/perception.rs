@@ -1,4 +1,4 @@
-//! What a fish can sense (MODEL.md §6): vision with sensory honesty.
+//! What a fish can sense (docs/model.md, "Perception"): vision with sensory honesty.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};

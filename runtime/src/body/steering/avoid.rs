@@ -2,9 +2,33 @@
 //! with walls, terrain and rocks, and keeps a personal space around other fish.
 
 use glam::Vec3;
+use shoal_schema::species::Avoid;
 
-use super::Agent;
-use crate::world::Tank;
+use super::{Agent, Context, Steer};
+use crate::tank::Tank;
+
+/// Extra distance beyond touching at which fish start to keep apart.
+pub const PERSONAL_SPACE: f32 = 0.1;
+
+/// Which parts of the tank a fish steers clear of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Surfaces {
+    /// The rocks.
+    pub rocks: bool,
+    /// The box's walls, floor and surface.
+    pub walls: bool,
+    /// The sandy floor.
+    pub terrain: bool,
+}
+
+impl Surfaces {
+    /// All of them: the always-on avoidance beside every state.
+    pub const ALL: Self = Self {
+        rocks: true,
+        walls: true,
+        terrain: true,
+    };
+}
 
 /// Pushes away from walls, sand and rocks the fish would hit within `lookahead` metres,
 /// weighted by how imminent the hit is.
@@ -14,10 +38,13 @@ pub fn avoid_tank(
     tank: &Tank,
     radius: f32,
     lookahead: f32,
-    rocks: bool,
-    walls: bool,
-    terrain: bool,
+    surfaces: Surfaces,
 ) -> Vec3 {
+    let Surfaces {
+        rocks,
+        walls,
+        terrain,
+    } = surfaces;
     let mut push = Vec3::ZERO;
     let margin = radius * 2.0 + 0.5;
     let ahead = agent.pos + agent.heading * lookahead.min(agent.speed * 2.0 + margin);
@@ -80,24 +107,36 @@ pub fn avoid_fish(agent: &Agent, crowding: Vec3) -> Vec3 {
     crowding.clamp_length_max(2.0) * agent.max_force
 }
 
+impl Steer for Avoid {
+    fn force(&self, ctx: &mut Context<'_>, _slots: u8) -> Vec3 {
+        let surfaces = Surfaces {
+            rocks: self.obstacles,
+            walls: self.walls,
+            terrain: self.terrain,
+        };
+        let mut force = avoid_tank(ctx.agent, ctx.tank, ctx.radius, ctx.range, surfaces);
+        if self.fish {
+            force += avoid_fish(ctx.agent, ctx.senses.touching);
+        }
+        force
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_agent;
     use super::*;
-    use crate::world::{Rock, Tank};
+    use crate::tank::{Rock, Tank};
 
     #[test]
     fn heading_for_a_wall_pushes_back() {
         let tank = Tank::open(Vec3::new(10.0, 10.0, 10.0));
         let mut a = test_agent();
         a.pos = Vec3::new(4.0, 5.0, 0.0);
-        let f = avoid_tank(&a, &tank, 0.2, 5.0, true, true, true);
+        let f = avoid_tank(&a, &tank, 0.2, 5.0, Surfaces::ALL);
         assert!(f.x < 0.0, "{f}");
         a.pos = Vec3::new(0.0, 5.0, 0.0);
-        assert_eq!(
-            avoid_tank(&a, &tank, 0.2, 1.0, true, true, true),
-            Vec3::ZERO
-        );
+        assert_eq!(avoid_tank(&a, &tank, 0.2, 1.0, Surfaces::ALL), Vec3::ZERO);
     }
 
     #[test]
@@ -109,7 +148,7 @@ mod tests {
         });
         let mut a = test_agent();
         a.pos = Vec3::new(0.0, 5.0, 0.0);
-        let f = avoid_tank(&a, &tank, 0.2, 6.0, true, true, true);
+        let f = avoid_tank(&a, &tank, 0.2, 6.0, Surfaces::ALL);
         assert!(f.z < 0.0, "{f}");
     }
 }

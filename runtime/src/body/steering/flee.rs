@@ -2,7 +2,9 @@
 
 use glam::Vec3;
 
-use super::Agent;
+use shoal_schema::species::{Evade, Flee};
+
+use super::{Agent, Context, Needs, Steer};
 
 /// Flees along `away` = Σ (p − pⱼ)/d² over visible threats, at full speed.
 #[must_use]
@@ -17,6 +19,30 @@ pub fn evade(agent: &Agent, threat_pos: Vec3, threat_vel: Vec3, r: f32) -> Vec3 
     let d = agent.pos.distance(threat_pos);
     let predicted = threat_pos + threat_vel * (r * d);
     agent.steer_along(agent.pos - predicted, agent.max_speed)
+}
+
+impl Steer for Flee {
+    fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+        flee(ctx.agent, ctx.senses.over(slots).away)
+    }
+}
+
+impl Steer for Evade {
+    fn needs(&self) -> Needs {
+        Needs {
+            nearest: true,
+            ..Needs::NOTHING
+        }
+    }
+
+    fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+        ctx.senses
+            .nearest(slots)
+            .and_then(|(_, j)| ctx.index.fish(j))
+            .map_or(Vec3::ZERO, |(p, v, _)| {
+                evade(ctx.agent, p, v, self.prediction)
+            })
+    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 
 use glam::Vec3;
 
-use super::Agent;
+use shoal_schema::species::Mob;
+
+use super::{Agent, Context, Needs, Steer};
 
 /// Mobs a target at `target`: closes in from afar, circles inside `distance`.
 #[must_use]
@@ -25,6 +27,22 @@ pub fn mob(agent: &Agent, target: Vec3, distance: f32) -> Vec3 {
     };
     let spring = radial * ((d - distance) / distance);
     agent.steer((tangent + spring).normalize_or_zero() * agent.max_speed)
+}
+
+impl Steer for Mob {
+    fn needs(&self) -> Needs {
+        Needs {
+            nearest: true,
+            ..Needs::NOTHING
+        }
+    }
+
+    fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+        ctx.senses
+            .nearest(slots)
+            .and_then(|(_, j)| ctx.index.fish(j))
+            .map_or(Vec3::ZERO, |(p, _, _)| mob(ctx.agent, p, self.distance))
+    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,12 @@
-//! Steering primitives (MODEL.md §7.2). Each turns what the fish senses into one force;
-//! states blend them with weights.
+//! Steering primitives ([docs/model.md, "Behaviours"](../../../docs/model.md#behaviours)).
+//! Each turns what the fish senses into one force; states blend them with weights.
+//!
+//! A new behaviour kind is its schema type (a variant of
+//! [`shoal_schema::species::Behaviour`]), a module here implementing [`Steer`] for it,
+//! and one name in the [`behaviours!`] registration below. What the runtime gathers for
+//! a species (the nearest fish of a tag, a chosen prey, schooling spacing) follows from
+//! each behaviour's [`Steer::needs`]; a kind left out of the registration is a compile
+//! error.
 
 mod avoid;
 mod flee;
@@ -9,15 +16,108 @@ mod school;
 mod seek;
 mod wander;
 
-pub use avoid::{avoid_fish, avoid_tank};
+pub use avoid::{PERSONAL_SPACE, Surfaces, avoid_fish, avoid_tank};
 pub use flee::{evade, flee};
-pub use hunt::{PreyScore, pursue, score_prey};
+pub use hunt::pursue;
 pub use mob::mob;
 pub use school::school;
 pub use seek::{arrive, seek};
 pub use wander::wander;
 
 use glam::Vec3;
+use rand_xoshiro::Xoshiro128PlusPlus;
+use shoal_schema::species::Behaviour;
+
+use crate::perception::Index;
+use crate::perception::senses::Senses;
+use crate::tank::Tank;
+
+/// How a hunter picks its prey among those in view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreyChoice {
+    /// How much isolation shrinks a prey's effective distance.
+    pub straggler_bias: f32,
+    /// A new prey replaces the target only when this many times better.
+    pub switch_ratio: f32,
+}
+
+/// What a behaviour needs gathered for it, beyond the per-slot sums every scan makes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Needs {
+    /// The nearest fish of its slots (evade, mob).
+    pub nearest: bool,
+    /// A prey chosen among its slots, and how; a state with such a behaviour hunts.
+    pub prey: Option<PreyChoice>,
+    /// Schooling spacing: mates closer than this crowd the fish.
+    pub spacing: Option<f32>,
+}
+
+impl Needs {
+    /// Nothing beyond the per-slot sums.
+    pub const NOTHING: Self = Self {
+        nearest: false,
+        prey: None,
+        spacing: None,
+    };
+}
+
+/// Everything a behaviour's force may read of one fish in one step.
+#[derive(Debug)]
+pub struct Context<'a> {
+    /// The fish as a moving body.
+    pub agent: &'a Agent,
+    /// What it sensed this step.
+    pub senses: &'a Senses,
+    /// Where every fish was at the start of the step.
+    pub index: Index<'a>,
+    /// The tank.
+    pub tank: &'a Tank,
+    /// Its body radius.
+    pub radius: f32,
+    /// Its perception range (also how far ahead it looks for obstacles).
+    pub range: f32,
+    /// Its hunt target, a fish id or [`crate::NO_FISH`].
+    pub target: u32,
+    /// Its wander vector, kept between steps.
+    pub wander: &'a mut Vec3,
+    /// Its random stream.
+    pub rng: &'a mut Xoshiro128PlusPlus,
+    /// The step in seconds.
+    pub dt: f32,
+}
+
+/// A behaviour kind's runtime: the force it asks for, and what it needs gathered.
+pub trait Steer {
+    /// What the runtime must gather for it (nothing beyond the slot sums by default).
+    fn needs(&self) -> Needs {
+        Needs::NOTHING
+    }
+    /// The force this behaviour asks for, acting on the sensed `slots` (its tags).
+    fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3;
+}
+
+/// The registration: every [`Behaviour`] variant, dispatched to its [`Steer`].
+macro_rules! behaviours {
+    ($($kind:ident),* $(,)?) => {
+        /// The force of one declared behaviour.
+        #[inline]
+        pub fn force(behaviour: &Behaviour, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+            match behaviour {
+                $(Behaviour::$kind(b) => b.force(ctx, slots),)*
+            }
+        }
+
+        /// What one declared behaviour needs gathered.
+        #[must_use]
+        pub fn needs(behaviour: &Behaviour) -> Needs {
+            match behaviour {
+                $(Behaviour::$kind(b) => b.needs(),)*
+            }
+        }
+    };
+}
+
+behaviours!(Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid);
 
 /// The moving body a steering force acts on.
 #[derive(Debug, Clone, Copy, PartialEq)]

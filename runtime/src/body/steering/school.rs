@@ -2,7 +2,9 @@
 
 use glam::Vec3;
 
-use super::Agent;
+use shoal_schema::species::School;
+
+use super::{Agent, Context, Needs, Steer};
 
 /// The school force from mate sums: `count` mates whose positions sum to `sum_pos` and
 /// velocities to `sum_vel`, and `crowding` = Σ (p − pⱼ)/d² over mates closer than spacing.
@@ -28,6 +30,27 @@ pub fn school(
         agent.steer(mean_vel.try_normalize().unwrap_or(agent.heading) * agent.cruise_speed);
     let cohesion = agent.steer_along(sum_pos * inv_n - agent.pos, agent.cruise_speed);
     separation * w_sep + alignment * w_align + cohesion * w_coh
+}
+
+impl Steer for School {
+    fn needs(&self) -> Needs {
+        Needs {
+            spacing: Some(self.spacing),
+            ..Needs::NOTHING
+        }
+    }
+
+    fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+        let mates = ctx.senses.over(slots);
+        school(
+            ctx.agent,
+            mates.count,
+            mates.sum_pos,
+            mates.sum_vel,
+            mates.crowding,
+            [self.separation, self.alignment, self.cohesion],
+        )
+    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 
 use glam::Vec3;
 
-use super::Agent;
+use shoal_schema::species::{Arrive, Seek};
+
+use super::{Agent, Context, Steer};
 
 /// Full speed towards `target`.
 #[must_use]
@@ -17,6 +19,18 @@ pub fn arrive(agent: &Agent, target: Vec3, slowing_radius: f32) -> Vec3 {
     let d = offset.length();
     let speed = agent.max_speed * (d / slowing_radius.max(1e-6)).min(1.0);
     agent.steer_along(offset, speed)
+}
+
+impl Steer for Seek {
+    fn force(&self, ctx: &mut Context<'_>, _slots: u8) -> Vec3 {
+        seek(ctx.agent, Vec3::from(self.point))
+    }
+}
+
+impl Steer for Arrive {
+    fn force(&self, ctx: &mut Context<'_>, _slots: u8) -> Vec3 {
+        arrive(ctx.agent, Vec3::from(self.point), self.slowing_radius)
+    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,10 @@
 
 use glam::Vec3;
 
-use super::Agent;
+use shoal_schema::species::Wander;
+
+use super::{Agent, Context, Steer};
+use crate::random::random_direction;
 
 /// Updates the wander vector `w` (kept on the sphere of `radius`) with the random unit
 /// vector `jolt` and returns the force.
@@ -21,6 +24,21 @@ pub fn wander(
     *w = moved.try_normalize().unwrap_or(agent.heading) * radius;
     let target = agent.pos + agent.heading * distance + *w;
     agent.steer_along(target - agent.pos, agent.cruise_speed)
+}
+
+impl Steer for Wander {
+    fn force(&self, ctx: &mut Context<'_>, _slots: u8) -> Vec3 {
+        let jolt = random_direction(ctx.rng);
+        wander(
+            ctx.agent,
+            ctx.wander,
+            jolt,
+            self.radius,
+            self.distance,
+            self.jitter,
+            ctx.dt,
+        )
+    }
 }
 
 #[cfg(test)]

@@ -6,20 +6,22 @@
 //! programs, behaviour lists, tag slots and per-species plans.
 
 use glam::Vec3;
-use rand_core::{Rng, SeedableRng};
+use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro128PlusPlus;
 use rayon::prelude::*;
 use shoal_runtime::Tank;
 use shoal_runtime::body::lanes::{LANES, integrate_lanes};
-use shoal_runtime::body::locomotion::Limits;
-use shoal_runtime::body::steering::{self, Agent};
+use shoal_runtime::body::locomotion::{Limits, settle};
+use shoal_runtime::body::steering::{self, Agent, PERSONAL_SPACE, Surfaces};
 use shoal_runtime::body::swim::advance_phase;
 use shoal_runtime::perception::cos_half_fov;
 use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED, Near};
+use shoal_runtime::perception::prey::score_prey;
+use shoal_runtime::random::{random_direction as direction, unit};
+use shoal_schema::species::Body;
 use shoal_schema::{Scene, Species, SwimParams};
 
 const NONE: u32 = u32::MAX;
-const PERSONAL_SPACE: f32 = 0.1;
 
 /// Tetra states and shark states share the numbers 0..3.
 const WANDER: u8 = 0;
@@ -38,6 +40,7 @@ struct Kind {
     cos_fov: f32,
     swim: SwimParams,
     food_value: f32,
+    body: Body,
 }
 
 impl Kind {
@@ -52,6 +55,7 @@ impl Kind {
             cos_fov: cos_half_fov(s.file.perception.fov),
             swim: s.swim,
             food_value: b.food_value,
+            body: b.clone(),
         }
     }
 }
@@ -103,17 +107,6 @@ pub struct HandWorld {
     grid: Grid<Seen>,
     eats: Vec<(u32, u32)>,
     dead: Vec<usize>,
-}
-
-fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
-    #[expect(clippy::cast_precision_loss, reason = "24 bits of mantissa")]
-    let v = (rng.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
-    v
-}
-
-fn direction(rng: &mut Xoshiro128PlusPlus) -> Vec3 {
-    let v = Vec3::new(unit(rng), unit(rng), unit(rng)) * 2.0 - Vec3::ONE;
-    v.try_normalize().unwrap_or(Vec3::X)
 }
 
 impl HandWorld {
@@ -191,7 +184,7 @@ impl HandWorld {
     fn step_in_pool(&mut self, dt: f32) {
         let n = self.fish.len();
         let grid = &mut self.grid;
-        grid.shape(self.tank.min, self.tank.max, self.cell);
+        grid.set_bounds(self.tank.min, self.tank.max, self.cell);
         if self.cells.len() != n {
             self.cells = self
                 .fish
@@ -228,7 +221,7 @@ impl HandWorld {
             grid: &self.grid,
             slot_of: &self.slot_of,
         };
-        let (old, src, grid) = (&self.fish, self.grid.src(), &self.grid);
+        let (old, src, grid) = (&self.fish, self.grid.old_index(), &self.grid);
         if self.spare.len() != n {
             self.spare.clone_from(old);
         }
@@ -347,7 +340,7 @@ impl Thinker<'_> {
         } else {
             force += self.tetra_mind(f, &agent, &mut touching, dt);
         }
-        let avoid = steering::avoid_tank(&agent, self.tank, k.radius, k.range, true, true, true)
+        let avoid = steering::avoid_tank(&agent, self.tank, k.radius, k.range, Surfaces::ALL)
             + steering::avoid_fish(&agent, touching);
         force + 3.0 * avoid
     }
@@ -362,25 +355,15 @@ impl Thinker<'_> {
             let force = std::array::from_fn(|k| forces[pick(k)]);
             let limits = std::array::from_fn(|k| kind(&group[pick(k)]).limits);
             let moved = integrate_lanes(&vel, &up, &force, &limits, dt);
-            for (f, &(vel, up, speed)) in group.iter_mut().zip(&moved) {
-                self.settle(f, kind(f), vel, up, speed, dt);
+            for (f, &moved) in group.iter_mut().zip(&moved) {
+                self.settle(f, kind(f), moved, dt);
             }
         }
     }
 
     /// Keeps one fish in the water and advances its swim.
-    fn settle(&self, f: &mut Fish, k: &Kind, mut vel: Vec3, up: Vec3, mut speed: f32, dt: f32) {
-        let (pos, normal) = self.tank.constrain(f.pos + vel * dt, k.radius);
-        if let Some(n) = normal {
-            let into = vel.dot(n);
-            if into < 0.0 {
-                vel -= n * into;
-            }
-            if vel.length() < k.limits.min_speed {
-                vel = (vel + n * k.limits.min_speed).normalize_or(n) * k.limits.min_speed;
-            }
-            speed = vel.length();
-        }
+    fn settle(&self, f: &mut Fish, k: &Kind, moved: (Vec3, Vec3, f32), dt: f32) {
+        let (pos, vel, up, speed) = settle(self.tank, &k.body, f.pos, moved, dt);
         (f.pos, f.vel, f.up) = (pos, vel, up);
         f.phase = advance_phase(f.phase, &k.swim, speed, k.cruise, dt);
     }
@@ -410,7 +393,7 @@ impl Thinker<'_> {
         let (mut mates, mut sum_pos, mut sum_vel, mut crowding) =
             (0_u32, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         let (mut calm, mut hunting, mut away) = (0.0_f32, 0.0_f32, Vec3::ZERO);
-        let data = self.grid.data();
+        let data = self.grid.payloads();
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
                 let (s, offset, d) = (near.slot, near.offset, near.distance);
@@ -462,7 +445,7 @@ impl Thinker<'_> {
         let (kind, pos) = (&self.shark, agent.pos);
         let (mut prey, mut best, mut best_score, mut target_score) =
             (0_u32, NONE, f32::INFINITY, None);
-        let (data, ids) = (self.grid.data(), self.grid.ids());
+        let (data, ids) = (self.grid.payloads(), self.grid.ids());
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
                 let (s, d) = (near.slot, near.distance);
@@ -472,7 +455,7 @@ impl Thinker<'_> {
                     return;
                 }
                 prey += 1;
-                let score = steering::score_prey(d, e.crowd, 0.8);
+                let score = score_prey(d, e.crowd, 0.8);
                 if score < best_score {
                     (best_score, best) = (score, ids[s]);
                 }
@@ -502,7 +485,7 @@ impl Thinker<'_> {
         let mut force = 0.1 * Self::cruise(me, agent, 1.5, 4.0, 0.4, dt);
         if me.target != NONE {
             let t = self.slot_of[me.target as usize] as usize;
-            let (tp, tv) = (self.grid.pos(t), self.grid.data()[t].vel);
+            let (tp, tv) = (self.grid.pos(t), self.grid.payloads()[t].vel);
             if pos.distance(tp) <= (kind.radius + self.tetra.radius) * 1.1 {
                 me.eat = me.target;
             }

@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use shoal_editor::render::{Camera, Gpu, Overlays, Renderer, snapshot};
+use shoal_render::{Camera, Gpu, Overlays, Renderer, snapshot};
 use shoal_runtime::World;
 
 fn repo(rel: &str) -> PathBuf {
@@ -58,7 +58,7 @@ fn each_species_shows_its_colours_where_its_fish_are() {
     let gpu = gpu();
     let world = world();
     let mut renderer =
-        Renderer::new(&gpu.device, shoal_editor::render::Frame::COLOR, &world).expect("renderer");
+        Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world).expect("renderer");
     let flat = Overlays {
         flat: true,
         ..Overlays::default()
@@ -117,7 +117,7 @@ fn the_overview_has_content_and_matches_the_golden_image() {
     let gpu = gpu();
     let world = world();
     let mut renderer =
-        Renderer::new(&gpu.device, shoal_editor::render::Frame::COLOR, &world).expect("renderer");
+        Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world).expect("renderer");
     let image = snapshot(
         &gpu,
         &mut renderer,

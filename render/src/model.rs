@@ -2,7 +2,7 @@
 //! chain or not, becomes a [`FishModel`] the renderer poses from the runtime's joint angles.
 //!
 //! Convention: the fish's long axis is +x with the nose at the smallest x (the shipped
-//! models, and MODEL.md's backbone "resting along +x"). Models are normalised to length 1.
+//! models, and the fish model's backbone "resting along +x" (docs/model.md, "Swimming")). Models are normalised to length 1.
 
 use std::path::{Path, PathBuf};
 

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use shoal_editor::model::{FishModel, ModelError};
+use shoal_render::model::{FishModel, ModelError};
 use shoal_runtime::body::swim;
 
 fn repo(rel: &str) -> PathBuf {
@@ -77,7 +77,7 @@ fn shipped_models_are_up_to_date_with_their_species() {
         let text =
             std::fs::read_to_string(repo(&format!("species/{name}.toml"))).expect("species file");
         let file: shoal_schema::SpeciesFile = toml::from_str(&text).expect("typed");
-        let fresh = shoal_editor::assets::generate(&file).expect("generates");
+        let fresh = shoal_render::assets::generate(&file).expect("generates");
         let on_disk = std::fs::read(repo(&format!("assets/{name}.glb"))).expect("shipped model");
         assert!(
             fresh == on_disk,

@@ -1,9 +1,15 @@
-//! The wgpu renderer, shared by `shoal render` (headless, to PNG) and the editor.
+//! Fish you can see: the shipped glTF fish models ([`assets`]: generated from each
+//! species' `look`), any glTF model loaded and posed on its backbone ([`model`]), and the
+//! wgpu renderer that draws a [`shoal_runtime::World`] into a [`Frame`], headless for
+//! `shoal render` or inside the editor's preview, on whatever adapter exists (a software
+//! one on CI).
 
+pub mod assets;
 mod camera;
 mod frame;
 mod gpu;
 mod meshes;
+pub mod model;
 mod renderer;
 
 pub use camera::Camera;

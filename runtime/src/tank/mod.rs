@@ -1,9 +1,13 @@
-//! The tank: the world box, a terrain heightfield and spherical obstacles.
+//! The tank: the world box, a terrain heightfield and spherical obstacles. The geometry
+//! every other layer queries (perception's grid bounds, avoidance, the integrator's
+//! water constraint), so it sits at the bottom and imports nothing of the runtime.
+
+mod terrain;
+
+pub use terrain::Heightfield;
 
 use glam::Vec3;
 use shoal_schema::SceneFile;
-
-use super::terrain::Heightfield;
 
 /// A spherical obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]

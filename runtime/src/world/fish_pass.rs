@@ -1,32 +1,32 @@
-//! One fish's sense-think-act pass: perceive → motivations → transitions → blended
-//! steering → integrate. It reads only the index built at the start of the step (the
+//! The per-fish pass of a step: for each fish, perceive → motivations → transitions →
+//! target → blended steering, then, eight fish at a time, integrate. It reads only the index built at the start of the step (the
 //! previous step's state) and writes only its own fish, so fish can be updated in any
 //! order, on any number of threads, with the same result.
 
 use glam::Vec3;
 use shoal_schema::expr::GuardInputs;
-use shoal_schema::species::Behaviour;
 
+use super::NO_FISH;
 use super::fish::{Fish, Outcome};
-use super::kinds::{Kinds, Seen};
-use super::plan::{MAX_MOTIVATIONS, MotivationPlan, SpeciesPlan};
-use super::{NO_FISH, Tank, random_direction};
+use super::kinds::Kinds;
+use super::plan::SpeciesPlan;
 use crate::body::lanes::{LANES, integrate_lanes};
-use crate::body::steering::{self, Agent};
+use crate::body::locomotion::settle;
+use crate::body::steering::{self, Agent, Context, Surfaces};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
-use crate::mind::motivation;
-use crate::perception::grid::Grid;
+use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
 use crate::perception::senses::{Neighbour, Observer, Senses};
+use crate::perception::{Appearance, Index};
+use crate::tank::Tank;
 
 /// What every fish's pass reads: the species, the tank and the index of the step.
 pub(crate) struct Pass<'a> {
     pub plans: &'a [SpeciesPlan],
     pub kinds: &'a Kinds,
-    pub grid: &'a Grid<Seen>,
+    /// The step's index: every fish as it was at the start of the step.
+    pub index: Index<'a>,
     pub tank: &'a Tank,
-    /// Per fish id: its slot in the index.
-    pub slot_of: &'a [u32],
     pub dt: f32,
 }
 
@@ -91,17 +91,45 @@ impl Pass<'_> {
             max_force: body.max_force,
             gain: plan.steer_gain,
         };
+        let file = &plan.species.file;
+        let (radius, range) = (body.radius, file.perception.range);
+        let mut ctx = Context {
+            agent: &agent,
+            senses,
+            index: self.index,
+            tank: self.tank,
+            radius,
+            range,
+            target: u.target,
+            wander: &mut u.wander,
+            rng: &mut u.rng,
+            dt: self.dt,
+        };
         let mut force = Vec3::ZERO;
-        let state = &plan.species.machine.states[usize::from(u.state)];
-        for &(b, weight) in &state.behaviours {
+        let state = usize::from(u.state);
+        for &(b, weight) in &plan.species.machine.states[state].behaviours {
             let bp = &plan.behaviours[b];
-            force +=
-                weight * self.behaviour_force(&agent, bp.slots, &bp.behaviour, senses, u, plan);
+            force += weight * steering::force(&bp.behaviour, &mut ctx, bp.slots);
         }
-        let range = plan.species.file.perception.range;
-        let avoid = steering::avoid_tank(&agent, self.tank, body.radius, range, true, true, true)
+        if plan.hunting_states[state] {
+            u.outcome.eat = self.caught(u, plan);
+        }
+        let avoid = steering::avoid_tank(&agent, self.tank, radius, range, Surfaces::ALL)
             + steering::avoid_fish(&agent, senses.touching);
-        force + plan.species.file.avoidance.weight * avoid
+        force + file.avoidance.weight * avoid
+    }
+
+    /// The target, if a hunting fish has reached it this step (or [`NO_FISH`]).
+    fn caught(&self, u: &Fish, plan: &SpeciesPlan) -> u32 {
+        let Some((tp, _, ts)) = self.index.fish(u.target) else {
+            return NO_FISH;
+        };
+        let reach = plan.species.file.body.radius + self.plans[ts].species.file.body.radius;
+        if u.pos.distance(tp) <= reach * 1.1 {
+            u.target
+        } else {
+            NO_FISH
+        }
     }
 
     /// Moves the fish on by one step under the forces [`Pass::steer`] chose, eight at a
@@ -118,33 +146,13 @@ impl Pass<'_> {
                 std::array::from_fn(|k| self.plans[usize::from(group[pick(k)].species)].limits);
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
-                self.settle(u, moved);
+                let plan = &self.plans[usize::from(u.species)];
+                let body = &plan.species.file.body;
+                let (pos, vel, up, speed) = settle(self.tank, body, u.pos, moved, self.dt);
+                (u.pos, u.vel, u.up) = (pos, vel, up);
+                u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, self.dt);
             }
         }
-    }
-
-    /// Takes the integrated velocity, up vector and speed of one fish and keeps it in the
-    /// water, sliding along what it hit; advances its swim.
-    fn settle(&self, u: &mut Fish, (mut vel, up, mut speed): (Vec3, Vec3, f32)) {
-        let dt = self.dt;
-        let plan = &self.plans[usize::from(u.species)];
-        let body = &plan.species.file.body;
-        let (pos, normal) = self.tank.constrain(u.pos + vel * dt, body.radius);
-        if let Some(n) = normal {
-            // Slide along what was hit instead of pushing into it.
-            let into = vel.dot(n);
-            if into < 0.0 {
-                vel -= n * into;
-            }
-            if vel.length() < body.min_speed {
-                vel = (vel + n * body.min_speed).normalize_or(n) * body.min_speed;
-            }
-            speed = vel.length();
-        }
-        u.pos = pos;
-        u.vel = vel;
-        u.up = up;
-        u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, dt);
     }
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
@@ -153,30 +161,12 @@ impl Pass<'_> {
         let dt = self.dt;
         // This step's values, for the guards; the fish keeps its drives.
         let mut values = [0.0; MAX_MOTIVATIONS];
-        for (m, mp) in plan.motivations.iter().enumerate() {
-            match *mp {
-                MotivationPlan::DecayTopup {
-                    digest_rate,
-                    appetite,
-                } => {
-                    u.drive[m] = motivation::digest(u.drive[m], digest_rate, dt);
-                    values[m] = motivation::hunger(u.drive[m], appetite);
-                }
-                MotivationPlan::Proximity {
-                    comfort_zone,
-                    feeding_multiplier,
-                    slots,
-                } => {
-                    let feared = senses.over(slots);
-                    values[m] = motivation::fear(
-                        comfort_zone,
-                        feeding_multiplier,
-                        feared.inv_d_calm,
-                        feared.inv_d_hunting,
-                    );
-                    u.drive[m] = values[m];
-                }
-            }
+        for ((value, stock), model) in values
+            .iter_mut()
+            .zip(&mut u.motivation_stock)
+            .zip(&plan.motivations)
+        {
+            *value = model.step(stock, senses, dt);
         }
 
         // Behaviour selection.
@@ -239,13 +229,14 @@ impl Pass<'_> {
         // Only its own slots: the others may hold what the last fish of another species saw,
         // but nothing of this fish reads them.
         senses.reset(plan.slot_bits.len());
-        let (data, ids) = (self.grid.data(), self.grid.ids());
+        let grid = self.index.grid;
+        let (data, ids) = (grid.payloads(), grid.ids());
         let me = Observer {
             pos,
             spacing,
             nearest: plan.reads_nearest,
         };
-        self.grid.for_each_in_range(pos, range, heading, |near| {
+        grid.for_each_in_range(pos, range, heading, |near| {
             // Not itself: the scan leaves out the fish at `pos`.
             let s = near.slot;
             let e = &data[s];
@@ -267,7 +258,7 @@ impl Pass<'_> {
                 distance: d,
                 inv_distance: near.inv_distance,
                 velocity: e.vel,
-                hunting: Kinds::hunting(e.kind),
+                hunting: Appearance::hunting(e.kind),
                 crowd: e.crowd,
             };
             senses.see(&n, mask, &me);
@@ -276,93 +267,6 @@ impl Pass<'_> {
                 senses.consider_prey(&n, bias, target);
             }
         });
-    }
-
-    /// Position and velocity of fish `id` at the start of the step, and its species, if
-    /// it is in the index.
-    fn other(&self, id: u32) -> Option<(Vec3, Vec3, usize)> {
-        let slot = *self.slot_of.get(id as usize)? as usize;
-        (slot < self.grid.indexed()).then(|| {
-            let seen = &self.grid.data()[slot];
-            (self.grid.pos(slot), seen.vel, usize::from(seen.kind / 2))
-        })
-    }
-
-    fn behaviour_force(
-        &self,
-        agent: &Agent,
-        slots: u8,
-        behaviour: &Behaviour,
-        senses: &Senses,
-        u: &mut Fish,
-        plan: &SpeciesPlan,
-    ) -> Vec3 {
-        let dt = self.dt;
-        match behaviour {
-            Behaviour::Wander(w) => {
-                let jolt = random_direction(&mut u.rng);
-                steering::wander(
-                    agent,
-                    &mut u.wander,
-                    jolt,
-                    w.radius,
-                    w.distance,
-                    w.jitter,
-                    dt,
-                )
-            }
-            Behaviour::School(s) => {
-                let mates = senses.over(slots);
-                steering::school(
-                    agent,
-                    mates.count,
-                    mates.sum_pos,
-                    mates.sum_vel,
-                    mates.crowding,
-                    [s.separation, s.alignment, s.cohesion],
-                )
-            }
-            Behaviour::Hunt(h) => {
-                let Some((tp, tv, ts)) = self.other(u.target) else {
-                    return Vec3::ZERO;
-                };
-                let reach = plan.species.file.body.radius + self.plans[ts].species.file.body.radius;
-                if agent.pos.distance(tp) <= reach * 1.1 {
-                    u.outcome.eat = u.target;
-                }
-                steering::pursue(agent, tp, tv, h.prediction)
-            }
-            Behaviour::Flee(_) => steering::flee(agent, senses.over(slots).away),
-            Behaviour::Evade(e) => senses
-                .nearest(slots)
-                .and_then(|(_, j)| self.other(j))
-                .map_or(Vec3::ZERO, |(p, v, _)| {
-                    steering::evade(agent, p, v, e.prediction)
-                }),
-            Behaviour::Mob(m) => senses
-                .nearest(slots)
-                .and_then(|(_, j)| self.other(j))
-                .map_or(Vec3::ZERO, |(p, _, _)| steering::mob(agent, p, m.distance)),
-            Behaviour::Seek(s) => steering::seek(agent, Vec3::from(s.point)),
-            Behaviour::Arrive(a) => steering::arrive(agent, Vec3::from(a.point), a.slowing_radius),
-            Behaviour::Avoid(a) => {
-                let range = plan.species.file.perception.range;
-                let radius = plan.species.file.body.radius;
-                let mut force = steering::avoid_tank(
-                    agent,
-                    self.tank,
-                    radius,
-                    range,
-                    a.obstacles,
-                    a.walls,
-                    a.terrain,
-                );
-                if a.fish {
-                    force += steering::avoid_fish(agent, senses.touching);
-                }
-                force
-            }
-        }
     }
 }
 
@@ -376,9 +280,9 @@ fn speed_heading(vel: Vec3) -> (f32, Vec3) {
     }
 }
 
-/// The scan payload of one fish.
-pub(crate) fn seen(plans: &[SpeciesPlan], f: &Fish) -> Seen {
-    Seen {
+/// What the others see of one fish this step.
+pub(crate) fn appearance(plans: &[SpeciesPlan], f: &Fish) -> Appearance {
+    Appearance {
         vel: f.vel,
         kind: Kinds::of(plans, f.species, f.state),
         crowd: f.crowd,

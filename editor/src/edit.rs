@@ -1,6 +1,7 @@
 //! Edits to a species file, applied with `toml_edit` so everything the user did not touch
 //! (comments, order, spacing) stays byte for byte.
 
+use shoal_schema::species::{Behaviour, BehaviourKind, Motivation, MotivationModel};
 use toml_edit::{DocumentMut, Item, Table, Value, value};
 
 /// One change the editor can make to a species file.
@@ -8,18 +9,19 @@ use toml_edit::{DocumentMut, Item, Table, Value, value};
 pub enum Edit {
     /// Add an empty state.
     AddState(String),
-    /// Add a behaviour of a built-in kind with its required keys.
+    /// Add a behaviour of a built-in kind with every key at its default
+    /// ([`Behaviour::template`]).
     AddBehaviour {
         /// Its name.
         name: String,
-        /// `wander`, `school`, `hunt`, `flee`, `evade`, `mob`, `seek`, `arrive` or `avoid`.
+        /// A [`BehaviourKind`] as written in files.
         kind: String,
     },
-    /// Add a motivation of a model with its required keys.
+    /// Add a motivation of a model with its starting values ([`Motivation::template`]).
     AddMotivation {
         /// Its name.
         name: String,
-        /// `decay_topup` or `proximity`.
+        /// A [`MotivationModel`] as written in files.
         model: String,
     },
     /// Add a copy of another state's table under a new name (paste).
@@ -153,36 +155,22 @@ impl Edit {
                 states.insert(name, Item::Table(table));
             }
             Self::AddBehaviour { name, kind } => {
-                let mut t = Table::new();
-                t.insert("kind", value(kind.as_str()));
-                match kind.as_str() {
-                    "hunt" => {
-                        t.insert("eats", value(toml_edit::Array::new()));
-                    }
-                    "flee" | "evade" => {
-                        t.insert("from", value(toml_edit::Array::new()));
-                    }
-                    "mob" => {
-                        t.insert("targets", value(toml_edit::Array::new()));
-                    }
-                    "seek" | "arrive" => {
-                        t.insert("point", value(toml_edit::Array::from_iter([0.0, 2.0, 0.0])));
-                    }
-                    _ => {}
-                }
-                insert_named(doc, "behaviours", name, t)?;
+                let kind: BehaviourKind = kind
+                    .parse()
+                    .map_err(|_| EditError(format!("there is no behaviour kind `{kind}`")))?;
+                insert_named(
+                    doc,
+                    "behaviours",
+                    name,
+                    table_of(&Behaviour::template(kind))?,
+                )?;
             }
             Self::AddMotivation { name, model } => {
-                let mut t = Table::new();
-                t.insert("model", value(model.as_str()));
-                if model == "decay_topup" {
-                    t.insert("digest_rate", value(0.03));
-                    t.insert("appetite", value(1.0));
-                } else {
-                    t.insert("comfort_zone", value(1.0));
-                    t.insert("fears", value(toml_edit::Array::new()));
-                }
-                insert_named(doc, "motivations", name, t)?;
+                let model: MotivationModel = model
+                    .parse()
+                    .map_err(|_| EditError(format!("there is no motivation model `{model}`")))?;
+                let template = Motivation::template(model);
+                insert_named(doc, "motivations", name, table_of(&template)?)?;
             }
             Self::CopyState { from, to } => {
                 let states = states(doc)?;
@@ -411,6 +399,43 @@ fn set_at(doc: &mut DocumentMut, key: &str, new: Value) -> Result<(), EditError>
         }
     }
     Ok(())
+}
+
+/// A schema value as a TOML table, numbers written as the `f32`s they are (`0.1`, not
+/// the `0.10000000149011612` a widening to `f64` would print).
+fn table_of(template: &impl serde::Serialize) -> Result<Table, EditError> {
+    let json = serde_json::to_value(template)
+        .map_err(|e| EditError(format!("could not write the template: {e}")))?;
+    let serde_json::Value::Object(fields) = json else {
+        return Err(EditError("a template is not a table".to_owned()));
+    };
+    let mut t = Table::new();
+    for (key, v) in fields {
+        t.insert(&key, value(toml_value(&v)));
+    }
+    Ok(t)
+}
+
+/// One JSON value of a template as a TOML value.
+fn toml_value(v: &serde_json::Value) -> Value {
+    match v {
+        serde_json::Value::Bool(b) => (*b).into(),
+        serde_json::Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into()
+            } else {
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    reason = "the schema's numbers are f32"
+                )]
+                let shortest = (n.as_f64().unwrap_or(0.0) as f32).to_string();
+                shortest.parse::<f64>().unwrap_or(0.0).into()
+            }
+        }
+        serde_json::Value::String(s) => s.as_str().into(),
+        serde_json::Value::Array(items) => Value::Array(items.iter().map(toml_value).collect()),
+        serde_json::Value::Object(_) | serde_json::Value::Null => "".into(),
+    }
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ use shoal_schema::{Scene, Species};
 
 use std::sync::Arc;
 
-use crate::render::{Camera, Frame, Gpu, Overlays, RenderError, Renderer};
+use shoal_render::{Camera, Frame, Gpu, Overlays, RenderError, Renderer};
 
 /// Seconds of motivation history kept for the plot.
 const HISTORY: usize = 600;

@@ -2,6 +2,8 @@
 //! motivations and behaviours; tags; state weights as sliders; transitions.
 
 use egui::{Color32, RichText};
+use shoal_schema::species::{BehaviourKind, MotivationModel};
+use strum::IntoEnumIterator as _;
 use toml_edit::{DocumentMut, Item, Value};
 
 use super::edit::Edit;
@@ -82,11 +84,15 @@ fn list_row(ui: &mut egui::Ui, key: &str, mut text: String, edits: &mut Vec<Edit
     });
 }
 
-/// The kinds of behaviour and models of motivation the runtime knows.
-const BEHAVIOUR_KINDS: [&str; 9] = [
-    "wander", "school", "hunt", "flee", "evade", "mob", "seek", "arrive", "avoid",
-];
-const MOTIVATION_MODELS: [&str; 2] = ["decay_topup", "proximity"];
+/// The kinds of behaviour the schema declares, as written in files.
+fn behaviour_kinds() -> Vec<&'static str> {
+    BehaviourKind::iter().map(<&str>::from).collect()
+}
+
+/// The models of motivation the schema declares, as written in files.
+fn motivation_models() -> Vec<&'static str> {
+    MotivationModel::iter().map(<&str>::from).collect()
+}
 
 /// State of the "add a behaviour / motivation" rows, kept between frames.
 #[derive(Debug, Default)]
@@ -123,19 +129,19 @@ fn number_row(ui: &mut egui::Ui, key: &str, value: f64, edits: &mut Vec<Edit>) {
 
 /// The "add a behaviour / motivation" row of one group.
 fn add_row(ui: &mut egui::Ui, group: &str, add: &mut AddForm, edits: &mut Vec<Edit>) {
-    let (name, choice, options, button): (&mut String, &mut usize, &[&str], &str) =
+    let (name, choice, options, button): (&mut String, &mut usize, Vec<&str>, &str) =
         if group == "behaviours" {
             (
                 &mut add.behaviour,
                 &mut add.kind,
-                &BEHAVIOUR_KINDS,
+                behaviour_kinds(),
                 "Add behaviour",
             )
         } else {
             (
                 &mut add.motivation,
                 &mut add.model,
-                &MOTIVATION_MODELS,
+                motivation_models(),
                 "Add motivation",
             )
         };

@@ -1,0 +1,88 @@
+//! Motivation models ([docs/model.md, "Motivations"](../../../docs/model.md#motivations)):
+//! what a fish keeps of each declared motivation from one step to the next (its
+//! *stock*), how that changes each step and when the fish eats, and the value in [0, 1]
+//! that guards read.
+//!
+//! A new model is its schema type (a variant of [`shoal_schema::species::Motivation`]),
+//! a module here implementing [`Motive`], and one line in the [`models!`] registration
+//! below; a variant left out of it is a compile error.
+
+mod fear;
+mod hunger;
+
+pub use fear::Fear;
+pub use hunger::Hunger;
+
+use shoal_schema::species::Motivation;
+
+use crate::perception::senses::Senses;
+
+/// Most motivations one species may declare (the fish record keeps a fixed array).
+pub const MAX_MOTIVATIONS: usize = 8;
+
+/// The behaviour of one motivation model.
+pub trait Motive {
+    /// The stock of a newborn fish.
+    fn initial_stock(&self) -> f32;
+    /// One step of `dt` seconds: updates the stock from what the fish sensed and returns
+    /// this step's value.
+    fn step(&self, stock: &mut f32, senses: &Senses, dt: f32) -> f32;
+    /// The value a stock gives.
+    fn value(&self, stock: f32) -> f32;
+    /// The stock that gives `value` (for tools that set a motivation).
+    fn stock_for(&self, value: f32) -> f32;
+    /// The stock after eating food worth `food` (unchanged by default).
+    fn eaten(&self, stock: f32, food: f32) -> f32 {
+        let _ = food;
+        stock
+    }
+}
+
+/// Declares [`Model`], one variant per model, and dispatches [`Motive`] to it.
+macro_rules! models {
+    ($($variant:ident => $model:ty),* $(,)?) => {
+        /// One declared motivation, compiled for the runtime.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum Model {
+            $(
+                #[doc = concat!("See [`", stringify!($model), "`].")]
+                $variant($model),
+            )*
+        }
+
+        impl Model {
+            /// The model of a declared motivation, its tags turned into slots of `sees`.
+            #[must_use]
+            pub fn new(declared: &Motivation, sees: &[String]) -> Self {
+                match declared {
+                    $(Motivation::$variant(d) => Self::$variant(<$model>::new(d, sees)),)*
+                }
+            }
+
+        }
+
+        impl Motive for Model {
+            fn initial_stock(&self) -> f32 {
+                match self { $(Self::$variant(m) => m.initial_stock(),)* }
+            }
+            #[inline]
+            fn step(&self, stock: &mut f32, senses: &Senses, dt: f32) -> f32 {
+                match self { $(Self::$variant(m) => m.step(stock, senses, dt),)* }
+            }
+            fn value(&self, stock: f32) -> f32 {
+                match self { $(Self::$variant(m) => m.value(stock),)* }
+            }
+            fn stock_for(&self, value: f32) -> f32 {
+                match self { $(Self::$variant(m) => m.stock_for(value),)* }
+            }
+            fn eaten(&self, stock: f32, food: f32) -> f32 {
+                match self { $(Self::$variant(m) => m.eaten(stock, food),)* }
+            }
+        }
+    };
+}
+
+models! {
+    DecayTopup => Hunger,
+    Proximity => Fear,
+}
