@@ -18,10 +18,10 @@ use std::process::{Command, Output};
 
 use shoal_schema::{FileReport, Loader, Severity};
 
-/// The repository root: every path in a snapshot is relative to it.
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+use common::ROOT;
 
-/// Where the corpus lives, relative to [`ROOT`].
+/// Where the corpus lives, relative to the repository root (every path in a snapshot is
+/// relative to it).
 const CORPUS: &str = "tests/broken";
 
 /// The prefix insta gives this file's snapshots.

@@ -6,9 +6,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+use std::path::PathBuf;
 
 /// The JSON as `shoal schema` writes it: pretty-printed, with a final newline.
 fn pretty(value: &serde_json::Value) -> String {
@@ -17,7 +15,7 @@ fn pretty(value: &serde_json::Value) -> String {
 
 /// Fails, naming the first differing line, unless `rel` holds exactly `fresh`.
 fn assert_up_to_date(rel: &str, fresh: &str) {
-    let path = Path::new(ROOT).join(rel);
+    let path = common::repo(rel);
     let current = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("could not read `{rel}`: {e}; run `cargo run -- schema`"));
     if current == fresh {

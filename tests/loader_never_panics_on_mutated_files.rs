@@ -6,6 +6,8 @@
 //! on character boundaries, so it can be rendered. Loading is also a pure function of the
 //! file: the same text gives the same species and the same report, every time.
 
+mod common;
+
 use std::ops::Range;
 use std::path::Path;
 use std::sync::LazyLock;
@@ -15,11 +17,8 @@ use shoal_schema::{FileReport, parse_species};
 
 /// Every shipped species, as `(file name, text)`, in name order.
 static SHIPPED: LazyLock<Vec<(String, String)>> = LazyLock::new(|| {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("species");
-    let mut out: Vec<_> = std::fs::read_dir(&dir)
-        .expect("the species folder is readable")
-        .map(|e| e.expect("a readable folder entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+    let mut out: Vec<_> = common::toml_files_to_depth("species", 1)
+        .into_iter()
         .map(|p| {
             let text = std::fs::read_to_string(&p).expect("a readable species file");
             let name = p

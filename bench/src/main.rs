@@ -100,7 +100,7 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
     Ok(())
 }
 
-/// Seconds per step of the peer crate on the same fish, when built with `peer-bench`.
+/// Seconds per step of the peer crate on the same fish, when built with `peer`.
 #[cfg(feature = "peer")]
 #[expect(
     clippy::unnecessary_wraps,
@@ -124,7 +124,7 @@ fn peer_seconds(world: &World, tetra: &shoal_schema::SpeciesFile, dt: f32) -> Op
     ))
 }
 
-/// Without `peer-bench` there is no peer to run.
+/// Without `peer` there is no peer to run.
 #[cfg(not(feature = "peer"))]
 fn peer_seconds(_: &World, _: &shoal_schema::SpeciesFile, _: f32) -> Option<f64> {
     None

@@ -207,26 +207,23 @@ impl SpeciesDoc {
     }
 }
 
-/// Writes through a temporary file in the same folder and renames it into place, so a
-/// crash never leaves a half-written species file.
+/// Writes through a temporary file in the same folder, flushed to disk and renamed into
+/// place, so a crash never leaves a half-written species file.
 ///
 /// # Errors
-/// The write or the rename failed.
+/// The write, the flush or the rename failed.
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
+    shoal_schema::write_atomic(path, text.as_bytes())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn temp_copy(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("shoal-doc-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
-        let path = dir.join("neon_tetra.toml");
+    /// A copy of the shipped tetra in a fresh temporary folder (removed when dropped).
+    fn temp_copy() -> (tempfile::TempDir, PathBuf) {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("neon_tetra.toml");
         let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/neon_tetra.toml");
         let text = std::fs::read_to_string(shipped).expect("shipped tetra");
         // Drop the model line: the copy lives outside the project's assets.
@@ -241,12 +238,12 @@ mod tests {
             })
             .collect();
         std::fs::write(&path, text).expect("write");
-        path
+        (dir, path)
     }
 
     #[test]
     fn undo_restores_the_text_exactly_and_typing_merges() {
-        let path = temp_copy("undo");
+        let (_dir, path) = temp_copy();
         let mut doc = SpeciesDoc::open(&path).expect("opens");
         let original = doc.text().to_owned();
         for w in [0.5, 0.55, 0.6] {
@@ -270,7 +267,7 @@ mod tests {
 
     #[test]
     fn an_external_change_reloads_or_becomes_a_conflict() {
-        let path = temp_copy("watch");
+        let (_dir, path) = temp_copy();
         let mut doc = SpeciesDoc::open(&path).expect("opens");
         let edited = doc.text().replace("max_speed = 4.2", "max_speed = 4.4");
         std::fs::write(&path, &edited).expect("external write");

@@ -3,16 +3,17 @@
 //! file exactly, the dolphin's active state changing live as a shark approaches, and a
 //! snapshot of the window.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use shoal_editor::EditorApp;
 
-/// A scratch copy of the project's species (and assets) so tests never touch the repo.
-fn scratch(name: &str) -> PathBuf {
-    let root = std::env::temp_dir().join(format!("shoal-editor-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+/// A scratch copy of the project's species (and assets) so tests never touch the repo,
+/// in a temporary folder removed when the returned handle is dropped.
+fn scratch() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let root = dir.path();
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     for dir in ["species", "species/scenes", "assets"] {
         std::fs::create_dir_all(root.join(dir)).expect("scratch dir");
@@ -25,7 +26,7 @@ fn scratch(name: &str) -> PathBuf {
         }
     }
     std::fs::write(root.join("shoal.toml"), "# project root marker\n").expect("marker");
-    root
+    dir
 }
 
 fn harness(root: &Path, scene: &str) -> Harness<'static, EditorApp> {
@@ -47,8 +48,9 @@ fn pause(h: &mut Harness<'_, EditorApp>) {
 
 #[test]
 fn a_species_created_in_the_ui_saves_and_validates() {
-    let root = scratch("create");
-    let mut h = harness(&root, "species/scenes/default.toml");
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
     h.get_by_label("Name").focus();
     h.run_steps(1);
@@ -94,10 +96,11 @@ fn a_species_created_in_the_ui_saves_and_validates() {
 
 #[test]
 fn graph_edits_keep_every_other_byte_and_undo_restores_the_file() {
-    let root = scratch("graph");
+    let tmp = scratch();
+    let root = tmp.path();
     let path = root.join("species/neon_tetra.toml");
     let original = std::fs::read_to_string(&path).expect("tetra");
-    let mut h = harness(&root, "species/scenes/default.toml");
+    let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
     assert_eq!(h.state().doc().stem(), "neon_tetra");
 
@@ -148,10 +151,11 @@ fn graph_edits_keep_every_other_byte_and_undo_restores_the_file() {
 
 #[test]
 fn a_weight_slider_changes_one_number_and_undo_restores_it() {
-    let root = scratch("weight");
+    let tmp = scratch();
+    let root = tmp.path();
     let path = root.join("species/neon_tetra.toml");
     let original = std::fs::read_to_string(&path).expect("tetra");
-    let mut h = harness(&root, "species/scenes/default.toml");
+    let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
     h.state_mut().graph.selected_state = Some("school".into());
     h.run_steps(2);
@@ -184,7 +188,8 @@ fn a_weight_slider_changes_one_number_and_undo_restores_it() {
 
 #[test]
 fn the_dolphins_active_state_changes_on_the_graph_as_a_shark_approaches() {
-    let root = scratch("dolphin");
+    let tmp = scratch();
+    let root = tmp.path();
     std::fs::write(
         root.join("species/scenes/dolphin_meets_shark.toml"),
         r#"name = "dolphin_meets_shark"
@@ -200,7 +205,7 @@ count = 2
 "#,
     )
     .expect("scene");
-    let mut h = harness(&root, "species/scenes/dolphin_meets_shark.toml");
+    let mut h = harness(root, "species/scenes/dolphin_meets_shark.toml");
     pause(&mut h);
     h.state_mut().select_species("dolphin");
     h.run_steps(2);
@@ -228,8 +233,9 @@ count = 2
 
 #[test]
 fn the_editor_window_snapshot() {
-    let root = scratch("snapshot");
-    let mut h = harness(&root, "species/scenes/default.toml");
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
     for _ in 0..120 {
         h.state_mut().preview.step_once();
@@ -250,9 +256,10 @@ fn type_into(h: &mut Harness<'_, EditorApp>, label: &str, text: &str) {
 
 #[test]
 fn a_predator_and_prey_species_is_built_from_the_tetra_in_the_editor() {
-    let root = scratch("porpoise");
+    let tmp = scratch();
+    let root = tmp.path();
     // Tall enough that every form of the species panel is on screen at once.
-    let mut h = harness_sized(&root, "species/scenes/default.toml", 2000.0);
+    let mut h = harness_sized(root, "species/scenes/default.toml", 2000.0);
     pause(&mut h);
     // Story 4: start from the tetra (fear, school, flee) and add hunger and a hunt.
     h.state_mut().select_species("neon_tetra");

@@ -91,8 +91,8 @@ fn bad_models_give_clear_errors() {
     let missing = FishModel::load(&repo("assets/no_such_fish.glb"), 8).expect_err("missing");
     assert!(matches!(missing, ModelError::Read { .. }));
     assert!(missing.to_string().contains("no_such_fish.glb"));
-    let dir = std::env::temp_dir().join(format!("shoal-models-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let tmp = tempfile::tempdir().expect("temp dir");
+    let dir = tmp.path();
     let empty = dir.join("empty.gltf");
     std::fs::write(
         &empty,

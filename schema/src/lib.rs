@@ -59,6 +59,7 @@ mod scene;
 pub mod source;
 pub mod species;
 pub mod validate;
+mod write;
 
 pub use color::Color;
 pub use compiled::{CompiledState, CompiledTransition, Machine, Species};
@@ -69,3 +70,4 @@ pub use load::{
 };
 pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
 pub use species::{SpeciesFile, SwimParams};
+pub use write::write_atomic;

@@ -68,14 +68,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             );
             stale += 1;
         } else {
-            if let Some(dir) = path.parent() {
-                std::fs::create_dir_all(dir)?;
-            }
-            let tmp = path.with_extension("glb.tmp");
-            std::fs::write(&tmp, &bytes)
-                .with_context(|| format!("could not write `{}`", tmp.display()))?;
-            std::fs::rename(&tmp, &path)
-                .with_context(|| format!("could not replace `{}`", path.display()))?;
+            shoal_schema::write_atomic(&path, &bytes)
+                .with_context(|| format!("could not write `{}`", path.display()))?;
             eprintln!("wrote {} ({} bytes)", path.display(), bytes.len());
         }
     }

@@ -71,11 +71,6 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("could not create `{}`", dir.display()))?;
-    }
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).with_context(|| format!("could not write `{}`", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("could not replace `{}`", path.display()))
+    shoal_schema::write_atomic(path, text.as_bytes())
+        .with_context(|| format!("could not write `{}`", path.display()))
 }

@@ -29,24 +29,19 @@ enum Format {
     Json,
 }
 
-/// Every `.toml` file under `path`, sorted so output is stable.
+/// Every `.toml` file under `path`, sorted so output is stable (a file named on the
+/// command line is taken whatever its extension).
 fn collect(path: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
-    if path.is_dir() {
-        let mut entries: Vec<_> = std::fs::read_dir(path)
-            .with_context(|| format!("could not list `{}`", path.display()))?
-            .filter_map(Result::ok)
-            .map(|e| e.path())
-            .collect();
-        entries.sort();
-        for entry in entries {
-            if entry.is_dir() || entry.extension().is_some_and(|e| e == "toml") {
-                collect(&entry, out)?;
-            }
-        }
-    } else if path.exists() {
+    if !path.is_dir() {
+        anyhow::ensure!(path.exists(), "`{}` does not exist", path.display());
         out.push(path.to_owned());
-    } else {
-        anyhow::bail!("`{}` does not exist", path.display());
+        return Ok(());
+    }
+    for entry in walkdir::WalkDir::new(path).sort_by_file_name() {
+        let entry = entry.with_context(|| format!("could not list `{}`", path.display()))?;
+        if entry.file_type().is_file() && entry.path().extension().is_some_and(|e| e == "toml") {
+            out.push(entry.into_path());
+        }
     }
     Ok(())
 }

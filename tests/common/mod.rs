@@ -8,29 +8,30 @@ use glam::Vec3;
 use shoal_runtime::{Tank, World};
 use shoal_schema::{Scene, Species};
 
+/// The repository root, as text (snapshots replace it with `<repo>`).
+pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
 /// A path inside the repository.
 pub fn repo(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+    Path::new(ROOT).join(rel)
+}
+
+/// Every `.toml` file under `rel` (relative to the repository), at most `depth` folders
+/// down (1: the folder's own files), sorted.
+pub fn toml_files_to_depth(rel: &str, depth: usize) -> Vec<PathBuf> {
+    walkdir::WalkDir::new(repo(rel))
+        .max_depth(depth)
+        .sort_by_file_name()
+        .into_iter()
+        .map(|e| e.unwrap_or_else(|e| panic!("could not list `{rel}`: {e}")))
+        .filter(|e| e.file_type().is_file() && e.path().extension().is_some_and(|x| x == "toml"))
+        .map(walkdir::DirEntry::into_path)
+        .collect()
 }
 
 /// Every `.toml` file under `rel` (relative to the repository), recursively, sorted.
 pub fn toml_files(rel: &str) -> Vec<PathBuf> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        let entries = std::fs::read_dir(dir)
-            .unwrap_or_else(|e| panic!("could not list `{}`: {e}", dir.display()));
-        for entry in entries {
-            let path = entry.expect("a readable folder entry").path();
-            if path.is_dir() {
-                walk(&path, out);
-            } else if path.extension().is_some_and(|e| e == "toml") {
-                out.push(path);
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(&repo(rel), &mut out);
-    out.sort();
-    out
+    toml_files_to_depth(rel, usize::MAX)
 }
 
 /// A shipped species by file stem, e.g. `neon_tetra`.

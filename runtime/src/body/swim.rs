@@ -89,13 +89,9 @@ mod tests {
     fn the_phase_wraps_as_the_general_remainder_does() {
         let p = SwimPreset::Subcarangiform.params();
         let tau = std::f32::consts::TAU;
-        let mut state = 0x9e37_79b9_u32;
+        let mut rng = crate::random::fish_stream(0x9e37_79b9, 0);
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 17;
-            state ^= state << 5;
-            #[expect(clippy::cast_precision_loss, reason = "test data")]
-            let u = state as f32 / u32::MAX as f32;
+            let u = crate::random::unit(&mut rng);
             for (phase, speed) in [
                 (u * tau, 2.0),
                 (tau - u * 1e-3, 5.0),

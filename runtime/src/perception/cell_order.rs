@@ -147,13 +147,8 @@ mod tests {
     #[test]
     fn sort_and_parallel_placement_match_a_plain_sort_on_any_thread_count() {
         let (n, buckets) = (60_000_usize, 5_000_usize);
-        let mut state = 0x9e37_79b9_u32;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 17;
-            state ^= state << 5;
-            state
-        };
+        let mut rng = crate::random::fish_stream(0x9e37_79b9, 0);
+        let mut next = || rand_core::Rng::next_u32(&mut rng);
         // Mostly in order, as a step leaves them; some moved, some not indexed.
         let mut cells: Vec<u32> = (0..n)
             .map(|i| u32::try_from(i * buckets / n).expect("small"))

@@ -474,16 +474,10 @@ mod tests {
         grid.fill(records, key, |r| r.id);
     }
 
-    /// A xorshift stream of floats in 0..1.
-    fn uniform(mut state: u32) -> impl FnMut() -> f32 {
-        move || {
-            state ^= state << 13;
-            state ^= state >> 17;
-            state ^= state << 5;
-            #[expect(clippy::cast_precision_loss, reason = "test data")]
-            let v = state as f32 / u32::MAX as f32;
-            v
-        }
+    /// A stream of floats in 0..1.
+    fn uniform(seed: u32) -> impl FnMut() -> f32 {
+        let mut rng = crate::random::fish_stream(u64::from(seed), 0);
+        move || crate::random::unit(&mut rng)
     }
 
     #[test]
