@@ -102,8 +102,8 @@ impl Guard {
     }
 
     /// Whether the guard was rebuilt as comparisons (a tree or a conjunction).
-    #[must_use]
-    pub fn is_tree(&self) -> bool {
+    #[cfg(test)]
+    fn is_tree(&self) -> bool {
         matches!(self.0, Form::Tree(_) | Form::All(_))
     }
 }

@@ -31,7 +31,7 @@ pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
 /// `(target, transition index)`. `guards` are the transitions' guards in the runtime's
 /// form, one per transition of `machine`.
 #[must_use]
-pub fn fire(
+pub(crate) fn fire(
     machine: &Machine,
     guards: &[Guard],
     exits: &[u16],
@@ -55,24 +55,22 @@ pub fn guards(machine: &Machine) -> Vec<Guard> {
         .collect()
 }
 
-/// The transition that fires for a fish in `state`, if any: `(target, transition index)`.
-/// Resolves the exits and guards on every call, for one-off use; a world resolves them
-/// once per species and calls [`fire`].
-#[must_use]
-pub fn next_state(
-    machine: &Machine,
-    state: usize,
-    inputs: &impl GuardInputs,
-) -> Option<(usize, usize)> {
-    exits(machine)
-        .get(state)
-        .and_then(|exits| fire(machine, &guards(machine), exits, inputs))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::Path;
+
+    /// The transition that fires for a fish in `state`, resolving exits and guards on
+    /// every call: `(target, transition index)`.
+    fn next_state(
+        machine: &Machine,
+        state: usize,
+        inputs: &impl GuardInputs,
+    ) -> Option<(usize, usize)> {
+        exits(machine)
+            .get(state)
+            .and_then(|exits| fire(machine, &guards(machine), exits, inputs))
+    }
 
     struct Fear(f32);
     impl GuardInputs for Fear {

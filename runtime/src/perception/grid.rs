@@ -122,12 +122,6 @@ pub struct Key {
 }
 
 impl<T: Copy + Default + Send + Sync> Grid<T> {
-    /// Side of one cell.
-    #[must_use]
-    pub fn cell_size(&self) -> f32 {
-        self.cell
-    }
-
     /// Sorts slots into cell order, by counting sort, given each record's cell (from
     /// [`Grid::cell_of`], or [`NOT_INDEXED`]): indexed records first, in cell order, then
     /// the rest, each group in its previous order. [`Grid::old_index`] then gives, per new
@@ -229,24 +223,6 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
         self.order.indexed()
     }
 
-    /// X of each slot's position (NaN for slots not indexed), padded by [`LANES`].
-    #[must_use]
-    pub fn xs(&self) -> &[f32] {
-        &self.xs
-    }
-
-    /// Y of each slot's position, as [`Grid::xs`].
-    #[must_use]
-    pub fn ys(&self) -> &[f32] {
-        &self.ys
-    }
-
-    /// Z of each slot's position, as [`Grid::xs`].
-    #[must_use]
-    pub fn zs(&self) -> &[f32] {
-        &self.zs
-    }
-
     /// Position of slot `slot` when the index was built.
     #[must_use]
     pub fn pos(&self, slot: usize) -> Vec3 {
@@ -296,7 +272,7 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     /// half-side `radius` around `p`, in a fixed order. Cells of one row are contiguous,
     /// so each run is one x-span of the cube.
     #[inline]
-    pub fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(Range<usize>)) {
+    fn rows_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(Range<usize>)) {
         if self.dims[0] == 0 || self.order.indexed() == 0 {
             return;
         }
@@ -417,8 +393,10 @@ impl<T: Copy + Default + Send + Sync> Grid<T> {
     }
 
     /// Calls `visit` with every slot in the cells overlapping the cube of half-side
-    /// `radius` around `p`, in a fixed order.
-    pub fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(usize)) {
+    /// `radius` around `p`, in a fixed order (the tests' plain scan, which the range scan
+    /// must agree with).
+    #[cfg(test)]
+    fn for_each_near(&self, p: Vec3, radius: f32, mut visit: impl FnMut(usize)) {
         self.rows_near(p, radius, |row| row.for_each(&mut visit));
     }
 

@@ -1,9 +1,9 @@
-//! Perception ([docs/model.md, "Perception"](../../docs/model.md#perception)): a uniform
+//! Perception (docs/model.md, "Perception"): a uniform
 //! grid for neighbour lookup and one pass per fish that gathers what it can honestly see.
 //! Below the mind and the body, which read what it gathered; above the tank only.
 
 mod appearance;
-pub mod cell_order;
+mod cell_order;
 pub mod grid;
 pub mod prey;
 pub mod senses;

@@ -167,7 +167,7 @@ impl Senses {
     }
 
     /// Considers a neighbour as prey for a hunter with `bias` towards stragglers.
-    pub fn consider_prey(&mut self, n: &Neighbour, bias: f32, current_target: u32) {
+    pub(crate) fn consider_prey(&mut self, n: &Neighbour, bias: f32, current_target: u32) {
         let score = score_prey(n.distance, n.crowd, bias);
         if score < self.best_score {
             self.best_score = score;
@@ -237,7 +237,7 @@ impl Senses {
 
     /// Bitmask of the first `slots` slots with anything visible.
     #[must_use]
-    pub fn seen_mask(&self, slots: usize) -> u8 {
+    pub(crate) fn seen_mask(&self, slots: usize) -> u8 {
         self.slots[..slots.min(MAX_SLOTS)]
             .iter()
             .enumerate()

@@ -168,7 +168,12 @@ impl SpeciesPlan {
 
     /// Which of this species' sensed slots a fish of `other` (index `other_index`) fills.
     #[must_use]
-    pub fn slots_for(&self, own_index: usize, other: &SpeciesPlan, other_index: usize) -> u8 {
+    pub(crate) fn slots_for(
+        &self,
+        own_index: usize,
+        other: &SpeciesPlan,
+        other_index: usize,
+    ) -> u8 {
         let mut m = 0_u8;
         for (s, bits) in self.slot_bits.iter().enumerate() {
             let hit = if Some(s) == self.kin_slot {

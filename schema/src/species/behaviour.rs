@@ -1,4 +1,4 @@
-//! Behaviours ([docs/model.md, "Behaviours"](../../../docs/model.md#behaviours)): steering
+//! Behaviours (docs/model.md, "Behaviours"): steering
 //! primitives, each producing one force.
 //!
 //! A new kind is a variant of [`Behaviour`] with its parameter type (with a `Default`

@@ -1,4 +1,4 @@
-//! Motivations ([docs/model.md, "Motivations"](../../../docs/model.md#motivations)):
+//! Motivations (docs/model.md, "Motivations"):
 //! continuous values in [0, 1] that drive behaviour selection.
 
 use schemars::JsonSchema;

@@ -36,12 +36,8 @@ impl Steer for Evade {
     }
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
-        ctx.senses
-            .nearest(slots)
-            .and_then(|(_, j)| ctx.index.fish(j))
-            .map_or(Vec3::ZERO, |(p, v, _)| {
-                evade(ctx.agent, p, v, self.prediction)
-            })
+        ctx.nearest(slots)
+            .map_or(Vec3::ZERO, |(p, v)| evade(ctx.agent, p, v, self.prediction))
     }
 }
 

@@ -38,10 +38,8 @@ impl Steer for Mob {
     }
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
-        ctx.senses
-            .nearest(slots)
-            .and_then(|(_, j)| ctx.index.fish(j))
-            .map_or(Vec3::ZERO, |(p, _, _)| mob(ctx.agent, p, self.distance))
+        ctx.nearest(slots)
+            .map_or(Vec3::ZERO, |(p, _)| mob(ctx.agent, p, self.distance))
     }
 }
 

@@ -1,9 +1,9 @@
-//! Steering primitives ([docs/model.md, "Behaviours"](../../../docs/model.md#behaviours)).
+//! Steering primitives (docs/model.md, "Behaviours").
 //! Each turns what the fish senses into one force; states blend them with weights.
 //!
 //! A new behaviour kind is its schema type (a variant of
 //! [`shoal_schema::species::Behaviour`]), a module here implementing [`Steer`] for it,
-//! and one name in the [`behaviours!`] registration below. What the runtime gathers for
+//! and one name in the `behaviours!` registration below. What the runtime gathers for
 //! a species (the nearest fish of a tag, a chosen prey, schooling spacing) follows from
 //! each behaviour's [`Steer::needs`]; a kind left out of the registration is a compile
 //! error.
@@ -84,6 +84,16 @@ pub struct Context<'a> {
     pub rng: &'a mut Xoshiro128PlusPlus,
     /// The step in seconds.
     pub dt: f32,
+}
+
+impl Context<'_> {
+    /// Position and velocity, at the start of the step, of the nearest fish in view
+    /// filling any of `slots` (for behaviours whose [`Needs::nearest`] is set).
+    #[must_use]
+    pub fn nearest(&self, slots: u8) -> Option<(Vec3, Vec3)> {
+        let (_, id) = self.senses.nearest(slots)?;
+        self.index.fish(id).map(|(p, v, _)| (p, v))
+    }
 }
 
 /// A behaviour kind's runtime: the force it asks for, and what it needs gathered.

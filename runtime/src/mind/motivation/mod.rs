@@ -1,10 +1,10 @@
-//! Motivation models ([docs/model.md, "Motivations"](../../../docs/model.md#motivations)):
+//! Motivation models (docs/model.md, "Motivations"):
 //! what a fish keeps of each declared motivation from one step to the next (its
 //! *stock*), how that changes each step and when the fish eats, and the value in [0, 1]
 //! that guards read.
 //!
 //! A new model is its schema type (a variant of [`shoal_schema::species::Motivation`]),
-//! a module here implementing [`Motive`], and one line in the [`models!`] registration
+//! a module here implementing [`Motive`], and one line in the `models!` registration
 //! below; a variant left out of it is a compile error.
 
 mod fear;
