@@ -23,6 +23,31 @@ use egui::{Color32, RichText};
 use notify::Watcher as _;
 use shoal_schema::Severity;
 
+/// eframe's window options for the editor: a window of `size`, and a wgpu device with
+/// every limit its adapter has (eframe's default asks for WebGL2's limits on GL, which
+/// leaves the preview without what the adapter could give it).
+#[must_use]
+pub fn native_options(size: [f32; 2]) -> eframe::NativeOptions {
+    let setup = egui_wgpu::WgpuSetupCreateNew {
+        device_descriptor: std::sync::Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
+            label: Some("shoal editor"),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }),
+        ..egui_wgpu::WgpuSetupCreateNew::without_display_handle()
+    };
+    eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(size)
+            .with_title("Shoal"),
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            wgpu_setup: egui_wgpu::WgpuSetup::CreateNew(setup),
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
 /// Why the editor could not open.
 #[derive(Debug, thiserror::Error)]
 pub enum OpenError {

@@ -9,7 +9,7 @@ use shoal_schema::{Scene, Species};
 
 use std::sync::Arc;
 
-use shoal_render::{Camera, Frame, Gpu, Overlays, RenderError, Renderer};
+use shoal_render::{Camera, Caps, Frame, Gpu, Overlays, RenderError, Renderer, UncaughtErrors};
 
 /// Seconds of motivation history kept for the plot.
 const HISTORY: usize = 600;
@@ -128,7 +128,7 @@ impl Preview {
 
     fn renderer_stale(&mut self) {
         if let Some(p) = &mut self.painter {
-            match Renderer::new(&p.device, Frame::COLOR, &self.world) {
+            match Renderer::new(&p.device, &p.caps, Frame::COLOR, &self.world) {
                 Ok(r) => p.renderer = r,
                 Err(e) => {
                     self.no_picture = Some(e.to_string());
@@ -309,6 +309,9 @@ impl Preview {
 struct Painter {
     device: wgpu::Device,
     queue: wgpu::Queue,
+    caps: Caps,
+    /// Device errors outside the renderer's own checks, shown instead of a panic.
+    uncaught: UncaughtErrors,
     renderer: Renderer,
     target: Target,
 }
@@ -329,23 +332,41 @@ enum Target {
 
 impl Painter {
     fn new(shared: Option<&egui_wgpu::RenderState>, world: &World) -> Result<Self, RenderError> {
-        let (device, queue, target) = if let Some(rs) = shared {
+        let (device, queue, caps, uncaught, target) = if let Some(rs) = shared {
             let target = Target::Shared {
                 egui: rs.renderer.clone(),
                 frame: None,
             };
-            (rs.device.clone(), rs.queue.clone(), target)
+            let caps = Caps::of(&rs.adapter, &rs.device);
+            let uncaught = UncaughtErrors::install(&rs.device);
+            (rs.device.clone(), rs.queue.clone(), caps, uncaught, target)
         } else {
             let gpu = Gpu::headless()?;
-            (gpu.device, gpu.queue, Target::Readback(None))
+            let target = Target::Readback(None);
+            (gpu.device, gpu.queue, gpu.caps, gpu.uncaught, target)
         };
-        let renderer = Renderer::new(&device, Frame::COLOR, world)?;
+        let renderer = Renderer::new(&device, &caps, Frame::COLOR, world)?;
         Ok(Self {
             device,
             queue,
+            caps,
+            uncaught,
             renderer,
             target,
         })
+    }
+
+    /// A device error that happened outside the renderer's checks, as an error.
+    fn uncaught_error(&self) -> Result<(), RenderError> {
+        match self.uncaught.take() {
+            None => Ok(()),
+            Some(message) => Err(RenderError::Device {
+                adapter: self.caps.adapter.clone(),
+                backend: self.caps.backend.clone(),
+                doing: "show the preview".to_owned(),
+                message,
+            }),
+        }
     }
 
     fn paint(
@@ -357,13 +378,15 @@ impl Painter {
         w: u32,
         h: u32,
     ) -> Result<egui::TextureId, RenderError> {
+        // What went wrong since the last frame (eframe's own use of the device included).
+        self.uncaught_error()?;
         match &mut self.target {
             Target::Shared { egui, frame } => {
                 let stale = frame
                     .as_ref()
                     .is_none_or(|(f, _)| f.width != w.max(1) || f.height != h.max(1));
                 if stale {
-                    let new = Frame::new(&self.device, w, h);
+                    let new = Frame::new(&self.device, &self.caps, w, h)?;
                     let mut egui = egui.write();
                     let id = match frame.take() {
                         Some((_, id)) => {
@@ -387,13 +410,19 @@ impl Painter {
                     return Err(RenderError::Readback("no target".into()));
                 };
                 self.renderer
-                    .render(&self.device, &self.queue, target, world, camera, overlays);
+                    .render(&self.device, &self.queue, target, world, camera, overlays)?;
                 Ok(*id)
             }
             Target::Readback(texture) => {
-                let target = Frame::new(&self.device, w, h);
-                self.renderer
-                    .render(&self.device, &self.queue, &target, world, camera, overlays);
+                let target = Frame::new(&self.device, &self.caps, w, h)?;
+                self.renderer.render(
+                    &self.device,
+                    &self.queue,
+                    &target,
+                    world,
+                    camera,
+                    overlays,
+                )?;
                 let image = target.read(&self.device, &self.queue)?;
                 let colour = egui::ColorImage::from_rgba_unmultiplied(
                     [image.width() as usize, image.height() as usize],

@@ -1,6 +1,6 @@
 //! An offscreen colour + depth target, and reading it back into an image.
 
-use super::gpu::RenderError;
+use super::gpu::{Caps, RenderError};
 
 /// A render target of one size.
 #[derive(Debug)]
@@ -10,8 +10,11 @@ pub struct Frame {
     /// Its view.
     pub color_view: wgpu::TextureView,
     /// The colour as stored bytes (a non-sRGB view), for UIs that blend in gamma space
-    /// such as egui: sampling it gives the sRGB values unchanged.
+    /// such as egui: sampling it gives the sRGB values unchanged. A view of `color`
+    /// where the adapter has view formats, else of a copy made after each render.
     pub gamma_view: wgpu::TextureView,
+    /// The copy behind `gamma_view` on adapters without view formats.
+    gamma_copy: Option<wgpu::Texture>,
     /// Depth view.
     pub depth_view: wgpu::TextureView,
     /// Width in pixels.
@@ -26,9 +29,23 @@ impl Frame {
     /// The depth format.
     pub const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-    /// A target of `width` × `height`.
-    #[must_use]
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+    /// A target of `width` × `height` (each at least 1) on an adapter with `caps`.
+    ///
+    /// # Errors
+    /// A side larger than the adapter's textures, or the device refused the textures.
+    pub fn new(
+        device: &wgpu::Device,
+        caps: &Caps,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, RenderError> {
+        caps.check_size(width, height)?;
+        caps.checked(device, "create the frame's textures", || {
+            Self::create(device, caps.view_formats, width, height)
+        })
+    }
+
+    fn create(device: &wgpu::Device, view_formats: bool, width: u32, height: u32) -> Self {
         let size = wgpu::Extent3d {
             width: width.max(1),
             height: height.max(1),
@@ -46,14 +63,24 @@ impl Frame {
                 view_formats,
             })
         };
+        let gamma = wgpu::TextureFormat::Rgba8Unorm;
+        let gamma_formats = [gamma];
         let color = texture(
             "frame",
             Self::COLOR,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
-            &[wgpu::TextureFormat::Rgba8Unorm],
+            if view_formats { &gamma_formats } else { &[] },
         );
+        let gamma_copy = (!view_formats).then(|| {
+            texture(
+                "frame (gamma copy)",
+                gamma,
+                wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::TEXTURE_BINDING,
+                &[],
+            )
+        });
         let depth = texture(
             "depth",
             Self::DEPTH,
@@ -61,15 +88,35 @@ impl Frame {
             &[],
         );
         Self {
-            gamma_view: color.create_view(&wgpu::TextureViewDescriptor {
-                format: Some(wgpu::TextureFormat::Rgba8Unorm),
-                ..Default::default()
-            }),
+            gamma_view: match &gamma_copy {
+                Some(copy) => copy.create_view(&wgpu::TextureViewDescriptor::default()),
+                None => color.create_view(&wgpu::TextureViewDescriptor {
+                    format: Some(gamma),
+                    ..Default::default()
+                }),
+            },
+            gamma_copy,
             color_view: color.create_view(&wgpu::TextureViewDescriptor::default()),
             depth_view: depth.create_view(&wgpu::TextureViewDescriptor::default()),
             color,
             width: size.width,
             height: size.height,
+        }
+    }
+
+    /// Brings the gamma copy up to date with the colour target (nothing to do where the
+    /// gamma view is a view of the colour target itself).
+    pub fn update_gamma(&self, encoder: &mut wgpu::CommandEncoder) {
+        if let Some(copy) = &self.gamma_copy {
+            encoder.copy_texture_to_texture(
+                self.color.as_image_copy(),
+                copy.as_image_copy(),
+                wgpu::Extent3d {
+                    width: self.width,
+                    height: self.height,
+                    depth_or_array_layers: 1,
+                },
+            );
         }
     }
 

@@ -14,7 +14,7 @@ mod renderer;
 
 pub use camera::Camera;
 pub use frame::Frame;
-pub use gpu::{Gpu, RenderError};
+pub use gpu::{Caps, Gpu, RenderError, UncaughtErrors};
 pub use renderer::{Overlays, Renderer, WATER};
 
 use shoal_runtime::World;
@@ -32,7 +32,7 @@ pub fn snapshot(
     width: u32,
     height: u32,
 ) -> Result<image::RgbaImage, RenderError> {
-    let frame = Frame::new(&gpu.device, width, height);
-    renderer.render(&gpu.device, &gpu.queue, &frame, world, camera, overlays);
+    let frame = Frame::new(&gpu.device, &gpu.caps, width, height)?;
+    renderer.render(&gpu.device, &gpu.queue, &frame, world, camera, overlays)?;
     frame.read(&gpu.device, &gpu.queue)
 }

@@ -10,7 +10,7 @@ use wgpu::util::DeviceExt;
 
 use super::camera::Camera;
 use super::frame::Frame;
-use super::gpu::RenderError;
+use super::gpu::{Caps, RenderError};
 use super::meshes::{self, LineVertex, StaticVertex};
 use crate::model::{FishModel, FishVertex, MAX_JOINTS};
 
@@ -64,10 +64,125 @@ struct SpeciesMesh {
     vertical: bool,
 }
 
+/// Where the vertex shader reads each fish's joints.
+enum Joints {
+    /// A storage buffer.
+    Storage(wgpu::Buffer),
+    /// An RGBA32F texture of [`JOINT_ROW`] texels a row, for adapters without storage
+    /// buffers in the vertex stage.
+    Texture(wgpu::Texture),
+}
+
+/// Texels per row of the joint texture: 128 fish of 16 joints, within WebGL2's 2048.
+const JOINT_ROW: u32 = 2048;
+
+impl Joints {
+    fn new(device: &wgpu::Device, storage: bool, rows: u32) -> Self {
+        if storage {
+            return Self::Storage(buffer(
+                device,
+                "joints",
+                1 << 16,
+                wgpu::BufferUsages::STORAGE,
+            ));
+        }
+        Self::Texture(device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("joints"),
+            size: wgpu::Extent3d {
+                width: JOINT_ROW,
+                height: rows.max(1),
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        }))
+    }
+
+    fn layout_entry(&self) -> wgpu::BindingType {
+        match self {
+            Self::Storage(_) => wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            Self::Texture(_) => wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+        }
+    }
+
+    /// The shader's `joint(index)` for this path.
+    fn shader_prelude(&self) -> &'static str {
+        match self {
+            Self::Storage(_) => include_str!("joints.storage.wgsl"),
+            Self::Texture(_) => include_str!("joints.texture.wgsl"),
+        }
+    }
+
+    /// Uploads the joints (`[x, z, angle, rest x]` per joint); true when the binding
+    /// changed (it grew).
+    fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, chain: &[[f32; 4]]) -> bool {
+        match self {
+            Self::Storage(buf) => upload(
+                device,
+                queue,
+                buf,
+                bytemuck::cast_slice(chain),
+                wgpu::BufferUsages::STORAGE,
+            ),
+            Self::Texture(texture) => {
+                let row = JOINT_ROW as usize;
+                let rows = u32::try_from(chain.len().div_ceil(row).max(1)).unwrap_or(u32::MAX);
+                let grew = rows > texture.height();
+                if grew {
+                    *self = Self::new(device, false, rows.next_power_of_two());
+                }
+                let Self::Texture(texture) = self else {
+                    return grew;
+                };
+                let mut padded = chain.to_vec();
+                padded.resize(rows as usize * row, [0.0; 4]);
+                queue.write_texture(
+                    texture.as_image_copy(),
+                    bytemuck::cast_slice(&padded),
+                    wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(JOINT_ROW * 16),
+                        rows_per_image: Some(rows),
+                    },
+                    wgpu::Extent3d {
+                        width: JOINT_ROW,
+                        height: rows,
+                        depth_or_array_layers: 1,
+                    },
+                );
+                grew
+            }
+        }
+    }
+
+    fn resource(&self) -> (Option<&wgpu::Buffer>, Option<wgpu::TextureView>) {
+        match self {
+            Self::Storage(buf) => (Some(buf), None),
+            Self::Texture(t) => (
+                None,
+                Some(t.create_view(&wgpu::TextureViewDescriptor::default())),
+            ),
+        }
+    }
+}
+
 /// GPU state for drawing one world.
 pub struct Renderer {
+    caps: Caps,
     globals: wgpu::Buffer,
-    joints: wgpu::Buffer,
+    joints: Joints,
     layout: wgpu::BindGroupLayout,
     bind: wgpu::BindGroup,
     fish_pipeline: wgpu::RenderPipeline,
@@ -224,10 +339,15 @@ struct Pipelines {
 }
 
 impl Pipelines {
-    fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+    fn new(device: &wgpu::Device, format: wgpu::TextureFormat, joints: &Joints) -> Self {
+        let source = format!(
+            "{}\n{}",
+            joints.shader_prelude(),
+            include_str!("shader.wgsl")
+        );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("shoal shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
@@ -245,11 +365,7 @@ impl Pipelines {
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::VERTEX,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
+                    ty: joints.layout_entry(),
                     count: None,
                 },
             ],
@@ -338,40 +454,57 @@ fn orientation(pos: Vec3, vel: Vec3, up: Vec3, length: f32) -> Mat4 {
 }
 
 impl Renderer {
-    /// Builds pipelines and uploads the tank and every species' model for `world`.
+    /// Builds pipelines and uploads the tank and every species' model for `world`, on
+    /// the paths an adapter with `caps` supports.
     ///
     /// # Errors
-    /// A species model that cannot be loaded.
+    /// A species model that cannot be loaded, or the device refused a pipeline or buffer.
     pub fn new(
         device: &wgpu::Device,
+        caps: &Caps,
         format: wgpu::TextureFormat,
         world: &World,
     ) -> Result<Self, RenderError> {
+        let mut species = Vec::new();
+        for s in world.species() {
+            let model = FishModel::for_species(s)?;
+            species.push((model, s.file.body.radius * 2.0, s.file.look.shape.flukes));
+        }
+        caps.checked(device, "build the renderer", || {
+            Self::build(device, caps, format, world, species)
+        })
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        caps: &Caps,
+        format: wgpu::TextureFormat,
+        world: &World,
+        models: Vec<(FishModel, f32, bool)>,
+    ) -> Self {
+        let joints = Joints::new(device, caps.vertex_storage, 1);
         let Pipelines {
             layout,
             fish: fish_pipeline,
             statics: static_pipeline,
             lines: line_pipeline,
-        } = Pipelines::new(device, format);
+        } = Pipelines::new(device, format, &joints);
         let globals = buffer(
             device,
             "globals",
             std::mem::size_of::<Globals>() as u64,
             wgpu::BufferUsages::UNIFORM,
         );
-        let joints = buffer(device, "joints", 1 << 16, wgpu::BufferUsages::STORAGE);
         let bind = Self::bind_group(device, &layout, &globals, &joints);
-
-        let mut species = Vec::new();
-        for s in world.species() {
-            let model = FishModel::for_species(s)?;
-            species.push(SpeciesMesh {
+        let species = models
+            .into_iter()
+            .map(|(model, length, vertical)| SpeciesMesh {
                 mesh: mesh(device, &model.vertices, &model.indices),
                 model,
-                length: s.file.body.radius * 2.0,
-                vertical: s.file.look.shape.flukes,
-            });
-        }
+                length,
+                vertical,
+            })
+            .collect();
         let (fv, fi) = meshes::floor(&world.tank);
         let (rv, ri) = meshes::sphere();
         let rocks: Vec<Instance> = world
@@ -402,7 +535,8 @@ impl Renderer {
         } else {
             init("rocks", bytemuck::cast_slice(&rocks))
         };
-        Ok(Self {
+        Self {
+            caps: caps.clone(),
             globals,
             joints,
             bind,
@@ -420,15 +554,21 @@ impl Renderer {
             lines: buffer(device, "lines", 1 << 12, wgpu::BufferUsages::VERTEX),
             draws: Vec::new(),
             line_count: 0,
-        })
+        }
     }
 
     fn bind_group(
         device: &wgpu::Device,
         layout: &wgpu::BindGroupLayout,
         globals: &wgpu::Buffer,
-        joints: &wgpu::Buffer,
+        joints: &Joints,
     ) -> wgpu::BindGroup {
+        let (buffer, view) = joints.resource();
+        let joints = match (buffer, &view) {
+            (Some(b), _) => b.as_entire_binding(),
+            (None, Some(v)) => wgpu::BindingResource::TextureView(v),
+            (None, None) => globals.as_entire_binding(),
+        };
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout,
@@ -439,7 +579,7 @@ impl Renderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: joints.as_entire_binding(),
+                    resource: joints,
                 },
             ],
         })
@@ -498,13 +638,7 @@ impl Renderer {
             bytemuck::cast_slice(&instances),
             wgpu::BufferUsages::VERTEX,
         );
-        if upload(
-            device,
-            queue,
-            &mut self.joints,
-            bytemuck::cast_slice(&chain),
-            wgpu::BufferUsages::STORAGE,
-        ) {
+        if self.joints.upload(device, queue, &chain) {
             self.bind = Self::bind_group(device, &self.layout, &self.globals, &self.joints);
         }
         let lines = Self::lines(world, overlays);
@@ -607,7 +741,25 @@ impl Renderer {
     }
 
     /// Prepares and draws `world` into `frame`, then submits.
+    ///
+    /// # Errors
+    /// The device rejected the frame's work.
     pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        frame: &Frame,
+        world: &World,
+        camera: &Camera,
+        overlays: &Overlays,
+    ) -> Result<(), RenderError> {
+        let caps = self.caps.clone();
+        caps.checked(device, "draw the frame", || {
+            self.draw(device, queue, frame, world, camera, overlays);
+        })
+    }
+
+    fn draw(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -653,6 +805,7 @@ impl Renderer {
             });
             self.paint(&mut pass);
         }
+        frame.update_gamma(&mut encoder);
         queue.submit([encoder.finish()]);
     }
 }

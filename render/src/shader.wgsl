@@ -12,8 +12,9 @@ struct Globals {
 };
 
 @group(0) @binding(0) var<uniform> g: Globals;
-// Per fish, 16 joints of (x, z, angle, rest x): the backbone chain the CPU solved.
-@group(0) @binding(1) var<storage, read> joints: array<vec4<f32>>;
+// Per fish, 16 joints of (x, z, angle, rest x): the backbone chain the CPU solved, read
+// by `joint(index)`, which the renderer prepends from a storage buffer where the vertex
+// stage has them (joints.storage.wgsl) or from a float texture (joints.texture.wgsl).
 
 struct Instance {
     @location(5) m0: vec4<f32>,
@@ -65,7 +66,7 @@ fn vs_fish(
         if w <= 0.0 {
             continue;
         }
-        let j = joints[ii * 16u + min(jn[k], 15u)];
+        let j = joint(ii * 16u + min(jn[k], 15u));
         let local = pos - vec3<f32>(j.w, 0.0, 0.0);
         var offset = vec3<f32>(j.x, 0.0, j.y);
         if vertical {

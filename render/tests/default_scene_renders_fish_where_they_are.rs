@@ -57,8 +57,8 @@ fn palette_distance(px: [u8; 3], palette: &[[u8; 3]]) -> f32 {
 fn each_species_shows_its_colours_where_its_fish_are() {
     let gpu = gpu();
     let world = world();
-    let mut renderer =
-        Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world).expect("renderer");
+    let mut renderer = Renderer::new(&gpu.device, &gpu.caps, shoal_render::Frame::COLOR, &world)
+        .expect("renderer");
     let flat = Overlays {
         flat: true,
         ..Overlays::default()
@@ -116,8 +116,8 @@ fn each_species_shows_its_colours_where_its_fish_are() {
 fn the_overview_has_content_and_matches_the_golden_image() {
     let gpu = gpu();
     let world = world();
-    let mut renderer =
-        Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world).expect("renderer");
+    let mut renderer = Renderer::new(&gpu.device, &gpu.caps, shoal_render::Frame::COLOR, &world)
+        .expect("renderer");
     let image = snapshot(
         &gpu,
         &mut renderer,
@@ -149,9 +149,15 @@ fn the_overview_has_content_and_matches_the_golden_image() {
             )
         })
         .to_rgba8();
-    assert_eq!(golden.dimensions(), image.dimensions());
+    assert_close(&image, &golden, "the golden image");
+}
+
+/// Fails unless two pictures agree within what rasterisers differ by (software Vulkan
+/// and GL differ in a few edge pixels).
+fn assert_close(image: &image::RgbaImage, other: &image::RgbaImage, what: &str) {
+    assert_eq!(other.dimensions(), image.dimensions());
     let (mut total, mut far) = (0_u64, 0_usize);
-    for (a, b) in image.pixels().zip(golden.pixels()) {
+    for (a, b) in image.pixels().zip(other.pixels()) {
         let d: u32 = (0..3).map(|k| u32::from(a.0[k].abs_diff(b.0[k]))).sum();
         total += u64::from(d);
         far += usize::from(d > 60);
@@ -161,6 +167,76 @@ fn the_overview_has_content_and_matches_the_golden_image() {
     let mean = total as f64 / (n * 3) as f64;
     assert!(
         mean < 2.0 && far * 100 < n,
-        "differs from the golden image: mean {mean:.2}, {far} pixels far off"
+        "differs from {what}: mean {mean:.2}, {far} pixels far off"
+    );
+}
+
+/// The overview on `gpu`, with the renderer's paths chosen from `caps`.
+fn overview(
+    gpu: &Gpu,
+    caps: &shoal_render::Caps,
+    world: &shoal_runtime::World,
+) -> image::RgbaImage {
+    let mut renderer =
+        Renderer::new(&gpu.device, caps, shoal_render::Frame::COLOR, world).expect("renderer");
+    let frame = shoal_render::Frame::new(&gpu.device, caps, 320, 180).expect("frame");
+    renderer
+        .render(
+            &gpu.device,
+            &gpu.queue,
+            &frame,
+            world,
+            &Camera::overview(world),
+            &Overlays::default(),
+        )
+        .expect("renders");
+    frame.read(&gpu.device, &gpu.queue).expect("reads back")
+}
+
+#[test]
+fn a_webgl2_class_device_draws_the_same_picture_from_a_joint_texture() {
+    let world = world();
+    let full = gpu();
+    let limited = Gpu::with_limits(|a| {
+        wgpu::Limits::downlevel_webgl2_defaults().using_resolution(a.limits())
+    })
+    .expect("a device with WebGL2's limits");
+    eprintln!("limited: {}", limited.describe());
+    assert!(
+        !limited.caps.vertex_storage,
+        "WebGL2's limits have no storage buffers in the vertex stage"
+    );
+    let downlevel = overview(&limited, &limited.caps.clone().downlevel(), &world);
+    let reference = overview(&full, &full.caps, &world);
+    assert_close(
+        &downlevel,
+        &reference,
+        "the picture on the adapter's full limits",
+    );
+}
+
+#[test]
+fn device_errors_are_errors_not_panics() {
+    let gpu = gpu();
+    // Mapping for reading and binding as storage at once is invalid on every device.
+    let refused = gpu
+        .caps
+        .checked(&gpu.device, "make a forbidden buffer", || {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("forbidden"),
+                size: 256,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            })
+        });
+    let message = refused.expect_err("a validation error").to_string();
+    assert!(message.contains(&gpu.caps.adapter), "{message}");
+    assert!(message.contains("make a forbidden buffer"), "{message}");
+    let side = gpu.caps.max_texture_side + 1;
+    let too_large = shoal_render::Frame::new(&gpu.device, &gpu.caps, side, 10)
+        .expect_err("larger than the adapter's textures");
+    assert!(
+        too_large.to_string().contains("largest texture side"),
+        "{too_large}"
     );
 }

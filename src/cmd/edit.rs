@@ -21,12 +21,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
     let app = shoal_editor::EditorApp::open(&path)
         .with_context(|| format!("could not open the editor on `{}`", path.display()))?;
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1500.0, 900.0])
-            .with_title("Shoal"),
-        ..Default::default()
-    };
+    let options = shoal_editor::native_options([1500.0, 900.0]);
     eframe::run_native("Shoal", options, Box::new(|_| Ok(Box::new(app))))
         .map_err(|e| anyhow::anyhow!("the editor window failed: {e}"))?;
     Ok(ExitCode::SUCCESS)

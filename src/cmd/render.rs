@@ -64,7 +64,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .context("could not build the world")?;
     let gpu = Gpu::headless().context("could not open a graphics device")?;
     eprintln!("rendering on adapter: {}", gpu.describe());
-    let mut renderer = Renderer::new(&gpu.device, shoal_render::Frame::COLOR, &world)
+    gpu.caps.check_size(args.width, args.height)?;
+    let mut renderer = Renderer::new(&gpu.device, &gpu.caps, shoal_render::Frame::COLOR, &world)
         .context("could not prepare the renderer")?;
     let overlays = Overlays {
         state_colors: args.state_colors,
