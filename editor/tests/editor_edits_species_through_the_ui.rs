@@ -242,7 +242,10 @@ fn the_editor_window_snapshot() {
     }
     h.state_mut().graph.selected_state = Some("flee".into());
     h.run_steps(4);
-    h.snapshot("editor");
+    // Software Vulkan and software GL rasterise a few dozen edge pixels of the 3D preview
+    // differently; the layout and every widget must still match.
+    let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(200);
+    h.snapshot_options("editor", &options);
 }
 
 /// Types into the field with this label (after focusing it, at the end of its text).

@@ -49,6 +49,61 @@ pub enum LoadError {
     },
 }
 
+/// The largest species or scene file Shoal reads (16 MiB): far above any real one, and
+/// a bound on what a hostile file can make it hold.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// The bytes of the regular file at `path`, refusing other kinds of file (FIFOs,
+/// devices, sockets) and files over `limit` bytes.
+///
+/// # Errors
+/// The file cannot be read, is not a regular file, or is too large.
+pub fn read_capped(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(limit + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than the {} MiB limit", limit >> 20),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// The report of a file that is not UTF-8: its text as far as it can be shown, and an
+/// error at the first bad byte.
+fn not_utf8(path: &Path, bytes: &[u8], bad: usize) -> FileReport {
+    let text = String::from_utf8_lossy(bytes).into_owned();
+    let at = crate::line_col(&text, bad);
+    let byte = bytes.get(bad).copied().unwrap_or(0);
+    let mut report = FileReport::new(path, Arc::from(text.as_str()));
+    let span = bad..(bad + char::REPLACEMENT_CHARACTER.len_utf8()).min(text.len());
+    report.diagnostics.push(
+        Diagnostic::error(
+            "not-utf8",
+            "",
+            format!(
+                "the file is not UTF-8 text: byte 0x{byte:02X} at line {}, column {} is not valid UTF-8",
+                at.line, at.column
+            ),
+        )
+        .at(Some(span))
+        .label("not UTF-8")
+        .help(Some("save the file as UTF-8 (species and scene files are TOML, which is always UTF-8)".to_owned())),
+    );
+    report
+}
+
 /// A validated scene with its species loaded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -69,30 +124,84 @@ pub enum FileKind {
     Scene,
 }
 
-/// The JSON Schema of species files, as shipped.
+/// The JSON Schema of species files, as shipped for editors (`schema/species.schema.json`):
+/// draft-07, which Taplo and most editor plugins read, so every `$ref` that has sibling
+/// keywords is wrapped (a draft-07 validator ignores a `$ref`'s siblings, and every
+/// `kind` branch would then match).
 #[must_use]
 pub fn species_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
-    SCHEMA.get_or_init(|| schemars::schema_for!(SpeciesFile).to_value())
+    SCHEMA.get_or_init(shipped::<SpeciesFile>)
 }
 
-/// The JSON Schema of scene files, as shipped.
+/// The JSON Schema of scene files, as shipped for editors (`schema/scene.schema.json`).
 #[must_use]
 pub fn scene_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
-    SCHEMA.get_or_init(|| schemars::schema_for!(SceneFile).to_value())
+    SCHEMA.get_or_init(shipped::<SceneFile>)
+}
+
+/// A type's schema in draft-07, numbers as written.
+fn shipped<T: schemars::JsonSchema>() -> Json {
+    let generator = schemars::generate::SchemaSettings::draft07().into_generator();
+    let mut schema = generator.into_root_schema_for::<T>().to_value();
+    shortest_numbers(&mut schema);
+    schema
+}
+
+/// A type's schema as the loader and the reference read it (draft 2020-12: `$defs`, and
+/// `$ref`s beside their siblings), numbers as written.
+pub(crate) fn model_schema<T: schemars::JsonSchema>() -> Json {
+    let mut schema = schemars::schema_for!(T).to_value();
+    shortest_numbers(&mut schema);
+    schema
+}
+
+/// Writes every non-integer number as the shortest decimal of the `f32` it came from
+/// (`0.14`, not the `0.14000000059604645` of an `f32` widened to `f64`): the schema's
+/// numbers are the file format's `f32` defaults and bounds.
+fn shortest_numbers(value: &mut Json) {
+    match value {
+        Json::Number(n) if n.is_f64() => {
+            #[expect(clippy::cast_possible_truncation, reason = "the numbers are f32s")]
+            let narrow = n.as_f64().unwrap_or(0.0) as f32;
+            if let Some(shortest) = narrow
+                .to_string()
+                .parse::<f64>()
+                .ok()
+                .and_then(serde_json::Number::from_f64)
+            {
+                *n = shortest;
+            }
+        }
+        Json::Array(items) => items.iter_mut().for_each(shortest_numbers),
+        Json::Object(fields) => fields.values_mut().for_each(shortest_numbers),
+        _ => {}
+    }
+}
+
+/// The species schema the loader walks and the reference is written from.
+pub(crate) fn species_model_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(model_schema::<SpeciesFile>)
+}
+
+/// The scene schema the loader walks and the reference is written from.
+pub(crate) fn scene_model_schema() -> &'static Json {
+    static SCHEMA: OnceLock<Json> = OnceLock::new();
+    SCHEMA.get_or_init(model_schema::<SceneFile>)
 }
 
 /// The species schema with tagged-enum variants merged, for the key walk.
 fn species_walk_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
-    SCHEMA.get_or_init(|| keys::normalise(species_schema()))
+    SCHEMA.get_or_init(|| keys::normalise(species_model_schema()))
 }
 
 /// The scene schema with tagged-enum variants merged, for the key walk.
 fn scene_walk_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
-    SCHEMA.get_or_init(|| keys::normalise(scene_schema()))
+    SCHEMA.get_or_init(|| keys::normalise(scene_model_schema()))
 }
 
 /// Guesses the kind from the text: scenes have a `population`.
@@ -279,10 +388,29 @@ impl Loader {
         &self.reports
     }
 
-    fn read(path: &Path) -> Result<String, LoadError> {
-        std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+    /// Reads a species or scene file: a regular file (a FIFO or device would hang or
+    /// never end) of at most [`MAX_FILE_BYTES`], in UTF-8. Bytes that are not UTF-8 make
+    /// an invalid file, reported at the first bad byte.
+    fn read(&mut self, path: &Path) -> Result<String, LoadError> {
+        let io = |source| LoadError::Io {
             path: path.to_owned(),
             source,
+        };
+        let bytes = read_capped(path, MAX_FILE_BYTES).map_err(io)?;
+        String::from_utf8(bytes).map_err(|e| {
+            let key = canonical(path);
+            let report = if let Some(done) = self.reports.iter().find(|r| canonical(&r.path) == key)
+            {
+                done.clone()
+            } else {
+                let report = not_utf8(path, e.as_bytes(), e.utf8_error().valid_up_to());
+                self.reports.push(report.clone());
+                report
+            };
+            LoadError::Invalid {
+                kind: "text",
+                report: Box::new(report),
+            }
         })
     }
 
@@ -295,7 +423,7 @@ impl Loader {
         if let Some(done) = self.species.get(&key) {
             return done.clone().ok_or_else(|| self.invalid("species", &key));
         }
-        let text = Self::read(path)?;
+        let text = self.read(path)?;
         let (report, species) = parse_species(path, &text);
         self.reports.push(report);
         self.species.insert(key.clone(), species.clone());
@@ -320,7 +448,7 @@ impl Loader {
     /// # Errors
     /// The first failure: the scene itself, or one of its species.
     pub fn scene(&mut self, path: &Path) -> Result<Scene, LoadError> {
-        let text = Self::read(path)?;
+        let text = self.read(path)?;
         let mut report = FileReport::new(path, Arc::from(text.as_str()));
         let parsed = parse_typed::<SceneFile>(&text, scene_walk_schema(), &mut report);
         let mut species = Vec::new();
@@ -412,7 +540,7 @@ impl Loader {
     /// # Errors
     /// As [`Loader::species`] and [`Loader::scene`].
     pub fn any(&mut self, path: &Path) -> Result<FileKind, LoadError> {
-        let text = Self::read(path)?;
+        let text = self.read(path)?;
         let kind = detect_kind(&text);
         match kind {
             FileKind::Scene => self.scene(path).map(|_| kind),

@@ -15,8 +15,8 @@ pub fn markdown() -> String {
          and meaning. Keys marked **required** must be present. Numbers must be finite \
          (no `nan` or `inf`).\n\n",
     );
-    let species = crate::validate::keys::normalise(crate::species_schema());
-    let scene = crate::validate::keys::normalise(crate::scene_schema());
+    let species = crate::validate::keys::normalise(crate::load::species_model_schema());
+    let scene = crate::validate::keys::normalise(crate::load::scene_model_schema());
     section(&mut out, "Species file", &species);
     section(&mut out, "Scene file", &scene);
     out

@@ -23,6 +23,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .with_context(|| format!("could not open the editor on `{}`", path.display()))?;
     let options = shoal_editor::native_options([1500.0, 900.0]);
     eframe::run_native("Shoal", options, Box::new(|_| Ok(Box::new(app))))
-        .map_err(|e| anyhow::anyhow!("the editor window failed: {e}"))?;
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "the editor window could not start: {e}\n  The editor draws with wgpu and needs a graphics adapter: on Linux install Mesa's drivers (`apt-get install mesa-vulkan-drivers libegl-mesa0 libgl1-mesa-dri`), or try WGPU_BACKEND=gl. `shoal validate`, `shoal simulate` and `shoal bench` need none."
+            )
+        })?;
     Ok(ExitCode::SUCCESS)
 }

@@ -39,9 +39,20 @@ fn profile(t: f32, peak: f32) -> f32 {
     }
 }
 
-/// Joint indices and weights for a vertex at `x`, blending the two nearest joints.
+/// Joint indices and weights for a vertex at `x`, blending the two nearest joints. A
+/// slot of weight 0 names joint 0, as glTF validators expect of unused slots.
 #[must_use]
 pub fn weights_at(x: f32, joint_x: &[f32]) -> ([u16; 4], [f32; 4]) {
+    let (mut joints, weights) = blend_nearest(x, joint_x);
+    for (j, w) in joints.iter_mut().zip(weights) {
+        if w == 0.0 {
+            *j = 0;
+        }
+    }
+    (joints, weights)
+}
+
+fn blend_nearest(x: f32, joint_x: &[f32]) -> ([u16; 4], [f32; 4]) {
     let n = joint_x.len();
     let j = joint_x.iter().rposition(|&jx| jx <= x).unwrap_or(0);
     if j + 1 >= n {
@@ -213,6 +224,9 @@ mod tests {
         assert_eq!(j[..2], [1, 2]);
         assert!((w[0] - 0.8).abs() < 1e-5 && (w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
         assert_eq!(weights_at(0.9, &joints).0[0], 3);
+        // Exactly on a joint: the unused slot names joint 0.
+        let (j, w) = weights_at(0.25, &joints);
+        assert_eq!((j, w), ([1, 0, 0, 0], [1.0, 0.0, 0.0, 0.0]));
     }
 
     #[test]
