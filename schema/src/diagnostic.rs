@@ -144,6 +144,10 @@ pub struct JsonDiagnostic<'a> {
     pub diagnostic: &'a Diagnostic,
 }
 
+/// Most findings [`FileReport::render`] draws for one file: a file with thousands of
+/// mistakes gets the first ones drawn and a count of the rest, not pages of output.
+pub const MAX_RENDERED: usize = 50;
+
 impl FileReport {
     /// A report with no findings yet.
     #[must_use]
@@ -208,7 +212,7 @@ impl FileReport {
             .with_links(false);
         let name = self.path.display().to_string();
         let mut out = String::new();
-        for d in &self.diagnostics {
+        for d in self.diagnostics.iter().take(MAX_RENDERED) {
             let mut md = MietteDiagnostic::new(d.message.clone())
                 .with_code(format!("shoal::{}", d.code))
                 .with_severity(match d.severity {
@@ -227,6 +231,17 @@ impl FileReport {
                 let _ = writeln!(out, "{name}: {}", d.message);
             }
             out.push('\n');
+        }
+        if let Some(more) = self
+            .diagnostics
+            .len()
+            .checked_sub(MAX_RENDERED)
+            .filter(|&n| n > 0)
+        {
+            let _ = writeln!(
+                out,
+                "{name}: … and {more} more finding(s) not shown (`shoal validate --format json` lists all)\n"
+            );
         }
         out
     }

@@ -3,7 +3,7 @@
 use std::ops::Range;
 
 use super::ast::{BinOp, Expr, ExprKind};
-use super::program::{Op, Program, STACK_LIMIT};
+use super::program::{OPS_LIMIT, Op, Program, STACK_LIMIT};
 
 /// Why an expression could not be compiled, and where in its text.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -77,6 +77,15 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
                 }
                 match r.guard(name) {
                     Some(Ok(program)) => {
+                        if out.ops.len() + program.ops.len() > OPS_LIMIT {
+                            return Err(CompileError {
+                                message: format!(
+                                    "the guard grows past {OPS_LIMIT} operations once the guards it names are written out"
+                                ),
+                                span: expr.span.clone(),
+                                help: Some("name fewer guards, or each of them fewer times".into()),
+                            });
+                        }
                         let depth = stack_depth(&program);
                         out.ops.extend(program.ops);
                         Ok(depth)

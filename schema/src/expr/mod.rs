@@ -23,4 +23,4 @@ mod program;
 pub use ast::{BinOp, Expr, ExprKind};
 pub use compile::{CompileError, Resolver, compile, suggest};
 pub use parser::{ParseError, parse};
-pub use program::{GuardInputs, Op, Program, STACK_LIMIT};
+pub use program::{GuardInputs, OPS_LIMIT, Op, Program, STACK_LIMIT};

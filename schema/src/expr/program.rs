@@ -3,6 +3,11 @@
 /// Deepest stack a compiled guard may use; deeper expressions are refused at load.
 pub const STACK_LIMIT: usize = 16;
 
+/// Most operations one compiled guard may hold once the named guards it uses are
+/// inlined: named guards that each use the next twice would otherwise double it at
+/// every link.
+pub const OPS_LIMIT: usize = 4096;
+
 /// One instruction of a compiled guard.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Op {

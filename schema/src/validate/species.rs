@@ -262,6 +262,11 @@ impl<'a> Checker<'a> {
                         "unknown-tag"
                     } else if e.message.contains("refers to itself") {
                         "guard-cycle"
+                    } else if e.message.contains("at most")
+                        || e.message.contains("a chain of more than")
+                        || e.message.contains("operations once")
+                    {
+                        "guard-too-large"
                     } else {
                         "unknown-name"
                     };
@@ -274,7 +279,7 @@ impl<'a> Checker<'a> {
             Diagnostic::error(
                 code,
                 at.to_string(),
-                format!("in guard `{text}`: {message}"),
+                format!("in guard `{}`: {message}", elide(text, 80)),
             )
             .at(span)
             .help(help),
@@ -487,6 +492,10 @@ impl<'a> Checker<'a> {
     }
 }
 
+/// How many named guards may name one another in a row: the resolver inlines them one
+/// within another, so the chain's length is bounded rather than the stack.
+pub const MAX_GUARD_NESTING: usize = 32;
+
 /// Resolves names in guards: motivations, sensed tags, and other guards (inlined).
 struct Names<'a> {
     file: &'a SpeciesFile,
@@ -534,11 +543,25 @@ impl Resolver for Names<'_> {
                 chain.join(" → ")
             )));
         }
+        if self.visiting.borrow().len() >= MAX_GUARD_NESTING {
+            let chain = self.visiting.borrow();
+            return Some(Err(format!(
+                "guard `{name}` is named through a chain of more than {MAX_GUARD_NESTING} guards ({} → … → {name}): name fewer guards in a row",
+                chain.first().map_or(name, String::as_str)
+            )));
+        }
         self.visiting.borrow_mut().push(name.to_owned());
         let result = match expr::parse(text) {
             Err(_) => Err(format!("guard `{name}` does not parse")),
             Ok(ast) => expr::compile(&ast, self).map_err(|e| {
-                if e.message.contains("refers to itself") {
+                if [
+                    "refers to itself",
+                    "a chain of more than",
+                    "operations once",
+                ]
+                .iter()
+                .any(|m| e.message.contains(m))
+                {
                     e.message
                 } else {
                     format!("guard `{name}` is invalid")
@@ -561,5 +584,14 @@ impl Resolver for Names<'_> {
 
     fn tags(&self) -> Vec<String> {
         self.file.perception.sees.clone()
+    }
+}
+
+/// `text` cut to about `max` characters with `…` when longer, so a long guard is not
+/// echoed whole in every message about it.
+fn elide(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    match text.char_indices().nth(max) {
+        None => text.into(),
+        Some((at, _)) => format!("{}…", &text[..at]).into(),
     }
 }
