@@ -60,6 +60,60 @@ pub fn compile(expr: &Expr, resolver: &dyn Resolver) -> Result<Program, CompileE
     Ok(program)
 }
 
+/// Emits a name: a built-in, a motivation, or a named guard written out in place.
+fn emit_name(
+    expr: &Expr,
+    name: &str,
+    r: &dyn Resolver,
+    out: &mut Program,
+) -> Result<usize, CompileError> {
+    let leaf = |out: &mut Program, op| {
+        out.ops.push(op);
+        Ok(1)
+    };
+    match name {
+        "time_in_state" => leaf(out, Op::TimeInState),
+        "speed" => leaf(out, Op::Speed),
+        _ => {
+            if let Some(i) = r.motivation(name) {
+                return leaf(out, Op::Motivation(i));
+            }
+            match r.guard(name) {
+                Some(Ok(program)) => {
+                    if out.ops.len() + program.ops.len() > OPS_LIMIT {
+                        return Err(CompileError {
+                            message: format!(
+                                "the guard grows past {OPS_LIMIT} operations once the guards it names are written out"
+                            ),
+                            span: expr.span.clone(),
+                            help: Some("name fewer guards, or each of them fewer times".into()),
+                        });
+                    }
+                    let depth = stack_depth(&program);
+                    out.ops.extend(program.ops);
+                    Ok(depth)
+                }
+                Some(Err(why)) => Err(CompileError {
+                    message: why,
+                    span: expr.span.clone(),
+                    help: None,
+                }),
+                None => {
+                    let names = r.names();
+                    Err(CompileError {
+                        message: format!(
+                            "unknown name `{name}`: not a motivation, guard or built-in"
+                        ),
+                        span: expr.span.clone(),
+                        help: suggest(name, names.iter().map(String::as_str))
+                            .or_else(|| Some(format!("known names: {}", names.join(", ")))),
+                    })
+                }
+            }
+        }
+    }
+}
+
 /// Emits code for `expr` and returns the stack depth it needs.
 fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, CompileError> {
     let leaf = |out: &mut Program, op| {
@@ -68,47 +122,7 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
     };
     match &expr.kind {
         ExprKind::Number(n) => leaf(out, Op::Const(*n)),
-        ExprKind::Name(name) => match name.as_str() {
-            "time_in_state" => leaf(out, Op::TimeInState),
-            "speed" => leaf(out, Op::Speed),
-            _ => {
-                if let Some(i) = r.motivation(name) {
-                    return leaf(out, Op::Motivation(i));
-                }
-                match r.guard(name) {
-                    Some(Ok(program)) => {
-                        if out.ops.len() + program.ops.len() > OPS_LIMIT {
-                            return Err(CompileError {
-                                message: format!(
-                                    "the guard grows past {OPS_LIMIT} operations once the guards it names are written out"
-                                ),
-                                span: expr.span.clone(),
-                                help: Some("name fewer guards, or each of them fewer times".into()),
-                            });
-                        }
-                        let depth = stack_depth(&program);
-                        out.ops.extend(program.ops);
-                        Ok(depth)
-                    }
-                    Some(Err(why)) => Err(CompileError {
-                        message: why,
-                        span: expr.span.clone(),
-                        help: None,
-                    }),
-                    None => {
-                        let names = r.names();
-                        Err(CompileError {
-                            message: format!(
-                                "unknown name `{name}`: not a motivation, guard or built-in"
-                            ),
-                            span: expr.span.clone(),
-                            help: suggest(name, names.iter().map(String::as_str))
-                                .or_else(|| Some(format!("known names: {}", names.join(", ")))),
-                        })
-                    }
-                }
-            }
-        },
+        ExprKind::Name(name) => emit_name(expr, name, r, out),
         ExprKind::Call {
             function,
             tag,
