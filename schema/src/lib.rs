@@ -70,4 +70,4 @@ pub use load::{
 };
 pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
 pub use species::{SpeciesFile, SwimParams};
-pub use write::write_atomic;
+pub use write::{permissions_for, write_atomic};

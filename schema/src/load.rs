@@ -309,6 +309,11 @@ fn path_diagnostic(
             key.to_string(),
             format!("{what} file `{}` does not exist", p.display()),
         ),
+        PathProblem::NotAFile(p) => Diagnostic::error(
+            "asset-path",
+            key.to_string(),
+            format!("{what} path `{}` is not a regular file", p.display()),
+        ),
     };
     d.at(span)
 }
@@ -502,6 +507,32 @@ impl Loader {
     fn scene_wide(file: &SceneFile, doc: &SourceDoc, species: &[Species], report: &mut FileReport) {
         if species.len() != file.population.len() {
             return;
+        }
+        let smallest = file
+            .world
+            .size
+            .iter()
+            .copied()
+            .fold(f32::INFINITY, f32::min);
+        if let Some(big) = species
+            .iter()
+            .max_by(|a, b| a.file.body.radius.total_cmp(&b.file.body.radius))
+            .filter(|s| smallest < 4.0 * s.file.body.radius)
+        {
+            let key = KeyPath::parse("world.size");
+            report.diagnostics.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    key.to_string(),
+                    format!(
+                        "the box's shortest side is {smallest} m, too small for `{}` (body radius {} m): every side must be at least {} m",
+                        big.name(),
+                        big.file.body.radius,
+                        4.0 * big.file.body.radius
+                    ),
+                )
+                .at(doc.value_span(&key)),
+            );
         }
         for (i, s) in species.iter().enumerate() {
             let key = KeyPath::parse("population").index(i).key("species");

@@ -38,7 +38,8 @@ fn default_dt() -> f32 {
 /// The world box, centred on the origin in x and z, from `y = 0` up to `size[1]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct WorldBox {
-    /// Width, height and depth in metres.
+    /// Width, height and depth in metres, each greater than 0 and at most 10,000 (and at
+    /// least four times the largest fish's body radius).
     pub size: [f32; 3],
 }
 
@@ -88,7 +89,7 @@ pub struct Obstacle {
 pub struct Population {
     /// Path of the species file, relative to this scene file.
     pub species: String,
-    /// How many fish of it start in the tank.
+    /// How many fish of it start in the tank (all entries together at most 10,000,000).
     #[schemars(range(max = 10_000_000))]
     pub count: u32,
     /// When true, an eaten fish is replaced after `respawn_delay` seconds, so long runs

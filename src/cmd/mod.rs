@@ -5,6 +5,7 @@ pub mod assets;
 pub mod bench;
 #[cfg(feature = "editor")]
 pub mod edit;
+pub mod output;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod schema;
@@ -24,6 +25,24 @@ pub fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
             .progress_chars("=> "),
     )
+}
+
+/// A step length from the command line, checked as scene files check `dt`: a finite
+/// number of seconds in (0, 1].
+///
+/// # Errors
+/// Not a number, or outside (0, 1].
+pub fn step_seconds(text: &str) -> Result<f32, String> {
+    let dt: f32 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number of seconds"))?;
+    if dt.is_finite() && dt > 0.0 && dt <= 1.0 {
+        Ok(dt)
+    } else {
+        Err(format!(
+            "{text} s is not a step: it must be greater than 0 and at most 1"
+        ))
+    }
 }
 
 /// The scene argument, or the default scene.

@@ -21,17 +21,17 @@ pub struct Args {
     /// (numbered `frame_0000.png`…) or an animated `anim.gif`.
     #[arg(long, default_value = "frame.png")]
     out: PathBuf,
-    /// Number of frames.
-    #[arg(long, default_value_t = 1)]
+    /// Number of frames (at least 1).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: u32,
-    /// Steps between frames.
-    #[arg(long, default_value_t = 4)]
+    /// Steps between frames (at least 1).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
-    /// Image width.
-    #[arg(long, default_value_t = 1280)]
+    /// Image width in pixels (at least 1; at most the adapter's largest texture).
+    #[arg(long, default_value_t = 1280, value_parser = clap::value_parser!(u32).range(1..=65_536))]
     width: u32,
-    /// Image height.
-    #[arg(long, default_value_t = 720)]
+    /// Image height in pixels (at least 1; at most the adapter's largest texture).
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=65_536))]
     height: u32,
     /// Follow this fish (by index) instead of the overview camera.
     #[arg(long)]
@@ -59,6 +59,8 @@ pub struct Args {
 /// An invalid scene, no graphics adapter, or an image that could not be written.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
+    // A refused output fails before any work.
+    super::output::check_target(&args.out)?;
     let scene = super::simulate::load(&path)?;
     let mut world = World::from_scene_with_seed(&scene, args.seed.unwrap_or(scene.file.seed))
         .context("could not build the world")?;
@@ -124,17 +126,18 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                     .unwrap_or("frame");
                 args.out.with_file_name(format!("{stem}_{f:04}.png"))
             };
+            let mut png = std::io::Cursor::new(Vec::new());
             image
-                .save(&out)
-                .with_context(|| format!("could not write `{}`", out.display()))?;
+                .write_to(&mut png, image::ImageFormat::Png)
+                .with_context(|| format!("could not encode `{}`", out.display()))?;
+            super::output::write(&out, png.get_ref())?;
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
     if gif {
-        let file = std::fs::File::create(&args.out)
-            .with_context(|| format!("could not create `{}`", args.out.display()))?;
-        let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(file, 10);
+        let mut gif_bytes = Vec::new();
+        let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(&mut gif_bytes, 10);
         encoder.set_repeat(image::codecs::gif::Repeat::Infinite)?;
         let delay =
             image::Delay::from_numer_denom_ms(u32::try_from(args.every).unwrap_or(4) * 1000, 60);
@@ -143,6 +146,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                 .into_iter()
                 .map(|i| image::Frame::from_parts(i, 0, 0, delay)),
         )?;
+        drop(encoder);
+        super::output::write(&args.out, &gif_bytes)?;
     }
     eprintln!(
         "wrote {} after {} steps ({:.1} s simulated)",

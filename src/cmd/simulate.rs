@@ -1,8 +1,6 @@
 //! `shoal simulate [SCENE]`: run the world headless, summarise, and optionally write
 //! per-step metrics and per-fish trajectories for pandas or a spreadsheet.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -18,8 +16,8 @@ pub struct Args {
     /// Number of steps.
     #[arg(long, default_value_t = 3600)]
     steps: u64,
-    /// Step in seconds (default: the scene's `dt`).
-    #[arg(long)]
+    /// Step in seconds, in (0, 1] as in scene files (default: the scene's `dt`).
+    #[arg(long, value_parser = super::step_seconds)]
     dt: Option<f32>,
     /// Seed (default: the scene's `seed`).
     #[arg(long)]
@@ -27,8 +25,8 @@ pub struct Args {
     /// Folder for `metrics.csv`, `trajectories.csv` and `summary.json`.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Write a trajectory row every this many steps.
-    #[arg(long, default_value_t = 10)]
+    /// Write a trajectory row every this many steps (at least 1).
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
 }
 
@@ -63,9 +61,11 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let mut metrics_csv = None;
     let mut traj_csv = None;
     if let Some(out) = &args.out {
-        std::fs::create_dir_all(out)
-            .with_context(|| format!("could not create `{}`", out.display()))?;
-        let mut m = csv::Writer::from_path(out.join("metrics.csv"))?;
+        // Every target is checked before the run, so a refused one fails at once.
+        super::output::check_target(&out.join("summary.json"))?;
+        let staged = super::output::stage(out, "metrics.csv")?;
+        let metrics_path = staged.target;
+        let mut m = csv::Writer::from_writer(staged.file);
         let mut header = vec!["step".to_owned(), "time".to_owned()];
         for n in &names {
             header.extend([
@@ -75,13 +75,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             ]);
         }
         header.push("kills".into());
-        m.write_record(&header)?;
-        metrics_csv = Some(m);
-        let mut t = csv::Writer::from_path(out.join("trajectories.csv"))?;
+        m.write_record(&header)
+            .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
+        metrics_csv = Some((m, metrics_path));
+        let staged = super::output::stage(out, "trajectories.csv")?;
+        let traj_path = staged.target;
+        let mut t = csv::Writer::from_writer(staged.file);
         t.write_record([
             "step", "time", "fish", "species", "state", "x", "y", "z", "vx", "vy", "vz",
-        ])?;
-        traj_csv = Some(t);
+        ])
+        .with_context(|| format!("could not write `{}`", traj_path.display()))?;
+        traj_csv = Some((t, traj_path));
     }
 
     let bar = super::progress_bar(
@@ -98,7 +102,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     );
     for step in 1..=args.steps {
         world.step(dt);
-        if let Some(m) = metrics_csv.as_mut() {
+        if let Some((m, metrics_path)) = metrics_csv.as_mut() {
             let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
             for s in 0..names.len() {
                 let members = world.members(s);
@@ -112,12 +116,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                 row.push(format!("{nn:.4}"));
             }
             row.push(world.stats().kills.iter().sum::<u64>().to_string());
-            m.write_record(&row)?;
+            m.write_record(&row)
+                .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         }
-        if let Some(t) = traj_csv.as_mut()
+        if let Some((t, traj_path)) = traj_csv.as_mut()
             && step % args.every.max(1) == 0
         {
-            write_positions(t, &world, step, &names)?;
+            write_positions(t, &world, step, &names)
+                .with_context(|| format!("could not write `{}`", traj_path.display()))?;
         }
         bar.inc(1);
     }
@@ -125,15 +131,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let summary = summary(&world, &names);
     print!("{}", summary.0);
     if let Some(out) = &args.out {
-        if let Some(mut m) = metrics_csv {
-            m.flush()?;
+        // The run is complete: only now does any output replace the previous run's.
+        for (writer, target) in [metrics_csv, traj_csv].into_iter().flatten() {
+            let file = writer
+                .into_inner()
+                .map_err(|e| anyhow::anyhow!("{}", e.error()))
+                .with_context(|| format!("could not write `{}`", target.display()))?;
+            super::output::commit(file, &target)?;
         }
-        if let Some(mut t) = traj_csv {
-            t.flush()?;
-        }
-        let mut f = BufWriter::new(File::create(out.join("summary.json"))?);
-        serde_json::to_writer_pretty(&mut f, &summary.1)?;
-        writeln!(f)?;
+        let mut json = serde_json::to_vec_pretty(&summary.1)?;
+        json.push(b'\n');
+        super::output::write(&out.join("summary.json"), &json)?;
         eprintln!(
             "wrote {}/{{metrics.csv,trajectories.csv,summary.json}}",
             out.display()
@@ -144,7 +152,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 
 /// One trajectory row per living fish.
 fn write_positions(
-    t: &mut csv::Writer<File>,
+    t: &mut csv::Writer<impl std::io::Write>,
     world: &World,
     step: u64,
     names: &[String],

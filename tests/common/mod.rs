@@ -91,3 +91,36 @@ pub fn spawn_ball(
         })
         .collect()
 }
+
+/// A scratch project in a temporary folder (removed when dropped): a `shoal.toml`
+/// marker and copies of the shipped species, scenes and models, to break at will.
+pub fn scratch_project() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    std::fs::write(dir.path().join("shoal.toml"), "# project root marker\n").expect("marker");
+    for rel in ["species", "species/scenes", "assets"] {
+        let to = dir.path().join(rel);
+        std::fs::create_dir_all(&to).expect("folder");
+        for entry in std::fs::read_dir(repo(rel)).expect("a shipped folder") {
+            let path = entry.expect("entry").path();
+            if path.is_file() {
+                std::fs::copy(&path, to.join(path.file_name().expect("a name"))).expect("copy");
+            }
+        }
+    }
+    dir
+}
+
+/// Runs the `shoal` binary with `args` in `dir`: exit code, standard output and error.
+pub fn shoal(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shoal"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("runs shoal");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}

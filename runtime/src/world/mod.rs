@@ -66,6 +66,9 @@ pub struct Stats {
     pub transitions: Vec<u64>,
 }
 
+/// The most cells the neighbour grid may have (a `u32` each in the counting sort).
+pub const MAX_GRID_CELLS: f32 = 4_194_304.0;
+
 /// A tank of fish and the species that drive them.
 #[derive(Debug, Clone)]
 pub struct World {
@@ -153,6 +156,10 @@ impl World {
             .fold(f32::INFINITY, f32::min)
             .clamp(0.5, 1e6)
             * 1.5;
+        // A huge, sparse box would otherwise need a cell per cube of view: cells grow
+        // instead, so the grid's memory stays bounded whatever the box.
+        let volume = (tank.max - tank.min).max(Vec3::splat(cell));
+        let cell = cell.max((volume.x / MAX_GRID_CELLS * volume.y * volume.z).cbrt());
         let stats = Stats {
             kills: vec![0; n],
             eaten: vec![0; n],

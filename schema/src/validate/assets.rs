@@ -12,6 +12,8 @@ pub enum PathProblem {
     Escapes(PathBuf),
     /// The path is fine but nothing is there.
     Missing(PathBuf),
+    /// Something is there, but not a regular file (a folder, a device, a FIFO).
+    NotAFile(PathBuf),
 }
 
 /// The project folder of a file: the nearest folder above it holding `.git`,
@@ -27,6 +29,17 @@ pub fn project_root(file: &Path) -> PathBuf {
                 .any(|m| d.join(m).exists())
         })
         .map_or(dir.clone(), Path::to_owned)
+}
+
+/// Whether `path`, with every symlink resolved, lies inside the folder `root` (also
+/// resolved). A path that cannot be resolved (it does not exist, or a link loops) is not
+/// inside.
+#[must_use]
+pub fn inside(path: &Path, root: &Path) -> bool {
+    match (path.canonicalize(), root.canonicalize()) {
+        (Ok(real), Ok(root)) => real.starts_with(root),
+        _ => false,
+    }
 }
 
 /// Joins and normalises without touching the file system, so `..` cannot hide.
@@ -65,8 +78,15 @@ pub fn resolve(from: &Path, relative: &str) -> Result<PathBuf, PathProblem> {
     if !joined.starts_with(&root) {
         return Err(PathProblem::Escapes(root));
     }
-    if !joined.is_file() {
+    if std::fs::symlink_metadata(&joined).is_err() {
         return Err(PathProblem::Missing(joined));
+    }
+    // The text stays inside; a symlink on the way may still lead out.
+    if !inside(&joined, &root) {
+        return Err(PathProblem::Escapes(root));
+    }
+    if !joined.is_file() {
+        return Err(PathProblem::NotAFile(joined));
     }
     Ok(joined)
 }

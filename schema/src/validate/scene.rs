@@ -6,6 +6,13 @@ use crate::diagnostic::Diagnostic;
 use crate::scene::SceneFile;
 use crate::source::{KeyPath, SourceDoc};
 
+/// The longest side a world box may have, in metres: every position stays exact to a
+/// millimetre in `f32`, and the neighbour grid stays a size a machine can hold.
+pub const MAX_WORLD_SIDE: f32 = 10_000.0;
+
+/// The most fish one scene may start with, all populations together.
+pub const MAX_FISH: u64 = 10_000_000;
+
 /// Runs the scene's own checks.
 #[must_use]
 pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
@@ -16,12 +23,12 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
     };
     let size = scene.world.size;
     for (i, s) in size.iter().enumerate() {
-        if !(s.is_finite() && *s > 0.0) {
+        if !(s.is_finite() && *s > 0.0 && *s <= MAX_WORLD_SIDE) {
             error(
                 "out-of-range",
                 KeyPath::parse("world.size").index(i),
                 format!(
-                    "`world.size[{i}]` is {s}, but every side of the box must be greater than 0"
+                    "`world.size[{i}]` is {s}, but every side of the box must be greater than 0 and at most {MAX_WORLD_SIDE} m"
                 ),
             );
         }
@@ -57,6 +64,16 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             "empty-population",
             KeyPath::parse("population"),
             "the scene has no population: add a [[population]] entry".into(),
+        );
+    }
+    let total: u64 = scene.population.iter().map(|p| u64::from(p.count)).sum();
+    if total > MAX_FISH {
+        error(
+            "out-of-range",
+            KeyPath::parse("population"),
+            format!(
+                "the populations add up to {total} fish; a scene may start with at most {MAX_FISH}"
+            ),
         );
     }
     let mut seen = HashSet::new();
