@@ -4,6 +4,7 @@
 
 mod common;
 
+use std::fmt::Write as _;
 use std::path::Path;
 
 use common::{scratch_project, shoal};
@@ -81,9 +82,10 @@ fn a_fifo_named_like_a_species_does_not_hang() {
 fn a_chain_of_thousands_of_named_guards_is_a_located_error() {
     let project = scratch_project();
     let tetra = project.path().join("species/neon_tetra.toml");
-    let chain: String = (0..8000)
-        .map(|i| format!("g{i} = \"g{}\"\n", i + 1))
-        .collect();
+    let mut chain = String::new();
+    for i in 0..8000 {
+        writeln!(chain, "g{i} = \"g{}\"", i + 1).expect("a String takes any text");
+    }
     rewrite(
         &tetra,
         "[guards]\n",
