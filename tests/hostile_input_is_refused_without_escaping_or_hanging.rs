@@ -185,3 +185,32 @@ fn outputs_are_never_written_through_links_and_a_refused_run_changes_nothing() {
         "previous run\n"
     );
 }
+
+#[test]
+fn a_model_whose_buffers_reach_outside_is_a_located_error() {
+    let project = scratch_project();
+    let tetra = project.path().join("species/neon_tetra.toml");
+    rewrite(&tetra, "../assets/neon_tetra.glb", "../assets/sneaky.gltf");
+    for uri in [
+        "/etc/passwd",
+        "../../../../../../etc/passwd",
+        "file:///etc/passwd",
+        "%2Fetc%2Fpasswd",
+        "..%2F..%2F..%2F..%2F..%2Fetc%2Fpasswd",
+        "%FF",
+        "missing.bin",
+    ] {
+        let gltf = format!(
+            r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"uri":"{uri}","byteLength":1000000000}}]}}"#
+        );
+        std::fs::write(project.path().join("assets/sneaky.gltf"), gltf).expect("write");
+        let (code, _, err) = shoal(project.path(), &["validate", "species/neon_tetra.toml"]);
+        assert_eq!(code, Some(1), "{uri}: {err}");
+        assert!(err.contains("shoal::bad-model"), "{uri}: {err}");
+        assert!(err.contains("buffers[0]"), "{uri}: {err}");
+        assert!(
+            !err.contains("root:"),
+            "nothing of the outside file shows: {err}"
+        );
+    }
+}

@@ -43,6 +43,19 @@ pub enum ModelError {
         #[source]
         source: gltf::Error,
     },
+    /// A buffer the model names cannot be had: outside the project, missing, not a
+    /// file, too large, or a malformed URI.
+    #[error("glTF model `{}`: buffer {index} (`{uri}`) {why}", path.display())]
+    Buffer {
+        /// The model file.
+        path: PathBuf,
+        /// The buffer's index.
+        index: usize,
+        /// Its URI as written (cut short when long).
+        uri: String,
+        /// What is wrong with it.
+        why: String,
+    },
     /// The file has no mesh.
     #[error("glTF model `{}` has no mesh", path.display())]
     NoMesh {
@@ -118,10 +131,7 @@ impl FishModel {
     /// # Errors
     /// A missing file, a file with no mesh, or a skin whose joints are not a chain.
     pub fn load(path: &Path, bones: u32) -> Result<Self, ModelError> {
-        let (doc, buffers, _) = gltf::import(path).map_err(|source| ModelError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let (doc, buffers) = read_gltf(path)?;
         let node = doc
             .nodes()
             .find(|n| n.mesh().is_some())
@@ -304,6 +314,52 @@ fn read_primitives(
         weights,
         indices,
     })
+}
+
+pub use shoal_schema::validate::model::MAX_MODEL_BYTES;
+
+/// Reads a glTF or GLB file and its buffers. Shoal resolves every buffer itself rather
+/// than through the importer: a `data:` URI is decoded (within the size cap), any other
+/// URI must name, after percent-decoding, a regular file inside the project, relative to
+/// the model; images are never read (fish are coloured by their vertices).
+fn read_gltf(path: &Path) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), ModelError> {
+    let read = |source| ModelError::Read {
+        path: path.to_owned(),
+        source,
+    };
+    let bytes =
+        shoal_schema::read_capped(path, MAX_MODEL_BYTES).map_err(|e| read(gltf::Error::Io(e)))?;
+    let gltf::Gltf { document, mut blob } = gltf::Gltf::from_slice(&bytes).map_err(read)?;
+    let mut buffers = Vec::new();
+    for (index, buffer) in document.buffers().enumerate() {
+        let fail = |uri: &str, why: &str| ModelError::Buffer {
+            path: path.to_owned(),
+            index,
+            uri: uri.chars().take(60).collect(),
+            why: why.to_owned(),
+        };
+        let mut data = match buffer.source() {
+            gltf::buffer::Source::Bin => blob
+                .take()
+                .ok_or_else(|| fail("BIN", "is missing: the file has no binary chunk"))?,
+            gltf::buffer::Source::Uri(uri) => {
+                shoal_schema::validate::model::read_uri(path, uri).map_err(|why| fail(uri, &why))?
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(fail(
+                "",
+                &format!(
+                    "holds {} bytes, fewer than the {} it declares",
+                    data.len(),
+                    buffer.length()
+                ),
+            ));
+        }
+        data.truncate(buffer.length());
+        buffers.push(gltf::buffer::Data(data));
+    }
+    Ok((document, buffers))
 }
 
 /// Rest x of each joint of a skin, checking the joints form a parent → child chain.

@@ -139,3 +139,24 @@ fn bad_models_give_clear_errors() {
     let posed = model.pose(&[0.0, 0.0, 0.0, 0.5]);
     assert!(posed.iter().any(|p| p.z.abs() > 1e-3), "the tail end bends");
 }
+
+#[test]
+fn buffers_that_reach_outside_or_do_not_parse_are_errors_not_reads() {
+    let project = tempfile::tempdir().expect("a project");
+    std::fs::write(project.path().join("shoal.toml"), "").expect("marker");
+    let model = project.path().join("fish.gltf");
+    for uri in [
+        "%FF",
+        "/etc/passwd",
+        "../../../../etc/passwd",
+        "file:///etc/passwd",
+    ] {
+        let gltf = format!(
+            r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"uri":"{uri}","byteLength":1224}}]}}"#
+        );
+        std::fs::write(&model, gltf).expect("write");
+        let err = FishModel::load(&model, 8).expect_err(uri);
+        assert!(matches!(err, ModelError::Buffer { .. }), "{uri}: {err}");
+        assert!(!err.to_string().contains("1224 bytes"), "{uri}: {err}");
+    }
+}

@@ -65,8 +65,8 @@ pub use color::Color;
 pub use compiled::{CompiledState, CompiledTransition, Machine, Species};
 pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, line_col};
 pub use load::{
-    FileKind, LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_species,
-    scene_schema, species_schema,
+    FileKind, LoadError, Loader, MAX_FILE_BYTES, Scene, detect_kind, load_scene, load_species,
+    parse_species, read_capped, scene_schema, species_schema,
 };
 pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
 pub use species::{SpeciesFile, SwimParams};

@@ -338,9 +338,7 @@ pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
                     .extension()
                     .and_then(|e| e.to_str())
                     .map(str::to_ascii_lowercase);
-                if matches!(ext.as_deref(), Some("glb" | "gltf")) {
-                    model = Some(p);
-                } else {
+                if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
                     report.diagnostics.push(
                         Diagnostic::error(
                             "asset-path",
@@ -349,6 +347,14 @@ pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
                         )
                         .at(doc.value_span(&key)),
                     );
+                } else if let Err(why) = crate::validate::model::check(&p) {
+                    report.diagnostics.push(
+                        Diagnostic::error("bad-model", key.to_string(), why)
+                            .at(doc.value_span(&key))
+                            .label("this model"),
+                    );
+                } else {
+                    model = Some(p);
                 }
             }
             Err(problem) => report
@@ -517,7 +523,8 @@ impl Loader {
         if let Some(big) = species
             .iter()
             .max_by(|a, b| a.file.body.radius.total_cmp(&b.file.body.radius))
-            .filter(|s| smallest < 4.0 * s.file.body.radius)
+            // A side already refused as out of range is not reported twice.
+            .filter(|s| smallest > 0.0 && smallest < 4.0 * s.file.body.radius)
         {
             let key = KeyPath::parse("world.size");
             report.diagnostics.push(

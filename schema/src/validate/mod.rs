@@ -2,5 +2,6 @@
 
 pub mod assets;
 pub mod keys;
+pub mod model;
 pub mod scene;
 pub mod species;
