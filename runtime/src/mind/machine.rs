@@ -11,20 +11,23 @@ use super::guard::Guard;
 /// those.
 #[must_use]
 pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
-    (0..machine.states.len())
-        .map(|state| {
-            machine
-                .transitions
-                .iter()
-                .enumerate()
-                .filter(|(_, t)| match t.from {
-                    Some(from) => from == state,
-                    None => t.to != state,
-                })
-                .filter_map(|(i, _)| u16::try_from(i).ok())
-                .collect()
-        })
-        .collect()
+    let mut exits = vec![Vec::new(); machine.states.len()];
+    // In transition (priority) order, so each state's list is too; one pass, plus one
+    // entry per state for each `any` transition.
+    for (i, t) in machine.transitions.iter().enumerate() {
+        let Ok(i) = u16::try_from(i) else { break };
+        match t.from {
+            Some(from) => exits[from].push(i),
+            None => {
+                for (state, list) in exits.iter_mut().enumerate() {
+                    if state != t.to {
+                        list.push(i);
+                    }
+                }
+            }
+        }
+    }
+    exits
 }
 
 /// The transition that fires among `exits` (one state's, from [`exits`]), if any:

@@ -25,6 +25,18 @@ pub enum PlanError {
         /// How many.
         count: usize,
     },
+    /// Too many states or transitions for the fish record's 16-bit state.
+    #[error(
+        "species `{species}` has {states} states and {transitions} transitions; the runtime supports at most 65,534 of each"
+    )]
+    TooLargeMachine {
+        /// The species.
+        species: String,
+        /// How many states.
+        states: usize,
+        /// How many transitions.
+        transitions: usize,
+    },
     /// Too many motivations.
     #[error(
         "species `{species}` declares {count} motivations; the runtime supports at most {MAX_MOTIVATIONS}"
@@ -196,6 +208,17 @@ fn check_limits(species: &Species) -> Result<(), PlanError> {
         return Err(PlanError::TooManyTags {
             species: file.name.clone(),
             count: file.perception.sees.len(),
+        });
+    }
+    let (states, transitions) = (
+        species.machine.states.len(),
+        species.machine.transitions.len(),
+    );
+    if states >= usize::from(u16::MAX) || transitions >= usize::from(u16::MAX) {
+        return Err(PlanError::TooLargeMachine {
+            species: file.name.clone(),
+            states,
+            transitions,
         });
     }
     if file.motivations.len() > MAX_MOTIVATIONS {

@@ -309,9 +309,21 @@ impl<'a> Checker<'a> {
             );
             return None;
         }
+        for (list, count) in [
+            ("states", file.states.len()),
+            ("transitions", file.transitions.len()),
+        ] {
+            if count >= usize::from(u16::MAX) {
+                self.error(
+                    "out-of-range",
+                    &path(list),
+                    format!("the species has {count} {list}; at most 65,534 run"),
+                );
+            }
+        }
         let state_names: Vec<&str> = file.states.keys().map(String::as_str).collect();
         let find_state = |c: &mut Self, name: &str, at: KeyPath| -> Option<usize> {
-            let found = state_names.iter().position(|s| *s == name);
+            let found = file.states.get_index_of(name);
             if found.is_none() {
                 let help = suggest(name, state_names.iter().copied())
                     .unwrap_or_else(|| format!("states: {}", state_names.join(", ")));
@@ -438,12 +450,33 @@ impl<'a> Checker<'a> {
     /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
     fn graph(&mut self, machine: &Machine, edges: &[(Option<usize>, usize)]) {
         let n = machine.states.len();
+        // Edges by source state, and the targets of `any`: one pass over the edges, so a
+        // machine of many states is checked in linear time.
+        let mut out: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut from_any = Vec::new();
+        let mut leaves = vec![false; n];
+        for &(from, to) in edges {
+            match from {
+                Some(f) => {
+                    out[f].push(to);
+                    leaves[f] |= f != to;
+                }
+                None => from_any.push(to),
+            }
+        }
+        // `any → X` leaves every state but X.
+        for (i, leaves) in leaves.iter_mut().enumerate() {
+            *leaves |= from_any.iter().any(|&to| to != i);
+        }
         let mut reached = vec![false; n];
         let mut queue = VecDeque::from([machine.initial]);
         reached[machine.initial] = true;
+        let mut any_done = false;
         while let Some(s) = queue.pop_front() {
-            for &(from, to) in edges {
-                if (from.is_none() || from == Some(s)) && !reached[to] {
+            let via_any = if any_done { &[][..] } else { &from_any[..] };
+            any_done = true;
+            for &to in out[s].iter().chain(via_any) {
+                if !reached[to] {
                     reached[to] = true;
                     queue.push_back(to);
                 }
@@ -468,10 +501,7 @@ impl<'a> Checker<'a> {
                     ))),
                 );
             }
-            let leaves = edges
-                .iter()
-                .any(|&(from, to)| (from == Some(i) || from.is_none()) && to != i);
-            if self.file.require_exits && !leaves {
+            if self.file.require_exits && !leaves[i] {
                 self.out.push(
                     Diagnostic::error(
                         "no-exit",
