@@ -144,6 +144,41 @@ pub struct JsonDiagnostic<'a> {
     pub diagnostic: &'a Diagnostic,
 }
 
+/// The longest line a snippet may show, in bytes.
+const MAX_SNIPPET_LINE: usize = 400;
+
+/// The length in bytes of the longest line that `span` touches, with the line before
+/// and after it (what a snippet shows).
+fn longest_line_around(text: &str, span: &std::ops::Range<usize>) -> usize {
+    let start = span.start.min(text.len());
+    let end = span.end.clamp(start, text.len());
+    let from = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let from = text[..from.saturating_sub(1)]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let to = text[end..].find('\n').map_or(text.len(), |i| end + i);
+    let to = text[(to + 1).min(text.len())..]
+        .find('\n')
+        .map_or(text.len(), |i| to + 1 + i);
+    text.get(from..to).map_or(0, |lines| {
+        lines.split('\n').map(str::len).max().unwrap_or(0)
+    })
+}
+
+/// `text` with every carriage return not followed by a newline replaced by a newline.
+fn lone_cr_as_newline(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        out.push(if c == '\r' && chars.peek() != Some(&'\n') {
+            '\n'
+        } else {
+            c
+        });
+    }
+    out
+}
+
 /// Most findings [`FileReport::render`] draws for one file: a file with thousands of
 /// mistakes gets the first ones drawn and a count of the rest, not pages of output.
 pub const MAX_RENDERED: usize = 50;
@@ -211,6 +246,9 @@ impl FileReport {
             .with_width(100)
             .with_links(false);
         let name = self.path.display().to_string();
+        // A lone carriage return ends a line for the reader (old Mac files) but not for
+        // the snippet renderer: shown as a newline, byte for byte, so spans still fit.
+        let source = lone_cr_as_newline(&self.source);
         let mut out = String::new();
         for d in self.diagnostics.iter().take(MAX_RENDERED) {
             let mut md = MietteDiagnostic::new(d.message.clone())
@@ -223,10 +261,20 @@ impl FileReport {
                 md = md.with_help(help.clone());
             }
             let span = d.span.clone().unwrap_or(0..0);
+            if longest_line_around(&source, &span) > MAX_SNIPPET_LINE {
+                // A line of thousands of characters is no snippet: say where instead.
+                let at = line_col(&source, span.start);
+                let _ = writeln!(
+                    out,
+                    "shoal::{}\n\n  × {}\n   at {name}:{}:{} (the line is too long to show)\n",
+                    d.code, d.message, at.line, at.column
+                );
+                continue;
+            }
             let label = d.label.clone().unwrap_or_else(|| format!("at `{}`", d.key));
             md = md.with_label(LabeledSpan::new_with_span(Some(label), span));
             let report = miette::Report::new(md)
-                .with_source_code(NamedSource::new(name.clone(), self.source.to_string()));
+                .with_source_code(NamedSource::new(name.clone(), source.clone()));
             if handler.render_report(&mut out, report.as_ref()).is_err() {
                 let _ = writeln!(out, "{name}: {}", d.message);
             }

@@ -38,7 +38,14 @@ const NOT_SPECIES: [&str; 3] = ["Cargo.toml", "shoal.toml", "rust-toolchain.toml
 /// on the command line is taken whatever its name.
 fn collect(path: &Path, out: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> Result<()> {
     if !path.is_dir() {
-        anyhow::ensure!(path.exists(), "`{}` does not exist", path.display());
+        if !path.exists() {
+            anyhow::ensure!(
+                std::fs::symlink_metadata(path).is_err(),
+                "`{}` is a symbolic link that leads nowhere (a loop, or a missing target)",
+                path.display()
+            );
+            anyhow::bail!("`{}` does not exist", path.display());
+        }
         out.push(path.to_owned());
         return Ok(());
     }
