@@ -503,3 +503,62 @@ fn an_offset_inside_a_character_is_located_at_that_character() {
     assert_eq!((at.line, at.column), (2, 6));
     assert_eq!(shoal_schema::line_col(text, usize::MAX).line, 4);
 }
+
+/// A scratch project to load mutated scenes and models in (their species and buffers
+/// resolve inside it).
+static PROJECT: LazyLock<tempfile::TempDir> = LazyLock::new(common::scratch_project);
+
+/// The shipped default scene's text.
+static SCENE: LazyLock<String> = LazyLock::new(|| {
+    std::fs::read_to_string(common::repo("species/scenes/default.toml")).expect("the scene")
+});
+
+/// A small glTF document, as text, naming a buffer of its own folder and a data URI.
+const GLTF: &str = r#"{"asset":{"version":"2.0"},"buffers":[{"uri":"../assets/neon_tetra.glb","byteLength":64},{"uri":"data:application/octet-stream;base64,AAAA","byteLength":3}],"images":[{"uri":"skin.png"}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}]}"#;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    #[test]
+    fn mutated_scene_files_give_reports_not_panics(
+        mutations in prop::collection::vec(mutation(), 1..=4),
+    ) {
+        let text = mutations.iter().fold(SCENE.clone(), |t, m| m.apply(&t));
+        let path = PROJECT.path().join("species/scenes/mutant.toml");
+        std::fs::write(&path, &text).expect("write");
+        let mut loader = shoal_schema::Loader::new();
+        let scene = loader.scene(&path);
+        let report = loader
+            .reports()
+            .iter()
+            .find(|r| r.path == path)
+            .cloned()
+            .expect("the scene has a report");
+        if let Err(why) = check(&text, &report, scene.is_ok()) {
+            return Err(TestCaseError::fail(format!("after {mutations:?}: {why}\n--- text\n{text}")));
+        }
+        prop_assert!(report.diagnostics.is_empty() || !report.render(false).is_empty());
+    }
+
+    #[test]
+    fn mutated_models_are_checked_without_panics_or_escapes(
+        mutations in prop::collection::vec(mutation(), 1..=3),
+    ) {
+        let text = mutations.iter().fold(GLTF.to_owned(), |t, m| m.apply(&t));
+        let model = PROJECT.path().join("assets/mutant.gltf");
+        std::fs::write(&model, &text).expect("write");
+        // Whatever the text, checking it returns; a model it accepts names nothing
+        // outside the project.
+        if shoal_schema::validate::model::check(&model).is_ok() {
+            let json: Result<serde_json::Value, _> = serde_json::from_str(&text);
+            if let Ok(json) = json {
+                for uri in json["buffers"].as_array().into_iter().flatten().filter_map(|b| b["uri"].as_str()) {
+                    prop_assert!(
+                        uri.starts_with("data:") || shoal_schema::validate::model::resolve_uri(&model, uri).is_ok(),
+                        "accepted `{uri}`"
+                    );
+                }
+            }
+        }
+    }
+}
