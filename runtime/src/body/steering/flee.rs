@@ -29,10 +29,7 @@ impl Steer for Flee {
 
 impl Steer for Evade {
     fn needs(&self) -> Needs {
-        Needs {
-            nearest: true,
-            ..Needs::NOTHING
-        }
+        Needs::NEAREST
     }
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {

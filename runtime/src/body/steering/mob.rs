@@ -31,10 +31,7 @@ pub fn mob(agent: &Agent, target: Vec3, distance: f32) -> Vec3 {
 
 impl Steer for Mob {
     fn needs(&self) -> Needs {
-        Needs {
-            nearest: true,
-            ..Needs::NOTHING
-        }
+        Needs::NEAREST
     }
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {

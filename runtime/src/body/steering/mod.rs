@@ -59,6 +59,12 @@ impl Needs {
         prey: None,
         spacing: None,
     };
+
+    /// The nearest fish of the behaviour's slots.
+    pub const NEAREST: Self = Self {
+        nearest: true,
+        ..Self::NOTHING
+    };
 }
 
 /// Everything a behaviour's force may read of one fish in one step.
