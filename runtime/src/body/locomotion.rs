@@ -103,6 +103,24 @@ pub fn settle(
     (pos, vel, up, speed)
 }
 
+/// `vel` turned back towards `previous` so that the heading changes by at most
+/// `max_angle` radians (its speed kept): a body's `max_turn_rate` times the step.
+#[must_use]
+pub fn limit_turn(previous: Vec3, vel: Vec3, max_angle: f32) -> Vec3 {
+    let (Some(from), Some(to)) = (previous.try_normalize(), vel.try_normalize()) else {
+        return vel;
+    };
+    let angle = from.dot(to).clamp(-1.0, 1.0).acos();
+    if angle <= max_angle {
+        return vel;
+    }
+    let axis = from
+        .cross(to)
+        .try_normalize()
+        .unwrap_or_else(|| from.any_orthonormal_vector());
+    glam::Quat::from_axis_angle(axis, max_angle) * from * vel.length()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,6 +7,7 @@ mod cell_order;
 pub mod grid;
 pub mod prey;
 pub mod senses;
+pub mod zones;
 
 pub use appearance::Appearance;
 

@@ -4,6 +4,7 @@
 use glam::Vec3;
 
 use super::prey::score_prey;
+use super::zones::ZoneSense;
 
 /// Most tags one species may pay attention to (bits of a `u8` mask).
 pub const MAX_SLOTS: usize = 8;
@@ -91,6 +92,8 @@ pub struct Senses {
     pub best_score: f32,
     /// Score of the current target, if it is still in view.
     pub target_score: Option<f32>,
+    /// Mates by zone, for a species whose school uses the zone model.
+    pub zones: ZoneSense,
 }
 
 impl Default for Senses {
@@ -101,6 +104,7 @@ impl Default for Senses {
             best_prey: u32::MAX,
             best_score: f32::INFINITY,
             target_score: None,
+            zones: ZoneSense::EMPTY,
         }
     }
 }

@@ -11,7 +11,7 @@ use super::fish::{Fish, Outcome};
 use super::kinds::Kinds;
 use super::plan::SpeciesPlan;
 use crate::body::lanes::{LANES, integrate_lanes};
-use crate::body::locomotion::settle;
+use crate::body::locomotion::{limit_turn, settle};
 use crate::body::steering::{self, Agent, Context, Surfaces};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
@@ -148,6 +148,13 @@ impl Pass<'_> {
             for (u, &moved) in group.iter_mut().zip(&moved) {
                 let plan = &self.plans[usize::from(u.species)];
                 let body = &plan.species.file.body;
+                let moved = match body.max_turn_rate {
+                    None => moved,
+                    Some(rate) => {
+                        let vel = limit_turn(u.vel, moved.0, rate.to_radians() * self.dt);
+                        (vel, moved.1, vel.length())
+                    }
+                };
                 let (pos, vel, up, speed) = settle(self.tank, body, u.pos, moved, self.dt);
                 (u.pos, u.vel, u.up) = (pos, vel, up);
                 u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, self.dt);
@@ -229,6 +236,10 @@ impl Pass<'_> {
         // Only its own slots: the others may hold what the last fish of another species saw,
         // but nothing of this fish reads them.
         senses.reset(plan.slot_bits.len());
+        let zones = plan.zones;
+        if zones.is_some() {
+            senses.zones = crate::perception::zones::ZoneSense::EMPTY;
+        }
         let grid = self.index.grid;
         let (data, ids) = (grid.payloads(), grid.ids());
         let me = Observer {
@@ -262,6 +273,13 @@ impl Pass<'_> {
                 crowd: e.crowd,
             };
             senses.see(&n, mask, &me);
+            // The zone model's sums, for the species that school by it (the same test
+            // for every neighbour, so it predicts).
+            if let Some((z, zone_slots)) = &zones
+                && mask & zone_slots != 0
+            {
+                senses.zones.add(&n, z);
+            }
             // The species' test first: the same for every neighbour, so it predicts.
             if mask & eats != 0 {
                 senses.consider_prey(&n, bias, target);

@@ -11,6 +11,7 @@ use crate::mind::machine;
 use crate::mind::motivation::{MAX_MOTIVATIONS, Model};
 use crate::perception::cos_half_fov;
 use crate::perception::senses::{MAX_SLOTS, mask};
+use crate::perception::zones::Zones;
 
 /// Why a species cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -91,6 +92,9 @@ pub struct SpeciesPlan {
     pub switch_ratio: f32,
     /// Swim parameters.
     pub swim: SwimParams,
+    /// The zones of the first school that uses the zone model, and the slots it schools
+    /// with.
+    pub zones: Option<(Zones, u8)>,
     /// Whether anything reads the nearest fish of a slot (evade, mob, `nearest(tag)`).
     pub reads_nearest: bool,
     /// The body's limits, for the integrator.
@@ -149,6 +153,10 @@ impl SpeciesPlan {
                 .fold(0, |m, (b, _)| m | b.slots)
         };
         let prey = needs.iter().find_map(|n| n.prey);
+        let zones = needs
+            .iter()
+            .zip(&behaviours)
+            .find_map(|(n, b)| n.zones.map(|z| (z, b.slots)));
         Ok(Self {
             tag_bits: file.tags.iter().fold(0, |m, t| m | tags.bit(t)),
             slot_bits: sees
@@ -168,6 +176,7 @@ impl SpeciesPlan {
             spacing: needs.iter().filter_map(|n| n.spacing).fold(0.0, f32::max),
             eats_slots: slots_where(|n| n.prey.is_some()),
             reads_nearest: needs.iter().any(|n| n.nearest) || guards_read_nearest(machine),
+            zones,
             straggler_bias: prey.map_or(0.0, |p| p.straggler_bias),
             switch_ratio: prey.map_or(1.0, |p| p.switch_ratio),
             swim: species.swim,

@@ -84,6 +84,43 @@ pub struct School {
     /// Tags of the fish to school with; empty means `kin` (its own species).
     #[serde(default)]
     pub with: Vec<String>,
+    /// How the school is steered: `boids` (the weights above, Reynolds) or `zones`
+    /// (Couzin et al. 2002: repulsion, orientation and attraction zones around the fish,
+    /// the field of view as its blind angle; the weights above are then unused).
+    #[serde(default)]
+    pub model: SchoolModel,
+    /// Zone model: radius `r_r` of the zone of repulsion, in metres. Mates inside it are
+    /// avoided, and nothing else counts while any is there.
+    #[serde(default = "one")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub repulsion: f32,
+    /// Zone model: width `Δr_o` of the zone of orientation beyond `repulsion`, in metres:
+    /// the fish aligns with mates in it.
+    #[serde(default = "two")]
+    #[schemars(range(min = 0.0))]
+    pub orientation: f32,
+    /// Zone model: width `Δr_a` of the zone of attraction beyond the zone of
+    /// orientation, in metres: the fish heads for mates in it. The three zones together
+    /// should lie within `perception.range`, since nothing farther is seen.
+    #[serde(default = "ten")]
+    #[schemars(range(min = 0.0))]
+    pub attraction: f32,
+    /// Zone model: angular noise `σ`, the standard deviation in radians of a random turn
+    /// added to the desired direction each step.
+    #[serde(default = "zone_noise")]
+    #[schemars(range(min = 0.0, max = 3.2))]
+    pub noise: f32,
+}
+
+/// How `school` steers.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SchoolModel {
+    /// Weighted separation, alignment and cohesion over every mate in view (Reynolds).
+    #[default]
+    Boids,
+    /// Zones of repulsion, orientation and attraction (Couzin et al. 2002).
+    Zones,
 }
 
 /// Parameters of `hunt`.
@@ -189,6 +226,12 @@ fn two() -> f32 {
 fn half() -> f32 {
     0.5
 }
+fn ten() -> f32 {
+    10.0
+}
+fn zone_noise() -> f32 {
+    0.05
+}
 fn tenth() -> f32 {
     0.1
 }
@@ -235,6 +278,11 @@ impl Behaviour {
                 cohesion: one(),
                 spacing: one(),
                 with: Vec::new(),
+                model: SchoolModel::Boids,
+                repulsion: one(),
+                orientation: two(),
+                attraction: ten(),
+                noise: zone_noise(),
             }),
             BehaviourKind::Hunt => Self::Hunt(Hunt {
                 eats: Vec::new(),

@@ -35,6 +35,11 @@ pub struct Body {
     #[serde(default = "default_banking")]
     #[schemars(range(min = 0.0, max = 1.0))]
     pub banking: f32,
+    /// The fastest the fish can turn, in degrees per second (`θ` in Couzin et al. 2002);
+    /// without it, turning is limited only by `max_force`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 36000.0))]
+    pub max_turn_rate: Option<f32>,
 }
 
 fn default_banking() -> f32 {

@@ -7,7 +7,8 @@ mod motivation;
 mod perception;
 
 pub use behaviour::{
-    Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Hunt, Mob, School, Seek, Wander,
+    Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Hunt, Mob, School, SchoolModel, Seek,
+    Wander,
 };
 pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
 pub use mind::{ANY_STATE, State, Transition};

@@ -30,6 +30,7 @@ use shoal_schema::species::Behaviour;
 
 use crate::perception::Index;
 use crate::perception::senses::Senses;
+use crate::perception::zones::Zones;
 use crate::tank::Tank;
 
 /// How a hunter picks its prey among those in view.
@@ -50,6 +51,8 @@ pub struct Needs {
     pub prey: Option<PreyChoice>,
     /// Schooling spacing: mates closer than this crowd the fish.
     pub spacing: Option<f32>,
+    /// Couzin's zones, whose mates are summed zone by zone.
+    pub zones: Option<Zones>,
 }
 
 impl Needs {
@@ -58,6 +61,7 @@ impl Needs {
         nearest: false,
         prey: None,
         spacing: None,
+        zones: None,
     };
 
     /// The nearest fish of the behaviour's slots.

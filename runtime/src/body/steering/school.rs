@@ -1,10 +1,14 @@
-//! Reynolds' boids: separation, alignment and cohesion over visible school mates.
+//! Schooling, by one of two models: Reynolds' boids (weighted separation, alignment and
+//! cohesion over visible mates), or the zones of Couzin et al. (2002) (repulsion, else
+//! orientation and attraction, with angular noise; the turning rate is the body's).
 
 use glam::Vec3;
 
-use shoal_schema::species::School;
+use shoal_schema::species::{School, SchoolModel};
 
 use super::{Agent, Context, Needs, Steer};
+use crate::perception::zones::Zones;
+use crate::random::{random_direction, unit};
 
 /// The school force from mate sums: `count` mates whose positions sum to `sum_pos` and
 /// velocities to `sum_vel`, and `crowding` = Σ (p − pⱼ)/d² over mates closer than spacing.
@@ -32,15 +36,48 @@ pub fn school(
     separation * w_sep + alignment * w_align + cohesion * w_coh
 }
 
+/// The zones of a `school` behaviour, as outer radii.
+#[must_use]
+pub fn zones_of(s: &School) -> Zones {
+    let orientation = s.repulsion + s.orientation;
+    Zones {
+        repulsion: s.repulsion,
+        orientation,
+        attraction: orientation + s.attraction,
+    }
+}
+
+/// `direction` turned by a random angle of standard deviation `sigma` radians (normal,
+/// by Box–Muller) about a random axis across it.
+fn jitter(direction: Vec3, sigma: f32, rng: &mut rand_xoshiro::Xoshiro128PlusPlus) -> Vec3 {
+    if sigma <= 0.0 {
+        return direction;
+    }
+    let (u1, u2) = (unit(rng).max(1e-7), unit(rng));
+    let angle = sigma * (-2.0 * u1.ln()).sqrt() * (std::f32::consts::TAU * u2).cos();
+    let axis = direction
+        .cross(random_direction(rng))
+        .try_normalize()
+        .unwrap_or_else(|| direction.any_orthonormal_vector());
+    glam::Quat::from_axis_angle(axis, angle) * direction
+}
+
 impl Steer for School {
     fn needs(&self) -> Needs {
         Needs {
             spacing: Some(self.spacing),
+            zones: (self.model == SchoolModel::Zones).then(|| zones_of(self)),
             ..Needs::NOTHING
         }
     }
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
+        if self.model == SchoolModel::Zones {
+            let heading = ctx.agent.heading;
+            let desired = ctx.senses.zones.desired(heading).unwrap_or(heading);
+            let turned = jitter(desired, self.noise, ctx.rng);
+            return ctx.agent.steer(turned * ctx.agent.cruise_speed);
+        }
         let mates = ctx.senses.over(slots);
         school(
             ctx.agent,
