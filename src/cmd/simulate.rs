@@ -68,11 +68,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         let mut m = csv::Writer::from_writer(staged.file);
         let mut header = vec!["step".to_owned(), "time".to_owned()];
         for n in &names {
-            header.extend([
-                format!("{n}_alive"),
-                format!("{n}_polarisation"),
-                format!("{n}_nn_distance"),
-            ]);
+            header.extend(METRICS.iter().map(|m| format!("{n}_{m}")));
         }
         header.push("kills".into());
         m.write_record(&header)
@@ -105,15 +101,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         if let Some((m, metrics_path)) = metrics_csv.as_mut() {
             let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
             for s in 0..names.len() {
-                let members = world.members(s);
-                row.push(members.len().to_string());
-                row.push(format!("{:.4}", metrics::polarisation(&world, &members)));
-                let nn = if members.len() <= 2000 {
-                    metrics::mean_nearest_neighbour(&world, &members)
-                } else {
-                    f32::NAN
-                };
-                row.push(format!("{nn:.4}"));
+                let g = group_stats(&world, s);
+                row.extend([
+                    g.alive.to_string(),
+                    format!("{:.4}", g.polarisation),
+                    format!("{:.4}", g.rotation),
+                    g.groups.to_string(),
+                    g.largest.to_string(),
+                    format!("{:.4}", g.largest_polarisation),
+                    format!("{:.4}", g.largest_rotation),
+                    format!("{:.4}", g.nearest_neighbour),
+                ]);
             }
             row.push(world.stats().kills.iter().sum::<u64>().to_string());
             m.write_record(&row)
@@ -180,6 +178,25 @@ fn write_positions(
     Ok(())
 }
 
+/// The per-species columns of `metrics.csv`, after `SPECIES_`.
+const METRICS: [&str; 8] = [
+    "alive",
+    "polarisation",
+    "rotation",
+    "groups",
+    "largest_group",
+    "largest_polarisation",
+    "largest_rotation",
+    "nn_distance",
+];
+
+/// The group measures of species `s`. Two fish are in one group when a chain of fish,
+/// each within one perception range of the next, joins them: each could see the next.
+fn group_stats(world: &World, s: usize) -> metrics::GroupStats {
+    let link = world.plan(s).species.file.perception.range;
+    metrics::GroupStats::of(world, &world.members(s), link)
+}
+
 /// The human summary and its JSON twin.
 fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
     use std::fmt::Write as _;
@@ -192,23 +209,22 @@ fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
         world.steps()
     );
     for (s, species) in world.species().enumerate() {
-        let members = world.members(s);
         let stats = world.stats();
-        let groups = if members.len() <= 5000 {
-            metrics::groups(world, &members, 2.0).len()
-        } else {
-            0
-        };
-        let pol = metrics::polarisation(world, &members);
+        let g = group_stats(world, s);
         let _ = writeln!(
             text,
-            "  {:<12} alive {:>5}  ate {:>4}  eaten {:>4}  polarisation {:.2}  groups {}",
+            "  {:<12} alive {:>5}  ate {:>4}  eaten {:>4}  P {:.2}  M {:.2}  groups {} (largest {}: P {:.2}, M {:.2})  nearest neighbour {:.2} m",
             names[s],
-            members.len(),
+            g.alive,
             stats.kills[s],
             stats.eaten[s],
-            pol,
-            groups
+            g.polarisation,
+            g.rotation,
+            g.groups,
+            g.largest,
+            g.largest_polarisation,
+            g.largest_rotation,
+            g.nearest_neighbour
         );
         let total: f64 = stats.state_time[s].iter().sum();
         let mut shares = serde_json::Map::new();
@@ -224,8 +240,11 @@ fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
         }
         let _ = writeln!(text, "{line}");
         json.push(serde_json::json!({
-            "species": names[s], "alive": members.len(), "ate": stats.kills[s], "eaten": stats.eaten[s],
-            "polarisation": pol, "groups": groups, "time_in_state": shares,
+            "species": names[s], "alive": g.alive, "ate": stats.kills[s], "eaten": stats.eaten[s],
+            "polarisation": g.polarisation, "rotation": g.rotation, "groups": g.groups,
+            "largest_group": g.largest, "largest_polarisation": g.largest_polarisation,
+            "largest_rotation": g.largest_rotation, "nn_distance": g.nearest_neighbour,
+            "time_in_state": shares,
         }));
     }
     (
