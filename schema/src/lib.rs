@@ -68,6 +68,6 @@ pub use load::{
     FileKind, LoadError, Loader, MAX_FILE_BYTES, Scene, detect_kind, load_scene, load_species,
     parse_species, read_capped, scene_schema, species_schema,
 };
-pub use scene::{Obstacle, Population, SceneFile, Terrain, WorldBox};
+pub use scene::{Obstacle, Population, SceneFile, StartBall, Terrain, WorldBox};
 pub use species::{SpeciesFile, SwimParams};
 pub use write::{permissions_for, write_atomic};

@@ -100,6 +100,20 @@ pub struct Population {
     #[serde(default = "default_respawn_delay")]
     #[schemars(range(min = 0.0))]
     pub respawn_delay: f32,
+    /// Where the fish start: anywhere in the box when absent, else at random inside this
+    /// ball (for experiments that start a group together in open water).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<StartBall>,
+}
+
+/// A ball the fish of one population start in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct StartBall {
+    /// Its centre, in world coordinates (x and z from the box's centre, y up from the floor).
+    pub center: [f32; 3],
+    /// Its radius in metres.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub radius: f32,
 }
 
 fn default_respawn_delay() -> f32 {

@@ -128,7 +128,10 @@ impl World {
         world.respawn = respawn;
         for (s, p) in scene.file.population.iter().enumerate() {
             for _ in 0..p.count {
-                world.spawn_random(s);
+                match p.start {
+                    None => world.spawn_random(s),
+                    Some(ball) => world.spawn_in_ball(s, Vec3::from(ball.center), ball.radius),
+                };
             }
         }
         Ok(world)
@@ -222,6 +225,19 @@ impl World {
         heading.y *= 0.3;
         let vel = heading.normalize_or(Vec3::X)
             * self.plans[species].species.file.body.cruise_speed.max(0.1);
+        self.push_fish(species, pos, vel, rng)
+    }
+
+    /// Adds a fish of species `species` at a random spot in the ball of `radius` around
+    /// `center` (kept in the water), heading a random way; returns its index.
+    pub fn spawn_in_ball(&mut self, species: usize, center: Vec3, radius: f32) -> usize {
+        let index = self.fish.len();
+        let mut rng = random::fish_stream(self.seed, index);
+        let body = &self.plans[species].species.file.body;
+        let mut offset = random_direction(&mut rng) * radius * unit(&mut rng).cbrt();
+        offset.y = offset.y.clamp(-radius, radius);
+        let (pos, _) = self.tank.constrain(center + offset, body.radius * 2.0);
+        let vel = random_direction(&mut rng) * body.cruise_speed.max(0.1);
         self.push_fish(species, pos, vel, rng)
     }
 
