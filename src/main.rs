@@ -32,6 +32,9 @@ enum Command {
     /// Generate the shipped species' glTF models from their `look` (or check them).
     #[cfg(feature = "render")]
     Assets(cmd::assets::Args),
+    /// Vary species or scene keys over ranges, run every combination, tabulate the group
+    /// measures (and draw a heatmap); `shoal sweep merge` joins shards.
+    Sweep(cmd::sweep::Args),
     /// Measure throughput at growing crowd sizes (use a release build).
     Bench(cmd::bench::Args),
 }
@@ -43,6 +46,7 @@ fn main() -> ExitCode {
         Command::Schema(args) => cmd::schema::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
+        Command::Sweep(args) => cmd::sweep::run(&args),
         #[cfg(feature = "render")]
         Command::Assets(args) => cmd::assets::run(&args),
         #[cfg(feature = "render")]

@@ -5,11 +5,13 @@ pub mod assets;
 pub mod bench;
 #[cfg(feature = "editor")]
 pub mod edit;
+mod heatmap;
 pub mod output;
 #[cfg(feature = "render")]
 pub mod render;
 pub mod schema;
 pub mod simulate;
+pub mod sweep;
 pub mod validate;
 
 use std::path::PathBuf;

@@ -102,16 +102,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
             for s in 0..names.len() {
                 let g = group_stats(&world, s);
-                row.extend([
-                    g.alive.to_string(),
-                    format!("{:.4}", g.polarisation),
-                    format!("{:.4}", g.rotation),
-                    g.groups.to_string(),
-                    g.largest.to_string(),
-                    format!("{:.4}", g.largest_polarisation),
-                    format!("{:.4}", g.largest_rotation),
-                    format!("{:.4}", g.nearest_neighbour),
-                ]);
+                row.extend(metric_values(&g).map(|v| {
+                    if v.fract() == 0.0 {
+                        format!("{v:.0}")
+                    } else {
+                        format!("{v:.4}")
+                    }
+                }));
             }
             row.push(world.stats().kills.iter().sum::<u64>().to_string());
             m.write_record(&row)
@@ -178,8 +175,8 @@ fn write_positions(
     Ok(())
 }
 
-/// The per-species columns of `metrics.csv`, after `SPECIES_`.
-const METRICS: [&str; 8] = [
+/// The per-species columns of `metrics.csv` and `sweep.csv`, after `SPECIES_`.
+pub const METRICS: [&str; 8] = [
     "alive",
     "polarisation",
     "rotation",
@@ -192,9 +189,24 @@ const METRICS: [&str; 8] = [
 
 /// The group measures of species `s`. Two fish are in one group when a chain of fish,
 /// each within one perception range of the next, joins them: each could see the next.
-fn group_stats(world: &World, s: usize) -> metrics::GroupStats {
+pub fn group_stats(world: &World, s: usize) -> metrics::GroupStats {
     let link = world.plan(s).species.file.perception.range;
     metrics::GroupStats::of(world, &world.members(s), link)
+}
+
+/// The measures in the order of [`METRICS`].
+#[expect(clippy::cast_precision_loss, reason = "fish counts")]
+pub fn metric_values(g: &metrics::GroupStats) -> [f64; 8] {
+    [
+        g.alive as f64,
+        f64::from(g.polarisation),
+        f64::from(g.rotation),
+        g.groups as f64,
+        g.largest as f64,
+        f64::from(g.largest_polarisation),
+        f64::from(g.largest_rotation),
+        f64::from(g.nearest_neighbour),
+    ]
 }
 
 /// The human summary and its JSON twin.
