@@ -20,7 +20,7 @@ use shoal_schema::Scene;
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
 pub struct Args {
-    /// Join the CSV files of a sharded sweep.
+    /// Join the CSV files of a sharded sweep, or plot one.
     #[command(subcommand)]
     merge: Option<Merge>,
     /// Scene whose species and keys are varied (default: the default scene).
@@ -63,6 +63,16 @@ enum Merge {
         files: Vec<PathBuf>,
         /// The merged file.
         #[arg(long, default_value = "sweep.csv")]
+        out: PathBuf,
+    },
+    /// Draw one column of a `sweep.csv` as a heatmap over its first two varied keys.
+    Plot {
+        /// The sweep's CSV file.
+        csv: PathBuf,
+        /// The column to draw, e.g. `couzin_mill_rotation`.
+        metric: String,
+        /// The picture.
+        #[arg(long, default_value = "heatmap.png")]
         out: PathBuf,
     },
 }
@@ -275,8 +285,14 @@ fn run_one(scene: &Scene, args: &Args, values: &[f64], seed: u64) -> Result<Vec<
 /// # Errors
 /// An invalid scene, a bad `--vary`, or an output that could not be written.
 pub fn run(args: &Args) -> Result<ExitCode> {
-    if let Some(Merge::Merge { files, out }) = &args.merge {
-        return merge(files, out);
+    match &args.merge {
+        Some(Merge::Merge { files, out }) => return merge(files, out),
+        Some(Merge::Plot { csv, metric, out }) => {
+            super::heatmap::draw(csv, metric, out)?;
+            eprintln!("wrote {}", out.display());
+            return Ok(ExitCode::SUCCESS);
+        }
+        None => {}
     }
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
