@@ -17,6 +17,7 @@ use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
 use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
 use crate::perception::senses::{Neighbour, Observer, Senses};
+use crate::perception::zones::ZoneSense;
 use crate::perception::{Appearance, Index};
 use crate::tank::Tank;
 
@@ -150,10 +151,7 @@ impl Pass<'_> {
                 let body = &plan.species.file.body;
                 let moved = match body.max_turn_rate {
                     None => moved,
-                    Some(rate) => {
-                        let vel = limit_turn(u.vel, moved.0, rate.to_radians() * self.dt);
-                        (vel, moved.1, vel.length())
-                    }
+                    Some(rate) => turn_limited(u.vel, moved, rate, self.dt),
                 };
                 let (pos, vel, up, speed) = settle(self.tank, body, u.pos, moved, self.dt);
                 (u.pos, u.vel, u.up) = (pos, vel, up);
@@ -228,18 +226,39 @@ impl Pass<'_> {
         target: u32,
         senses: &mut Senses,
     ) {
+        // Only its own slots: the others may hold what the last fish of another species saw,
+        // but nothing of this fish reads them.
+        senses.reset(plan.slot_bits.len());
+        let at = (pos, species, heading, target);
+        // Two scans, so a species without the zone model pays nothing for it per neighbour.
+        match plan.zones {
+            None => self.scan(at, plan, senses, |_, _, _| {}),
+            Some((zones, zone_slots)) => {
+                senses.zones = ZoneSense::EMPTY;
+                self.scan(at, plan, senses, move |senses, n, mask| {
+                    if mask & zone_slots != 0 {
+                        senses.zones.add(n, &zones);
+                    }
+                });
+            }
+        }
+    }
+
+    /// The neighbour scan of one fish at `(pos, species, heading, target)`: what it feels
+    /// and sees into `senses`, and each neighbour in view, with the slots it fills, to
+    /// `also`.
+    fn scan(
+        &self,
+        (pos, species, heading, target): (Vec3, usize, Vec3, u32),
+        plan: &SpeciesPlan,
+        senses: &mut Senses,
+        mut also: impl FnMut(&mut Senses, &Neighbour, u8),
+    ) {
         let range = plan.species.file.perception.range;
         let bias = plan.straggler_bias;
         let (cos_fov, spacing, eats) = (plan.cos_half_fov, plan.spacing, plan.eats_slots);
         let masks = self.kinds.masks(species);
         let touches = self.kinds.touch(species);
-        // Only its own slots: the others may hold what the last fish of another species saw,
-        // but nothing of this fish reads them.
-        senses.reset(plan.slot_bits.len());
-        let zones = plan.zones;
-        if zones.is_some() {
-            senses.zones = crate::perception::zones::ZoneSense::EMPTY;
-        }
         let grid = self.index.grid;
         let (data, ids) = (grid.payloads(), grid.ids());
         let me = Observer {
@@ -273,19 +292,21 @@ impl Pass<'_> {
                 crowd: e.crowd,
             };
             senses.see(&n, mask, &me);
-            // The zone model's sums, for the species that school by it (the same test
-            // for every neighbour, so it predicts).
-            if let Some((z, zone_slots)) = &zones
-                && mask & zone_slots != 0
-            {
-                senses.zones.add(&n, z);
-            }
+            also(senses, &n, mask);
             // The species' test first: the same for every neighbour, so it predicts.
             if mask & eats != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });
     }
+}
+
+/// An integrated `(velocity, up, speed)` with its turn limited to `rate` degrees per
+/// second (out of line: only bodies with a `max_turn_rate` come here).
+#[inline(never)]
+fn turn_limited(previous: Vec3, moved: (Vec3, Vec3, f32), rate: f32, dt: f32) -> (Vec3, Vec3, f32) {
+    let vel = limit_turn(previous, moved.0, rate.to_radians() * dt);
+    (vel, moved.1, vel.length())
 }
 
 /// Speed and unit heading of a velocity (+x when it has none).

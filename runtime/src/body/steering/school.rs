@@ -62,6 +62,17 @@ fn jitter(direction: Vec3, sigma: f32, rng: &mut rand_xoshiro::Xoshiro128PlusPlu
     glam::Quat::from_axis_angle(axis, angle) * direction
 }
 
+/// The zone model's force: Couzin's desired direction, jittered, at cruise speed. Kept
+/// out of line so the boids path, which every other species takes, stays as small as it
+/// was.
+#[inline(never)]
+fn zone_force(school: &School, ctx: &mut Context<'_>) -> Vec3 {
+    let heading = ctx.agent.heading;
+    let desired = ctx.senses.zones.desired(heading).unwrap_or(heading);
+    let turned = jitter(desired, school.noise, ctx.rng);
+    ctx.agent.steer(turned * ctx.agent.cruise_speed)
+}
+
 impl Steer for School {
     fn needs(&self) -> Needs {
         Needs {
@@ -73,10 +84,7 @@ impl Steer for School {
 
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
         if self.model == SchoolModel::Zones {
-            let heading = ctx.agent.heading;
-            let desired = ctx.senses.zones.desired(heading).unwrap_or(heading);
-            let turned = jitter(desired, self.noise, ctx.rng);
-            return ctx.agent.steer(turned * ctx.agent.cruise_speed);
+            return zone_force(self, ctx);
         }
         let mates = ctx.senses.over(slots);
         school(
