@@ -166,16 +166,6 @@ impl Joints {
             }
         }
     }
-
-    fn resource(&self) -> (Option<&wgpu::Buffer>, Option<wgpu::TextureView>) {
-        match self {
-            Self::Storage(buf) => (Some(buf), None),
-            Self::Texture(t) => (
-                None,
-                Some(t.create_view(&wgpu::TextureViewDescriptor::default())),
-            ),
-        }
-    }
 }
 
 /// GPU state for drawing one world.
@@ -563,11 +553,13 @@ impl Renderer {
         globals: &wgpu::Buffer,
         joints: &Joints,
     ) -> wgpu::BindGroup {
-        let (buffer, view) = joints.resource();
-        let joints = match (buffer, &view) {
-            (Some(b), _) => b.as_entire_binding(),
-            (None, Some(v)) => wgpu::BindingResource::TextureView(v),
-            (None, None) => globals.as_entire_binding(),
+        let view;
+        let joints = match joints {
+            Joints::Storage(buffer) => buffer.as_entire_binding(),
+            Joints::Texture(texture) => {
+                view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+                wgpu::BindingResource::TextureView(&view)
+            }
         };
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),

@@ -318,7 +318,8 @@ fn path_diagnostic(
     d.at(span)
 }
 
-/// Loads one species from text. Pure but for checking that its model asset exists.
+/// Loads one species from text. Pure but for its model asset, which is opened to check
+/// that it exists and names nothing outside the project.
 #[must_use]
 pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));

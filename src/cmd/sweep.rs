@@ -8,7 +8,6 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
@@ -246,11 +245,10 @@ fn combinations(keys: &[Vary]) -> Vec<Vec<f64>> {
     })
 }
 
-/// One run: its row of `sweep.csv`.
-fn run_one(scene: &Scene, args: &Args, values: &[f64], seed: u64) -> Result<Vec<f64>> {
-    let scene = configured(scene, &args.vary, values)?;
+/// One run of a configured scene: its measures for `sweep.csv`.
+fn run_one(scene: &Scene, args: &Args, seed: u64) -> Result<Vec<f64>> {
     let mut world =
-        World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
+        World::from_scene_with_seed(scene, seed).context("could not build the world")?;
     world.record_events = false;
     #[expect(
         clippy::cast_precision_loss,
@@ -297,12 +295,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
     let combos = combinations(&args.vary);
-    // Every combination is checked once before anything runs: a bad key fails at once.
-    for values in &combos {
-        configured(&scene, &args.vary, values)?;
-    }
-    let runs: Vec<(u64, &Vec<f64>, u64)> = combos
+    // Every combination is configured (and validated) once, before anything runs: a
+    // bad key fails at once, and replicates share their scene.
+    let scenes: Vec<Scene> = combos
         .iter()
+        .map(|values| configured(&scene, &args.vary, values))
+        .collect::<Result<_>>()?;
+    let runs: Vec<(u64, usize, u64)> = (0..combos.len())
         .flat_map(|c| (0..args.replicates).map(move |r| (c, r)))
         .enumerate()
         .map(|(i, (c, r))| (i as u64, c, r))
@@ -320,15 +319,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         runs.len() as u64,
         "{spinner} sweeping [{bar:40}] {pos}/{len} runs ({eta})",
     );
-    let done = AtomicU64::new(0);
     let rows: Vec<Result<Vec<String>>> = runs
         .par_iter()
-        .map(|&(index, values, replicate)| {
+        .map(|&(index, combo, replicate)| {
             let seed = scene.file.seed.wrapping_add(replicate);
-            let measured = run_one(&scene, args, values, seed);
-            bar.set_position(done.fetch_add(1, Ordering::Relaxed) + 1);
+            let measured = run_one(&scenes[combo], args, seed);
+            bar.inc(1);
             let mut row = vec![index.to_string(), replicate.to_string(), seed.to_string()];
-            row.extend(values.iter().map(f64::to_string));
+            row.extend(combos[combo].iter().map(f64::to_string));
             row.extend(measured?.iter().map(|v| format!("{v:.6}")));
             Ok(row)
         })

@@ -234,8 +234,7 @@ impl World {
         let index = self.fish.len();
         let mut rng = random::fish_stream(self.seed, index);
         let body = &self.plans[species].species.file.body;
-        let mut offset = random_direction(&mut rng) * radius * unit(&mut rng).cbrt();
-        offset.y = offset.y.clamp(-radius, radius);
+        let offset = random_direction(&mut rng) * radius * unit(&mut rng).cbrt();
         let (pos, _) = self.tank.constrain(center + offset, body.radius * 2.0);
         let vel = random_direction(&mut rng) * body.cruise_speed.max(0.1);
         self.push_fish(species, pos, vel, rng)
