@@ -19,6 +19,12 @@ pub fn fish_stream(seed: u64, index: usize) -> Xoshiro128PlusPlus {
     Xoshiro128PlusPlus::seed_from_u64(mix(seed ^ mix(index as u64)))
 }
 
+/// The random stream of the food of a world seeded `seed`, apart from every fish's.
+#[must_use]
+pub fn food_stream(seed: u64) -> Xoshiro128PlusPlus {
+    Xoshiro128PlusPlus::seed_from_u64(mix(seed ^ 0xF00D_F00D_F00D_F00D))
+}
+
 /// A uniform float in [0, 1).
 pub fn unit(rng: &mut Xoshiro128PlusPlus) -> f32 {
     #[expect(

@@ -62,12 +62,12 @@ pub mod validate;
 mod write;
 
 pub use color::Color;
-pub use compiled::{CompiledState, CompiledTransition, Machine, Species};
+pub use compiled::{CompiledAction, CompiledState, CompiledTransition, Machine, Movement, Species};
 pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, line_col};
 pub use load::{
     FileKind, LoadError, Loader, MAX_FILE_BYTES, Scene, detect_kind, load_scene, load_species,
     parse_species, read_capped, scene_schema, species_schema,
 };
-pub use scene::{Obstacle, Population, SceneFile, StartBall, Terrain, WorldBox};
+pub use scene::{Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, Terrain, WorldBox};
 pub use species::{SpeciesFile, SwimParams};
 pub use write::{permissions_for, write_atomic};

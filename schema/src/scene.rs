@@ -29,6 +29,87 @@ pub struct SceneFile {
     pub obstacles: Vec<Obstacle>,
     /// Which species live here and how many of each.
     pub population: Vec<Population>,
+    /// Food in the tank: patches that regrow, and feedings that drop sinking pellets.
+    /// Species sense it with `food` in `perception.sees` and eat it with `forage`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub food: Vec<Food>,
+}
+
+/// One source of food, chosen by `kind`, a `[[food]]` entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Food {
+    /// A patch of food items that stay where they grow: an eaten item grows back after
+    /// `regrow` seconds (algae on a rock, a bed of worms).
+    Patch(Patch),
+    /// Feeding times: at each of `at`, `count` pellets drop in a disc at the surface and
+    /// sink, going stale (gone) `stale_after` seconds after they drop.
+    Drop(Feeding),
+}
+
+/// Parameters of a food `patch`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Patch {
+    /// Centre of the patch, in world coordinates.
+    pub center: [f32; 3],
+    /// Radius of the ball the items grow in, metres.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub radius: f32,
+    /// How many items the patch holds.
+    #[schemars(range(min = 1, max = 100_000))]
+    pub items: u32,
+    /// Food value of one item: what eating it adds to a `decay_topup` motivation's gut.
+    #[serde(default = "default_food_value")]
+    #[schemars(range(min = 0.0))]
+    pub value: f32,
+    /// Seconds an eaten item takes to grow back.
+    #[serde(default = "default_regrow")]
+    #[schemars(range(min = 0.0))]
+    pub regrow: f32,
+}
+
+/// Parameters of a feeding `drop`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Feeding {
+    /// Times of the feedings, seconds from the start.
+    pub at: Vec<f32>,
+    /// Where the pellets fall: the centre of a disc at the surface, x and z.
+    pub center: [f32; 2],
+    /// Radius of that disc, metres.
+    #[serde(default = "default_drop_radius")]
+    #[schemars(range(min = 0.0))]
+    pub radius: f32,
+    /// Pellets per feeding.
+    #[schemars(range(min = 1, max = 100_000))]
+    pub count: u32,
+    /// Food value of one pellet.
+    #[serde(default = "default_food_value")]
+    #[schemars(range(min = 0.0))]
+    pub value: f32,
+    /// Sinking speed, metres per second.
+    #[serde(default = "default_sink")]
+    #[schemars(range(min = 0.0))]
+    pub sink: f32,
+    /// Seconds after a pellet drops that it goes stale and is gone.
+    #[serde(default = "default_stale")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub stale_after: f32,
+}
+
+fn default_food_value() -> f32 {
+    0.2
+}
+fn default_regrow() -> f32 {
+    30.0
+}
+fn default_drop_radius() -> f32 {
+    1.0
+}
+fn default_sink() -> f32 {
+    0.05
+}
+fn default_stale() -> f32 {
+    60.0
 }
 
 fn default_dt() -> f32 {

@@ -86,9 +86,21 @@ pub fn settle(
     tank: &Tank,
     body: &Body,
     pos: Vec3,
-    (mut vel, up, mut speed): (Vec3, Vec3, f32),
+    moved: (Vec3, Vec3, f32),
     dt: f32,
 ) -> (Vec3, Vec3, Vec3, f32) {
+    settle_touching(tank, body, pos, moved, dt).0
+}
+
+/// As [`settle`], and whether the fish touched the tank, the terrain or a rock.
+#[must_use]
+pub fn settle_touching(
+    tank: &Tank,
+    body: &Body,
+    pos: Vec3,
+    (mut vel, up, mut speed): (Vec3, Vec3, f32),
+    dt: f32,
+) -> ((Vec3, Vec3, Vec3, f32), bool) {
     let (pos, normal) = tank.constrain(pos + vel * dt, body.radius);
     if let Some(n) = normal {
         let into = vel.dot(n);
@@ -100,7 +112,7 @@ pub fn settle(
         }
         speed = vel.length();
     }
-    (pos, vel, up, speed)
+    ((pos, vel, up, speed), normal.is_some())
 }
 
 /// `vel` turned back towards `previous` so that the heading changes by at most

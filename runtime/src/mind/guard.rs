@@ -16,6 +16,8 @@ enum Operand {
     Nearest(u16),
     TimeInState,
     Speed,
+    InState(u16),
+    TimeIn(u16),
 }
 
 impl Operand {
@@ -27,6 +29,8 @@ impl Operand {
             Op::Nearest(i) => Self::Nearest(i),
             Op::TimeInState => Self::TimeInState,
             Op::Speed => Self::Speed,
+            Op::InState(i) => Self::InState(i),
+            Op::TimeIn(i) => Self::TimeIn(i),
             _ => return None,
         })
     }
@@ -40,6 +44,8 @@ impl Operand {
             Self::Nearest(i) => inputs.nearest(usize::from(i)),
             Self::TimeInState => inputs.time_in_state(),
             Self::Speed => inputs.speed(),
+            Self::InState(i) => f32::from(u8::from(inputs.in_state(usize::from(i)))),
+            Self::TimeIn(i) => inputs.time_in(usize::from(i)),
         }
     }
 }

@@ -1,49 +1,77 @@
-//! The state machine interpreter: one active state per fish, transitions tried in
-//! priority order, `any` transitions, compiled guards.
+//! The state machine interpreter: one active leaf state per fish (nested in its
+//! ancestors), transitions tried in priority order, `any` transitions, events, compiled
+//! guards.
 
 use shoal_schema::Machine;
 use shoal_schema::expr::GuardInputs;
 
 use super::guard::Guard;
 
-/// Per state, the transitions that can leave it (its own and the `any` ones that do
-/// not target it), in priority order: resolved once per species, so a step tries only
-/// those.
+/// Per state, the transitions that can leave it, in the order they are tried: resolved
+/// once per species, so a step tries only those. A fish is always in a leaf; a leaf's
+/// exits are its own, its ancestors' and the `any` ones that do not lead into a state
+/// it is in. They are tried by priority, highest first; among equal priorities the
+/// innermost level first (the leaf's own and `any`, then its parent's, and so on out,
+/// as XState and StateTree do: the more specific state decides), then in file order.
+/// Priority comes first because it is what a designer writes to say "fear before
+/// hunger", whichever level each transition sits on.
 #[must_use]
 pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
-    let mut exits = vec![Vec::new(); machine.states.len()];
-    // In transition (priority) order, so each state's list is too; one pass, plus one
-    // entry per state for each `any` transition.
+    let n = machine.states.len();
+    let mut own: Vec<Vec<u16>> = vec![Vec::new(); n];
+    let mut any = Vec::new();
+    // In transition (priority) order, so each list is too.
     for (i, t) in machine.transitions.iter().enumerate() {
         let Ok(i) = u16::try_from(i) else { break };
         match t.from {
-            Some(from) => exits[from].push(i),
-            None => {
-                for (state, list) in exits.iter_mut().enumerate() {
-                    if state != t.to {
-                        list.push(i);
-                    }
-                }
-            }
+            Some(from) => own[from].push(i),
+            None => any.push(i),
         }
     }
-    exits
+    let nested = machine.states.iter().any(|s| s.parent.is_some());
+    (0..n)
+        .map(|leaf| {
+            if !machine.is_leaf(leaf) {
+                return Vec::new();
+            }
+            let any = any.iter().filter(|&&i| {
+                !machine.within(leaf, machine.transitions[usize::from(i)].target)
+            });
+            if !nested {
+                // One level: the two lists merged in transition order.
+                let mut list: Vec<u16> = own[leaf].iter().chain(any).copied().collect();
+                list.sort_unstable();
+                return list;
+            }
+            let mut list: Vec<(u16, usize)> = any.map(|&i| (i, 0)).collect();
+            for (level, state) in machine.chain(leaf).enumerate() {
+                list.extend(own[state].iter().map(|&i| (i, level)));
+            }
+            let key = |&(i, level): &(u16, usize)| {
+                (std::cmp::Reverse(machine.transitions[usize::from(i)].priority), level, i)
+            };
+            list.sort_by_key(key);
+            list.into_iter().map(|(i, _)| i).collect()
+        })
+        .collect()
 }
 
 /// The transition that fires among `exits` (one state's, from [`exits`]), if any:
-/// `(target, transition index)`. `guards` are the transitions' guards in the runtime's
-/// form, one per transition of `machine`.
+/// `(target leaf, transition index)`. `guards` are the transitions' guards in the
+/// runtime's form and `waits` the event bit each waits for (0 for none), one per
+/// transition of `machine`; `inbox` holds the events the fish received.
 #[must_use]
 pub(crate) fn fire(
     machine: &Machine,
     guards: &[Guard],
+    waits: &[u32],
     exits: &[u16],
+    inbox: u32,
     inputs: &impl GuardInputs,
 ) -> Option<(usize, usize)> {
     exits.iter().find_map(|&i| {
         let i = usize::from(i);
-        guards[i]
-            .holds(inputs)
+        (inbox & waits[i] == waits[i] && guards[i].holds(inputs))
             .then_some((machine.transitions[i].to, i))
     })
 }
@@ -70,9 +98,10 @@ mod tests {
         state: usize,
         inputs: &impl GuardInputs,
     ) -> Option<(usize, usize)> {
+        let waits = vec![0; machine.transitions.len()];
         exits(machine)
             .get(state)
-            .and_then(|exits| fire(machine, &guards(machine), exits, inputs))
+            .and_then(|exits| fire(machine, &guards(machine), &waits, exits, 0, inputs))
     }
 
     struct Fear(f32);

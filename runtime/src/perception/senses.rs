@@ -94,6 +94,9 @@ pub struct Senses {
     pub target_score: Option<f32>,
     /// Mates by zone, for a species whose school uses the zone model.
     pub zones: ZoneSense,
+    /// The nearest food item in view, `(index, position)`, for a species that senses
+    /// food.
+    pub food: Option<(u32, Vec3)>,
 }
 
 impl Default for Senses {
@@ -105,6 +108,7 @@ impl Default for Senses {
             best_score: f32::INFINITY,
             target_score: None,
             zones: ZoneSense::EMPTY,
+            food: None,
         }
     }
 }

@@ -6,6 +6,8 @@
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
 
+use shoal_schema::species::MAX_STATE_DEPTH;
+
 use crate::mind::motivation::MAX_MOTIVATIONS;
 
 /// "No fish": an unused target or a missing neighbour.
@@ -42,6 +44,12 @@ pub struct Fish {
     pub wander: Vec3,
     /// Seconds in the active state.
     pub time_in_state: f32,
+    /// Seconds in each active ancestor of the active state, by the ancestor's depth
+    /// (index 0 is the outermost), for `time_in(NAME)`.
+    pub clocks: [f32; MAX_STATE_DEPTH - 1],
+    /// The events the fish receives this step, as scene-wide bits: what it emitted
+    /// or suffered in the last step and what others emitted to it.
+    pub inbox: u32,
     /// Swim wave phase.
     pub phase: f32,
     /// Seconds until respawn, for dead fish.
@@ -70,6 +78,10 @@ pub(crate) struct Outcome {
     pub sighted: u8,
     /// The prey it caught, or [`NO_FISH`].
     pub eat: u32,
+    /// The food item it reached, or [`NO_FISH`].
+    pub eat_food: u32,
+    /// The events it emitted, as scene-wide bits.
+    pub emitted: u32,
 }
 
 impl Outcome {
@@ -78,6 +90,8 @@ impl Outcome {
         from: 0,
         sighted: 0,
         eat: NO_FISH,
+        eat_food: NO_FISH,
+        emitted: 0,
     };
 }
 

@@ -6,12 +6,16 @@
 use glam::Vec3;
 use shoal_schema::expr::GuardInputs;
 
+use shoal_schema::CompiledAction;
+use shoal_schema::species::MAX_STATE_DEPTH;
+
 use super::NO_FISH;
 use super::fish::{Fish, Outcome};
+use super::food::{FOOD_RADIUS, FoodItem};
 use super::kinds::Kinds;
-use super::plan::SpeciesPlan;
+use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan};
 use crate::body::lanes::{LANES, integrate_lanes};
-use crate::body::locomotion::{limit_turn, settle};
+use crate::body::locomotion::{limit_turn, settle_touching};
 use crate::body::steering::{self, Agent, Context, Surfaces};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
@@ -28,6 +32,8 @@ pub(crate) struct Pass<'a> {
     /// The step's index: every fish as it was at the start of the step.
     pub index: Index<'a>,
     pub tank: &'a Tank,
+    /// The food items, as at the start of the step.
+    pub food: &'a [FoodItem],
     pub dt: f32,
 }
 
@@ -37,6 +43,10 @@ struct Inputs<'a> {
     senses: &'a Senses,
     time_in_state: f32,
     speed: f32,
+    /// Its state and that state's ancestors.
+    chain: &'a [u16; MAX_STATE_DEPTH],
+    /// Its ancestors' clocks, by depth.
+    clocks: &'a [f32; MAX_STATE_DEPTH - 1],
 }
 
 impl GuardInputs for Inputs<'_> {
@@ -57,6 +67,19 @@ impl GuardInputs for Inputs<'_> {
     fn speed(&self) -> f32 {
         self.speed
     }
+    fn in_state(&self, state: usize) -> bool {
+        self.chain.iter().any(|&s| usize::from(s) == state)
+    }
+    fn time_in(&self, state: usize) -> f32 {
+        let Some(level) = self.chain.iter().position(|&s| usize::from(s) == state) else {
+            return 0.0;
+        };
+        let depth = self.chain.iter().take_while(|&&s| s != NO_STATE).count() - 1;
+        match depth - level {
+            d if d == depth => self.time_in_state,
+            d => self.clocks[d],
+        }
+    }
 }
 
 impl Pass<'_> {
@@ -70,8 +93,10 @@ impl Pass<'_> {
             from: u.state,
             ..Outcome::NONE
         };
+        // What it received is for this step only; what it suffers now is for the next.
+        let inbox = std::mem::take(&mut u.inbox);
         self.perceive(u.pos, species, plan, heading, u.target, senses);
-        self.think(u, plan, senses, speed);
+        self.think(u, plan, senses, speed, inbox);
         (speed, heading)
     }
 
@@ -82,15 +107,17 @@ impl Pass<'_> {
     pub fn steer(&self, u: &mut Fish, senses: &Senses, (speed, heading): (f32, Vec3)) -> Vec3 {
         let plan = &self.plans[usize::from(u.species)];
         let body = &plan.species.file.body;
+        let state = usize::from(u.state);
+        let moves = &plan.moves[state];
         let agent = Agent {
             pos: u.pos,
             vel: u.vel,
             speed,
             heading,
-            max_speed: body.max_speed,
-            cruise_speed: body.cruise_speed,
-            max_force: body.max_force,
-            gain: plan.steer_gain,
+            max_speed: moves.max_speed,
+            cruise_speed: moves.cruise_speed,
+            max_force: moves.max_force,
+            gain: moves.gain,
         };
         let file = &plan.species.file;
         let (radius, range) = (body.radius, file.perception.range);
@@ -107,13 +134,15 @@ impl Pass<'_> {
             dt: self.dt,
         };
         let mut force = Vec3::ZERO;
-        let state = usize::from(u.state);
         for &(b, weight) in &plan.species.machine.states[state].behaviours {
             let bp = &plan.behaviours[b];
             force += weight * steering::force(&bp.behaviour, &mut ctx, bp.slots);
         }
         if plan.hunting_states[state] {
             u.outcome.eat = self.caught(u, plan);
+        }
+        if plan.foraging_states[state] {
+            u.outcome.eat_food = reached_food(u.pos, body.radius, senses);
         }
         let avoid = steering::avoid_tank(&agent, self.tank, radius, range, Surfaces::ALL)
             + steering::avoid_fish(&agent, senses.touching);
@@ -143,8 +172,10 @@ impl Pass<'_> {
             let vel = std::array::from_fn(|k| group[pick(k)].vel);
             let up = std::array::from_fn(|k| group[pick(k)].up);
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
-            let limits =
-                std::array::from_fn(|k| self.plans[usize::from(group[pick(k)].species)].limits);
+            let limits = std::array::from_fn(|k| {
+                let f = &group[pick(k)];
+                self.plans[usize::from(f.species)].moves[usize::from(f.state)].limits
+            });
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
                 let plan = &self.plans[usize::from(u.species)];
@@ -153,8 +184,12 @@ impl Pass<'_> {
                     None => moved,
                     Some(rate) => turn_limited(u.vel, moved, rate, self.dt),
                 };
-                let (pos, vel, up, speed) = settle(self.tank, body, u.pos, moved, self.dt);
+                let ((pos, vel, up, speed), touched) =
+                    settle_touching(self.tank, body, u.pos, moved, self.dt);
                 (u.pos, u.vel, u.up) = (pos, vel, up);
+                if touched {
+                    u.inbox |= HIT_OBSTACLE;
+                }
                 u.phase = advance_phase(u.phase, &plan.swim, speed, body.cruise_speed, self.dt);
             }
         }
@@ -162,28 +197,29 @@ impl Pass<'_> {
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
-    fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32) {
+    fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32, inbox: u32) {
         let dt = self.dt;
-        // This step's values, for the guards; the fish keeps its drives.
-        let mut values = [0.0; MAX_MOTIVATIONS];
-        for ((value, stock), model) in values
-            .iter_mut()
-            .zip(&mut u.motivation_stock)
-            .zip(&plan.motivations)
-        {
-            *value = model.step(stock, senses, dt);
+        u.time_in_state += dt;
+        if plan.nested {
+            for clock in &mut u.clocks {
+                *clock += dt;
+            }
         }
+        let values = self.motivations(u, plan, senses, speed);
 
         // Behaviour selection.
-        u.time_in_state += dt;
         let inputs = Inputs {
             motivation: &values,
             senses,
             time_in_state: u.time_in_state,
             speed,
+            chain: &plan.chains[usize::from(u.state)],
+            clocks: &u.clocks,
         };
         let exits = &plan.exits[usize::from(u.state)];
-        if let Some((to, t)) = fire(&plan.species.machine, &plan.guards, exits, &inputs) {
+        let machine = &plan.species.machine;
+        if let Some((to, t)) = fire(machine, &plan.guards, &plan.waits, exits, inbox, &inputs) {
+            let from = usize::from(u.state);
             #[expect(
                 clippy::cast_possible_truncation,
                 reason = "state and transition counts are small"
@@ -193,9 +229,13 @@ impl Pass<'_> {
                 u.outcome.transition = t as u16;
             }
             u.time_in_state = 0.0;
+            if plan.nested || plan.acts {
+                change_state(u, plan, from, t);
+            }
         }
 
         // Target choice: keep the current prey unless another is better by switch_ratio.
+        let had_target = u.target != NO_FISH;
         u.target = if senses.best_prey == NO_FISH {
             NO_FISH
         } else {
@@ -204,6 +244,9 @@ impl Pass<'_> {
                 _ => senses.best_prey,
             }
         };
+        if had_target && u.target == NO_FISH {
+            u.inbox |= LOST_TARGET;
+        }
         u.crowd = plan.kin_slot.map_or(0, |k| {
             #[expect(clippy::cast_possible_truncation, reason = "saturated")]
             let n = senses.slots[k].count.min(u32::from(u16::MAX)) as u16;
@@ -213,6 +256,44 @@ impl Pass<'_> {
         let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
         u.outcome.sighted = seen & !u.seen & !kin;
         u.seen = seen;
+    }
+
+    /// Steps the fish's motivations; returns this step's values, for the guards. A
+    /// `level` reads the values as the last step left them.
+    fn motivations(
+        &self,
+        u: &mut Fish,
+        plan: &SpeciesPlan,
+        senses: &Senses,
+        speed: f32,
+    ) -> [f32; MAX_MOTIVATIONS] {
+        let mut before = [0.0; MAX_MOTIVATIONS];
+        if plan.levels {
+            for ((value, stock), model) in before
+                .iter_mut()
+                .zip(&u.motivation_stock)
+                .zip(&plan.motivations)
+            {
+                *value = model.value(*stock);
+            }
+        }
+        let inputs = Inputs {
+            motivation: &before,
+            senses,
+            time_in_state: u.time_in_state,
+            speed,
+            chain: &plan.chains[usize::from(u.state)],
+            clocks: &u.clocks,
+        };
+        let mut values = [0.0; MAX_MOTIVATIONS];
+        for ((value, stock), model) in values
+            .iter_mut()
+            .zip(&mut u.motivation_stock)
+            .zip(&plan.motivations)
+        {
+            *value = model.step(stock, senses, &inputs, self.dt);
+        }
+        values
     }
 
     /// Gathers what the fish at `pos` can see into `senses`: range, field of view, its
@@ -242,6 +323,32 @@ impl Pass<'_> {
                 });
             }
         }
+        if let Some(slot) = plan.food_slot {
+            self.sense_food(pos, heading, plan, slot, senses);
+        }
+    }
+
+    /// The food items in view: their count and the nearest in the `food` slot (for
+    /// `visible(food)` and `nearest(food)`), and the nearest for `forage`. Food is
+    /// scanned item by item: a scene holds hundreds of items, not millions.
+    fn sense_food(&self, pos: Vec3, heading: Vec3, plan: &SpeciesPlan, slot: usize, senses: &mut Senses) {
+        let range = plan.species.file.perception.range;
+        let cos_fov = plan.cos_half_fov;
+        let sense = &mut senses.slots[slot];
+        let mut nearest = None;
+        for (i, item) in self.food.iter().enumerate() {
+            let offset = item.pos - pos;
+            let d = offset.length();
+            if !item.present || d > range || offset.dot(heading) < cos_fov * d {
+                continue;
+            }
+            sense.count += 1;
+            if d < sense.nearest {
+                sense.nearest = d;
+                nearest = u32::try_from(i).ok().map(|i| (i, item.pos));
+            }
+        }
+        senses.food = nearest;
     }
 
     /// The neighbour scan of one fish at `(pos, species, heading, target)`: what it feels
@@ -298,6 +405,70 @@ impl Pass<'_> {
                 senses.consider_prey(&n, bias, target);
             }
         });
+    }
+}
+
+/// The food item in view that a fish at `pos` of `radius` touches, or [`NO_FISH`].
+fn reached_food(pos: Vec3, radius: f32, senses: &Senses) -> u32 {
+    match senses.food {
+        Some((i, at)) if pos.distance(at) <= (radius + FOOD_RADIUS) * 1.1 => i,
+        _ => NO_FISH,
+    }
+}
+
+/// The fish's state has changed from leaf `from` by transition `t`: the exited states'
+/// `on_exit` (innermost first), the transition's actions, the entered states'
+/// `on_enter` (outermost first), each entered ancestor's clock restarted.
+fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) {
+    let machine = &plan.species.machine;
+    let to = usize::from(u.state);
+    let (left, entered) = (&plan.chains[from], &plan.chains[to]);
+    let live = |c: &[u16; MAX_STATE_DEPTH]| c.iter().take_while(|&&s| s != NO_STATE).count();
+    // A leaf that re-enters itself leaves and enters itself only.
+    let (exited, fresh): (Vec<u16>, Vec<u16>) = if from == to {
+        (vec![left[0]], vec![entered[0]])
+    } else {
+        (
+            left[..live(left)].iter().filter(|s| !entered.contains(s)).copied().collect(),
+            entered[..live(entered)].iter().filter(|s| !left.contains(s)).copied().collect(),
+        )
+    };
+    for &s in &exited {
+        act(u, plan, &machine.states[usize::from(s)].on_exit);
+    }
+    act(u, plan, &machine.transitions[t].actions);
+    for &s in fresh.iter().rev() {
+        let state = &machine.states[usize::from(s)];
+        if usize::from(s) != to {
+            u.clocks[state.depth] = 0.0;
+        }
+        act(u, plan, &state.on_enter);
+    }
+}
+
+/// Does `actions` to fish `u`.
+fn act(u: &mut Fish, plan: &SpeciesPlan, actions: &[CompiledAction]) {
+    for action in actions {
+        match *action {
+            CompiledAction::Set(m, v) | CompiledAction::Add(m, v) => {
+                let model = &plan.motivations[m];
+                let base = if matches!(action, CompiledAction::Add(..)) {
+                    model.value(u.motivation_stock[m])
+                } else {
+                    0.0
+                };
+                u.motivation_stock[m] = model.stock_for((base + v).clamp(0.0, 1.0));
+            }
+            CompiledAction::Emit { event, .. } => u.outcome.emitted |= plan.event_bits[event],
+            CompiledAction::Restart(s) => {
+                let chain = &plan.chains[usize::from(u.state)];
+                if chain[0] == u16::try_from(s).unwrap_or(NO_STATE) {
+                    u.time_in_state = 0.0;
+                } else if chain.iter().any(|&c| usize::from(c) == s) {
+                    u.clocks[plan.species.machine.states[s].depth] = 0.0;
+                }
+            }
+        }
     }
 }
 

@@ -4,6 +4,7 @@
 mod events;
 mod fish;
 mod fish_pass;
+pub mod food;
 mod kinds;
 pub mod plan;
 mod step;
@@ -13,6 +14,7 @@ pub use fish::{Fish, FishStore, NO_FISH};
 
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
+use shoal_schema::species::MAX_STATE_DEPTH;
 use shoal_schema::{Scene, Species};
 
 use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
@@ -21,8 +23,9 @@ use crate::perception::grid::Grid;
 use crate::random::{self, random_direction, unit};
 use crate::tank::Tank;
 use fish::Outcome;
+use food::Pantry;
 use kinds::Kinds;
-use plan::{PlanError, SpeciesPlan, TagTable};
+use plan::{EventTable, PlanError, SpeciesPlan, TagTable};
 use step::Tally;
 
 /// Why a world could not be built.
@@ -90,6 +93,14 @@ pub struct World {
     state_counts: Vec<u64>,
     /// `(predator, prey)` caught this step, in predator order.
     eaters: Vec<(u32, u32)>,
+    /// `(fish, food item)` reached this step.
+    food_eaters: Vec<(u32, u32)>,
+    /// `(fish, events)` emitted this step.
+    emitters: Vec<(u32, u32)>,
+    /// The food in the tank.
+    pantry: Pantry,
+    /// Food items eaten so far.
+    food_eaten: u64,
     /// Fish that may respawn this step.
     dead: Vec<u32>,
     events: Vec<Event>,
@@ -126,6 +137,7 @@ impl World {
             .collect();
         let mut world = Self::empty(Tank::from_scene(&scene.file), &scene.species, seed)?;
         world.respawn = respawn;
+        world.pantry = Pantry::new(&scene.file.food, &world.tank, seed);
         for (s, p) in scene.file.population.iter().enumerate() {
             for _ in 0..p.count {
                 match p.start {
@@ -142,10 +154,10 @@ impl World {
     /// # Errors
     /// A species beyond the runtime's limits.
     pub fn empty(tank: Tank, species: &[Species], seed: u64) -> Result<Self, WorldError> {
-        let mut tags = TagTable::default();
+        let (mut tags, mut events) = (TagTable::default(), EventTable::default());
         let plans = species
             .iter()
-            .map(|s| SpeciesPlan::new(s, &mut tags))
+            .map(|s| SpeciesPlan::new(s, &mut tags, &mut events))
             .collect::<Result<Vec<_>, _>>()?;
         let n = plans.len();
         let kinds = Kinds::new(&plans);
@@ -190,6 +202,10 @@ impl World {
             state_base: Vec::new(),
             state_counts: Vec::new(),
             eaters: Vec::new(),
+            food_eaters: Vec::new(),
+            emitters: Vec::new(),
+            pantry: Pantry::new(&[], &Tank::open(Vec3::ONE), seed),
+            food_eaten: 0,
             dead: Vec::new(),
             events: Vec::new(),
             record_events: true,
@@ -272,6 +288,8 @@ impl World {
             up: Vec3::Y,
             wander: vel.try_normalize().unwrap_or(Vec3::X),
             time_in_state: 0.0,
+            clocks: [0.0; MAX_STATE_DEPTH - 1],
+            inbox: 0,
             phase: 0.0,
             respawn_in: 0.0,
             target: NO_FISH,
@@ -366,10 +384,11 @@ impl World {
                 continue;
             }
             let name = &old_states[self.fish.state(i).min(old_states.len() - 1)];
+            // A state that became a parent is entered by its initial leaf.
             let state = species
                 .machine
                 .state(name)
-                .unwrap_or(species.machine.initial);
+                .map_or(species.machine.initial, |s| species.machine.states[s].entry);
             #[expect(clippy::cast_possible_truncation, reason = "state counts are small")]
             {
                 self.fish.get_mut_in_place(i).state = state as u16;
@@ -401,6 +420,34 @@ impl World {
     #[must_use]
     pub fn stats(&self) -> &Stats {
         &self.stats
+    }
+
+    /// The food in the tank.
+    #[must_use]
+    pub fn food(&self) -> &[food::FoodItem] {
+        &self.pantry.items
+    }
+
+    /// Food items eaten so far.
+    #[must_use]
+    pub fn food_eaten(&self) -> u64 {
+        self.food_eaten
+    }
+
+    /// Seconds fish `fish` has been in its active state, or in `state` if that is one of
+    /// its active ancestors (0 when it is not active).
+    #[must_use]
+    pub fn time_in(&self, fish: usize, state: usize) -> f32 {
+        let f = self.fish.get(fish);
+        let machine = &self.plans[usize::from(f.species)].species.machine;
+        let leaf = usize::from(f.state);
+        if state == leaf {
+            f.time_in_state
+        } else if machine.within(leaf, state) {
+            f.clocks[machine.states[state].depth]
+        } else {
+            0.0
+        }
     }
 
     /// Number of fish slots (alive or dead); indices are `0..fish_count()`.

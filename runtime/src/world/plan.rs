@@ -1,8 +1,8 @@
 //! A species compiled for the runtime: tags resolved to scene-wide bitmasks, behaviour and
 //! motivation parameters in flat form.
 
-use shoal_schema::species::{Behaviour, KIN_TAG};
-use shoal_schema::{Machine, Species, SwimParams};
+use shoal_schema::species::{BUILTIN_EVENTS, Behaviour, FOOD_TAG, KIN_TAG, MAX_STATE_DEPTH};
+use shoal_schema::{CompiledAction, Machine, Species, SwimParams};
 
 use crate::body::locomotion::Limits;
 use crate::body::steering::{self, Agent, Needs};
@@ -37,6 +37,14 @@ pub enum PlanError {
         states: usize,
         /// How many transitions.
         transitions: usize,
+    },
+    /// More events in the scene than the fish record's inbox holds.
+    #[error(
+        "the scene's species use {count} different events (built-in and emitted); the runtime supports at most 32"
+    )]
+    TooManyEvents {
+        /// How many.
+        count: usize,
     },
     /// Too many motivations.
     #[error(
@@ -101,6 +109,93 @@ pub struct SpeciesPlan {
     pub limits: Limits,
     /// Its steering gain (see [`Agent::gain`]).
     pub steer_gain: f32,
+    /// Per state, the body as that state moves it: limits for the integrator, and the
+    /// agent's cruise speed, top speed, force and gain.
+    pub moves: Vec<StateMoves>,
+    /// Per state: the state, then its ancestors, innermost first, padded with
+    /// [`NO_STATE`].
+    pub chains: Vec<[u16; MAX_STATE_DEPTH]>,
+    /// Whether any state is nested (so fish keep their ancestors' clocks).
+    pub nested: bool,
+    /// Per transition: the scene-wide event bit it waits for, 0 for none.
+    pub waits: Vec<u32>,
+    /// Per event of the species' machine: its scene-wide bit.
+    pub event_bits: Vec<u32>,
+    /// The events it listens for, as bits.
+    pub listens: u32,
+    /// The events it emits, as `(bit, farthest range)`.
+    pub emits: Vec<(u32, f32)>,
+    /// Whether any state or transition has actions.
+    pub acts: bool,
+    /// Whether any motivation is a `level`, whose rate reads the others.
+    pub levels: bool,
+    /// The slot of `food` in `perception.sees`, when it senses food.
+    pub food_slot: Option<usize>,
+    /// Per state: does it forage (eat food on contact)?
+    pub foraging_states: Vec<bool>,
+}
+
+/// "No state": the padding of a state's chain of ancestors.
+pub const NO_STATE: u16 = u16::MAX;
+
+/// How one state moves the body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateMoves {
+    /// The integrator's limits.
+    pub limits: Limits,
+    /// Cruise speed.
+    pub cruise_speed: f32,
+    /// Top speed.
+    pub max_speed: f32,
+    /// Largest force.
+    pub max_force: f32,
+    /// Steering gain.
+    pub gain: f32,
+}
+
+/// The bit of the built-in event `ate` (see [`BUILTIN_EVENTS`]).
+pub const ATE: u32 = 1 << 0;
+/// The bit of `caught`.
+pub const CAUGHT: u32 = 1 << 1;
+/// The bit of `kin_eaten`.
+pub const KIN_EATEN: u32 = 1 << 2;
+/// The bit of `lost_target`.
+pub const LOST_TARGET: u32 = 1 << 3;
+/// The bit of `hit_obstacle`.
+pub const HIT_OBSTACLE: u32 = 1 << 4;
+
+/// Scene-wide event names, each a bit of a fish's inbox: the built-in events first,
+/// then those species emit or wait for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EventTable {
+    names: Vec<String>,
+}
+
+impl Default for EventTable {
+    fn default() -> Self {
+        Self {
+            names: BUILTIN_EVENTS.iter().map(|(e, _)| (*e).to_owned()).collect(),
+        }
+    }
+}
+
+impl EventTable {
+    /// The bit of an event, adding it if new.
+    ///
+    /// # Errors
+    /// More than 32 events in the scene.
+    pub fn bit(&mut self, event: &str) -> Result<u32, PlanError> {
+        let i = self.names.iter().position(|e| e == event).unwrap_or_else(|| {
+            self.names.push(event.to_owned());
+            self.names.len() - 1
+        });
+        u32::try_from(i)
+            .ok()
+            .and_then(|i| 1_u32.checked_shl(i))
+            .ok_or(PlanError::TooManyEvents {
+                count: self.names.len(),
+            })
+    }
 }
 
 /// Scene-wide tag names, each a bit.
@@ -125,7 +220,11 @@ impl SpeciesPlan {
     ///
     /// # Errors
     /// More sensed tags or motivations than the runtime's fixed-size buffers hold.
-    pub fn new(species: &Species, tags: &mut TagTable) -> Result<Self, PlanError> {
+    pub fn new(
+        species: &Species,
+        tags: &mut TagTable,
+        events: &mut EventTable,
+    ) -> Result<Self, PlanError> {
         let file = &species.file;
         check_limits(species)?;
         let sees = &file.perception.sees;
@@ -157,7 +256,33 @@ impl SpeciesPlan {
             .iter()
             .zip(&behaviours)
             .find_map(|(n, b)| n.zones.map(|z| (z, b.slots)));
+        let event_bits = machine
+            .events
+            .iter()
+            .map(|e| events.bit(e))
+            .collect::<Result<Vec<_>, _>>()?;
+        let waits: Vec<u32> = machine
+            .transitions
+            .iter()
+            .map(|t| t.on.map_or(0, |e| event_bits[e]))
+            .collect();
+        let foraging_states = machine
+            .states
+            .iter()
+            .map(|s| s.behaviours.iter().any(|&(b, w)| w > 0.0 && needs[b].food))
+            .collect();
         Ok(Self {
+            moves: state_moves(species),
+            chains: chains(machine),
+            nested: machine.states.iter().any(|s| s.parent.is_some()),
+            listens: waits.iter().fold(0, |m, w| m | w),
+            emits: emits(machine, &event_bits),
+            waits,
+            event_bits,
+            acts: acts(machine),
+            levels: machine.rates.iter().any(Option::is_some),
+            food_slot: sees.iter().position(|t| t == FOOD_TAG),
+            foraging_states,
             tag_bits: file.tags.iter().fold(0, |m, t| m | tags.bit(t)),
             slot_bits: sees
                 .iter()
@@ -167,7 +292,8 @@ impl SpeciesPlan {
             motivations: file
                 .motivations
                 .values()
-                .map(|m| Model::new(m, sees))
+                .zip(&machine.rates)
+                .map(|(m, rate)| Model::new(m, sees, rate.as_ref()))
                 .collect(),
             hunting_states,
             exits: machine::exits(machine),
@@ -208,6 +334,76 @@ impl SpeciesPlan {
         }
         m
     }
+}
+
+/// Per state, how it moves the body: the body's limits scaled by the state's movement.
+fn state_moves(species: &Species) -> Vec<StateMoves> {
+    let body = &species.file.body;
+    species
+        .machine
+        .states
+        .iter()
+        .map(|s| {
+            let m = s.movement;
+            let (max_speed, max_force) = (body.max_speed * m.max_speed, body.max_force * m.force);
+            StateMoves {
+                limits: Limits {
+                    max_speed,
+                    max_force,
+                    // A state that slows the cruise slows the slowest speed with it.
+                    min_speed: body.min_speed * m.speed.min(1.0),
+                    ..Limits::of(body)
+                },
+                cruise_speed: body.cruise_speed * m.speed,
+                max_speed,
+                max_force,
+                gain: Agent::steer_gain(max_force, max_speed),
+            }
+        })
+        .collect()
+}
+
+/// Per state, the state and its ancestors, innermost first.
+fn chains(machine: &Machine) -> Vec<[u16; MAX_STATE_DEPTH]> {
+    (0..machine.states.len())
+        .map(|s| {
+            let mut chain = [NO_STATE; MAX_STATE_DEPTH];
+            for (slot, state) in chain.iter_mut().zip(machine.chain(s)) {
+                *slot = u16::try_from(state).unwrap_or(NO_STATE);
+            }
+            chain
+        })
+        .collect()
+}
+
+/// The events a machine emits, each with the farthest range it is emitted at.
+fn emits(machine: &Machine, event_bits: &[u32]) -> Vec<(u32, f32)> {
+    let mut out: Vec<(u32, f32)> = Vec::new();
+    let actions = machine
+        .states
+        .iter()
+        .flat_map(|s| s.on_enter.iter().chain(&s.on_exit))
+        .chain(machine.transitions.iter().flat_map(|t| &t.actions));
+    for action in actions {
+        if let CompiledAction::Emit { event, range } = *action {
+            let bit = event_bits[event];
+            match out.iter_mut().find(|(b, _)| *b == bit) {
+                Some((_, r)) => *r = r.max(range),
+                None => out.push((bit, range)),
+            }
+        }
+    }
+    out
+}
+
+/// Whether anything in the machine acts.
+fn acts(machine: &Machine) -> bool {
+    let any = |a: &[CompiledAction]| !a.is_empty();
+    machine
+        .states
+        .iter()
+        .any(|s| any(&s.on_enter) || any(&s.on_exit))
+        || machine.transitions.iter().any(|t| any(&t.actions))
 }
 
 /// Refuses a species the runtime's fixed-size buffers cannot hold.
@@ -267,4 +463,24 @@ fn guards_read_nearest(machine: &Machine) -> bool {
         .iter()
         .flat_map(|t| &t.guard.ops)
         .any(|op| matches!(op, shoal_schema::expr::Op::Nearest(_)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn built_in_event_bits_follow_the_schema_list() {
+        let mut table = EventTable::default();
+        let bits = [ATE, CAUGHT, KIN_EATEN, LOST_TARGET, HIT_OBSTACLE];
+        assert_eq!(bits.len(), BUILTIN_EVENTS.len());
+        for ((name, _), bit) in BUILTIN_EVENTS.iter().zip(bits) {
+            assert_eq!(table.bit(name).ok(), Some(bit), "{name}");
+        }
+        assert_eq!(table.bit("alarm").ok(), Some(1 << BUILTIN_EVENTS.len()));
+        for i in 0..26 {
+            assert!(table.bit(&format!("e{i}")).is_ok());
+        }
+        assert!(table.bit("one_too_many").is_err());
+    }
 }

@@ -5,7 +5,10 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use shoal_schema::species::MAX_STATE_DEPTH;
+
 use super::fish::{Fish, NO_TRANSITION};
+use super::plan::{ATE, CAUGHT, KIN_EATEN};
 use super::fish_pass::{Pass, appearance};
 use super::{Event, NO_FISH, World};
 use crate::mind::motivation::Motive;
@@ -27,6 +30,10 @@ pub(crate) struct Tally {
     transitions: Vec<u32>,
     /// `(predator, prey)` ids.
     eaters: Vec<(u32, u32)>,
+    /// `(fish, food item)`.
+    food_eaters: Vec<(u32, u32)>,
+    /// `(fish, events emitted)`.
+    emitters: Vec<(u32, u32)>,
     /// State changes and sightings, in slot order.
     events: Vec<Event>,
 }
@@ -38,6 +45,8 @@ impl Tally {
         self.transitions.clear();
         self.transitions.resize(species, 0);
         self.eaters.clear();
+        self.food_eaters.clear();
+        self.emitters.clear();
         self.events.clear();
     }
 
@@ -47,6 +56,12 @@ impl Tally {
         let o = f.outcome;
         if o.eat != NO_FISH {
             self.eaters.push((f.id, o.eat));
+        }
+        if o.eat_food != NO_FISH {
+            self.food_eaters.push((f.id, o.eat_food));
+        }
+        if o.emitted != 0 {
+            self.emitters.push((f.id, o.emitted));
         }
         if o.transition != NO_TRANSITION {
             self.transitions[species] += 1;
@@ -165,6 +180,7 @@ impl World {
                 slot_of: &store.slot_of,
             },
             tank: &self.tank,
+            food: &self.pantry.items,
             dt,
         };
         let (state_base, record) = (&self.state_base, self.record_events);
@@ -205,6 +221,8 @@ impl World {
     /// Merges the jobs' tallies, resolves eating in fish order and respawns.
     fn apply(&mut self, dt: f32) {
         self.eaters.clear();
+        self.food_eaters.clear();
+        self.emitters.clear();
         let jobs = self.grid.indexed().div_ceil(CHUNK);
         let states: usize = self.stats.state_time.iter().map(Vec::len).sum();
         let mut steps = std::mem::take(&mut self.state_counts);
@@ -218,6 +236,8 @@ impl World {
                 *c += u64::from(n);
             }
             self.eaters.extend_from_slice(&t.eaters);
+            self.food_eaters.extend_from_slice(&t.food_eaters);
+            self.emitters.extend_from_slice(&t.emitters);
             if self.record_events {
                 self.events.extend_from_slice(&t.events);
             }
@@ -245,6 +265,10 @@ impl World {
             self.eat(i as usize, prey as usize);
             self.dead.push(prey);
         }
+        if !self.pantry.is_empty() {
+            self.feed(dt);
+        }
+        self.deliver_events();
         // Births: the fish left out of this step's index are the dead ones (or fish
         // added since), and those eaten just now.
         let indexed = self.grid.indexed();
@@ -269,8 +293,73 @@ impl World {
         }
     }
 
+    /// Food eaten, in fish order, first come first served; then the food grows, sinks,
+    /// goes stale and drops.
+    fn feed(&mut self, dt: f32) {
+        self.food_eaters.sort_unstable();
+        for k in 0..self.food_eaters.len() {
+            let (i, item) = self.food_eaters[k];
+            let i = i as usize;
+            if !self.fish.alive(i) {
+                continue;
+            }
+            let Some(value) = self.pantry.eat(item as usize) else {
+                continue;
+            };
+            let plan = &self.plans[self.fish.species(i)];
+            let f = self.fish.get_mut_in_place(i);
+            for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
+                *stock = model.eaten(*stock, value);
+            }
+            f.inbox |= ATE;
+            self.food_eaten += 1;
+        }
+        #[expect(clippy::cast_possible_truncation, reason = "feeding times are f32")]
+        let now = (self.time + f64::from(dt)) as f32;
+        self.pantry.step(&self.tank, now, dt);
+    }
+
+    /// The events fish emitted this step, to every other fish within range that
+    /// listens for them, for the next step. Each receiver's inbox is a set of bits, so
+    /// the order of delivery cannot change a run.
+    fn deliver_events(&mut self) {
+        if self.emitters.is_empty() {
+            return;
+        }
+        self.emitters.sort_unstable();
+        for k in 0..self.emitters.len() {
+            let (i, bits) = self.emitters[k];
+            let from = self.fish.get(i as usize);
+            let (pos, species) = (from.pos, usize::from(from.species));
+            for e in 0..self.plans[species].emits.len() {
+                let (bit, range) = self.plans[species].emits[e];
+                if bits & bit != 0 {
+                    self.broadcast(pos, range, bit, None);
+                }
+            }
+        }
+    }
+
+    /// Sets event `bit` in the inbox of every fish within `range` of `pos` (as the step's
+    /// index has them) that listens for it, of species `only` when given.
+    fn broadcast(&mut self, pos: Vec3, range: f32, bit: u32, only: Option<usize>) {
+        let (grid, fish, plans) = (&self.grid, &mut self.fish, &self.plans);
+        let ids = grid.ids();
+        grid.for_each_in_range(pos, range, Vec3::X, |near| {
+            let id = ids[near.slot] as usize;
+            let species = fish.species(id);
+            if plans[species].listens & bit != 0 && only.is_none_or(|s| s == species) {
+                fish.get_mut_in_place(id).inbox |= bit;
+            }
+        });
+    }
+
     fn eat(&mut self, predator: usize, prey: usize) {
         let prey_species = self.fish.species(prey);
+        if self.plans[prey_species].listens & KIN_EATEN != 0 {
+            let range = self.plans[prey_species].species.file.perception.range;
+            self.broadcast(self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
+        }
         let value = self.plans[prey_species].species.file.body.food_value;
         let delay = self.respawn[prey_species].delay;
         {
@@ -289,6 +378,7 @@ impl World {
             *stock = model.eaten(*stock, value);
         }
         f.target = NO_FISH;
+        f.inbox |= ATE | CAUGHT;
         self.stats.kills[species] += 1;
         self.stats.eaten[prey_species] += 1;
         if self.record_events {
@@ -320,6 +410,8 @@ impl World {
         f.up = Vec3::Y;
         f.state = initial;
         f.time_in_state = 0.0;
+        f.clocks = [0.0; MAX_STATE_DEPTH - 1];
+        f.inbox = 0;
         f.target = NO_FISH;
         f.seen = 0;
         self.reset_motivations(i);

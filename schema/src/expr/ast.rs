@@ -18,13 +18,14 @@ pub enum ExprKind {
     Number(f32),
     /// A name: a motivation, another guard, or a built-in (`time_in_state`, `speed`).
     Name(String),
-    /// A perception query over one tag: `visible(prey)`, `nearest(predator)`.
+    /// A function of one name: a perception query over a tag (`visible(prey)`,
+    /// `nearest(predator)`) or a question about a state (`in(flee)`, `time_in(threatened)`).
     Call {
         /// The function name.
         function: String,
-        /// The tag argument.
+        /// The argument: a tag or a state name.
         tag: String,
-        /// Span of the tag argument.
+        /// Span of the argument.
         tag_span: Range<usize>,
     },
     /// Arithmetic negation.

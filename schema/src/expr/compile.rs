@@ -30,7 +30,25 @@ pub trait Resolver {
     fn names(&self) -> Vec<String>;
     /// Every tag a guard may use, for suggestions.
     fn tags(&self) -> Vec<String>;
+    /// Index of a state by name, for `in(state)` and `time_in(state)`; `None` where
+    /// states cannot be named (a motivation of a species without them).
+    fn state(&self, name: &str) -> Option<u16> {
+        let _ = name;
+        None
+    }
+    /// Every state a guard may name, for suggestions.
+    fn states(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
+
+/// The functions of the guard language: `(name, reads a state rather than a tag)`.
+pub const FUNCTIONS: [(&str, bool); 4] = [
+    ("visible", false),
+    ("nearest", false),
+    ("in", true),
+    ("time_in", true),
+];
 
 /// The closest of `candidates` to `word`, if one is close enough to be a likely typo.
 #[must_use]
@@ -131,25 +149,40 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
             let make: fn(u16) -> Op = match function.as_str() {
                 "visible" => Op::Visible,
                 "nearest" => Op::Nearest,
+                "in" => Op::InState,
+                "time_in" => Op::TimeIn,
                 _ => {
                     return Err(CompileError {
                         message: format!("unknown function `{function}`"),
                         span: expr.span.clone(),
-                        help: suggest(function, ["visible", "nearest"])
-                            .or_else(|| Some("functions: visible(tag), nearest(tag)".into())),
+                        help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
+                            Some("functions: visible(tag), nearest(tag), in(state), time_in(state)".into())
+                        }),
                     });
                 }
             };
-            let Some(slot) = r.tag(tag) else {
-                let tags = r.tags();
-                return Err(CompileError {
-                    message: format!("unknown tag `{tag}`: `perception.sees` does not list it"),
-                    span: tag_span.clone(),
-                    help: suggest(tag, tags.iter().map(String::as_str))
-                        .or_else(|| Some(format!("add \"{tag}\" to `perception.sees`"))),
+            let reads_state = FUNCTIONS.iter().any(|&(f, s)| f == function && s);
+            let found = if reads_state { r.state(tag) } else { r.tag(tag) };
+            let Some(index) = found else {
+                return Err(if reads_state {
+                    let states = r.states();
+                    CompileError {
+                        message: format!("unknown state `{tag}` in `{function}({tag})`"),
+                        span: tag_span.clone(),
+                        help: suggest(tag, states.iter().map(String::as_str))
+                            .or_else(|| Some(format!("states: {}", states.join(", ")))),
+                    }
+                } else {
+                    let tags = r.tags();
+                    CompileError {
+                        message: format!("unknown tag `{tag}`: `perception.sees` does not list it"),
+                        span: tag_span.clone(),
+                        help: suggest(tag, tags.iter().map(String::as_str))
+                            .or_else(|| Some(format!("add \"{tag}\" to `perception.sees`"))),
+                    }
                 });
             };
-            leaf(out, make(slot))
+            leaf(out, make(index))
         }
         ExprKind::Neg(inner) => {
             let d = emit(inner, r, out)?;
@@ -193,7 +226,9 @@ fn stack_depth(program: &Program) -> usize {
             | Op::Visible(_)
             | Op::Nearest(_)
             | Op::TimeInState
-            | Op::Speed => depth += 1,
+            | Op::Speed
+            | Op::InState(_)
+            | Op::TimeIn(_) => depth += 1,
             Op::Neg | Op::Not => {}
             _ => depth = depth.saturating_sub(1),
         }

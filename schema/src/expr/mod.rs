@@ -10,7 +10,7 @@
 //! sum   := term (("+" | "-") term)*
 //! term  := unary (("*" | "/") unary)*
 //! unary := "-" unary | atom
-//! atom  := number | "true" | "false" | name | name "(" tag ")" | "(" expr ")"
+//! atom  := number | "true" | "false" | name | name "(" word ")" | "(" expr ")"
 //! ```
 //!
 //! Values are numbers; comparisons and logic give 1 (true) or 0 (false), as in the paper.
@@ -21,6 +21,6 @@ mod parser;
 mod program;
 
 pub use ast::{BinOp, Expr, ExprKind};
-pub use compile::{CompileError, Resolver, compile, suggest};
+pub use compile::{CompileError, FUNCTIONS, Resolver, compile, suggest};
 pub use parser::{ParseError, parse};
 pub use program::{GuardInputs, OPS_LIMIT, Op, Program, STACK_LIMIT};

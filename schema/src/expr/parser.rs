@@ -317,12 +317,12 @@ impl Parser<'_> {
                     let tag_span = self.here();
                     let Some(Token::Ident(tag)) = self.peek().cloned() else {
                         return Err(ParseError {
-                            message: format!("`{word}(…)` takes a tag name, e.g. `{word}(prey)`"),
+                            message: format!("`{word}(…)` takes a name, e.g. `visible(prey)` or `in(flee)`"),
                             span: tag_span,
                         });
                     };
                     self.pos += 1;
-                    let close = self.expect(&Token::RParen, "`)` after the tag")?;
+                    let close = self.expect(&Token::RParen, "`)` after the name")?;
                     return Ok(Expr {
                         kind: ExprKind::Call {
                             function: word,

@@ -23,6 +23,10 @@ pub enum Op {
     TimeInState,
     /// Push the fish's speed in metres per second.
     Speed,
+    /// Push 1 if the state at this index is active (the leaf or one of its ancestors).
+    InState(u16),
+    /// Push seconds since the state at this index was entered, 0 if it is not active.
+    TimeIn(u16),
     /// Negate the top.
     Neg,
     /// Logical not of the top.
@@ -65,6 +69,16 @@ pub trait GuardInputs {
     fn time_in_state(&self) -> f32;
     /// Current speed.
     fn speed(&self) -> f32;
+    /// Whether state `state` is active: the fish's state or one of its ancestors.
+    fn in_state(&self, state: usize) -> bool {
+        let _ = state;
+        false
+    }
+    /// Seconds since the active state `state` was entered; 0 when it is not active.
+    fn time_in(&self, state: usize) -> f32 {
+        let _ = state;
+        0.0
+    }
 }
 
 /// A compiled guard expression.
@@ -92,6 +106,8 @@ impl Program {
                 Op::Nearest(i) => inputs.nearest(usize::from(i)),
                 Op::TimeInState => inputs.time_in_state(),
                 Op::Speed => inputs.speed(),
+                Op::InState(i) => truth(inputs.in_state(usize::from(i))),
+                Op::TimeIn(i) => inputs.time_in(usize::from(i)),
                 Op::Neg => {
                     stack[top - 1] = -stack[top - 1];
                     continue;

@@ -43,6 +43,19 @@ pub enum Behaviour {
     /// Extra avoidance of obstacles, walls, terrain and other fish, on top of the
     /// always-on avoidance every fish has.
     Avoid(Avoid),
+    /// Seek the nearest food item in view (the scene's `[[food]]`) and eat it on
+    /// contact, topping up `decay_topup` motivations by its value. Needs `food` in
+    /// `perception.sees`.
+    Forage(Forage),
+}
+
+/// Parameters of `forage`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Forage {
+    /// Within this many metres of its food the fish slows down to pick it up.
+    #[serde(default = "half")]
+    #[schemars(range(min = 0.0, max = 100.0))]
+    pub slowing_radius: f32,
 }
 
 /// Parameters of `wander`.
@@ -252,7 +265,9 @@ impl Behaviour {
             Self::Flee(f) => Some(("from", &f.from)),
             Self::Evade(e) => Some(("from", &e.from)),
             Self::Mob(m) => Some(("targets", &m.targets)),
-            Self::Wander(_) | Self::Seek(_) | Self::Arrive(_) | Self::Avoid(_) => None,
+            Self::Wander(_) | Self::Seek(_) | Self::Arrive(_) | Self::Avoid(_) | Self::Forage(_) => {
+                None
+            }
         }
     }
 
@@ -314,6 +329,9 @@ impl Behaviour {
                 walls: yes(),
                 terrain: yes(),
                 fish: yes(),
+            }),
+            BehaviourKind::Forage => Self::Forage(Forage {
+                slowing_radius: half(),
             }),
         }
     }

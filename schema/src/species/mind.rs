@@ -10,13 +10,47 @@ use crate::color::Color;
 /// The name a transition's `from` takes to leave any state.
 pub const ANY_STATE: &str = "any";
 
+/// How many levels states may nest: a leaf and up to three ancestors.
+pub const MAX_STATE_DEPTH: usize = 4;
+
 /// One state of the species' state machine, under `[states.NAME]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 pub struct State {
     /// Behaviours active in this state, by name, with their weights: the steering force is
     /// the weighted sum ("flee + school = fleeing school"). Avoidance is always on besides.
+    /// A child state blends its ancestors' behaviours with its own: its weight for a
+    /// behaviour replaces theirs, and a weight of 0 removes it.
     #[serde(default)]
     pub behaviours: IndexMap<String, f32>,
+    /// The state this one is nested in. The parent's behaviours, movement and
+    /// transitions apply while any of its children is active.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parent: Option<String>,
+    /// For a parent state: the child entered when the parent is (a transition into a
+    /// parent lands on its initial child, recursively).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<String>,
+    /// Cruise speed in this state, as a multiple of `body.cruise_speed` (times the
+    /// parent's): 0.2 to lurk.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 100.0))]
+    pub speed: Option<f32>,
+    /// Top speed in this state, as a multiple of `body.max_speed` (times the parent's):
+    /// 1.5 to strike.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 100.0))]
+    pub max_speed: Option<f32>,
+    /// Steering force in this state, as a multiple of `body.max_force` (times the
+    /// parent's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 100.0))]
+    pub force: Option<f32>,
+    /// Actions done when the fish enters this state (a child's after its parent's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub on_enter: Vec<Action>,
+    /// Actions done when the fish leaves this state (a child's before its parent's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub on_exit: Vec<Action>,
     /// Colour of fish in this state in the editor's debug overlay.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<Color>,
@@ -33,9 +67,67 @@ pub struct Transition {
     /// State the transition enters.
     pub to: String,
     /// Guard expression, e.g. `"scared"` or `"hunger > 0.7 and visible(prey) > 0"`; the
-    /// transition fires when it is non-zero.
+    /// transition fires when it is non-zero. Defaults to `"true"`, for a transition that
+    /// waits only for its event (`on`).
+    #[serde(default = "always")]
     pub when: String,
+    /// An event the transition waits for: it is tried only in a step when the fish has
+    /// received it. Built in: `ate`, `caught`, `kin_eaten`, `lost_target`, `hit_obstacle`;
+    /// any other name is an event fish emit (see [`Action::emit`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub on: Option<String>,
     /// Higher fires first when several guards hold in the same step (fear before hunger).
     #[serde(default)]
     pub priority: i32,
+    /// Actions done when the transition fires, after the exited states' `on_exit` and
+    /// before the entered states' `on_enter`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub actions: Vec<Action>,
+    /// In a species that `extends` another: true removes the inherited transition with
+    /// the same `from`, `to` and `when` (or `on`) instead of adding this one.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub remove: bool,
 }
+
+fn always() -> String {
+    "true".into()
+}
+
+/// One action, written as a small table with one verb: `{ set = "fear", value = 0 }`,
+/// `{ add = "libido", value = -1 }`, `{ emit = "alarm", range = 6 }` or
+/// `{ restart = "threatened" }`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Action {
+    /// Sets this motivation to `value` (clamped to [0, 1]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<String>,
+    /// Adds `value` to this motivation (clamped to [0, 1]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub add: Option<String>,
+    /// The number `set` and `add` use.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f32>,
+    /// Emits this event: every fish within `range` metres receives it in the next step
+    /// (the alarm substance of real fish spreads fear faster than sight).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub emit: Option<String>,
+    /// How far an emitted event carries, in metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 1000.0))]
+    pub range: Option<f32>,
+    /// Restarts the clock of this active state, as `time_in(NAME)` and, for the active
+    /// state, `time_in_state` read it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restart: Option<String>,
+}
+
+/// The events every fish may receive without anyone emitting them:
+/// `(name, what it means)`.
+pub const BUILTIN_EVENTS: [(&str, &str); 5] = [
+    ("ate", "the fish ate (a fish or a food item) in the last step"),
+    ("caught", "the fish caught its prey in the last step"),
+    ("kin_eaten", "a fish of its own species was eaten within its perception range"),
+    ("lost_target", "the fish had a prey last step and has none now"),
+    ("hit_obstacle", "the fish touched the tank, the terrain or a rock"),
+];

@@ -7,12 +7,12 @@ mod motivation;
 mod perception;
 
 pub use behaviour::{
-    Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Hunt, Mob, School, SchoolModel, Seek,
-    Wander,
+    Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Forage, Hunt, Mob, School, SchoolModel,
+    Seek, Wander,
 };
 pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
-pub use mind::{ANY_STATE, State, Transition};
-pub use motivation::{DecayTopup, Motivation, MotivationModel, Proximity};
+pub use mind::{ANY_STATE, Action, BUILTIN_EVENTS, MAX_STATE_DEPTH, State, Transition};
+pub use motivation::{DecayTopup, Level, Motivation, MotivationModel, Proximity};
 pub use perception::Perception;
 
 use indexmap::IndexMap;
@@ -22,11 +22,22 @@ use serde::{Deserialize, Serialize};
 /// The tag that means "fish of my own species" wherever tags are listed.
 pub const KIN_TAG: &str = "kin";
 
+/// The tag a species lists in `perception.sees` to sense the scene's food.
+pub const FOOD_TAG: &str = "food";
+
 /// A species as written in its TOML file: identity, body, perception, motivations,
 /// behaviours and a state machine.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[schemars(title = "Shoal species file")]
 pub struct SpeciesFile {
+    /// Another species file this one is a variant of, relative to this file
+    /// (`"neon_tetra.toml"`). This file then holds only what differs: tables merge key by
+    /// key; named motivations, behaviours and states merge by name (one of another
+    /// `kind` or `model` replaces the inherited one); lists are replaced, but for
+    /// `transitions`, which are added to the inherited ones (`remove = true` on an entry
+    /// drops the inherited transition it matches).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extends: Option<String>,
     /// Machine name in `snake_case`, unique within a scene (e.g. `neon_tetra`).
     pub name: String,
     /// Name shown to people (e.g. "Neon tetra"); defaults to `name`.

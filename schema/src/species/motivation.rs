@@ -27,6 +27,22 @@ pub enum Motivation {
     /// Fear, the paper's proximity model: `min(Σ comfort_zone / distance, 1)` over the
     /// feared fish in view, with a larger zone for a feeding predator.
     Proximity(Proximity),
+    /// Any other drive, in data: a level whose rate of change per second is an
+    /// expression in the guard language over the species' motivations, perception and
+    /// state (`"0.02 * (1 - hunger)"`, `"in(flee) * 0.3 - 0.1"`), clamped to [0, 1].
+    Level(Level),
+}
+
+/// Parameters of the `level` model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Level {
+    /// Rate of change per second, an expression in the guard language. It reads the
+    /// motivations as they were at the end of the last step.
+    pub rate: String,
+    /// The value when the fish is spawned.
+    #[serde(default)]
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub initial: f32,
 }
 
 /// Parameters of the `decay_topup` (hunger) model.
@@ -89,6 +105,10 @@ impl Motivation {
                 feeding_multiplier: default_feeding_multiplier(),
                 fears: Vec::new(),
             }),
+            MotivationModel::Level => Self::Level(Level {
+                rate: "0.01".into(),
+                initial: 0.0,
+            }),
         }
     }
 
@@ -96,7 +116,7 @@ impl Motivation {
     #[must_use]
     pub fn tags(&self) -> &[String] {
         match self {
-            Self::DecayTopup(_) => &[],
+            Self::DecayTopup(_) | Self::Level(_) => &[],
             Self::Proximity(p) => &p.fears,
         }
     }

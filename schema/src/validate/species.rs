@@ -1,17 +1,22 @@
 //! Checks that need the whole species: names, tags, the state graph and the guards.
 
 use std::cell::RefCell;
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::{HashMap, HashSet};
 use std::ops::Range;
 
-use crate::compiled::{CompiledState, CompiledTransition, Machine};
+mod machine;
+
+use crate::compiled::Machine;
 use crate::diagnostic::Diagnostic;
 use crate::expr::{self, Program, Resolver, suggest};
 use crate::source::{KeyPath, SourceDoc};
-use crate::species::{ANY_STATE, Behaviour, KIN_TAG, SpeciesFile};
+use crate::species::{Behaviour, FOOD_TAG, KIN_TAG, SpeciesFile};
 
 /// Names the guard language defines itself; a motivation or guard may not take them.
 const BUILTIN_NAMES: [&str; 4] = ["time_in_state", "speed", "true", "false"];
+
+/// The built-in names, for suggestions.
+const BUILTIN_VALUES: [&str; 2] = ["time_in_state", "speed"];
 
 /// Runs every semantic check; returns the findings and, when there is no error, the machine.
 pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Machine>) {
@@ -25,7 +30,8 @@ pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Ma
     c.tags();
     c.names();
     let guards = c.guards();
-    let machine = c.machine(&guards);
+    let rates = c.rates(&guards);
+    let machine = c.machine(&guards).map(|m| Machine { rates, ..m });
     let ok = !c.out.iter().any(Diagnostic::is_error);
     (c.out, machine.filter(|_| ok))
 }
@@ -125,14 +131,24 @@ impl<'a> Checker<'a> {
         let file = self.file;
         self.duplicates(&file.tags, "tags");
         self.duplicates(&file.perception.sees, "perception.sees");
-        if let Some(i) = file.tags.iter().position(|t| t == KIN_TAG) {
-            self.error(
-                "reserved-name",
-                &path("tags").index(i),
-                format!(
-                    "`{KIN_TAG}` is reserved: it means \"my own species\" in `perception.sees`"
-                ),
-            );
+        for (tag, meaning) in [(KIN_TAG, "my own species"), (FOOD_TAG, "the scene's food")] {
+            if let Some(i) = file.tags.iter().position(|t| t == tag) {
+                self.error(
+                    "reserved-name",
+                    &path("tags").index(i),
+                    format!("`{tag}` is reserved: it means \"{meaning}\" in `perception.sees`"),
+                );
+            }
+        }
+        for (name, b) in &file.behaviours {
+            if matches!(b, Behaviour::Forage(_)) && !file.perception.sees.iter().any(|t| t == FOOD_TAG) {
+                self.error(
+                    "unknown-tag",
+                    &path("behaviours").key(name),
+                    format!("behaviour `{name}` forages, but the species does not sense food"),
+                )
+                .help = Some("add \"food\" to `perception.sees`".into());
+            }
         }
         let sees = &file.perception.sees;
         let check = |c: &mut Self, tags: &[String], at: KeyPath| {
@@ -295,231 +311,6 @@ impl<'a> Checker<'a> {
         }
         names
     }
-
-    fn machine(&mut self, names: &Names<'_>) -> Option<Machine> {
-        let file = self.file;
-        if file.states.is_empty() {
-            self.error(
-                "empty-machine",
-                &path("states"),
-                "the state machine has no states".into(),
-            )
-            .help = Some(
-                "add at least one, e.g. [states.wander] with behaviours = { cruise = 1.0 }".into(),
-            );
-            return None;
-        }
-        for (list, count) in [
-            ("states", file.states.len()),
-            ("transitions", file.transitions.len()),
-        ] {
-            if count >= usize::from(u16::MAX) {
-                self.error(
-                    "out-of-range",
-                    &path(list),
-                    format!("the species has {count} {list}; at most 65,534 run"),
-                );
-            }
-        }
-        let state_names: Vec<&str> = file.states.keys().map(String::as_str).collect();
-        let find_state = |c: &mut Self, name: &str, at: KeyPath| -> Option<usize> {
-            let found = file.states.get_index_of(name);
-            if found.is_none() {
-                let help = suggest(name, state_names.iter().copied())
-                    .unwrap_or_else(|| format!("states: {}", state_names.join(", ")));
-                c.error("unknown-state", &at, format!("there is no state `{name}`"))
-                    .help = Some(help);
-            }
-            found
-        };
-        let initial = find_state(self, &file.initial_state, path("initial_state"));
-
-        let states = self.states();
-
-        let mut transitions = Vec::new();
-        // Every transition whose states resolve, even when its guard is broken: the graph
-        // checks judge the machine as written, so one bad guard is one error, not three.
-        let mut edges = Vec::new();
-        let mut seen = HashSet::new();
-        for (i, t) in file.transitions.iter().enumerate() {
-            let at = path("transitions").index(i);
-            let from = if t.from == ANY_STATE {
-                Some(None)
-            } else {
-                find_state(self, &t.from, at.key("from")).map(Some)
-            };
-            let to = find_state(self, &t.to, at.key("to"));
-            let guard = self.expression(&t.when, &at.key("when"), names);
-            if !seen.insert((&t.from, &t.to, t.when.trim())) {
-                self.error(
-                    "duplicate",
-                    &at,
-                    format!(
-                        "transition {} → {} when `{}` is declared twice",
-                        t.from, t.to, t.when
-                    ),
-                );
-            }
-            if let (Some(from), Some(to)) = (from, to) {
-                edges.push((from, to));
-                if let Some(guard) = guard {
-                    transitions.push(CompiledTransition {
-                        from,
-                        to,
-                        guard,
-                        priority: t.priority,
-                        source_index: i,
-                    });
-                }
-            }
-        }
-        // Stable: equal priorities keep file order.
-        transitions.sort_by_key(|t| std::cmp::Reverse(t.priority));
-
-        let initial = initial?;
-        let machine = Machine {
-            states,
-            initial,
-            transitions,
-        };
-        self.graph(&machine, &edges);
-        Some(machine)
-    }
-
-    /// Resolves each state's behaviour blend, reporting unknown names and odd weights.
-    fn states(&mut self) -> Vec<CompiledState> {
-        let file = self.file;
-        let mut states = Vec::new();
-        let mut used = HashSet::new();
-        for (name, state) in &file.states {
-            let at = path("states").key(name).key("behaviours");
-            let mut blend = Vec::new();
-            for (behaviour, weight) in &state.behaviours {
-                let w_at = at.key(behaviour);
-                if let Some(i) = file.behaviours.get_index_of(behaviour) {
-                    used.insert(i);
-                    blend.push((i, *weight));
-                } else {
-                    {
-                        let help = suggest(behaviour, file.behaviours.keys().map(String::as_str))
-                            .or_else(|| Some(format!("declare it under [behaviours.{behaviour}]")));
-                        self.out.push(
-                            Diagnostic::error(
-                                "unknown-behaviour",
-                                w_at.to_string(),
-                                format!("state `{name}` uses behaviour `{behaviour}`, which is not declared"),
-                            )
-                            .at(self.doc.key_span(&w_at))
-                            .help(help),
-                        );
-                    }
-                }
-                if *weight < 0.0 {
-                    self.error(
-                        "out-of-range",
-                        &w_at,
-                        format!("weight of `{behaviour}` in state `{name}` is {weight}, but must be at least 0"),
-                    );
-                } else if *weight == 0.0 {
-                    self.warn(
-                        "zero-weight",
-                        &w_at,
-                        format!("behaviour `{behaviour}` has weight 0 in state `{name}`, so it does nothing there"),
-                    );
-                }
-            }
-            states.push(CompiledState {
-                name: name.clone(),
-                behaviours: blend,
-            });
-        }
-        for (i, name) in file.behaviours.keys().enumerate() {
-            if !used.contains(&i) {
-                self.warn(
-                    "unused-behaviour",
-                    &path("behaviours").key(name),
-                    format!("behaviour `{name}` is not used by any state"),
-                );
-            }
-        }
-
-        states
-    }
-
-    /// Reachability from the initial state and, with `require_exits`, a way out of every
-    /// state, over `edges`: `(from, to)` of every transition, `None` for `any`.
-    fn graph(&mut self, machine: &Machine, edges: &[(Option<usize>, usize)]) {
-        let n = machine.states.len();
-        // Edges by source state, and the targets of `any`: one pass over the edges, so a
-        // machine of many states is checked in linear time.
-        let mut out: Vec<Vec<usize>> = vec![Vec::new(); n];
-        let mut from_any = Vec::new();
-        let mut leaves = vec![false; n];
-        for &(from, to) in edges {
-            match from {
-                Some(f) => {
-                    out[f].push(to);
-                    leaves[f] |= f != to;
-                }
-                None => from_any.push(to),
-            }
-        }
-        // `any → X` leaves every state but X.
-        for (i, leaves) in leaves.iter_mut().enumerate() {
-            *leaves |= from_any.iter().any(|&to| to != i);
-        }
-        let mut reached = vec![false; n];
-        let mut queue = VecDeque::from([machine.initial]);
-        reached[machine.initial] = true;
-        let mut any_done = false;
-        while let Some(s) = queue.pop_front() {
-            let via_any = if any_done { &[][..] } else { &from_any[..] };
-            any_done = true;
-            for &to in out[s].iter().chain(via_any) {
-                if !reached[to] {
-                    reached[to] = true;
-                    queue.push_back(to);
-                }
-            }
-        }
-        for (i, state) in machine.states.iter().enumerate() {
-            let at = path("states").key(&state.name);
-            if !reached[i] {
-                self.out.push(
-                    Diagnostic::error(
-                        "unreachable-state",
-                        at.to_string(),
-                        format!(
-                            "state `{}` can never be entered from `{}`",
-                            state.name, machine.states[machine.initial].name
-                        ),
-                    )
-                    .at(self.doc.key_span(&at))
-                    .help(Some(format!(
-                        "add a transition with to = \"{}\", or remove the state",
-                        state.name
-                    ))),
-                );
-            }
-            if self.file.require_exits && !leaves[i] {
-                self.out.push(
-                    Diagnostic::error(
-                        "no-exit",
-                        at.to_string(),
-                        format!(
-                            "state `{}` has no way out, and `require_exits` is on",
-                            state.name
-                        ),
-                    )
-                    .at(self.doc.key_span(&at))
-                    .help(Some(format!(
-                        "add a transition with from = \"{}\"",
-                        state.name
-                    ))),
-                );
-            }
-        }
-    }
 }
 
 /// How many named guards may name one another in a row: the resolver inlines them one
@@ -608,12 +399,23 @@ impl Resolver for Names<'_> {
     fn names(&self) -> Vec<String> {
         let mut names: Vec<String> = self.file.motivations.keys().cloned().collect();
         names.extend(self.file.guards.keys().cloned());
-        names.extend(["time_in_state", "speed"].map(String::from));
+        names.extend(BUILTIN_VALUES.map(String::from));
         names
     }
 
     fn tags(&self) -> Vec<String> {
         self.file.perception.sees.clone()
+    }
+
+    fn state(&self, name: &str) -> Option<u16> {
+        self.file
+            .states
+            .get_index_of(name)
+            .and_then(|i| u16::try_from(i).ok())
+    }
+
+    fn states(&self) -> Vec<String> {
+        self.file.states.keys().cloned().collect()
     }
 }
 

@@ -10,6 +10,7 @@
 
 mod avoid;
 mod flee;
+mod forage;
 mod hunt;
 mod mob;
 mod school;
@@ -53,6 +54,8 @@ pub struct Needs {
     pub spacing: Option<f32>,
     /// Couzin's zones, whose mates are summed zone by zone.
     pub zones: Option<Zones>,
+    /// The nearest food item in view; a state with such a behaviour eats food.
+    pub food: bool,
 }
 
 impl Needs {
@@ -62,6 +65,7 @@ impl Needs {
         prey: None,
         spacing: None,
         zones: None,
+        food: false,
     };
 
     /// The nearest fish of the behaviour's slots.
@@ -137,7 +141,7 @@ macro_rules! behaviours {
     };
 }
 
-behaviours!(Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid);
+behaviours!(Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid, Forage);
 
 /// The moving body a steering force acts on.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,6 +4,8 @@
 
 use shoal_schema::species::Proximity;
 
+use shoal_schema::expr::{GuardInputs, Program};
+
 use super::Motive;
 use crate::perception::senses::{Senses, mask};
 
@@ -21,7 +23,7 @@ pub struct Fear {
 impl Fear {
     /// The model as declared, its feared tags turned into slots of `sees`.
     #[must_use]
-    pub fn new(p: &Proximity, sees: &[String]) -> Self {
+    pub fn new(p: &Proximity, sees: &[String], _rate: Option<&Program>) -> Self {
         Self {
             comfort_zone: p.comfort_zone,
             feeding_multiplier: p.feeding_multiplier,
@@ -36,7 +38,7 @@ impl Motive for Fear {
     }
 
     #[inline]
-    fn step(&self, stock: &mut f32, senses: &Senses, _dt: f32) -> f32 {
+    fn step(&self, stock: &mut f32, senses: &Senses, _: &impl GuardInputs, _dt: f32) -> f32 {
         let feared = senses.over(self.slots);
         *stock = fear(
             self.comfort_zone,

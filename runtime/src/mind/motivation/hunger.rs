@@ -4,6 +4,8 @@
 
 use shoal_schema::species::DecayTopup;
 
+use shoal_schema::expr::{GuardInputs, Program};
+
 use super::Motive;
 use crate::perception::senses::Senses;
 
@@ -21,7 +23,7 @@ pub struct Hunger {
 impl Hunger {
     /// The model as declared (it reads no tags).
     #[must_use]
-    pub fn new(d: &DecayTopup, _sees: &[String]) -> Self {
+    pub fn new(d: &DecayTopup, _sees: &[String], _rate: Option<&Program>) -> Self {
         Self {
             digest_rate: d.digest_rate,
             appetite: d.appetite,
@@ -36,7 +38,7 @@ impl Motive for Hunger {
     }
 
     #[inline]
-    fn step(&self, food: &mut f32, _: &Senses, dt: f32) -> f32 {
+    fn step(&self, food: &mut f32, _: &Senses, _: &impl GuardInputs, dt: f32) -> f32 {
         *food = digest(*food, self.digest_rate, dt);
         hunger(*food, self.appetite)
     }

@@ -9,10 +9,13 @@
 
 mod fear;
 mod hunger;
+mod level;
 
 pub use fear::Fear;
 pub use hunger::Hunger;
+pub use level::Level;
 
+use shoal_schema::expr::{GuardInputs, Program};
 use shoal_schema::species::Motivation;
 
 use crate::perception::senses::Senses;
@@ -24,9 +27,10 @@ pub const MAX_MOTIVATIONS: usize = 8;
 pub trait Motive {
     /// The stock of a newborn fish.
     fn initial_stock(&self) -> f32;
-    /// One step of `dt` seconds: updates the stock from what the fish sensed and returns
-    /// this step's value.
-    fn step(&self, stock: &mut f32, senses: &Senses, dt: f32) -> f32;
+    /// One step of `dt` seconds: updates the stock from what the fish sensed (and, for
+    /// models that read them, what its guards read: the motivations as the last step
+    /// left them) and returns this step's value.
+    fn step(&self, stock: &mut f32, senses: &Senses, inputs: &impl GuardInputs, dt: f32) -> f32;
     /// The value a stock gives.
     fn value(&self, stock: f32) -> f32;
     /// The stock that gives `value` (for tools that set a motivation).
@@ -42,7 +46,7 @@ pub trait Motive {
 macro_rules! models {
     ($($variant:ident => $model:ty),* $(,)?) => {
         /// One declared motivation, compiled for the runtime.
-        #[derive(Debug, Clone, Copy, PartialEq)]
+        #[derive(Debug, Clone, PartialEq)]
         pub enum Model {
             $(
                 #[doc = concat!("See [`", stringify!($model), "`].")]
@@ -51,11 +55,12 @@ macro_rules! models {
         }
 
         impl Model {
-            /// The model of a declared motivation, its tags turned into slots of `sees`.
+            /// The model of a declared motivation, its tags turned into slots of `sees`,
+            /// with its compiled `rate` where it has one.
             #[must_use]
-            pub fn new(declared: &Motivation, sees: &[String]) -> Self {
+            pub fn new(declared: &Motivation, sees: &[String], rate: Option<&Program>) -> Self {
                 match declared {
-                    $(Motivation::$variant(d) => Self::$variant(<$model>::new(d, sees)),)*
+                    $(Motivation::$variant(d) => Self::$variant(<$model>::new(d, sees, rate)),)*
                 }
             }
 
@@ -66,8 +71,8 @@ macro_rules! models {
                 match self { $(Self::$variant(m) => m.initial_stock(),)* }
             }
             #[inline]
-            fn step(&self, stock: &mut f32, senses: &Senses, dt: f32) -> f32 {
-                match self { $(Self::$variant(m) => m.step(stock, senses, dt),)* }
+            fn step(&self, stock: &mut f32, senses: &Senses, inputs: &impl GuardInputs, dt: f32) -> f32 {
+                match self { $(Self::$variant(m) => m.step(stock, senses, inputs, dt),)* }
             }
             fn value(&self, stock: f32) -> f32 {
                 match self { $(Self::$variant(m) => m.value(stock),)* }
@@ -85,4 +90,5 @@ macro_rules! models {
 models! {
     DecayTopup => Hunger,
     Proximity => Fear,
+    Level => Level,
 }
