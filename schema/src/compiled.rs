@@ -12,6 +12,8 @@ pub struct Species {
     pub file: SpeciesFile,
     /// Where it was loaded from.
     pub path: PathBuf,
+    /// The file it `extends`, resolved, when it is a variant of another species.
+    pub parent: Option<PathBuf>,
     /// The model asset, resolved against the species file's folder.
     pub model: Option<PathBuf>,
     /// Swim parameters with the preset filled in.

@@ -127,6 +127,9 @@ pub struct FileReport {
     pub source: Arc<str>,
     /// What was found, in file order.
     pub diagnostics: Vec<Diagnostic>,
+    /// The reports of the files this one `extends`, parent first, where they have
+    /// findings: an error in a parent is shown in the parent's file.
+    pub inherited: Vec<FileReport>,
 }
 
 /// One diagnostic in the machine-readable form that CI annotators read.
@@ -191,6 +194,7 @@ impl FileReport {
             path: path.to_owned(),
             source,
             diagnostics: Vec::new(),
+            inherited: Vec::new(),
         }
     }
 

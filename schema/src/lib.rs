@@ -53,6 +53,7 @@ mod color;
 mod compiled;
 mod diagnostic;
 pub mod expr;
+mod inherit;
 mod load;
 pub mod reference;
 mod scene;
@@ -64,10 +65,13 @@ mod write;
 pub use color::Color;
 pub use compiled::{CompiledAction, CompiledState, CompiledTransition, Machine, Movement, Species};
 pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, line_col};
+pub use inherit::merged_species_file;
 pub use load::{
-    FileKind, LoadError, Loader, MAX_FILE_BYTES, Scene, detect_kind, load_scene, load_species,
-    parse_species, read_capped, scene_schema, species_schema,
+    FileKind, LoadError, Loader, MAX_EXTENDS, MAX_FILE_BYTES, Scene, detect_kind, load_scene,
+    load_species, parse_species, read_capped, scene_schema, species_schema,
 };
-pub use scene::{Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, Terrain, WorldBox};
+pub use scene::{
+    Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, Terrain, WorldBox,
+};
 pub use species::{SpeciesFile, SwimParams};
 pub use write::{permissions_for, write_atomic};

@@ -10,6 +10,7 @@ use serde_json::Value as Json;
 
 use crate::compiled::Species;
 use crate::diagnostic::{Diagnostic, FileReport};
+use crate::inherit::TransitionOrigins;
 use crate::scene::SceneFile;
 use crate::source::{KeyPath, SourceDoc};
 use crate::species::SpeciesFile;
@@ -225,21 +226,7 @@ fn parse_typed<T: DeserializeOwned>(
     schema: &Json,
     report: &mut FileReport,
 ) -> Option<(T, SourceDoc)> {
-    let doc = match SourceDoc::parse(text) {
-        Ok(doc) => doc,
-        Err(e) => {
-            report.diagnostics.push(
-                Diagnostic::error(
-                    "syntax",
-                    "",
-                    format!("TOML syntax error: {}", e.message().trim_end()),
-                )
-                .at(e.span())
-                .label("here"),
-            );
-            return None;
-        }
-    };
+    let doc = parse_doc(text, report)?;
     report.diagnostics.extend(keys::check(&doc, schema));
     match toml::from_str::<T>(text) {
         Ok(value) => Some((value, doc)),
@@ -272,6 +259,25 @@ fn parse_typed<T: DeserializeOwned>(
                     .diagnostics
                     .push(Diagnostic::error(code, key.to_string(), message).at(e.span()));
             }
+            None
+        }
+    }
+}
+
+/// Parses the TOML, or reports its syntax error.
+fn parse_doc(text: &str, report: &mut FileReport) -> Option<SourceDoc> {
+    match SourceDoc::parse(text) {
+        Ok(doc) => Some(doc),
+        Err(e) => {
+            report.diagnostics.push(
+                Diagnostic::error(
+                    "syntax",
+                    "",
+                    format!("TOML syntax error: {}", e.message().trim_end()),
+                )
+                .at(e.span())
+                .label("here"),
+            );
             None
         }
     }
@@ -318,51 +324,67 @@ fn path_diagnostic(
     d.at(span)
 }
 
+/// Most species files one chain of `extends` may hold.
+pub const MAX_EXTENDS: usize = 8;
+
+/// What a species that `extends` another inherits, for locating its findings.
+struct Inherited {
+    /// The parent species, merged and validated.
+    parent: Species,
+    /// The `extends` value as written.
+    written: String,
+    /// Where the merged transitions came from.
+    origins: TransitionOrigins,
+}
+
 /// Loads one species from text. Pure but for its model asset, which is opened to check
-/// that it exists and names nothing outside the project.
+/// that it exists and names nothing outside the project, and for the files it
+/// `extends`, which are read and validated first.
 #[must_use]
 pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
+    parse_species_in(path, text, &mut Vec::new())
+}
+
+/// [`parse_species`] within a chain of `extends` (the files below it, canonical).
+fn parse_species_in(
+    path: &Path,
+    text: &str,
+    chain: &mut Vec<PathBuf>,
+) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));
-    let Some((file, doc)) = parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report)
-    else {
+    let extends = SourceDoc::parse(text).ok().and_then(|d| {
+        d.root()
+            .table()
+            .and_then(|t| t.get("extends"))
+            .and_then(|i| i.as_str())
+            .map(str::to_owned)
+    });
+    let parsed = match extends {
+        None => parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report)
+            .map(|(file, doc)| (file, doc, None)),
+        Some(parent) => parse_extending(path, text, parent, chain, &mut report),
+    };
+    let Some((file, doc, inherited)) = parsed else {
         report.sort();
         return (report, None);
     };
     let (found, machine) = species_checks::check(&file, &doc);
-    report.diagnostics.extend(found);
-    let mut model = None;
-    if let Some(asset) = &file.look.model {
-        let key = KeyPath::parse("look.model");
-        match assets::resolve(path, asset) {
-            Ok(p) => {
-                let ext = p
-                    .extension()
-                    .and_then(|e| e.to_str())
-                    .map(str::to_ascii_lowercase);
-                if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
-                    report.diagnostics.push(
-                        Diagnostic::error(
-                            "asset-path",
-                            key.to_string(),
-                            "a model must be a glTF file (`.glb` or `.gltf`)",
-                        )
-                        .at(doc.value_span(&key)),
-                    );
-                } else if let Err(why) = crate::validate::model::check(&p) {
-                    report.diagnostics.push(
-                        Diagnostic::error("bad-model", key.to_string(), why)
-                            .at(doc.value_span(&key))
-                            .label("this model"),
-                    );
-                } else {
-                    model = Some(p);
-                }
-            }
-            Err(problem) => report
-                .diagnostics
-                .push(path_diagnostic(&problem, &key, &doc, "model")),
+    match &inherited {
+        None => report.diagnostics.extend(found),
+        Some(inherited) => {
+            let extends = doc.value_span(&KeyPath::parse("extends"));
+            report.diagnostics.extend(
+                found
+                    .into_iter()
+                    .filter_map(|d| relocate(d, &doc, inherited, extends.clone())),
+            );
         }
     }
+    let model = match &inherited {
+        // A model the child does not name is the parent's, found from the parent's file.
+        Some(i) if !doc.locate(&KeyPath::parse("look.model")).exact => i.parent.model.clone(),
+        _ => check_model(path, &file, &doc, &mut report),
+    };
     report.sort();
     let species = machine
         .filter(|_| !report.has_errors())
@@ -370,10 +392,225 @@ pub fn parse_species(path: &Path, text: &str) -> (FileReport, Option<Species>) {
             swim: file.swim.resolve(),
             file,
             path: path.to_owned(),
+            parent: inherited.map(|i| i.parent.path),
             model,
             machine,
         });
     (report, species)
+}
+
+/// The species' model, resolved and checked, or a located error.
+fn check_model(
+    path: &Path,
+    file: &SpeciesFile,
+    doc: &SourceDoc,
+    report: &mut FileReport,
+) -> Option<PathBuf> {
+    let asset = file.look.model.as_ref()?;
+    let key = KeyPath::parse("look.model");
+    match assets::resolve(path, asset) {
+        Ok(p) => {
+            let ext = p
+                .extension()
+                .and_then(|e| e.to_str())
+                .map(str::to_ascii_lowercase);
+            if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
+                report.diagnostics.push(
+                    Diagnostic::error(
+                        "asset-path",
+                        key.to_string(),
+                        "a model must be a glTF file (`.glb` or `.gltf`)",
+                    )
+                    .at(doc.value_span(&key)),
+                );
+            } else if let Err(why) = crate::validate::model::check(&p) {
+                report.diagnostics.push(
+                    Diagnostic::error("bad-model", key.to_string(), why)
+                        .at(doc.value_span(&key))
+                        .label("this model"),
+                );
+            } else {
+                return Some(p);
+            }
+        }
+        Err(problem) => report
+            .diagnostics
+            .push(path_diagnostic(&problem, &key, doc, "model")),
+    }
+    None
+}
+
+/// A finding about a merged species, located in the child's file: where the child
+/// writes the key, there; a transition by its index in the child; anything inherited at
+/// `extends`. Inherited warnings are dropped (the parent's own report has them).
+fn relocate(
+    mut d: Diagnostic,
+    doc: &SourceDoc,
+    inherited: &Inherited,
+    extends: Option<std::ops::Range<usize>>,
+) -> Option<Diagnostic> {
+    let mut key = KeyPath::parse(&d.key);
+    let written = match key.0.as_slice() {
+        [
+            crate::source::Seg::Key(list),
+            crate::source::Seg::Index(i),
+            ..,
+        ] if list == "transitions" => match inherited.origins.child.get(*i) {
+            Some(&j) if j == *i => true,
+            Some(&j) => {
+                key.0[1] = crate::source::Seg::Index(j);
+                d.key = key.to_string();
+                d.span = doc.value_span(&key);
+                true
+            }
+            None => false,
+        },
+        _ => doc.locate(&key).exact,
+    };
+    if written {
+        return Some(d);
+    }
+    if !d.is_error() {
+        return None;
+    }
+    d.span = extends;
+    d.label = Some(format!("inherited from `{}`", inherited.written));
+    Some(d)
+}
+
+/// Reads, checks and merges the parent of a species that `extends` one; the merged
+/// file, the child's document, and what it inherits.
+fn parse_extending(
+    path: &Path,
+    text: &str,
+    written: String,
+    chain: &mut Vec<PathBuf>,
+    report: &mut FileReport,
+) -> Option<(SpeciesFile, SourceDoc, Option<Inherited>)> {
+    let doc = parse_doc(text, report)?;
+    report
+        .diagnostics
+        .extend(keys::check(&doc, species_walk_schema()));
+    let key = KeyPath::parse("extends");
+    let at = doc.value_span(&key);
+    let error = |report: &mut FileReport, code, message: String| {
+        report
+            .diagnostics
+            .push(Diagnostic::error(code, "extends", message).at(at.clone()));
+    };
+    let parent_path = match assets::resolve(path, &written) {
+        Ok(p) => p,
+        Err(problem) => {
+            report
+                .diagnostics
+                .push(path_diagnostic(&problem, &key, &doc, "species"));
+            return None;
+        }
+    };
+    let here = canonical(path);
+    let parent_key = canonical(&parent_path);
+    if parent_key == here || chain.contains(&parent_key) {
+        error(
+            report,
+            "extends-cycle",
+            format!(
+                "species files extend each other in a circle: `{written}` leads back to this file"
+            ),
+        );
+        return None;
+    }
+    if chain.len() + 1 >= MAX_EXTENDS {
+        error(
+            report,
+            "extends-cycle",
+            format!("more than {MAX_EXTENDS} species files extend one another in a row"),
+        );
+        return None;
+    }
+    let parent_text = match read_capped(&parent_path, MAX_FILE_BYTES).map(String::from_utf8) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) => {
+            error(
+                report,
+                "invalid-parent",
+                format!("`{written}` is not UTF-8 text"),
+            );
+            return None;
+        }
+        Err(e) => {
+            error(
+                report,
+                "invalid-parent",
+                format!("could not read `{written}`: {e}"),
+            );
+            return None;
+        }
+    };
+    chain.push(here);
+    let (parent_report, parent) = parse_species_in(&parent_path, &parent_text, chain);
+    chain.pop();
+    let first_error = parent_report
+        .diagnostics
+        .iter()
+        .find(|d| d.is_error())
+        .map(|d| {
+            let at = parent_report.start_of(d).map_or(String::new(), |lc| {
+                format!(" at {}:{}:{}", written, lc.line, lc.column)
+            });
+            format!("{}{at}", d.message)
+        });
+    if !parent_report.diagnostics.is_empty() || !parent_report.inherited.is_empty() {
+        report
+            .inherited
+            .extend(parent_report.inherited.iter().cloned());
+        report.inherited.push(parent_report.clone());
+    }
+    let Some(parent) = parent else {
+        let first = first_error.unwrap_or_default();
+        report.diagnostics.push(
+            Diagnostic::error(
+                "invalid-parent",
+                "extends",
+                format!("`{written}` is not a valid species: {first}"),
+            )
+            .at(at)
+            .label("see that file's errors"),
+        );
+        return None;
+    };
+    let merged = toml::Table::try_from(&parent.file)
+        .ok()
+        .zip(toml::from_str::<toml::Table>(text).ok())
+        .map(|(p, c)| crate::inherit::merge(p, c));
+    let Some((merged, origins)) = merged else {
+        error(
+            report,
+            "type",
+            "the file could not be merged with the species it extends".into(),
+        );
+        return None;
+    };
+    match <SpeciesFile as serde::Deserialize>::deserialize(toml::Value::Table(merged)) {
+        Ok(file) => Some((
+            file,
+            doc,
+            Some(Inherited {
+                parent,
+                written,
+                origins,
+            }),
+        )),
+        Err(e) => {
+            if !report.has_errors() {
+                error(
+                    report,
+                    "type",
+                    format!("merged with `{written}`: {}", e.message().trim_end()),
+                );
+            }
+            None
+        }
+    }
 }
 
 /// Loads files, each once, and keeps every file's report for display.
@@ -437,7 +674,18 @@ impl Loader {
         }
         let text = self.read(path)?;
         let (report, species) = parse_species(path, &text);
-        self.reports.push(report);
+        // A parent's findings are shown in the parent's own file, once.
+        for parent in &report.inherited {
+            let known = canonical(&parent.path);
+            if !self.reports.iter().any(|r| canonical(&r.path) == known) {
+                self.reports.push(parent.clone());
+            }
+        }
+        // This file may have been shown already as another's parent: once only.
+        match self.reports.iter().position(|r| canonical(&r.path) == key) {
+            Some(shown) => self.reports[shown] = report,
+            None => self.reports.push(report),
+        }
         self.species.insert(key.clone(), species.clone());
         species.ok_or_else(|| self.invalid("species", &key))
     }
@@ -491,6 +739,7 @@ impl Loader {
                 }
             }
             Self::scene_wide(file, doc, &species, &mut report);
+            Self::unheard_events(&species, doc, &mut report);
         }
         report.sort();
         let ok = !report.has_errors();
@@ -556,6 +805,7 @@ impl Loader {
             }
             for tag in &s.file.perception.sees {
                 let someone = tag == crate::species::KIN_TAG
+                    || tag == crate::species::FOOD_TAG
                     || species.iter().any(|o| o.file.tags.contains(tag));
                 if !someone {
                     report.diagnostics.push(
@@ -570,6 +820,49 @@ impl Loader {
                         .at(doc.value_span(&key)),
                     );
                 }
+            }
+        }
+    }
+
+    /// Warns of events a species waits for that no species of the scene emits.
+    fn unheard_events(species: &[Species], doc: &SourceDoc, report: &mut FileReport) {
+        let emitted: Vec<&str> = species
+            .iter()
+            .flat_map(|s| {
+                let m = &s.machine;
+                m.states
+                    .iter()
+                    .flat_map(|st| st.on_enter.iter().chain(&st.on_exit))
+                    .chain(m.transitions.iter().flat_map(|t| &t.actions))
+                    .filter_map(|a| match a {
+                        crate::CompiledAction::Emit { event, .. } => {
+                            Some(m.events[*event].as_str())
+                        }
+                        _ => None,
+                    })
+            })
+            .collect();
+        for (i, s) in species.iter().enumerate() {
+            let key = KeyPath::parse("population").index(i).key("species");
+            let m = &s.machine;
+            let mut waited: Vec<&str> = m
+                .transitions
+                .iter()
+                .filter_map(|t| t.on.map(|e| m.events[e].as_str()))
+                .filter(|e| !crate::species::BUILTIN_EVENTS.iter().any(|(b, _)| b == e))
+                .filter(|e| !emitted.contains(e))
+                .collect();
+            waited.dedup();
+            for event in waited {
+                report.diagnostics.push(
+                    Diagnostic::warning(
+                        "unheard-event",
+                        key.to_string(),
+                        format!("`{}` waits for the event `{event}`, but no species in this scene emits it", s.name()),
+                    )
+                    .at(doc.value_span(&key))
+                    .help(Some(format!("emit it with an action: {{ emit = \"{event}\", range = 5 }}"))),
+                );
             }
         }
     }

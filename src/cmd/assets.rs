@@ -31,17 +31,20 @@ pub fn generated(dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
         .collect();
     files.sort();
     for file in files {
-        let text = std::fs::read_to_string(&file)
-            .with_context(|| format!("could not read `{}`", file.display()))?;
-        let species: SpeciesFile = toml::from_str(&text).with_context(|| {
-            format!(
-                "`{}` is not a species file (run `shoal validate`)",
-                file.display()
-            )
-        })?;
+        let species: SpeciesFile = shoal_schema::merged_species_file(&file)
+            .map_err(|e| anyhow::anyhow!("{e}: not a species file (run `shoal validate`)"))?;
         let Some(model) = &species.look.model else {
             continue;
         };
+        // A variant that keeps its parent's model has no model of its own to bake.
+        let own: toml::Table = std::fs::read_to_string(&file)
+            .ok()
+            .and_then(|t| toml::from_str(&t).ok())
+            .unwrap_or_default();
+        let names_model = own.get("look").and_then(|l| l.get("model")).is_some();
+        if species.extends.is_some() && !names_model {
+            continue;
+        }
         let path = file.parent().unwrap_or(Path::new(".")).join(model);
         let bytes = shoal_render::assets::generate(&species)
             .with_context(|| format!("could not generate the model of `{}`", species.name))?;

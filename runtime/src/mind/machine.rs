@@ -34,9 +34,9 @@ pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
             if !machine.is_leaf(leaf) {
                 return Vec::new();
             }
-            let any = any.iter().filter(|&&i| {
-                !machine.within(leaf, machine.transitions[usize::from(i)].target)
-            });
+            let any = any
+                .iter()
+                .filter(|&&i| !machine.within(leaf, machine.transitions[usize::from(i)].target));
             if !nested {
                 // One level: the two lists merged in transition order.
                 let mut list: Vec<u16> = own[leaf].iter().chain(any).copied().collect();
@@ -48,7 +48,11 @@ pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
                 list.extend(own[state].iter().map(|&i| (i, level)));
             }
             let key = |&(i, level): &(u16, usize)| {
-                (std::cmp::Reverse(machine.transitions[usize::from(i)].priority), level, i)
+                (
+                    std::cmp::Reverse(machine.transitions[usize::from(i)].priority),
+                    level,
+                    i,
+                )
             };
             list.sort_by_key(key);
             list.into_iter().map(|(i, _)| i).collect()

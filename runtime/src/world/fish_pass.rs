@@ -331,7 +331,14 @@ impl Pass<'_> {
     /// The food items in view: their count and the nearest in the `food` slot (for
     /// `visible(food)` and `nearest(food)`), and the nearest for `forage`. Food is
     /// scanned item by item: a scene holds hundreds of items, not millions.
-    fn sense_food(&self, pos: Vec3, heading: Vec3, plan: &SpeciesPlan, slot: usize, senses: &mut Senses) {
+    fn sense_food(
+        &self,
+        pos: Vec3,
+        heading: Vec3,
+        plan: &SpeciesPlan,
+        slot: usize,
+        senses: &mut Senses,
+    ) {
         let range = plan.species.file.perception.range;
         let cos_fov = plan.cos_half_fov;
         let sense = &mut senses.slots[slot];
@@ -429,8 +436,16 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) {
         (vec![left[0]], vec![entered[0]])
     } else {
         (
-            left[..live(left)].iter().filter(|s| !entered.contains(s)).copied().collect(),
-            entered[..live(entered)].iter().filter(|s| !left.contains(s)).copied().collect(),
+            left[..live(left)]
+                .iter()
+                .filter(|s| !entered.contains(s))
+                .copied()
+                .collect(),
+            entered[..live(entered)]
+                .iter()
+                .filter(|s| !left.contains(s))
+                .copied()
+                .collect(),
         )
     };
     for &s in &exited {

@@ -105,7 +105,8 @@ impl Pantry {
                 }
                 Food::Drop(d) => {
                     item.clock += dt;
-                    let (pos, floor) = tank.constrain(item.pos - Vec3::Y * d.sink * dt, FOOD_RADIUS);
+                    let (pos, floor) =
+                        tank.constrain(item.pos - Vec3::Y * d.sink * dt, FOOD_RADIUS);
                     // A pellet on the floor stays there.
                     item.pos = if floor.is_some() { item.pos } else { pos };
                     if item.clock >= d.stale_after {

@@ -174,7 +174,10 @@ pub struct EventTable {
 impl Default for EventTable {
     fn default() -> Self {
         Self {
-            names: BUILTIN_EVENTS.iter().map(|(e, _)| (*e).to_owned()).collect(),
+            names: BUILTIN_EVENTS
+                .iter()
+                .map(|(e, _)| (*e).to_owned())
+                .collect(),
         }
     }
 }
@@ -185,10 +188,14 @@ impl EventTable {
     /// # Errors
     /// More than 32 events in the scene.
     pub fn bit(&mut self, event: &str) -> Result<u32, PlanError> {
-        let i = self.names.iter().position(|e| e == event).unwrap_or_else(|| {
-            self.names.push(event.to_owned());
-            self.names.len() - 1
-        });
+        let i = self
+            .names
+            .iter()
+            .position(|e| e == event)
+            .unwrap_or_else(|| {
+                self.names.push(event.to_owned());
+                self.names.len() - 1
+            });
         u32::try_from(i)
             .ok()
             .and_then(|i| 1_u32.checked_shl(i))

@@ -8,8 +8,8 @@ use rayon::prelude::*;
 use shoal_schema::species::MAX_STATE_DEPTH;
 
 use super::fish::{Fish, NO_TRANSITION};
-use super::plan::{ATE, CAUGHT, KIN_EATEN};
 use super::fish_pass::{Pass, appearance};
+use super::plan::{ATE, CAUGHT, KIN_EATEN};
 use super::{Event, NO_FISH, World};
 use crate::mind::motivation::Motive;
 use crate::perception::Index;

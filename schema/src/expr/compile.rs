@@ -156,13 +156,20 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
                         message: format!("unknown function `{function}`"),
                         span: expr.span.clone(),
                         help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
-                            Some("functions: visible(tag), nearest(tag), in(state), time_in(state)".into())
+                            Some(
+                                "functions: visible(tag), nearest(tag), in(state), time_in(state)"
+                                    .into(),
+                            )
                         }),
                     });
                 }
             };
             let reads_state = FUNCTIONS.iter().any(|&(f, s)| f == function && s);
-            let found = if reads_state { r.state(tag) } else { r.tag(tag) };
+            let found = if reads_state {
+                r.state(tag)
+            } else {
+                r.tag(tag)
+            };
             let Some(index) = found else {
                 return Err(if reads_state {
                     let states = r.states();

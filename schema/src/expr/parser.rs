@@ -317,7 +317,9 @@ impl Parser<'_> {
                     let tag_span = self.here();
                     let Some(Token::Ident(tag)) = self.peek().cloned() else {
                         return Err(ParseError {
-                            message: format!("`{word}(…)` takes a name, e.g. `visible(prey)` or `in(flee)`"),
+                            message: format!(
+                                "`{word}(…)` takes a name, e.g. `visible(prey)` or `in(flee)`"
+                            ),
                             span: tag_span,
                         });
                     };

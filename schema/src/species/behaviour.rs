@@ -265,9 +265,11 @@ impl Behaviour {
             Self::Flee(f) => Some(("from", &f.from)),
             Self::Evade(e) => Some(("from", &e.from)),
             Self::Mob(m) => Some(("targets", &m.targets)),
-            Self::Wander(_) | Self::Seek(_) | Self::Arrive(_) | Self::Avoid(_) | Self::Forage(_) => {
-                None
-            }
+            Self::Wander(_)
+            | Self::Seek(_)
+            | Self::Arrive(_)
+            | Self::Avoid(_)
+            | Self::Forage(_) => None,
         }
     }
 

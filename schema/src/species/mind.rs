@@ -125,9 +125,21 @@ pub struct Action {
 /// The events every fish may receive without anyone emitting them:
 /// `(name, what it means)`.
 pub const BUILTIN_EVENTS: [(&str, &str); 5] = [
-    ("ate", "the fish ate (a fish or a food item) in the last step"),
+    (
+        "ate",
+        "the fish ate (a fish or a food item) in the last step",
+    ),
     ("caught", "the fish caught its prey in the last step"),
-    ("kin_eaten", "a fish of its own species was eaten within its perception range"),
-    ("lost_target", "the fish had a prey last step and has none now"),
-    ("hit_obstacle", "the fish touched the tank, the terrain or a rock"),
+    (
+        "kin_eaten",
+        "a fish of its own species was eaten within its perception range",
+    ),
+    (
+        "lost_target",
+        "the fish had a prey last step and has none now",
+    ),
+    (
+        "hit_obstacle",
+        "the fish touched the tank, the terrain or a rock",
+    ),
 ];

@@ -141,7 +141,9 @@ impl<'a> Checker<'a> {
             }
         }
         for (name, b) in &file.behaviours {
-            if matches!(b, Behaviour::Forage(_)) && !file.perception.sees.iter().any(|t| t == FOOD_TAG) {
+            if matches!(b, Behaviour::Forage(_))
+                && !file.perception.sees.iter().any(|t| t == FOOD_TAG)
+            {
                 self.error(
                     "unknown-tag",
                     &path("behaviours").key(name),

@@ -18,7 +18,9 @@ impl Steer for Forage {
         ctx.senses.food.map_or(Vec3::ZERO, |(_, at)| {
             // Arrive, but never slower than cruising: the fish eats on contact.
             let slow = arrive(ctx.agent, at, self.slowing_radius);
-            let cruise = ctx.agent.steer_along(at - ctx.agent.pos, ctx.agent.cruise_speed);
+            let cruise = ctx
+                .agent
+                .steer_along(at - ctx.agent.pos, ctx.agent.cruise_speed);
             if ctx.agent.pos.distance(at) < self.slowing_radius {
                 cruise
             } else {
@@ -59,7 +61,10 @@ mod tests {
                 rng: &mut rng,
                 dt: 0.1,
             };
-            Forage { slowing_radius: 0.5 }.force(&mut ctx, 0)
+            Forage {
+                slowing_radius: 0.5,
+            }
+            .force(&mut ctx, 0)
         };
         assert_eq!(force(&senses), Vec3::ZERO);
         senses.food = Some((0, Vec3::new(0.0, 0.0, 3.0)));

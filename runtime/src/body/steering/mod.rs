@@ -141,7 +141,9 @@ macro_rules! behaviours {
     };
 }
 
-behaviours!(Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid, Forage);
+behaviours!(
+    Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid, Forage
+);
 
 /// The moving body a steering force acts on.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -92,10 +92,7 @@ mod tests {
                 Op::Mul,
             ],
         };
-        let level = Level {
-            rate,
-            initial: 0.1,
-        };
+        let level = Level { rate, initial: 0.1 };
         let mut stock = level.initial_stock();
         let senses = Senses::default();
         let v = level.step(&mut stock, &senses, &Hungry(0.0), 0.2);

@@ -104,7 +104,11 @@ impl Checker<'_> {
                 let at = path("states").key(name).key("parent");
                 parent[i] = self.find_state(p, &at);
                 if parent[i] == Some(i) {
-                    self.error("state-cycle", &at, format!("state `{name}` is its own parent"));
+                    self.error(
+                        "state-cycle",
+                        &at,
+                        format!("state `{name}` is its own parent"),
+                    );
                     parent[i] = None;
                 }
             }
@@ -282,7 +286,9 @@ impl Checker<'_> {
                     Diagnostic::error(
                         "unknown-behaviour",
                         w_at.to_string(),
-                        format!("state `{name}` uses behaviour `{behaviour}`, which is not declared"),
+                        format!(
+                            "state `{name}` uses behaviour `{behaviour}`, which is not declared"
+                        ),
                     )
                     .at(self.doc.key_span(&w_at))
                     .help(help),
@@ -338,9 +344,8 @@ impl Checker<'_> {
                 at,
                 "an action has exactly one of `set`, `add`, `emit` or `restart`".into(),
             )
-            .help = Some(
-                "e.g. { set = \"fear\", value = 0 }, { emit = \"alarm\", range = 6 }".into(),
-            );
+            .help =
+                Some("e.g. { set = \"fear\", value = 0 }, { emit = \"alarm\", range = 6 }".into());
             return None;
         }
         if let Some(name) = action.set.as_ref().or(action.add.as_ref()) {
