@@ -9,23 +9,32 @@ use shoal_runtime::{Event, World};
 
 const CROWD: &str = "tests/scenes/crowd_of_twenty_thousand.toml";
 
+/// A crowd with nested states, alarms (events that fish emit to others) and food.
+const ALARMS: &str = "tests/scenes/alarms_and_feeding_crowd.toml";
+
 /// What a run did: every fish's bits every 100 steps, and how much eating and respawning
 /// it saw.
 struct Run {
     bits: Vec<u32>,
     eaten: u64,
     respawned: usize,
+    food_eaten: u64,
+    alarmed: usize,
 }
 
 fn run(threads: usize, seed: u64, steps: usize) -> Run {
-    let scene = common::scene(CROWD);
+    run_scene(CROWD, threads, seed, steps)
+}
+
+fn run_scene(scene: &str, threads: usize, seed: u64, steps: usize) -> Run {
+    let scene = common::scene(scene);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("pool");
     pool.install(|| {
         let mut world = World::from_scene_with_seed(&scene, seed).expect("world");
-        let (mut bits, mut respawned) = (Vec::new(), 0);
+        let (mut bits, mut respawned, mut alarmed) = (Vec::new(), 0, 0);
         for step in 0..steps {
             world.step(scene.file.dt);
             respawned += world
@@ -45,13 +54,27 @@ fn run(threads: usize, seed: u64, steps: usize) -> Run {
                     bits.push(u32::from(f.state));
                     bits.push(u32::from(f.alive));
                     bits.push(f.target);
+                    bits.push(f.inbox);
+                    bits.extend(f.clocks.map(f32::to_bits));
+                    bits.push(f.time_in_state.to_bits());
                 }
+                bits.extend(
+                    world
+                        .food()
+                        .iter()
+                        .flat_map(|f| f.pos.to_array().map(f32::to_bits)),
+                );
             }
+            alarmed += (0..world.fish_count())
+                .filter(|&i| world.fish.get(i).inbox & (1 << 5) != 0)
+                .count();
         }
         Run {
             bits,
             eaten: world.stats().eaten.iter().sum(),
             respawned,
+            food_eaten: world.food_eaten(),
+            alarmed,
         }
     })
 }
@@ -79,6 +102,27 @@ fn one_and_two_threads_agree_bit_for_bit() {
         "the world differs between 1 and 2 threads"
     );
     assert_eq!((one.eaten, one.respawned), (two.eaten, two.respawned));
+}
+
+#[test]
+fn alarms_and_food_agree_on_one_and_two_threads() {
+    let one = run_scene(ALARMS, 1, 3, 600);
+    let two = run_scene(ALARMS, 2, 3, 600);
+    assert!(
+        one.food_eaten > 0 && one.alarmed > 0 && one.eaten > 0,
+        "the run must exercise food ({}), alarms ({}) and eating ({})",
+        one.food_eaten,
+        one.alarmed,
+        one.eaten
+    );
+    assert!(
+        one.bits == two.bits,
+        "the world differs between 1 and 2 threads"
+    );
+    assert_eq!(
+        (one.food_eaten, one.alarmed, one.eaten),
+        (two.food_eaten, two.alarmed, two.eaten)
+    );
 }
 
 #[test]
