@@ -120,11 +120,11 @@ fn transitions(inherited: Option<Value>, child: Value) -> (Value, Vec<usize>) {
     let mut merged = Vec::new();
     let mut from_child = Vec::new();
     for (i, entry) in child.into_iter().enumerate() {
-        let removes = entry
+        let removal = entry
             .get("remove")
             .and_then(Value::as_bool)
             .unwrap_or(false);
-        if removes {
+        if removal {
             let hit = inherited
                 .iter()
                 .enumerate()

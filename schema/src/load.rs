@@ -132,7 +132,64 @@ pub enum FileKind {
 #[must_use]
 pub fn species_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
-    SCHEMA.get_or_init(shipped::<SpeciesFile>)
+    SCHEMA.get_or_init(|| {
+        let mut schema = shipped::<SpeciesFile>();
+        required_unless_extends(&mut schema);
+        schema
+    })
+}
+
+/// A species that `extends` another holds only what differs, so no key is required of
+/// it at any depth: the schema's own properties become a relaxed copy (every type again
+/// as `PartialNAME`, nothing required, one of several kinds any of them), and the full
+/// schema applies, through draft-07 `if`/`else` (which Taplo reads), only to a file
+/// that extends nothing.
+fn required_unless_extends(schema: &mut Json) {
+    let Some(root) = schema.as_object_mut() else {
+        return;
+    };
+    let strict = root.get("properties").cloned().unwrap_or_default();
+    let required = root.remove("required").unwrap_or_default();
+    let defs = root
+        .get("definitions")
+        .and_then(Json::as_object)
+        .cloned()
+        .unwrap_or_default();
+    let mut relaxed = strict.clone();
+    relax(&mut relaxed);
+    root.insert("properties".into(), relaxed);
+    root.insert("if".into(), serde_json::json!({ "required": ["extends"] }));
+    root.insert(
+        "else".into(),
+        serde_json::json!({ "properties": strict, "required": required }),
+    );
+    if let Some(Json::Object(all)) = root.get_mut("definitions") {
+        for (name, mut def) in defs {
+            relax(&mut def);
+            all.insert(format!("Partial{name}"), def);
+        }
+    }
+}
+
+/// `schema` with nothing required, `oneOf` as `anyOf`, and references to the relaxed
+/// copies of the definitions.
+fn relax(schema: &mut Json) {
+    match schema {
+        Json::Object(map) => {
+            map.remove("required");
+            if let Some(branches) = map.remove("oneOf") {
+                map.insert("anyOf".into(), branches);
+            }
+            if let Some(Json::String(r)) = map.get_mut("$ref")
+                && let Some(name) = r.strip_prefix("#/definitions/")
+            {
+                *r = format!("#/definitions/Partial{name}");
+            }
+            map.values_mut().for_each(relax);
+        }
+        Json::Array(items) => items.iter_mut().for_each(relax),
+        _ => {}
+    }
 }
 
 /// The JSON Schema of scene files, as shipped for editors (`schema/scene.schema.json`).
@@ -478,6 +535,29 @@ fn relocate(
     Some(d)
 }
 
+/// The child's TOML `text` merged over its `parent`, typed.
+fn merged_file(
+    parent: &SpeciesFile,
+    text: &str,
+) -> Result<(SpeciesFile, TransitionOrigins), String> {
+    let parent = toml::Table::try_from(parent).map_err(|e| e.to_string())?;
+    let child =
+        toml::from_str::<toml::Table>(text).map_err(|e| e.message().trim_end().to_owned())?;
+    let (merged, origins) = crate::inherit::merge(parent, child);
+    <SpeciesFile as serde::Deserialize>::deserialize(toml::Value::Table(merged))
+        .map(|file| (file, origins))
+        .map_err(|e| e.message().trim_end().to_owned())
+}
+
+/// The text of a parent species file, or why it cannot be read.
+fn read_parent(path: &Path, written: &str) -> Result<String, String> {
+    match read_capped(path, MAX_FILE_BYTES).map(String::from_utf8) {
+        Ok(Ok(text)) => Ok(text),
+        Ok(Err(_)) => Err(format!("`{written}` is not UTF-8 text")),
+        Err(e) => Err(format!("could not read `{written}`: {e}")),
+    }
+}
+
 /// Reads, checks and merges the parent of a species that `extends` one; the merged
 /// file, the child's document, and what it inherits.
 fn parse_extending(
@@ -527,22 +607,10 @@ fn parse_extending(
         );
         return None;
     }
-    let parent_text = match read_capped(&parent_path, MAX_FILE_BYTES).map(String::from_utf8) {
-        Ok(Ok(t)) => t,
-        Ok(Err(_)) => {
-            error(
-                report,
-                "invalid-parent",
-                format!("`{written}` is not UTF-8 text"),
-            );
-            return None;
-        }
-        Err(e) => {
-            error(
-                report,
-                "invalid-parent",
-                format!("could not read `{written}`: {e}"),
-            );
+    let parent_text = match read_parent(&parent_path, &written) {
+        Ok(t) => t,
+        Err(why) => {
+            error(report, "invalid-parent", why);
             return None;
         }
     };
@@ -578,20 +646,8 @@ fn parse_extending(
         );
         return None;
     };
-    let merged = toml::Table::try_from(&parent.file)
-        .ok()
-        .zip(toml::from_str::<toml::Table>(text).ok())
-        .map(|(p, c)| crate::inherit::merge(p, c));
-    let Some((merged, origins)) = merged else {
-        error(
-            report,
-            "type",
-            "the file could not be merged with the species it extends".into(),
-        );
-        return None;
-    };
-    match <SpeciesFile as serde::Deserialize>::deserialize(toml::Value::Table(merged)) {
-        Ok(file) => Some((
+    match merged_file(&parent.file, text) {
+        Ok((file, origins)) => Some((
             file,
             doc,
             Some(Inherited {
@@ -600,13 +656,9 @@ fn parse_extending(
                 origins,
             }),
         )),
-        Err(e) => {
+        Err(why) => {
             if !report.has_errors() {
-                error(
-                    report,
-                    "type",
-                    format!("merged with `{written}`: {}", e.message().trim_end()),
-                );
+                error(report, "type", format!("merged with `{written}`: {why}"));
             }
             None
         }

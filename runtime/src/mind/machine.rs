@@ -12,7 +12,7 @@ use super::guard::Guard;
 /// exits are its own, its ancestors' and the `any` ones that do not lead into a state
 /// it is in. They are tried by priority, highest first; among equal priorities the
 /// innermost level first (the leaf's own and `any`, then its parent's, and so on out,
-/// as XState and StateTree do: the more specific state decides), then in file order.
+/// as `XState` and `StateTree` do: the more specific state decides), then in file order.
 /// Priority comes first because it is what a designer writes to say "fear before
 /// hunger", whichever level each transition sits on.
 #[must_use]

@@ -69,6 +69,10 @@ pub struct BehaviourPlan {
 
 /// One species as the runtime runs it.
 #[derive(Debug, Clone, PartialEq)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "independent facts about a species, each read where its feature runs"
+)]
 pub struct SpeciesPlan {
     /// The validated species.
     pub species: Species,

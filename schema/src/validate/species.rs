@@ -278,6 +278,8 @@ impl<'a> Checker<'a> {
                 Err(e) => {
                     let code = if e.message.starts_with("unknown tag") {
                         "unknown-tag"
+                    } else if e.message.starts_with("unknown state") {
+                        "unknown-state"
                     } else if e.message.contains("refers to itself") {
                         "guard-cycle"
                     } else if e.message.contains("at most")

@@ -384,7 +384,7 @@ impl Checker<'_> {
                 );
                 return None;
             };
-            if self.event_name(event, &at.key("emit")) {
+            if self.event_name(event, &at.key("emit"), true) {
                 let event = intern(events, event);
                 return Some(CompiledAction::Emit { event, range });
             }
@@ -396,8 +396,8 @@ impl Checker<'_> {
     }
 
     /// Whether `name` may name an event: a snake-case word, and not a built-in one when
-    /// emitted.
-    fn event_name(&mut self, name: &str, at: &KeyPath) -> bool {
+    /// `emitted`.
+    fn event_name(&mut self, name: &str, at: &KeyPath, emitted: bool) -> bool {
         let word = !name.is_empty()
             && name.starts_with(|c: char| c.is_ascii_lowercase())
             && name
@@ -411,7 +411,7 @@ impl Checker<'_> {
             );
             return false;
         }
-        if at.to_string().ends_with(".emit") && BUILTIN_EVENTS.iter().any(|(e, _)| *e == name) {
+        if emitted && BUILTIN_EVENTS.iter().any(|(e, _)| *e == name) {
             self.error(
                 "reserved-name",
                 at,
@@ -424,7 +424,6 @@ impl Checker<'_> {
 
     /// Compiles every transition, and returns with them the `(from, target)` pairs of
     /// every transition whose states resolve, for the graph checks.
-    #[expect(clippy::type_complexity, reason = "two lists built in one pass")]
     fn transitions(
         &mut self,
         names: &Names<'_>,
@@ -455,7 +454,9 @@ impl Checker<'_> {
             let target = self.find_state(&t.to, &at.key("to"));
             let guard = self.expression(&t.when, &at.key("when"), names);
             let on = match &t.on {
-                Some(e) if self.event_name(e, &at.key("on")) => Some(Some(intern(events, e))),
+                Some(e) if self.event_name(e, &at.key("on"), false) => {
+                    Some(Some(intern(events, e)))
+                }
                 Some(_) => None,
                 None => Some(None),
             };
