@@ -25,7 +25,7 @@ fn tetras_feed_when_the_pellets_drop_and_sharks_do_not() {
     let mut starved = scene.clone();
     starved.file.food.clear();
     let mut hungry = World::from_scene(&starved).expect("world");
-    let tetra = world.species_index("neon_tetra").expect("tetras");
+    let tetra = world.species_index("neon_tetra_feeding").expect("tetras");
     let shark = world.species_index("bull_shark").expect("sharks");
     let drops = match &scene.file.food[0] {
         shoal_schema::Food::Drop(d) => d.at.clone(),

@@ -34,6 +34,18 @@ pub struct SpeciesDoc {
     redo: Vec<String>,
     /// Text found on disk that differs from ours while we have unsaved edits.
     pub conflict: Option<String>,
+    /// For a species that `extends` another: what it inherits merged with what it writes,
+    /// as shown (edits still go to this file's own text).
+    view: Option<Inherited>,
+}
+
+/// What a variant shows: the merged document and, per merged transition written in
+/// this file, its index here (the inherited ones follow them).
+#[derive(Debug)]
+struct Inherited {
+    merged: DocumentMut,
+    own_transitions: Vec<usize>,
+    parent: String,
 }
 
 fn layout_path(path: &Path) -> PathBuf {
@@ -62,6 +74,7 @@ impl SpeciesDoc {
             undo: Vec::new(),
             redo: Vec::new(),
             conflict: None,
+            view: None,
         };
         doc.set_text(text);
         Ok(doc)
@@ -100,7 +113,97 @@ impl SpeciesDoc {
         let (report, species) = shoal_schema::parse_species(&self.path, &text);
         self.report = report;
         self.species = species;
+        self.view = shoal_schema::merged_view(&self.path, &text)
+            .ok()
+            .flatten()
+            .and_then(|(merged, origins)| {
+                let parent = self
+                    .doc
+                    .as_ref()
+                    .and_then(|d| d.get("extends"))
+                    .and_then(toml_edit::Item::as_str)
+                    .unwrap_or_default()
+                    .to_owned();
+                Some(Inherited {
+                    merged: toml::to_string(&merged).ok()?.parse().ok()?,
+                    own_transitions: origins.child,
+                    parent,
+                })
+            });
         self.text = text;
+    }
+
+    /// What the editor shows: for a variant, its parent's keys with its own over them;
+    /// otherwise the file itself. `None` while the text is not valid TOML.
+    #[must_use]
+    pub fn shown(&self) -> Option<&DocumentMut> {
+        self.view.as_ref().map(|v| &v.merged).or(self.doc.as_ref())
+    }
+
+    /// The file a variant `extends`, as written, when it is one.
+    #[must_use]
+    pub fn parent(&self) -> Option<&str> {
+        self.view.as_ref().map(|v| v.parent.as_str())
+    }
+
+    /// Whether the value at `path` is inherited: shown, but not written in this file.
+    #[must_use]
+    pub fn is_inherited(&self, path: &[&str]) -> bool {
+        let (Some(view), Some(own)) = (&self.view, &self.doc) else {
+            return false;
+        };
+        let find = |d: &DocumentMut| {
+            path.iter()
+                .try_fold(d.as_item(), |item, p| item.get(p))
+                .is_some()
+        };
+        find(&view.merged) && !find(own)
+    }
+
+    /// Whether the shown transition `index` is inherited (not written in this file).
+    #[must_use]
+    pub fn transition_inherited(&self, index: usize) -> bool {
+        self.view
+            .as_ref()
+            .is_some_and(|v| index >= v.own_transitions.len())
+    }
+
+    /// An edit made on what is shown, as it applies to this file: a shown transition's
+    /// index becomes its index here; removing an inherited weight writes a weight of 0,
+    /// which removes it. Changing an inherited transition is refused.
+    fn own_edit(&self, edit: &Edit) -> Result<Edit, EditError> {
+        let Some(view) = &self.view else {
+            return Ok(edit.clone());
+        };
+        let own = |index: usize| {
+            view.own_transitions.get(index).copied().ok_or_else(|| {
+                EditError(format!(
+                    "this transition is inherited from `{}`: add one here, with `remove = true` on a copy of it to drop the inherited one",
+                    view.parent
+                ))
+            })
+        };
+        Ok(match edit {
+            Edit::SetGuard { index, when } => Edit::SetGuard {
+                index: own(*index)?,
+                when: when.clone(),
+            },
+            Edit::SetPriority { index, priority } => Edit::SetPriority {
+                index: own(*index)?,
+                priority: *priority,
+            },
+            Edit::RemoveTransition(index) => Edit::RemoveTransition(own(*index)?),
+            Edit::RemoveWeight { state, behaviour }
+                if self.is_inherited(&["states", state, "behaviours", behaviour]) =>
+            {
+                Edit::SetWeight {
+                    state: state.clone(),
+                    behaviour: behaviour.clone(),
+                    weight: 0.0,
+                }
+            }
+            other => other.clone(),
+        })
     }
 
     /// Applies an edit; it becomes one undo step (typing in one field merges).
@@ -108,6 +211,7 @@ impl SpeciesDoc {
     /// # Errors
     /// The edit does not fit the file, or the file is not valid TOML right now.
     pub fn apply(&mut self, edit: &Edit) -> Result<(), EditError> {
+        let edit = &self.own_edit(edit)?;
         let Some(doc) = self.doc.as_mut() else {
             return Err(EditError("fix the TOML syntax error first".into()));
         };

@@ -363,7 +363,13 @@ fn behaviours_of<'a>(
     doc: &'a mut DocumentMut,
     state: &str,
 ) -> Result<&'a mut dyn toml_edit::TableLike, EditError> {
-    let table = states(doc)?
+    let states = states(doc)?;
+    // A variant writes the weights it changes of a state it inherits: its table here
+    // holds only them.
+    if !states.contains_key(state) {
+        states.insert(state, Item::Table(Table::new()));
+    }
+    let table = states
         .get_mut(state)
         .and_then(Item::as_table_like_mut)
         .ok_or_else(|| missing_state(state))?;

@@ -108,16 +108,27 @@ pub fn read_machine(doc: &DocumentMut) -> (Vec<String>, Vec<(String, OutEdge)>) 
 }
 
 impl GraphView {
+    /// The names of the states on the graph, in node order.
+    #[must_use]
+    pub fn state_names(&self) -> Vec<String> {
+        self.snarl
+            .node_ids()
+            .filter(|(_, n)| !n.any)
+            .map(|(_, n)| n.name.clone())
+            .collect()
+    }
+
     /// Rebuilds the nodes and wires if the document changed since the last frame.
     pub fn sync(&mut self, doc: &SpeciesDoc) {
         if self.built_from == doc.text() {
             return;
         }
         doc.text().clone_into(&mut self.built_from);
-        let Ok(parsed) = doc.text().parse::<DocumentMut>() else {
+        // A variant's graph is the merged machine: its parent's states and transitions too.
+        let Some(parsed) = doc.shown() else {
             return;
         };
-        let (states, transitions) = read_machine(&parsed);
+        let (states, transitions) = read_machine(parsed);
         let mut snarl = Snarl::new();
         let mut ids: HashMap<String, NodeId> = HashMap::new();
         let any_used = transitions.iter().any(|(f, _)| f == "any");

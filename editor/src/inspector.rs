@@ -6,8 +6,28 @@ use shoal_schema::species::{BehaviourKind, MotivationModel};
 use strum::IntoEnumIterator as _;
 use toml_edit::{DocumentMut, Item, Value};
 
+use super::document::SpeciesDoc;
 use super::edit::Edit;
 use super::graph::read_machine;
+
+/// The hover text of a value a variant inherits.
+fn inherited_note(file: &SpeciesDoc) -> String {
+    format!(
+        "inherited from `{}`; a change is written here, in this file, and overrides it",
+        file.parent().unwrap_or("its parent")
+    )
+}
+
+/// A row's label, greyed with a note when the value is inherited.
+fn row_label(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -> egui::Response {
+    let path: Vec<&str> = key.split('.').collect();
+    if file.is_inherited(&path) {
+        ui.label(RichText::new(format!("{text} (inherited)")).weak())
+            .on_hover_text(inherited_note(file))
+    } else {
+        ui.label(text)
+    }
+}
 
 /// The table at a key path, if there is one.
 fn table_at<'d>(doc: &'d DocumentMut, path: &[&str]) -> Option<&'d dyn toml_edit::TableLike> {
@@ -60,10 +80,16 @@ fn lists(doc: &DocumentMut, path: &[&str]) -> Vec<(String, String)> {
         .collect()
 }
 
-fn list_row(ui: &mut egui::Ui, key: &str, mut text: String, edits: &mut Vec<Edit>) {
+fn list_row(
+    ui: &mut egui::Ui,
+    file: &SpeciesDoc,
+    key: &str,
+    mut text: String,
+    edits: &mut Vec<Edit>,
+) {
     let label = key.rsplit('.').next().unwrap_or(key);
     ui.horizontal(|ui| {
-        let l = ui.label(label);
+        let l = row_label(ui, label, file, key);
         if ui
             .text_edit_singleline(&mut text)
             .labelled_by(l.id)
@@ -107,12 +133,12 @@ pub struct AddForm {
     pub model: usize,
 }
 
-fn number_row(ui: &mut egui::Ui, key: &str, value: f64, edits: &mut Vec<Edit>) {
+fn number_row(ui: &mut egui::Ui, file: &SpeciesDoc, key: &str, value: f64, edits: &mut Vec<Edit>) {
     let label = key.rsplit('.').next().unwrap_or(key);
     #[expect(clippy::cast_possible_truncation, reason = "species numbers are f32")]
     let mut v = value as f32;
     ui.horizontal(|ui| {
-        let l = ui.label(label);
+        let l = row_label(ui, label, file, key);
         let speed = (v.abs() * 0.01).max(0.001);
         if ui
             .add(egui::DragValue::new(&mut v).speed(speed))
@@ -186,9 +212,18 @@ fn add_row(ui: &mut egui::Ui, group: &str, add: &mut AddForm, edits: &mut Vec<Ed
 pub fn species_form(
     ui: &mut egui::Ui,
     doc: &DocumentMut,
+    file: &SpeciesDoc,
     add: &mut AddForm,
     edits: &mut Vec<Edit>,
 ) {
+    if let Some(parent) = file.parent() {
+        ui.label(
+            RichText::new(format!(
+                "A variant of `{parent}`: greyed values are inherited"
+            ))
+            .weak(),
+        );
+    }
     let mut display = doc
         .get("display_name")
         .and_then(Item::as_str)
@@ -242,10 +277,10 @@ pub fn species_form(
             .default_open(section == "body")
             .show(ui, |ui| {
                 for (key, v) in numbers(doc, &[section]) {
-                    number_row(ui, &key, v, edits);
+                    number_row(ui, file, &key, v, edits);
                 }
                 for (key, items) in lists(doc, &[section]) {
-                    list_row(ui, &key, items, edits);
+                    list_row(ui, file, &key, items, edits);
                 }
             });
     }
@@ -266,10 +301,10 @@ pub fn species_form(
                     .to_owned();
                 ui.label(RichText::new(format!("{name} ({kind})")).strong());
                 for (key, v) in numbers(doc, &[group, &name]) {
-                    number_row(ui, &key, v, edits);
+                    number_row(ui, file, &key, v, edits);
                 }
                 for (key, items) in lists(doc, &[group, &name]) {
-                    list_row(ui, &key, items, edits);
+                    list_row(ui, file, &key, items, edits);
                 }
             }
             add_row(ui, group, add, edits);
@@ -281,6 +316,7 @@ pub fn species_form(
 pub fn state_form(
     ui: &mut egui::Ui,
     doc: &DocumentMut,
+    file: &SpeciesDoc,
     state: &str,
     errors: &std::collections::HashMap<usize, String>,
     edits: &mut Vec<Edit>,
@@ -292,7 +328,7 @@ pub fn state_form(
         #[expect(clippy::cast_possible_truncation, reason = "weights are f32")]
         let mut v = *w as f32;
         ui.horizontal(|ui| {
-            let l = ui.label(format!("weight of {behaviour}"));
+            let l = row_label(ui, &format!("weight of {behaviour}"), file, key);
             if ui
                 .add(egui::Slider::new(&mut v, 0.0..=5.0))
                 .labelled_by(l.id)
@@ -344,10 +380,16 @@ pub fn state_form(
     ui.label(RichText::new("Transitions out").strong());
     for (from, edge) in transitions.iter().filter(|(f, _)| f == state || f == "any") {
         ui.horizontal(|ui| {
-            ui.label(format!(
+            let text = format!(
                 "{from} -> {} when `{}` (p {})",
                 edge.to, edge.when, edge.priority
-            ));
+            );
+            if file.transition_inherited(edge.index) {
+                ui.label(RichText::new(format!("{text} (inherited)")).weak())
+                    .on_hover_text(inherited_note(file));
+                return;
+            }
+            ui.label(text);
             if from == state
                 && ui
                     .small_button("x")

@@ -172,6 +172,12 @@ impl EditorApp {
         &self.docs[self.current]
     }
 
+    /// The states the current species' graph shows.
+    #[must_use]
+    pub fn graph_states(&self) -> Vec<String> {
+        self.graph.state_names()
+    }
+
     /// Applies an edit to the current document and pushes the result into the preview.
     pub fn apply(&mut self, edit: &Edit) {
         let doc = &mut self.docs[self.current];
@@ -544,8 +550,8 @@ impl EditorApp {
             self.new_state.clear();
         }
         ui.separator();
-        if let Some(doc) = self.docs[self.current].document() {
-            inspector::species_form(ui, doc, &mut self.add, edits);
+        if let Some(doc) = self.docs[self.current].shown() {
+            inspector::species_form(ui, doc, &self.docs[self.current], &mut self.add, edits);
         }
         ui.separator();
         self.diagnostics(ui);
@@ -637,10 +643,10 @@ impl EditorApp {
         }
         ui.separator();
         if let Some(state) = self.graph.selected_state.clone()
-            && let Some(doc) = self.docs[self.current].document()
+            && let Some(doc) = self.docs[self.current].shown()
         {
             let errors = self.transition_errors();
-            inspector::state_form(ui, doc, &state, &errors, edits);
+            inspector::state_form(ui, doc, &self.docs[self.current], &state, &errors, edits);
         } else {
             ui.label("click a state's title in the graph to edit its weights and transitions");
         }

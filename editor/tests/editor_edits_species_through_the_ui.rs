@@ -333,3 +333,79 @@ fn a_predator_and_prey_species_is_built_from_the_tetra_in_the_editor() {
     }
     assert!(hunted, "some porpoise went hunting in the preview");
 }
+
+#[test]
+fn a_variant_shows_what_it_inherits_and_writes_only_its_overrides() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let path = root.join("species/cardinal_tetra.toml");
+    let original = std::fs::read_to_string(&path).expect("cardinal");
+    let mut h = harness(root, "species/scenes/guppies.toml");
+    pause(&mut h);
+    h.state_mut().select_species("cardinal_tetra");
+    h.run_steps(3);
+    // The graph and forms show the neon's states and numbers, marked as inherited.
+    let states = h.state().graph_states();
+    for state in ["wander", "school", "flee"] {
+        assert!(
+            states.contains(&state.to_owned()),
+            "{state} on the graph: {states:?}"
+        );
+    }
+    assert!(h.state().doc().is_inherited(&["body", "mass"]));
+    assert!(
+        !h.state().doc().is_inherited(&["body", "radius"]),
+        "written in the variant"
+    );
+    assert!(
+        h.query_by_label("mass (inherited)").is_some(),
+        "an inherited number is labelled so"
+    );
+    // Changing an inherited number and removing an inherited weight write overrides here.
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "body.mass".into(),
+        number: 1.4,
+    });
+    h.state_mut().apply(&shoal_editor::Edit::RemoveWeight {
+        state: "school".into(),
+        behaviour: "cruise".into(),
+    });
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let saved = std::fs::read_to_string(&path).expect("saved");
+    assert!(saved.starts_with(&original[..original.find("[body]").expect("body")]));
+    assert!(saved.contains("mass = 1.4"), "{saved}");
+    assert!(
+        saved.contains("cruise = 0"),
+        "a removed inherited weight is a 0 here: {saved}"
+    );
+    let neon = std::fs::read_to_string(root.join("species/neon_tetra.toml")).expect("neon");
+    assert_eq!(
+        neon,
+        std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/neon_tetra.toml")
+        )
+        .expect("repo neon"),
+        "the parent is never written"
+    );
+    let species = shoal_schema::load_species(&path).expect("the variant still validates");
+    assert!((species.file.body.mass - 1.4).abs() < 1e-6);
+    // An inherited transition cannot be changed from the variant: it says why.
+    let inherited = h
+        .state()
+        .doc()
+        .species
+        .as_ref()
+        .map_or(0, |s| s.machine.transitions.len())
+        - 1;
+    h.state_mut().apply(&shoal_editor::Edit::SetGuard {
+        index: inherited,
+        when: "true".into(),
+    });
+    assert!(
+        h.state().status.contains("inherited"),
+        "status: {}",
+        h.state().status
+    );
+}

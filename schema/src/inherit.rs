@@ -34,6 +34,22 @@ pub fn merged_species_file(path: &Path) -> Result<SpeciesFile, String> {
         .map_err(|e| format!("`{}`: {}", path.display(), e.message().trim_end()))
 }
 
+/// The TOML of a species file being edited, `text` at `path`, merged over the files it
+/// `extends` (read from disk), with where each merged transition came from: what an
+/// editor shows of a variant. `None` when the text extends nothing.
+///
+/// # Errors
+/// As [`merged_species_file`], for the text or a parent.
+pub fn merged_view(path: &Path, text: &str) -> Result<Option<(Table, TransitionOrigins)>, String> {
+    let table: Table = toml::from_str(text).map_err(|e| e.message().trim_end().to_owned())?;
+    let Some(parent) = table.get("extends").and_then(Value::as_str) else {
+        return Ok(None);
+    };
+    let parent = crate::validate::assets::resolve(path, parent)
+        .map_err(|_| "its `extends` names no species file in the project".to_owned())?;
+    Ok(Some(merge(merged_table(&parent, 1)?, table)))
+}
+
 fn merged_table(path: &Path, depth: usize) -> Result<Table, String> {
     if depth >= crate::MAX_EXTENDS {
         return Err(format!(

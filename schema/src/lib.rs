@@ -65,7 +65,7 @@ mod write;
 pub use color::Color;
 pub use compiled::{CompiledAction, CompiledState, CompiledTransition, Machine, Movement, Species};
 pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, line_col};
-pub use inherit::merged_species_file;
+pub use inherit::{TransitionOrigins, merged_species_file, merged_view};
 pub use load::{
     FileKind, LoadError, Loader, MAX_EXTENDS, MAX_FILE_BYTES, Scene, detect_kind, load_scene,
     load_species, parse_species, read_capped, scene_schema, species_schema,

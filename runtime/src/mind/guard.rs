@@ -96,6 +96,7 @@ impl Guard {
 
     /// Whether the guard holds (as [`Program::holds`]).
     #[must_use]
+    #[inline]
     pub fn holds(&self, inputs: &impl GuardInputs) -> bool {
         match &self.0 {
             Form::All(all) => all.iter().all(|l| l.holds(inputs)),

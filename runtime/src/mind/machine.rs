@@ -62,21 +62,21 @@ pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
 
 /// The transition that fires among `exits` (one state's, from [`exits`]), if any:
 /// `(target leaf, transition index)`. `guards` are the transitions' guards in the
-/// runtime's form and `waits` the event bit each waits for (0 for none), one per
-/// transition of `machine`; `inbox` holds the events the fish received.
+/// runtime's form, one per transition of `machine`; `events`, for a species that waits
+/// for any, the event bit each transition waits for (0 for none) and the fish's inbox.
 #[must_use]
 pub(crate) fn fire(
     machine: &Machine,
     guards: &[Guard],
-    waits: &[u32],
+    events: Option<(&[u32], u32)>,
     exits: &[u16],
-    inbox: u32,
     inputs: &impl GuardInputs,
 ) -> Option<(usize, usize)> {
+    let (waits, inbox) = events.unwrap_or((&[], 0));
     exits.iter().find_map(|&i| {
         let i = usize::from(i);
-        (inbox & waits[i] == waits[i] && guards[i].holds(inputs))
-            .then_some((machine.transitions[i].to, i))
+        let wait = waits.get(i).copied().unwrap_or(0);
+        (inbox & wait == wait && guards[i].holds(inputs)).then_some((machine.transitions[i].to, i))
     })
 }
 
@@ -102,10 +102,9 @@ mod tests {
         state: usize,
         inputs: &impl GuardInputs,
     ) -> Option<(usize, usize)> {
-        let waits = vec![0; machine.transitions.len()];
         exits(machine)
             .get(state)
-            .and_then(|exits| fire(machine, &guards(machine), &waits, exits, 0, inputs))
+            .and_then(|exits| fire(machine, &guards(machine), None, exits, inputs))
     }
 
     struct Fear(f32);

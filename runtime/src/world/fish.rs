@@ -63,11 +63,9 @@ pub struct Fish {
     pub motivation_stock: [f32; MAX_MOTIVATIONS],
     /// Its random stream.
     pub rng: Xoshiro128PlusPlus,
-    /// What the last step did, for stats and events.
-    pub(crate) outcome: Outcome,
 }
 
-/// What one step did to a fish, gathered after the parallel pass.
+/// What one step did to a fish, gathered by its job after the parallel pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Outcome {
     /// Index of the transition that fired, or [`NO_TRANSITION`].

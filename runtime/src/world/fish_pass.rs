@@ -49,6 +49,27 @@ struct Inputs<'a> {
     clocks: &'a [f32; MAX_STATE_DEPTH - 1],
 }
 
+/// Guard inputs for motivation models that read none (every model but `level`).
+struct NoInputs;
+
+impl GuardInputs for NoInputs {
+    fn motivation(&self, _: usize) -> f32 {
+        0.0
+    }
+    fn visible(&self, _: usize) -> f32 {
+        0.0
+    }
+    fn nearest(&self, _: usize) -> f32 {
+        f32::INFINITY
+    }
+    fn time_in_state(&self) -> f32 {
+        0.0
+    }
+    fn speed(&self) -> f32 {
+        0.0
+    }
+}
+
 impl GuardInputs for Inputs<'_> {
     fn motivation(&self, index: usize) -> f32 {
         self.motivation[index]
@@ -67,9 +88,13 @@ impl GuardInputs for Inputs<'_> {
     fn speed(&self) -> f32 {
         self.speed
     }
+    // The two state questions are rare in guards: out of line, so the common reads
+    // (a motivation, a count) stay small enough to inline into every comparison.
+    #[inline(never)]
     fn in_state(&self, state: usize) -> bool {
         self.chain.iter().any(|&s| usize::from(s) == state)
     }
+    #[inline(never)]
     fn time_in(&self, state: usize) -> f32 {
         let Some(level) = self.chain.iter().position(|&s| usize::from(s) == state) else {
             return 0.0;
@@ -85,18 +110,18 @@ impl GuardInputs for Inputs<'_> {
 impl Pass<'_> {
     /// Perceives and thinks for the fish `u` (alive and indexed), leaving what it
     /// sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
-    pub fn sense(&self, u: &mut Fish, senses: &mut Senses) -> (f32, Vec3) {
+    pub fn sense(&self, u: &mut Fish, senses: &mut Senses, outcome: &mut Outcome) -> (f32, Vec3) {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
         let (speed, heading) = speed_heading(u.vel);
-        u.outcome = Outcome {
+        *outcome = Outcome {
             from: u.state,
             ..Outcome::NONE
         };
         // What it received is for this step only; what it suffers now is for the next.
         let inbox = std::mem::take(&mut u.inbox);
         self.perceive(u.pos, species, plan, heading, u.target, senses);
-        self.think(u, plan, senses, speed, inbox);
+        self.think(u, plan, senses, speed, inbox, outcome);
         (speed, heading)
     }
 
@@ -104,7 +129,13 @@ impl Pass<'_> {
     /// sensed, to be applied by [`Pass::act`]. Moving runs as a separate loop over a
     /// job's fish: the body's chain of square roots and divisions then overlaps from one
     /// fish to the next instead of stalling behind each fish's mispredicted branches.
-    pub fn steer(&self, u: &mut Fish, senses: &Senses, (speed, heading): (f32, Vec3)) -> Vec3 {
+    pub fn steer(
+        &self,
+        u: &mut Fish,
+        senses: &Senses,
+        (speed, heading): (f32, Vec3),
+        outcome: &mut Outcome,
+    ) -> Vec3 {
         let plan = &self.plans[usize::from(u.species)];
         let body = &plan.species.file.body;
         let state = usize::from(u.state);
@@ -139,10 +170,10 @@ impl Pass<'_> {
             force += weight * steering::force(&bp.behaviour, &mut ctx, bp.slots);
         }
         if plan.hunting_states[state] {
-            u.outcome.eat = self.caught(u, plan);
+            outcome.eat = self.caught(u, plan);
         }
         if plan.foraging_states[state] {
-            u.outcome.eat_food = reached_food(u.pos, body.radius, senses);
+            outcome.eat_food = reached_food(u.pos, body.radius, senses);
         }
         let avoid = steering::avoid_tank(&agent, self.tank, radius, range, Surfaces::ALL)
             + steering::avoid_fish(&agent, senses.touching);
@@ -197,7 +228,15 @@ impl Pass<'_> {
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
-    fn think(&self, u: &mut Fish, plan: &SpeciesPlan, senses: &Senses, speed: f32, inbox: u32) {
+    fn think(
+        &self,
+        u: &mut Fish,
+        plan: &SpeciesPlan,
+        senses: &Senses,
+        speed: f32,
+        inbox: u32,
+        outcome: &mut Outcome,
+    ) {
         let dt = self.dt;
         u.time_in_state += dt;
         if plan.nested {
@@ -218,7 +257,8 @@ impl Pass<'_> {
         };
         let exits = &plan.exits[usize::from(u.state)];
         let machine = &plan.species.machine;
-        if let Some((to, t)) = fire(machine, &plan.guards, &plan.waits, exits, inbox, &inputs) {
+        let events = (plan.listens != 0).then_some((&plan.waits[..], inbox));
+        if let Some((to, t)) = fire(machine, &plan.guards, events, exits, &inputs) {
             let from = usize::from(u.state);
             #[expect(
                 clippy::cast_possible_truncation,
@@ -226,11 +266,11 @@ impl Pass<'_> {
             )]
             {
                 u.state = to as u16;
-                u.outcome.transition = t as u16;
+                outcome.transition = t as u16;
             }
             u.time_in_state = 0.0;
             if plan.nested || plan.acts {
-                change_state(u, plan, from, t);
+                outcome.emitted = change_state(u, plan, from, t);
             }
         }
 
@@ -254,7 +294,7 @@ impl Pass<'_> {
         });
         let seen = senses.seen_mask(plan.slot_bits.len());
         let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
-        u.outcome.sighted = seen & !u.seen & !kin;
+        outcome.sighted = seen & !u.seen & !kin;
         u.seen = seen;
     }
 
@@ -267,15 +307,25 @@ impl Pass<'_> {
         senses: &Senses,
         speed: f32,
     ) -> [f32; MAX_MOTIVATIONS] {
-        let mut before = [0.0; MAX_MOTIVATIONS];
-        if plan.levels {
-            for ((value, stock), model) in before
+        let mut values = [0.0; MAX_MOTIVATIONS];
+        if !plan.levels {
+            // No model reads the guard inputs: none are gathered.
+            for ((value, stock), model) in values
                 .iter_mut()
-                .zip(&u.motivation_stock)
+                .zip(&mut u.motivation_stock)
                 .zip(&plan.motivations)
             {
-                *value = model.value(*stock);
+                *value = model.step(stock, senses, &NoInputs, self.dt);
             }
+            return values;
+        }
+        let mut before = [0.0; MAX_MOTIVATIONS];
+        for ((value, stock), model) in before
+            .iter_mut()
+            .zip(&u.motivation_stock)
+            .zip(&plan.motivations)
+        {
+            *value = model.value(*stock);
         }
         let inputs = Inputs {
             motivation: &before,
@@ -285,7 +335,6 @@ impl Pass<'_> {
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
         };
-        let mut values = [0.0; MAX_MOTIVATIONS];
         for ((value, stock), model) in values
             .iter_mut()
             .zip(&mut u.motivation_stock)
@@ -324,7 +373,10 @@ impl Pass<'_> {
             }
         }
         if let Some(slot) = plan.food_slot {
-            self.sense_food(pos, heading, plan, slot, senses);
+            senses.food = None;
+            if !self.food.is_empty() {
+                self.sense_food(pos, heading, plan, slot, senses);
+            }
         }
     }
 
@@ -425,8 +477,9 @@ fn reached_food(pos: Vec3, radius: f32, senses: &Senses) -> u32 {
 
 /// The fish's state has changed from leaf `from` by transition `t`: the exited states'
 /// `on_exit` (innermost first), the transition's actions, the entered states'
-/// `on_enter` (outermost first), each entered ancestor's clock restarted.
-fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) {
+/// `on_enter` (outermost first), each entered ancestor's clock restarted. Returns the
+/// events the actions emitted.
+fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) -> u32 {
     let machine = &plan.species.machine;
     let to = usize::from(u.state);
     let (left, entered) = (&plan.chains[from], &plan.chains[to]);
@@ -448,21 +501,24 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) {
                 .collect(),
         )
     };
+    let mut emitted = 0;
     for &s in &exited {
-        act(u, plan, &machine.states[usize::from(s)].on_exit);
+        emitted |= act(u, plan, &machine.states[usize::from(s)].on_exit);
     }
-    act(u, plan, &machine.transitions[t].actions);
+    emitted |= act(u, plan, &machine.transitions[t].actions);
     for &s in fresh.iter().rev() {
         let state = &machine.states[usize::from(s)];
         if usize::from(s) != to {
             u.clocks[state.depth] = 0.0;
         }
-        act(u, plan, &state.on_enter);
+        emitted |= act(u, plan, &state.on_enter);
     }
+    emitted
 }
 
-/// Does `actions` to fish `u`.
-fn act(u: &mut Fish, plan: &SpeciesPlan, actions: &[CompiledAction]) {
+/// Does `actions` to fish `u`; returns the events they emit.
+fn act(u: &mut Fish, plan: &SpeciesPlan, actions: &[CompiledAction]) -> u32 {
+    let mut emitted = 0;
     for action in actions {
         match *action {
             CompiledAction::Set(m, v) | CompiledAction::Add(m, v) => {
@@ -474,7 +530,7 @@ fn act(u: &mut Fish, plan: &SpeciesPlan, actions: &[CompiledAction]) {
                 };
                 u.motivation_stock[m] = model.stock_for((base + v).clamp(0.0, 1.0));
             }
-            CompiledAction::Emit { event, .. } => u.outcome.emitted |= plan.event_bits[event],
+            CompiledAction::Emit { event, .. } => emitted |= plan.event_bits[event],
             CompiledAction::Restart(s) => {
                 let chain = &plan.chains[usize::from(u.state)];
                 if chain[0] == u16::try_from(s).unwrap_or(NO_STATE) {
@@ -485,6 +541,7 @@ fn act(u: &mut Fish, plan: &SpeciesPlan, actions: &[CompiledAction]) {
             }
         }
     }
+    emitted
 }
 
 /// An integrated `(velocity, up, speed)` with its turn limited to `rate` degrees per

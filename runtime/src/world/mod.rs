@@ -22,7 +22,6 @@ use crate::perception::Appearance;
 use crate::perception::grid::Grid;
 use crate::random::{self, random_direction, unit};
 use crate::tank::Tank;
-use fish::Outcome;
 use food::Pantry;
 use kinds::Kinds;
 use plan::{EventTable, PlanError, SpeciesPlan, TagTable};
@@ -295,7 +294,6 @@ impl World {
             target: NO_FISH,
             motivation_stock: [0.0; MAX_MOTIVATIONS],
             rng,
-            outcome: Outcome::NONE,
         });
         self.reset_motivations(index);
         index

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use shoal_schema::species::MAX_STATE_DEPTH;
 
-use super::fish::{Fish, NO_TRANSITION};
+use super::fish::{Fish, NO_TRANSITION, Outcome};
 use super::fish_pass::{Pass, appearance};
 use super::plan::{ATE, CAUGHT, KIN_EATEN};
 use super::{Event, NO_FISH, World};
@@ -50,10 +50,9 @@ impl Tally {
         self.events.clear();
     }
 
-    fn add(&mut self, f: &Fish, state_base: &[usize], record_events: bool) {
+    fn add(&mut self, f: &Fish, o: &Outcome, state_base: &[usize], record_events: bool) {
         let species = usize::from(f.species);
         self.state_steps[state_base[species] + usize::from(f.state)] += 1;
-        let o = f.outcome;
         if o.eat != NO_FISH {
             self.eaters.push((f.id, o.eat));
         }
@@ -198,15 +197,22 @@ impl World {
                 tally.reset(states, plans.len());
                 let mut senses = Senses::default();
                 let mut forces = [Vec3::ZERO; CHUNK];
-                for (k, (f, force)) in fish.iter_mut().zip(&mut forces).enumerate() {
+                // What each fish did this step: the job's, not the fish's to keep.
+                let mut outcomes = [Outcome::NONE; CHUNK];
+                for (k, ((f, force), o)) in fish
+                    .iter_mut()
+                    .zip(&mut forces)
+                    .zip(&mut outcomes)
+                    .enumerate()
+                {
                     f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
-                    let motion = pass.sense(f, &mut senses);
-                    *force = pass.steer(f, &senses, motion);
+                    let motion = pass.sense(f, &mut senses, o);
+                    *force = pass.steer(f, &senses, motion, o);
                 }
                 pass.act(fish, &forces[..fish.len()]);
-                for (f, c) in fish.iter_mut().zip(cells) {
+                for ((f, c), o) in fish.iter_mut().zip(cells).zip(&outcomes) {
                     *c = grid.cell_of(f.pos);
-                    tally.add(f, state_base, record);
+                    tally.add(f, o, state_base, record);
                 }
             });
         // The fish left out of the index (the dead) keep their order after the living.

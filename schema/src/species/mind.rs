@@ -10,8 +10,9 @@ use crate::color::Color;
 /// The name a transition's `from` takes to leave any state.
 pub const ANY_STATE: &str = "any";
 
-/// How many levels states may nest: a leaf and up to three ancestors.
-pub const MAX_STATE_DEPTH: usize = 4;
+/// How many levels states may nest: a leaf and up to two ancestors (each level is a
+/// clock in every fish's record, which every step reads).
+pub const MAX_STATE_DEPTH: usize = 3;
 
 /// One state of the species' state machine, under `[states.NAME]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]

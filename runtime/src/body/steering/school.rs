@@ -13,6 +13,7 @@ use crate::random::{random_direction, unit};
 /// The school force from mate sums: `count` mates whose positions sum to `sum_pos` and
 /// velocities to `sum_vel`, and `crowding` = Σ (p − pⱼ)/d² over mates closer than spacing.
 #[must_use]
+#[inline]
 pub fn school(
     agent: &Agent,
     count: u32,
@@ -82,6 +83,7 @@ impl Steer for School {
         }
     }
 
+    #[inline]
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
         if self.model == SchoolModel::Zones {
             return zone_force(self, ctx);

@@ -144,8 +144,9 @@ impl Checker<'_> {
                     "too-deep",
                     &path("states").key(name).key("parent"),
                     format!(
-                        "state `{name}` is nested {} deep; at most {MAX_STATE_DEPTH} levels (a state and three ancestors)",
-                        chain.len()
+                        "state `{name}` is nested {} deep; at most {MAX_STATE_DEPTH} levels (a state and {} ancestors)",
+                        chain.len(),
+                        MAX_STATE_DEPTH - 1
                     ),
                 );
             }
