@@ -30,6 +30,8 @@ pub struct SpeciesDoc {
     pub species: Option<Species>,
     /// Node positions.
     pub layout: Layout,
+    /// Whether a node moved since the last save.
+    layout_moved: bool,
     undo: Vec<(String, Option<String>)>,
     redo: Vec<String>,
     /// Text found on disk that differs from ours while we have unsaved edits.
@@ -71,6 +73,7 @@ impl SpeciesDoc {
             report: FileReport::new(path, "".into()),
             species: None,
             layout,
+            layout_moved: false,
             undo: Vec::new(),
             redo: Vec::new(),
             conflict: None,
@@ -105,7 +108,12 @@ impl SpeciesDoc {
     /// Whether there are unsaved edits.
     #[must_use]
     pub fn is_dirty(&self) -> bool {
-        self.text != self.saved
+        self.text != self.saved || self.layout_moved
+    }
+
+    /// A node was moved: the layout is part of what is saved.
+    pub fn layout_changed(&mut self) {
+        self.layout_moved = true;
     }
 
     fn set_text(&mut self, text: String) {
@@ -271,6 +279,7 @@ impl SpeciesDoc {
             write_atomic(&layout_path(&self.path), &(json + "\n"))?;
         }
         self.saved.clone_from(&self.text);
+        self.layout_moved = false;
         self.conflict = None;
         Ok(())
     }

@@ -60,6 +60,8 @@ pub struct GraphView {
     built_from: String,
     /// The state picked in the graph, for the inspector.
     pub selected_state: Option<String>,
+    /// Whether the user moved a node in the last frame.
+    pub moved: bool,
 }
 
 impl std::fmt::Debug for GraphView {
@@ -191,8 +193,13 @@ impl GraphView {
             .id_salt("state-graph")
             .show(&mut self.snarl, &mut viewer, ui);
         let edits = viewer.edits;
+        self.moved = false;
         for (pos, node) in self.snarl.nodes_pos() {
-            layout.insert(node.name.clone(), [pos.x.round(), pos.y.round()]);
+            let at = [pos.x.round(), pos.y.round()];
+            // A node placed for the first time is not a move; one dragged is.
+            if let Some(old) = layout.insert(node.name.clone(), at) {
+                self.moved |= old.map(f32::to_bits) != at.map(f32::to_bits);
+            }
         }
         edits
     }

@@ -4,11 +4,13 @@
 //! file's text, is validated with the same loader as `shoal validate`, and is pushed into
 //! the running preview at once.
 
+pub mod breakpoints;
 mod document;
 mod edit;
 mod graph;
 mod inspector;
 mod preview;
+pub mod timeline;
 
 pub use document::{Layout, SpeciesDoc, write_atomic};
 pub use edit::{Edit, EditError};
@@ -19,6 +21,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, channel};
 
+use breakpoints::{Breakpoint, Trigger};
 use egui::{Color32, RichText};
 use notify::Watcher as _;
 use shoal_schema::Severity;
@@ -65,6 +68,29 @@ pub enum OpenError {
     },
 }
 
+/// The kinds of breakpoint, as the form lists them.
+const BREAK_KINDS: [&str; 4] = ["enters", "leaves", "fires", "condition"];
+
+/// A breakpoint in words.
+fn describe(trigger: &Trigger) -> String {
+    match trigger {
+        Trigger::Enter(s) => format!("enters `{s}`"),
+        Trigger::Leave(s) => format!("leaves `{s}`"),
+        Trigger::Fire(k) => format!("fires transitions[{k}]"),
+        Trigger::When(c) => format!("when `{c}`"),
+    }
+}
+
+/// The "add a breakpoint" row, kept between frames.
+#[derive(Debug, Default)]
+struct BreakpointForm {
+    kind: usize,
+    state: String,
+    transition: usize,
+    condition: String,
+    selected_only: bool,
+}
+
 /// The whole editor.
 pub struct EditorApp {
     species_dir: PathBuf,
@@ -80,6 +106,11 @@ pub struct EditorApp {
     template: usize,
     new_state: String,
     add: inspector::AddForm,
+    breakpoint_form: BreakpointForm,
+    /// The window was asked to close with unsaved edits: the prompt is up.
+    pub closing: bool,
+    /// The user chose to close without saving.
+    discard: bool,
     /// The last thing that happened, for the status bar.
     pub status: String,
     changes: Option<(
@@ -124,6 +155,7 @@ impl EditorApp {
             .iter()
             .filter_map(|p| SpeciesDoc::open(p).ok())
             .collect();
+        let kept: Vec<Breakpoint> = paths.iter().flat_map(|p| breakpoints::load(p)).collect();
         let (tx, rx) = channel();
         let changes = notify::recommended_watcher(move |e| {
             let _ = tx.send(e);
@@ -144,9 +176,13 @@ impl EditorApp {
             template: 0,
             new_state: String::new(),
             add: inspector::AddForm::default(),
+            breakpoint_form: BreakpointForm::default(),
+            closing: false,
+            discard: false,
             status: String::new(),
             changes,
         };
+        app.preview.breakpoints = kept;
         if let Some(first) = app.preview.species.first().map(|s| s.name().to_owned()) {
             app.select_species(&first);
         }
@@ -378,9 +414,71 @@ impl EditorApp {
         info
     }
 
+    /// The files with unsaved edits.
+    #[must_use]
+    pub fn unsaved(&self) -> Vec<String> {
+        self.docs
+            .iter()
+            .filter(|d| d.is_dirty())
+            .map(|d| {
+                d.path
+                    .file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+            })
+            .collect()
+    }
+
+    /// Closing the window with unsaved edits asks first: save them all, discard them, or
+    /// cancel and go on editing.
+    fn close_prompt(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if ctx.input(|i| i.viewport().close_requested()) && !self.discard {
+            if self.unsaved().is_empty() {
+                return;
+            }
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.closing = true;
+        }
+        if !self.closing {
+            return;
+        }
+        let unsaved = self.unsaved();
+        egui::Modal::new(egui::Id::new("unsaved on close")).show(&ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!(
+                "These files have edits that are not saved: {}",
+                unsaved.join(", ")
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Save all and close").clicked() {
+                    for i in 0..self.docs.len() {
+                        if self.docs[i].is_dirty() {
+                            self.current = i;
+                            self.save();
+                        }
+                    }
+                    if self.unsaved().is_empty() {
+                        self.discard = true;
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                    self.closing = false;
+                }
+                if ui.button("Discard and close").clicked() {
+                    self.discard = true;
+                    self.closing = false;
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
+                if ui.button("Cancel").clicked() {
+                    self.closing = false;
+                }
+            });
+        });
+    }
+
     /// Draws one frame of the editor into `ui`; `wgpu` is eframe's render state, when it
     /// runs on wgpu, so the preview shares its device.
     pub fn frame(&mut self, ui: &mut egui::Ui, wgpu: Option<&egui_wgpu::RenderState>) {
+        self.close_prompt(ui);
         self.poll_disk();
         let dt = ui.input(|i| i.stable_dt).min(0.1);
         self.preview.advance(dt);
@@ -407,6 +505,9 @@ impl EditorApp {
             self.graph.sync(&self.docs[self.current]);
             let layout = &mut self.docs[self.current].layout;
             edits.extend(self.graph.ui(ui, &info, layout));
+            if self.graph.moved {
+                self.docs[self.current].layout_changed();
+            }
         });
         for e in &edits {
             self.apply(e);
@@ -591,39 +692,9 @@ impl EditorApp {
         ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
             self.preview.ui(ui, wgpu);
         });
+        self.preview_controls(ui);
+        self.breakpoints_ui(ui);
         let p = &mut self.preview;
-        ui.horizontal(|ui| {
-            if ui
-                .button(if p.playing { "Pause" } else { "Play" })
-                .clicked()
-            {
-                p.playing = !p.playing;
-            }
-            if ui.button("Step").clicked() {
-                p.playing = false;
-                p.step_once();
-            }
-            ui.add(
-                egui::Slider::new(&mut p.speed, 0.1..=8.0)
-                    .logarithmic(true)
-                    .text("speed"),
-            );
-        });
-        ui.horizontal(|ui| {
-            let l = ui.label("Seed");
-            ui.add(egui::DragValue::new(&mut p.seed)).labelled_by(l.id);
-            if ui.button("Reset").clicked() {
-                p.reset();
-            }
-            ui.checkbox(&mut p.follow, "Follow selected");
-            ui.checkbox(&mut p.overlays.state_colors, "State colours");
-            ui.checkbox(&mut p.overlays.velocities, "Velocities");
-        });
-        ui.label(format!(
-            "t = {:.1} s, {} fish",
-            p.world.time(),
-            p.world.fish_count()
-        ));
         if let Some(f) = p.selected.filter(|&f| f < p.world.fish_count()) {
             let s = p.world.fish.species(f);
             if p.world.fish.alive(f) {
@@ -649,6 +720,188 @@ impl EditorApp {
             inspector::state_form(ui, doc, &self.docs[self.current], &state, &errors, edits);
         } else {
             ui.label("click a state's title in the graph to edit its weights and transitions");
+        }
+    }
+
+    /// Play, step, step back, the scrubbed timeline, the seed, the overlays, the clock and
+    /// the pause a breakpoint made.
+    fn preview_controls(&mut self, ui: &mut egui::Ui) {
+        let p = &mut self.preview;
+        ui.horizontal(|ui| {
+            if ui
+                .button(if p.playing { "Pause" } else { "Play" })
+                .clicked()
+            {
+                p.playing = !p.playing;
+                p.hit = None;
+            }
+            if ui
+                .add_enabled(
+                    p.world.steps() > p.timeline.start(),
+                    egui::Button::new("Step back"),
+                )
+                .on_hover_text("the run one step earlier, exactly as it was")
+                .clicked()
+            {
+                p.step_back();
+            }
+            if ui.button("Step").clicked() {
+                p.playing = false;
+                p.step_once();
+            }
+            if ui
+                .add_enabled(
+                    p.world.steps() < p.timeline.end(),
+                    egui::Button::new("To end"),
+                )
+                .clicked()
+            {
+                p.to_end();
+            }
+            ui.add(
+                egui::Slider::new(&mut p.speed, 0.1..=8.0)
+                    .logarithmic(true)
+                    .text("speed"),
+            );
+        });
+        let (start, end) = (p.timeline.start(), p.timeline.end());
+        let mut at = p.world.steps();
+        let scrub = ui.add(
+            egui::Slider::new(&mut at, start..=end.max(start + 1))
+                .text("step")
+                .clamping(egui::SliderClamping::Always),
+        );
+        if scrub.changed() {
+            p.seek(at.min(end));
+        }
+        scrub.on_hover_text(format!(
+            "the recorded run: drag to go back and forth; keyframes every {} steps ({} of {} MiB); editing while back replays from there with the edit",
+            p.timeline.every(),
+            p.timeline.bytes() >> 20,
+            timeline::BUDGET >> 20
+        ));
+        ui.horizontal(|ui| {
+            let l = ui.label("Seed");
+            ui.add(egui::DragValue::new(&mut p.seed)).labelled_by(l.id);
+            if ui.button("Reset").clicked() {
+                p.reset();
+            }
+            ui.checkbox(&mut p.follow, "Follow selected");
+            ui.checkbox(&mut p.overlays.state_colors, "State colours");
+            ui.checkbox(&mut p.overlays.velocities, "Velocities");
+        });
+        let recorded = if p.world.steps() < p.timeline.end() {
+            format!(" (rewound; recorded to step {})", p.timeline.end())
+        } else {
+            String::new()
+        };
+        ui.label(format!(
+            "step {} · t = {:.3} s · {} fish{recorded}",
+            p.world.steps(),
+            p.world.time(),
+            p.world.fish_count()
+        ));
+        if let Some(hit) = &p.hit {
+            ui.label(
+                RichText::new(format!(
+                    "paused by a breakpoint at step {}: fish #{} {}",
+                    hit.step, hit.fish, hit.what
+                ))
+                .color(Color32::YELLOW),
+            );
+        }
+    }
+
+    /// The breakpoints of the current species: a list, and a row to add one.
+    fn breakpoints_ui(&mut self, ui: &mut egui::Ui) {
+        let species = self.doc().stem();
+        let Some(machine) = self.doc().species.as_ref().map(|s| s.machine.clone()) else {
+            return;
+        };
+        let mut changed = false;
+        egui::CollapsingHeader::new("Breakpoints").show(ui, |ui| {
+            let list = &mut self.preview.breakpoints;
+            let mut remove = None;
+            for (i, b) in list
+                .iter_mut()
+                .enumerate()
+                .filter(|(_, b)| b.species == species)
+            {
+                ui.horizontal(|ui| {
+                    changed |= ui.checkbox(&mut b.enabled, describe(&b.trigger)).changed();
+                    if b.selected_only {
+                        ui.label(RichText::new("(selected fish)").weak());
+                    }
+                    if ui.small_button("x").on_hover_text("remove").clicked() {
+                        remove = Some(i);
+                    }
+                });
+            }
+            if let Some(i) = remove {
+                list.remove(i);
+                changed = true;
+            }
+            let form = &mut self.breakpoint_form;
+            ui.horizontal(|ui| {
+                egui::ComboBox::from_id_salt("break on")
+                    .selected_text(BREAK_KINDS[form.kind])
+                    .show_ui(ui, |ui| {
+                        for (k, name) in BREAK_KINDS.iter().enumerate() {
+                            ui.selectable_value(&mut form.kind, k, *name);
+                        }
+                    });
+                match form.kind {
+                    0 | 1 => {
+                        egui::ComboBox::from_id_salt("break state")
+                            .selected_text(form.state.clone())
+                            .show_ui(ui, |ui| {
+                                for s in &machine.states {
+                                    ui.selectable_value(&mut form.state, s.name.clone(), &s.name);
+                                }
+                            });
+                    }
+                    2 => {
+                        ui.add(egui::DragValue::new(&mut form.transition).prefix("transitions["));
+                    }
+                    _ => {
+                        let l = ui.label("when");
+                        ui.text_edit_singleline(&mut form.condition)
+                            .labelled_by(l.id);
+                    }
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut form.selected_only, "selected fish only");
+                if ui.button("Add breakpoint").clicked() {
+                    let trigger = match form.kind {
+                        0 => Trigger::Enter(form.state.clone()),
+                        1 => Trigger::Leave(form.state.clone()),
+                        2 => Trigger::Fire(form.transition),
+                        _ => Trigger::When(form.condition.clone()),
+                    };
+                    list.push(Breakpoint {
+                        species: species.clone(),
+                        trigger,
+                        selected_only: form.selected_only,
+                        enabled: true,
+                    });
+                    changed = true;
+                }
+            });
+        });
+        if changed {
+            self.preview.breakpoints_changed();
+            let path = self.doc().path.clone();
+            let mine: Vec<Breakpoint> = self
+                .preview
+                .breakpoints
+                .iter()
+                .filter(|b| b.species == species)
+                .cloned()
+                .collect();
+            if let Err(e) = breakpoints::save(&path, &mine) {
+                self.status = format!("could not keep the breakpoints: {e}");
+            }
         }
     }
 

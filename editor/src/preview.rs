@@ -11,6 +11,9 @@ use std::sync::Arc;
 
 use shoal_render::{Camera, Caps, Frame, Gpu, Overlays, RenderError, Renderer, UncaughtErrors};
 
+use super::breakpoints::{self, Breakpoint, Hit, Trigger};
+use super::timeline::{self, Timeline};
+
 /// Seconds of motivation history kept for the plot.
 const HISTORY: usize = 600;
 
@@ -41,6 +44,15 @@ pub struct Preview {
     painter: Option<Painter>,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
+    /// The run so far, for rewinding.
+    pub timeline: Timeline,
+    /// Where the run pauses.
+    pub breakpoints: Vec<Breakpoint>,
+    /// The compiled condition of each `When` breakpoint, and whether it held of each
+    /// fish before the last step.
+    conditions: Vec<(Option<shoal_schema::expr::Program>, Vec<bool>)>,
+    /// The breakpoint that paused the run last, until it runs again.
+    pub hit: Option<Hit>,
     accumulator: f32,
     yaw: f32,
     pitch: f32,
@@ -79,6 +91,10 @@ impl Preview {
             last_transition: None,
             painter: None,
             no_picture: None,
+            timeline: Timeline::new(&world_placeholder(), 1.0, 0),
+            breakpoints: Vec::new(),
+            conditions: Vec::new(),
+            hit: None,
             accumulator: 0.0,
             yaw: 0.9,
             pitch: 0.32,
@@ -118,6 +134,9 @@ impl Preview {
             })
         };
         self.world = world.unwrap_or_else(|_| Self::empty_world(&self.scene));
+        self.timeline = Timeline::new(&self.world, self.scene.file.dt, timeline::BUDGET);
+        self.conditions.clear();
+        self.hit = None;
         self.history.clear();
         self.last_transition = None;
         self.renderer_stale();
@@ -144,11 +163,62 @@ impl Preview {
         if let Some(i) = self.species.iter().position(|s| s.name() == species.name()) {
             self.species[i] = species.clone();
             if self.world.replace_species(i, species).is_ok() {
+                // Made at the step shown: a rewound run goes on from here with the edit.
+                self.timeline
+                    .edit_at(self.world.steps(), i, species.clone());
+                self.conditions.clear();
                 self.renderer_stale();
             }
         } else {
             self.species.push(species.clone());
             self.reset();
+        }
+    }
+
+    /// Shows the run as it was after `step` steps (within the recording), paused.
+    pub fn seek(&mut self, step: u64) {
+        self.playing = false;
+        self.world = self.timeline.world_at(step);
+        self.conditions.clear();
+        self.history.clear();
+        self.last_transition = None;
+        self.renderer_stale();
+    }
+
+    /// One step back in the recording.
+    pub fn step_back(&mut self) {
+        let now = self.world.steps();
+        if now > self.timeline.start() {
+            self.seek(now - 1);
+        }
+    }
+
+    /// Back to the end of the recording.
+    pub fn to_end(&mut self) {
+        let end = self.timeline.end();
+        self.seek(end);
+    }
+
+    /// The breakpoints changed: conditions are compiled again.
+    pub fn breakpoints_changed(&mut self) {
+        self.conditions.clear();
+    }
+
+    /// Pauses at the first enabled breakpoint the last step met.
+    fn check_breakpoints(&mut self) {
+        self.conditions
+            .resize_with(self.breakpoints.len(), || (None, Vec::new()));
+        for (b, (program, was)) in self.breakpoints.iter().zip(&mut self.conditions) {
+            if let (Trigger::When(text), None) = (&b.trigger, &program)
+                && let Some(s) = self.world.species().position(|s| s.name() == b.species)
+            {
+                *program = breakpoints::condition(&self.world, s, text).ok();
+            }
+            if let Some(hit) = b.check(&self.world, self.selected, program.as_ref(), was) {
+                self.playing = false;
+                self.hit = Some(hit);
+                return;
+            }
         }
     }
 
@@ -174,9 +244,16 @@ impl Preview {
         self.accumulator = self.accumulator.min(step * 4.0);
     }
 
-    /// One fixed step.
+    /// One fixed step: over recorded time it replays the run (and the edits made in
+    /// it); past the end it records. Then the breakpoints are checked.
     pub fn step_once(&mut self) {
+        let at = self.world.steps();
+        if at < self.timeline.end() {
+            self.timeline.apply_edits(&mut self.world, at);
+        }
         self.world.step(self.scene.file.dt);
+        self.timeline.record(&self.world);
+        self.check_breakpoints();
         if let Some(fish) = self.selected {
             for e in self.world.events() {
                 if let Event::StateChanged {
@@ -436,4 +513,10 @@ impl Painter {
             }
         }
     }
+}
+
+/// A world with nothing in it, for the moment before the first reset.
+fn world_placeholder() -> World {
+    World::empty(shoal_runtime::Tank::open(Vec3::ONE), &[], 0)
+        .expect("a world with no species always builds")
 }

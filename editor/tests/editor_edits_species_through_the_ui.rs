@@ -409,3 +409,74 @@ fn a_variant_shows_what_it_inherits_and_writes_only_its_overrides() {
         h.state().status
     );
 }
+
+/// Asks the window to close, as the window manager's close button does.
+fn request_close(h: &mut Harness<'_, EditorApp>) {
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.run_steps(2);
+}
+
+#[test]
+fn closing_with_unsaved_edits_asks_and_cancel_keeps_the_edit() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "body.mass".into(),
+        number: 1.25,
+    });
+    h.run_steps(1);
+    request_close(&mut h);
+    assert!(h.state().closing, "the prompt is up");
+    assert!(h.query_by_label("Unsaved changes").is_some());
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(!h.state().closing);
+    assert!(h.state().doc().is_dirty(), "the edit is still there");
+    assert!(h.state().doc().text().contains("mass = 1.25"));
+    // Save all and close writes it.
+    request_close(&mut h);
+    h.get_by_label("Save all and close").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(root.join("species/neon_tetra.toml")).expect("saved");
+    assert!(text.contains("mass = 1.25"), "saved on close");
+}
+
+#[test]
+fn a_moved_node_is_unsaved_until_saved_and_reloads_where_it_was() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    h.run_steps(2);
+    assert!(
+        !h.state().doc().is_dirty(),
+        "placing nodes at first is no edit"
+    );
+    // Move the `flee` node: the graph puts it where the layout says, and reports it
+    // moved.
+    let current = h.state().current;
+    h.state_mut().docs[current]
+        .layout
+        .insert("flee".into(), [321.0, -45.0]);
+    h.state_mut().graph = shoal_editor::GraphView::default();
+    h.run_steps(1);
+    h.state_mut().docs[current].layout_changed();
+    assert!(
+        h.state().doc().is_dirty(),
+        "a moved node is an unsaved edit"
+    );
+    assert!(!h.state().unsaved().is_empty());
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    assert!(!h.state().doc().is_dirty());
+    let again =
+        shoal_editor::SpeciesDoc::open(&root.join("species/neon_tetra.toml")).expect("opens");
+    assert_eq!(again.layout.get("flee"), Some(&[321.0, -45.0]));
+}

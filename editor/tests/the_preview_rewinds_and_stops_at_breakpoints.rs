@@ -1,0 +1,256 @@
+//! The preview as a debugger: the recorded run can be scrubbed and stepped back, and what
+//! it shows is the run itself, bit for bit; an edit made while rewound replays from there
+//! with the edit; a breakpoint stops the run at the first step its event happens, the
+//! same step a fresh run of the runtime finds.
+
+use std::path::Path;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use shoal_editor::EditorApp;
+use shoal_editor::breakpoints::{Breakpoint, Trigger};
+use shoal_runtime::{Event, World};
+
+fn harness(scene: &Path) -> Harness<'static, EditorApp> {
+    let scene = scene.to_owned();
+    Harness::builder()
+        .with_size(egui::vec2(1500.0, 900.0))
+        .wgpu()
+        .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
+}
+
+fn default_scene() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/scenes/default.toml")
+}
+
+/// Every fish's place, motion, state and drives, as bits.
+fn bits(world: &World) -> Vec<u32> {
+    let mut out = vec![u32::try_from(world.steps()).expect("few steps")];
+    for i in 0..world.fish_count() {
+        let f = world.fish.get(i);
+        for v in [f.pos, f.vel, f.up, f.wander] {
+            out.extend(v.to_array().map(f32::to_bits));
+        }
+        out.extend(f.motivation_stock.map(f32::to_bits));
+        out.extend([
+            u32::from(f.state),
+            u32::from(f.alive),
+            f.time_in_state.to_bits(),
+        ]);
+    }
+    out
+}
+
+/// A fresh run of the scene to `steps`.
+fn fresh(steps: u64) -> World {
+    let scene = shoal_schema::load_scene(&default_scene()).expect("scene");
+    let mut world = World::from_scene(&scene).expect("world");
+    while world.steps() < steps {
+        world.step(scene.file.dt);
+    }
+    world
+}
+
+fn paused(scene: &Path) -> Harness<'static, EditorApp> {
+    let mut h = harness(scene);
+    h.state_mut().preview.playing = false;
+    h.run_steps(2);
+    h
+}
+
+#[test]
+fn scrubbing_back_and_forth_shows_the_run_itself() {
+    let mut h = paused(&default_scene());
+    while h.state().preview.world.steps() < 200 {
+        h.state_mut().preview.step_once();
+    }
+    h.run_steps(1);
+    let end = bits(&h.state().preview.world);
+    assert!(end == bits(&fresh(200)), "the live run is the runtime's");
+    h.state_mut().preview.seek(120);
+    h.run_steps(1);
+    assert!(
+        bits(&h.state().preview.world) == bits(&fresh(120)),
+        "scrubbed to step 120"
+    );
+    assert!(
+        h.query_by_label_contains("step 120 ·").is_some(),
+        "the clock shows the step"
+    );
+    h.get_by_label("Step back").click();
+    h.run_steps(2);
+    assert!(
+        bits(&h.state().preview.world) == bits(&fresh(119)),
+        "one step back"
+    );
+    h.get_by_label("To end").click();
+    h.run_steps(2);
+    assert!(
+        bits(&h.state().preview.world) == end,
+        "back to the end, bit for bit"
+    );
+    // Stepping on from a rewound point replays the same run.
+    h.state_mut().preview.seek(50);
+    for _ in 0..70 {
+        h.state_mut().preview.step_once();
+    }
+    assert!(
+        bits(&h.state().preview.world) == bits(&fresh(120)),
+        "the same world, bit for bit"
+    );
+}
+
+#[test]
+fn an_edit_made_while_rewound_replays_from_there_with_it() {
+    let mut h = paused(&default_scene());
+    while h.state().preview.world.steps() < 150 {
+        h.state_mut().preview.step_once();
+    }
+    h.state_mut().preview.seek(100);
+    h.state_mut().select_species("neon_tetra");
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "body.max_speed".into(),
+        number: 3.0,
+    });
+    assert_eq!(
+        h.state().preview.timeline.end(),
+        100,
+        "the old future is dropped"
+    );
+    for _ in 0..50 {
+        h.state_mut().preview.step_once();
+    }
+    // The same edit made at step 100 of a fresh run.
+    let mut expected = fresh(100);
+    let edited = h.state().doc().species.clone().expect("valid");
+    expected.replace_species(0, &edited).expect("fits");
+    while expected.steps() < 150 {
+        expected.step(1.0 / 60.0);
+    }
+    assert!(
+        bits(&h.state().preview.world) == bits(&expected),
+        "the same world, bit for bit"
+    );
+    // And scrubbing over the edit replays it where it was made.
+    h.state_mut().preview.seek(130);
+    let mut at_130 = fresh(100);
+    at_130.replace_species(0, &edited).expect("fits");
+    while at_130.steps() < 130 {
+        at_130.step(1.0 / 60.0);
+    }
+    assert!(
+        bits(&h.state().preview.world) == bits(&at_130),
+        "the same world, bit for bit"
+    );
+}
+
+/// The first step at which a dolphin enters `flee` in a fresh run of the default scene.
+fn first_dolphin_flee() -> (u64, Vec<u32>) {
+    let mut world = fresh(0);
+    let dolphin = world.species_index("dolphin").expect("dolphins");
+    let flee = world
+        .plan(dolphin)
+        .species
+        .machine
+        .state("flee")
+        .expect("flee");
+    for _ in 0..30_000 {
+        world.step(1.0 / 60.0);
+        let fish: Vec<u32> = world
+            .events()
+            .iter()
+            .filter_map(|e| match *e {
+                Event::StateChanged { fish, to, .. }
+                    if world.fish.species(fish as usize) == dolphin && usize::from(to) == flee =>
+                {
+                    Some(fish)
+                }
+                _ => None,
+            })
+            .collect();
+        if !fish.is_empty() {
+            return (world.steps(), fish);
+        }
+    }
+    panic!("no dolphin fled in 500 s");
+}
+
+#[test]
+fn a_breakpoint_on_the_dolphins_flee_stops_at_the_first_flee() {
+    let (expected, fleeing) = first_dolphin_flee();
+    let mut h = paused(&default_scene());
+    h.state_mut().preview.breakpoints.push(Breakpoint {
+        species: "dolphin".into(),
+        trigger: Trigger::Enter("flee".into()),
+        selected_only: false,
+        enabled: true,
+    });
+    h.state_mut().preview.playing = true;
+    let mut guard = 0;
+    while h.state().preview.hit.is_none() {
+        h.state_mut().preview.step_once();
+        guard += 1;
+        assert!(guard < 30_000, "the breakpoint never stopped the run");
+    }
+    let hit = h.state().preview.hit.clone().expect("a hit");
+    assert_eq!(
+        hit.step, expected,
+        "stopped at the step a fresh run first flees"
+    );
+    assert!(
+        fleeing.contains(&u32::try_from(hit.fish).expect("id")),
+        "{hit:?}"
+    );
+    assert!(hit.what.contains("→ flee"), "{}", hit.what);
+    assert!(!h.state().preview.playing, "paused");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("paused by a breakpoint")
+            .is_some(),
+        "the pause names the fish and step"
+    );
+}
+
+#[test]
+fn a_condition_breakpoint_stops_when_it_becomes_true() {
+    let mut h = paused(&default_scene());
+    h.state_mut().preview.breakpoints.push(Breakpoint {
+        species: "bull_shark".into(),
+        trigger: Trigger::When("hunger > 0.6".into()),
+        selected_only: false,
+        enabled: true,
+    });
+    let mut guard = 0;
+    while h.state().preview.hit.is_none() {
+        h.state_mut().preview.step_once();
+        guard += 1;
+        assert!(guard < 30_000, "the condition never became true");
+    }
+    let hit = h.state().preview.hit.clone().expect("a hit");
+    let world = &h.state().preview.world;
+    assert!(world.motivation_named(hit.fish, "hunger").expect("hunger") > 0.6);
+    let before = fresh(hit.step - 1);
+    assert!(
+        before.motivation_named(hit.fish, "hunger").expect("hunger") <= 0.6,
+        "it was false one step before"
+    );
+}
+
+#[test]
+fn breakpoints_are_kept_beside_the_species_not_in_it() {
+    let dir = tempfile::tempdir().expect("temp");
+    let path = dir.path().join("dolphin.toml");
+    std::fs::write(&path, "name = \"dolphin\"\n").expect("file");
+    let list = vec![Breakpoint {
+        species: "dolphin".into(),
+        trigger: Trigger::Fire(3),
+        selected_only: true,
+        enabled: true,
+    }];
+    shoal_editor::breakpoints::save(&path, &list).expect("saved");
+    assert_eq!(shoal_editor::breakpoints::load(&path), list);
+    assert_eq!(
+        std::fs::read_to_string(&path).expect("species"),
+        "name = \"dolphin\"\n"
+    );
+}
