@@ -200,15 +200,29 @@ impl GuardInputs for FishInputs<'_> {
 
 /// Names in a condition: the species' motivations, tags, states and named guards.
 #[derive(Clone, Copy)]
-struct Names<'a> {
+pub(crate) struct Names<'a> {
     world: &'a World,
     species: usize,
     depth: usize,
 }
 
-impl Names<'_> {
-    fn file(&self) -> &shoal_schema::SpeciesFile {
+impl<'a> Names<'a> {
+    /// The names of species `species` of `world`.
+    pub(crate) fn new(world: &'a World, species: usize) -> Self {
+        Self {
+            world,
+            species,
+            depth: 0,
+        }
+    }
+
+    fn file(&self) -> &'a shoal_schema::SpeciesFile {
         &self.world.plan(self.species).species.file
+    }
+
+    /// The text of the named guard `name`, if there is one.
+    pub(crate) fn guard_text(&self, name: &str) -> Option<&'a str> {
+        self.file().guards.get(name).map(String::as_str)
     }
 }
 

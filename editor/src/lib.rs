@@ -11,6 +11,7 @@ mod graph;
 mod inspector;
 mod preview;
 pub mod timeline;
+pub mod why;
 
 pub use document::{Layout, SpeciesDoc, write_atomic};
 pub use edit::{Edit, EditError};
@@ -709,6 +710,8 @@ impl EditorApp {
                 ));
             }
             self.plot(ui);
+            self.why_ui(ui);
+            self.history_ui(ui);
         } else {
             ui.label("click a fish to follow its state and motivations");
         }
@@ -809,6 +812,134 @@ impl EditorApp {
                 ))
                 .color(Color32::YELLOW),
             );
+        }
+    }
+
+    /// Why (not): the selected fish's outgoing transitions at the step shown, each guard
+    /// evaluated part by part on what the fish read then.
+    fn why_ui(&self, ui: &mut egui::Ui) {
+        let world = &self.preview.world;
+        let Some(probe) = world
+            .probed()
+            .filter(|p| Some(p.fish as usize) == self.preview.selected)
+        else {
+            ui.label(
+                RichText::new("why (not): step once to see the selected fish's guards").weak(),
+            );
+            return;
+        };
+        let species = world.fish.species(probe.fish as usize);
+        let state = &world.plan(species).species.machine.states[usize::from(probe.state)].name;
+        egui::CollapsingHeader::new(format!("Why (not), at step {} in `{state}`", probe.step))
+            .default_open(true)
+            .show(ui, |ui| {
+                for exit in why::exits(world, probe) {
+                    let head = format!(
+                        "{} [{}] p {}{}",
+                        exit.label,
+                        exit.source_index,
+                        exit.priority,
+                        exit.event
+                            .as_ref()
+                            .map(|(e, had)| format!(
+                                ", on {e} ({})",
+                                if *had { "received" } else { "not received" }
+                            ))
+                            .unwrap_or_default()
+                    );
+                    let verdict = if exit.fired {
+                        RichText::new(format!("{head}: fired")).color(Color32::LIGHT_GREEN)
+                    } else {
+                        RichText::new(format!("{head}: {}", why::truth(exit.value)))
+                    };
+                    ui.label(verdict.strong());
+                    for part in &exit.parts {
+                        let detail = part
+                            .detail
+                            .as_ref()
+                            .map(|d| format!(" → {d}"))
+                            .unwrap_or_default();
+                        ui.label(
+                            RichText::new(format!(
+                                "    `{}`{detail} → {}",
+                                part.text,
+                                if exit.parts.len() == 1 || part.detail.is_some() {
+                                    why::truth(part.value).to_owned()
+                                } else {
+                                    why::number(part.value)
+                                }
+                            ))
+                            .monospace()
+                            .small(),
+                        );
+                    }
+                }
+            });
+    }
+
+    /// The selected fish's transitions so far; clicking one goes to that step.
+    fn history_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(fish) = self.preview.selected else {
+            return;
+        };
+        let world = &self.preview.world;
+        let species = world.fish.species(fish);
+        let machine = world.plan(species).species.machine.clone();
+        let motivations: Vec<String> = world
+            .plan(species)
+            .species
+            .file
+            .motivations
+            .keys()
+            .cloned()
+            .collect();
+        let dt = f64::from(self.preview.scene.file.dt);
+        let changes: Vec<timeline::Change> = self
+            .preview
+            .timeline
+            .changes()
+            .iter()
+            .filter(|c| c.fish as usize == fish)
+            .rev()
+            .take(30)
+            .cloned()
+            .collect();
+        let mut go = None;
+        egui::CollapsingHeader::new(format!(
+            "History of fish #{fish} ({} transitions)",
+            changes.len()
+        ))
+        .show(ui, |ui| {
+            for c in &changes {
+                let t = machine.transitions.get(usize::from(c.transition));
+                let name = |s: u16| {
+                    machine
+                        .states
+                        .get(usize::from(s))
+                        .map_or("?", |s| s.name.as_str())
+                };
+                let drives: Vec<String> = motivations
+                    .iter()
+                    .zip(&c.motivations)
+                    .map(|(n, v)| format!("{n} {}", why::number(*v)))
+                    .collect();
+                #[expect(clippy::cast_precision_loss, reason = "step counts")]
+                let time = c.step as f64 * dt;
+                let text = format!(
+                    "step {} ({time:.2} s): {} → {} by transitions[{}]; {}",
+                    c.step,
+                    name(c.from),
+                    name(c.to),
+                    t.map_or(usize::MAX, |t| t.source_index),
+                    drives.join(", ")
+                );
+                if ui.link(text).on_hover_text("go to this step").clicked() {
+                    go = Some(c.step);
+                }
+            }
+        });
+        if let Some(step) = go {
+            self.preview.seek(step);
         }
     }
 

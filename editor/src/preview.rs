@@ -134,6 +134,7 @@ impl Preview {
             })
         };
         self.world = world.unwrap_or_else(|_| Self::empty_world(&self.scene));
+        self.world.set_probe(self.selected);
         self.timeline = Timeline::new(&self.world, self.scene.file.dt, timeline::BUDGET);
         self.conditions.clear();
         self.hit = None;
@@ -178,7 +179,7 @@ impl Preview {
     /// Shows the run as it was after `step` steps (within the recording), paused.
     pub fn seek(&mut self, step: u64) {
         self.playing = false;
-        self.world = self.timeline.world_at(step);
+        self.world = self.timeline.world_at(step, self.selected);
         self.conditions.clear();
         self.history.clear();
         self.last_transition = None;
@@ -280,6 +281,7 @@ impl Preview {
     pub fn select(&mut self, fish: Option<usize>) {
         if self.selected != fish {
             self.selected = fish;
+            self.world.set_probe(fish);
             self.history.clear();
             self.last_transition = None;
         }

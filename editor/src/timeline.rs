@@ -148,14 +148,17 @@ impl Timeline {
             .retain(|(s, _)| *s == start || (s - start).is_multiple_of(every));
     }
 
-    /// The world as it was after `step` steps (clamped to the recording), and the edits
-    /// applied on the way.
+    /// The world as it was after `step` steps (clamped to the recording), with the edits
+    /// applied on the way, probing `probe` (so the probe holds what that fish's guards
+    /// read in the step that led there: at least that step is stepped again).
     #[must_use]
-    pub fn world_at(&self, step: u64) -> World {
+    pub fn world_at(&self, step: u64, probe: Option<usize>) -> World {
         let step = step.clamp(self.start(), self.end);
-        let at = self.keys.partition_point(|(s, _)| *s <= step).max(1) - 1;
+        let before = step.saturating_sub(1).max(self.start());
+        let at = self.keys.partition_point(|(s, _)| *s <= before).max(1) - 1;
         let (from, key) = &self.keys[at];
         let mut world = key.clone();
+        world.set_probe(probe);
         let mut now = *from;
         while now < step {
             self.apply_edits(&mut world, now);

@@ -254,3 +254,58 @@ fn breakpoints_are_kept_beside_the_species_not_in_it() {
         "name = \"dolphin\"\n"
     );
 }
+
+#[test]
+fn the_why_not_panel_reads_what_the_runtime_read() {
+    let mut h = paused(&default_scene());
+    let world = &h.state().preview.world;
+    let dolphin = world.species_index("dolphin").expect("dolphins");
+    let fish = world.members(dolphin)[0];
+    h.state_mut().select_species("dolphin");
+    h.state_mut().preview.select(Some(fish));
+    let (mut steps, mut fired) = (0, 0);
+    for _ in 0..3000 {
+        h.state_mut().preview.step_once();
+        let world = &h.state().preview.world;
+        if !world.fish.alive(fish) {
+            break;
+        }
+        let probe = *world.probed().expect("the selected fish is probed");
+        assert_eq!((probe.fish as usize, probe.step), (fish, world.steps()));
+        let exits = shoal_editor::why::exits(world, &probe);
+        assert!(!exits.is_empty(), "a dolphin always has a way out");
+        // The transition the panel says fired is the one the runtime took this step.
+        let machine = &world.plan(dolphin).species.machine;
+        let taken = world.events().iter().find_map(|e| match *e {
+            Event::StateChanged {
+                fish: f,
+                transition,
+                ..
+            } if f as usize == fish => {
+                Some(machine.transitions[usize::from(transition)].source_index)
+            }
+            _ => None,
+        });
+        let said = exits.iter().find(|e| e.fired).map(|e| e.source_index);
+        assert_eq!(said, taken, "at step {}", world.steps());
+        // A guard that is a conjunction holds exactly when all its parts do.
+        for e in exits
+            .iter()
+            .filter(|e| e.guard.contains(" and ") && !e.guard.contains(" or "))
+        {
+            let all = e.parts.iter().all(|p| p.value != 0.0 && !p.value.is_nan());
+            assert_eq!(all, e.value != 0.0, "{}: {:?}", e.guard, e.parts);
+        }
+        steps += 1;
+        fired += usize::from(taken.is_some());
+    }
+    assert!(
+        steps > 300 && fired > 0,
+        "{steps} steps, {fired} transitions checked"
+    );
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("Why (not), at step").is_some(),
+        "the panel is on screen"
+    );
+}

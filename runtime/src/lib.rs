@@ -42,4 +42,4 @@ pub mod tank;
 pub mod world;
 
 pub use tank::{Heightfield, Rock, Tank};
-pub use world::{Event, Fish, FishStore, NO_FISH, Respawn, Stats, World, WorldError};
+pub use world::{Event, Fish, FishStore, NO_FISH, Probe, Respawn, Stats, World, WorldError};

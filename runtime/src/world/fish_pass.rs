@@ -14,6 +14,7 @@ use super::fish::{Fish, Outcome};
 use super::food::{FOOD_RADIUS, FoodItem};
 use super::kinds::Kinds;
 use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan};
+use super::probe::Probe;
 use crate::body::lanes::{LANES, integrate_lanes};
 use crate::body::locomotion::{limit_turn, settle_touching};
 use crate::body::steering::{self, Agent, Context, Surfaces};
@@ -35,6 +36,10 @@ pub(crate) struct Pass<'a> {
     /// The food items, as at the start of the step.
     pub food: &'a [FoodItem],
     pub dt: f32,
+    /// The fish whose guard inputs to record, or [`NO_FISH`].
+    pub probe: u32,
+    /// The step being taken (the world's step count after it).
+    pub step: u64,
 }
 
 /// What the guards read of one fish.
@@ -110,7 +115,13 @@ impl GuardInputs for Inputs<'_> {
 impl Pass<'_> {
     /// Perceives and thinks for the fish `u` (alive and indexed), leaving what it
     /// sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
-    pub fn sense(&self, u: &mut Fish, senses: &mut Senses, outcome: &mut Outcome) -> (f32, Vec3) {
+    pub fn sense(
+        &self,
+        u: &mut Fish,
+        senses: &mut Senses,
+        outcome: &mut Outcome,
+        probe: &mut Option<Probe>,
+    ) -> (f32, Vec3) {
         let species = usize::from(u.species);
         let plan = &self.plans[species];
         let (speed, heading) = speed_heading(u.vel);
@@ -121,7 +132,7 @@ impl Pass<'_> {
         // What it received is for this step only; what it suffers now is for the next.
         let inbox = std::mem::take(&mut u.inbox);
         self.perceive(u.pos, species, plan, heading, u.target, senses);
-        self.think(u, plan, senses, speed, inbox, outcome);
+        self.think(u, plan, senses, speed, inbox, outcome, probe);
         (speed, heading)
     }
 
@@ -228,6 +239,10 @@ impl Pass<'_> {
 
     /// Motivations, the state machine, the choice of prey and what the fish remembers
     /// of this step's view.
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "the fish, what it sensed and received, and the two records a think writes besides the fish"
+    )]
     fn think(
         &self,
         u: &mut Fish,
@@ -236,6 +251,7 @@ impl Pass<'_> {
         speed: f32,
         inbox: u32,
         outcome: &mut Outcome,
+        probe: &mut Option<Probe>,
     ) {
         let dt = self.dt;
         u.time_in_state += dt;
@@ -255,6 +271,9 @@ impl Pass<'_> {
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
         };
+        if u.id == self.probe {
+            *probe = Some(self.probe_of(u, plan, &inputs, inbox));
+        }
         let exits = &plan.exits[usize::from(u.state)];
         let machine = &plan.species.machine;
         let events = (plan.listens != 0).then_some((&plan.waits[..], inbox));
@@ -296,6 +315,31 @@ impl Pass<'_> {
         let kin = plan.kin_slot.map_or(0, |k| 1u8 << k);
         outcome.sighted = seen & !u.seen & !kin;
         u.seen = seen;
+    }
+
+    /// What the probed fish's guards read this step (out of line: one fish a step).
+    #[inline(never)]
+    fn probe_of(&self, u: &Fish, plan: &SpeciesPlan, inputs: &Inputs<'_>, inbox: u32) -> Probe {
+        let slots = plan.slot_bits.len();
+        Probe {
+            step: self.step,
+            fish: u.id,
+            state: u.state,
+            chain: *inputs.chain,
+            motivations: *inputs.motivation,
+            visible: std::array::from_fn(|s| if s < slots { inputs.visible(s) } else { 0.0 }),
+            nearest: std::array::from_fn(|s| {
+                if s < slots {
+                    inputs.nearest(s)
+                } else {
+                    f32::INFINITY
+                }
+            }),
+            time_in_state: inputs.time_in_state,
+            clocks: *inputs.clocks,
+            speed: inputs.speed,
+            inbox,
+        }
     }
 
     /// Steps the fish's motivations; returns this step's values, for the guards. A

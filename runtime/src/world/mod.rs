@@ -7,10 +7,12 @@ mod fish_pass;
 pub mod food;
 mod kinds;
 pub mod plan;
+mod probe;
 mod step;
 
 pub use events::Event;
 pub use fish::{Fish, FishStore, NO_FISH};
+pub use probe::Probe;
 
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
@@ -100,6 +102,10 @@ pub struct World {
     pantry: Pantry,
     /// Food items eaten so far.
     food_eaten: u64,
+    /// The fish whose guard inputs each step records, or [`NO_FISH`].
+    probe: u32,
+    /// What the probed fish's guards read in the last step.
+    probed: Option<Probe>,
     /// Fish that may respawn this step.
     dead: Vec<u32>,
     events: Vec<Event>,
@@ -205,6 +211,8 @@ impl World {
             emitters: Vec::new(),
             pantry: Pantry::new(&[], &Tank::open(Vec3::ONE), seed),
             food_eaten: 0,
+            probe: NO_FISH,
+            probed: None,
             dead: Vec::new(),
             events: Vec::new(),
             record_events: true,
@@ -424,6 +432,19 @@ impl World {
     #[must_use]
     pub fn food(&self) -> &[food::FoodItem] {
         &self.pantry.items
+    }
+
+    /// Records, from the next step on, what fish `fish`'s guards read each step (see
+    /// [`World::probed`]); `None` records nothing.
+    pub fn set_probe(&mut self, fish: Option<usize>) {
+        self.probe = fish.and_then(|f| u32::try_from(f).ok()).unwrap_or(NO_FISH);
+        self.probed = None;
+    }
+
+    /// What the probed fish's guards read in the last step, if it thought in it.
+    #[must_use]
+    pub fn probed(&self) -> Option<&Probe> {
+        self.probed.as_ref().filter(|p| p.step == self.steps)
     }
 
     /// Food items eaten so far.

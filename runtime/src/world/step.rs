@@ -10,6 +10,7 @@ use shoal_schema::species::MAX_STATE_DEPTH;
 use super::fish::{Fish, NO_TRANSITION, Outcome};
 use super::fish_pass::{Pass, appearance};
 use super::plan::{ATE, CAUGHT, KIN_EATEN};
+use super::probe::Probe;
 use super::{Event, NO_FISH, World};
 use crate::mind::motivation::Motive;
 use crate::perception::Index;
@@ -34,6 +35,8 @@ pub(crate) struct Tally {
     food_eaters: Vec<(u32, u32)>,
     /// `(fish, events emitted)`.
     emitters: Vec<(u32, u32)>,
+    /// The probed fish's guard inputs, when it is one of this job's.
+    probe: Option<Probe>,
     /// State changes and sightings, in slot order.
     events: Vec<Event>,
 }
@@ -181,6 +184,8 @@ impl World {
             tank: &self.tank,
             food: &self.pantry.items,
             dt,
+            probe: self.probe,
+            step: self.steps + 1,
         };
         let (state_base, record) = (&self.state_base, self.record_events);
         let (old, old_index) = (&store.fish, grid.old_index());
@@ -199,6 +204,7 @@ impl World {
                 let mut forces = [Vec3::ZERO; CHUNK];
                 // What each fish did this step: the job's, not the fish's to keep.
                 let mut outcomes = [Outcome::NONE; CHUNK];
+                tally.probe = None;
                 for (k, ((f, force), o)) in fish
                     .iter_mut()
                     .zip(&mut forces)
@@ -206,7 +212,7 @@ impl World {
                     .enumerate()
                 {
                     f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
-                    let motion = pass.sense(f, &mut senses, o);
+                    let motion = pass.sense(f, &mut senses, o, &mut tally.probe);
                     *force = pass.steer(f, &senses, motion, o);
                 }
                 pass.act(fish, &forces[..fish.len()]);
@@ -244,6 +250,9 @@ impl World {
             self.eaters.extend_from_slice(&t.eaters);
             self.food_eaters.extend_from_slice(&t.food_eaters);
             self.emitters.extend_from_slice(&t.emitters);
+            if let Some(p) = t.probe {
+                self.probed = Some(p);
+            }
             if self.record_events {
                 self.events.extend_from_slice(&t.events);
             }

@@ -1,0 +1,176 @@
+//! "Why (not)": the selected fish's outgoing transitions at the step shown, each guard
+//! evaluated part by part on exactly what the fish's guards read then (the world's
+//! probe), e.g. `hunger > 0.7` → `0.42 > 0.7` → false.
+
+use shoal_runtime::{Probe, World};
+use shoal_schema::expr::{self, BinOp, Expr, ExprKind};
+
+use super::breakpoints::Names;
+
+/// One part of a guard, evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// Its text in the guard.
+    pub text: String,
+    /// What its operands came to, for a comparison (`0.42 > 0.7`), or what a named guard
+    /// stands for.
+    pub detail: Option<String>,
+    /// Its value (1 or 0 for comparisons and logic).
+    pub value: f32,
+}
+
+/// One transition the fish could have taken.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exit {
+    /// Index of the `[[transitions]]` entry.
+    pub source_index: usize,
+    /// `from → to`, as written.
+    pub label: String,
+    /// Its priority.
+    pub priority: i32,
+    /// The event it waits for, and whether the fish had it.
+    pub event: Option<(String, bool)>,
+    /// The guard as written.
+    pub guard: String,
+    /// The guard's value.
+    pub value: f32,
+    /// Its parts, joined by `and` / `or` at the top.
+    pub parts: Vec<Part>,
+    /// Whether this is the transition the fish took.
+    pub fired: bool,
+}
+
+/// The exits of the probed fish's state, in the order the runtime tried them, each
+/// explained. The first one that holds (with its event) is the one that fired.
+#[must_use]
+pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
+    let species = world.fish.species(probe.fish as usize);
+    let plan = world.plan(species);
+    let machine = &plan.species.machine;
+    let names = Names::new(world, species);
+    let mut fired_yet = false;
+    let Some(list) = plan.exits.get(usize::from(probe.state)) else {
+        return Vec::new();
+    };
+    list.iter()
+        .map(|&i| {
+            let t = &machine.transitions[usize::from(i)];
+            let written = &plan.species.file.transitions[t.source_index];
+            let event = t.on.map(|e| {
+                let bit = plan.event_bits[e];
+                (machine.events[e].clone(), probe.inbox & bit != 0)
+            });
+            let value = t.guard.eval(probe);
+            let holds = value != 0.0 && !value.is_nan();
+            let fired = !fired_yet && holds && event.as_ref().is_none_or(|(_, had)| *had);
+            fired_yet |= fired;
+            Exit {
+                source_index: t.source_index,
+                label: format!("{} → {}", written.from, written.to),
+                priority: t.priority,
+                event,
+                guard: written.when.clone(),
+                value,
+                parts: parts(&written.when, &names, probe),
+                fired,
+            }
+        })
+        .collect()
+}
+
+/// The top-level parts of `guard` (its `and` / `or` operands), evaluated on `probe`.
+fn parts(guard: &str, names: &Names<'_>, probe: &Probe) -> Vec<Part> {
+    let Ok(ast) = expr::parse(guard) else {
+        return Vec::new();
+    };
+    let mut operands = Vec::new();
+    flatten(&ast, &mut operands);
+    operands
+        .into_iter()
+        .map(|e| part(guard, e, names, probe))
+        .collect()
+}
+
+/// The operands of a chain of `and` and `or`.
+fn flatten<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
+    match &e.kind {
+        ExprKind::Binary(BinOp::And | BinOp::Or, a, b) => {
+            flatten(a, out);
+            flatten(b, out);
+        }
+        _ => out.push(e),
+    }
+}
+
+/// The value of a sub-expression, compiled by the one compiler guards use.
+fn value(e: &Expr, names: &Names<'_>, probe: &Probe) -> f32 {
+    expr::compile(e, names).map_or(f32::NAN, |p| p.eval(probe))
+}
+
+fn part(guard: &str, e: &Expr, names: &Names<'_>, probe: &Probe) -> Part {
+    let text = guard
+        .get(e.span.clone())
+        .unwrap_or_default()
+        .trim()
+        .to_owned();
+    let detail = match &e.kind {
+        ExprKind::Binary(op, a, b) if is_comparison(*op) => Some(format!(
+            "{} {} {}",
+            number(value(a, names, probe)),
+            symbol(*op),
+            number(value(b, names, probe))
+        )),
+        ExprKind::Name(name) => names.guard_text(name).map(|t| format!("{name} = {t}")),
+        _ => None,
+    };
+    Part {
+        text,
+        detail,
+        value: value(e, names, probe),
+    }
+}
+
+fn is_comparison(op: BinOp) -> bool {
+    matches!(
+        op,
+        BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne
+    )
+}
+
+fn symbol(op: BinOp) -> &'static str {
+    match op {
+        BinOp::Lt => "<",
+        BinOp::Le => "<=",
+        BinOp::Gt => ">",
+        BinOp::Ge => ">=",
+        BinOp::Eq => "==",
+        BinOp::Ne => "!=",
+        BinOp::And => "and",
+        BinOp::Or => "or",
+        BinOp::Add => "+",
+        BinOp::Sub => "-",
+        BinOp::Mul => "*",
+        BinOp::Div => "/",
+    }
+}
+
+/// A value as the panel shows it: short, `∞` for infinity.
+#[must_use]
+pub fn number(v: f32) -> String {
+    if v.is_infinite() {
+        if v > 0.0 { "∞".into() } else { "-∞".into() }
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+/// A truth value as the panel shows it.
+#[must_use]
+pub fn truth(v: f32) -> &'static str {
+    if v != 0.0 && !v.is_nan() {
+        "true"
+    } else {
+        "false"
+    }
+}
