@@ -143,7 +143,7 @@ impl Breakpoint {
             let name = |s: usize| machine.states[s].name.clone();
             let t = machine.transitions.get(usize::from(transition))?;
             let fired = format!(
-                "{} → {} (transitions[{}])",
+                "{} -> {} (transitions[{}])",
                 name(from),
                 name(to),
                 t.source_index

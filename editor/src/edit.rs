@@ -113,6 +113,10 @@ pub enum Edit {
     },
 }
 
+/// The guard of a transition just drawn: false, so it does nothing until its guard is
+/// written (a live preview would otherwise move fish along it while it is typed).
+pub const NEW_GUARD: &str = "false";
+
 /// Why an edit could not be applied.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{0}")]

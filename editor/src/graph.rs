@@ -10,7 +10,7 @@ use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
 use toml_edit::{DocumentMut, Item};
 
 use super::document::{Layout, SpeciesDoc};
-use super::edit::Edit;
+use super::edit::{Edit, NEW_GUARD};
 
 /// One transition leaving a node.
 #[derive(Debug, Clone, PartialEq)]
@@ -347,7 +347,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             None => self.edits.push(Edit::AddTransition {
                 from: source.name.clone(),
                 to: target,
-                when: "time_in_state > 5".into(),
+                when: NEW_GUARD.into(),
             }),
         }
     }

@@ -7,7 +7,7 @@ use strum::IntoEnumIterator as _;
 use toml_edit::{DocumentMut, Item, Value};
 
 use super::document::SpeciesDoc;
-use super::edit::Edit;
+use super::edit::{Edit, NEW_GUARD};
 use super::graph::read_machine;
 
 /// The hover text of a value a variant inherits.
@@ -312,6 +312,26 @@ pub fn species_form(
     }
 }
 
+/// The "rename to" row of the state form.
+fn rename_row(ui: &mut egui::Ui, state: &str, rename: &mut String, edits: &mut Vec<Edit>) {
+    ui.horizontal(|ui| {
+        let l = ui.label("Rename to");
+        ui.text_edit_singleline(rename).labelled_by(l.id);
+        if ui
+            .button("Rename")
+            .on_hover_text("every transition from or to it follows")
+            .clicked()
+            && !rename.trim().is_empty()
+        {
+            edits.push(Edit::RenameState {
+                from: state.to_owned(),
+                to: rename.trim().to_owned(),
+            });
+            rename.clear();
+        }
+    });
+}
+
 /// The state form: behaviour weights as sliders, and the transitions out of it.
 pub fn state_form(
     ui: &mut egui::Ui,
@@ -319,9 +339,11 @@ pub fn state_form(
     file: &SpeciesDoc,
     state: &str,
     errors: &std::collections::HashMap<usize, String>,
+    rename: &mut String,
     edits: &mut Vec<Edit>,
 ) {
     ui.heading(format!("State `{state}`"));
+    rename_row(ui, state, rename, edits);
     let weights: Vec<(String, f64)> = numbers(doc, &["states", state, "behaviours"]);
     for (key, w) in &weights {
         let behaviour = key.rsplit('.').next().unwrap_or_default().to_owned();
@@ -376,6 +398,19 @@ pub fn state_form(
         });
     }
     ui.separator();
+    transitions_out(ui, doc, file, state, errors, edits);
+}
+
+/// The transitions out of `state` (its own and `any`), each deletable, and a row of
+/// buttons to add one.
+fn transitions_out(
+    ui: &mut egui::Ui,
+    doc: &DocumentMut,
+    file: &SpeciesDoc,
+    state: &str,
+    errors: &std::collections::HashMap<usize, String>,
+    edits: &mut Vec<Edit>,
+) {
     let (states, transitions) = read_machine(doc);
     ui.label(RichText::new("Transitions out").strong());
     for (from, edge) in transitions.iter().filter(|(f, _)| f == state || f == "any") {
@@ -389,7 +424,14 @@ pub fn state_form(
                     .on_hover_text(inherited_note(file));
                 return;
             }
-            ui.label(text);
+            if edge.when.trim() == NEW_GUARD {
+                ui.label(
+                    RichText::new(format!("{text}: unfinished, write its guard"))
+                        .color(Color32::YELLOW),
+                );
+            } else {
+                ui.label(text);
+            }
             if from == state
                 && ui
                     .small_button("x")
@@ -410,7 +452,7 @@ pub fn state_form(
                 edits.push(Edit::AddTransition {
                     from: state.to_owned(),
                     to: target.clone(),
-                    when: "time_in_state > 5".into(),
+                    when: NEW_GUARD.into(),
                 });
             }
         }

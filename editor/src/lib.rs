@@ -69,6 +69,36 @@ pub enum OpenError {
     },
 }
 
+/// How many fish of a species created in the editor the scene gets.
+const NEW_POPULATION: u32 = 20;
+
+/// `to` written relative to the folder `from` (both as given: the scene's folder and a
+/// species file beside it), with `/` between parts, as scene files write paths.
+fn relative(from: &Path, to: &Path) -> String {
+    let (from, to) = (
+        std::fs::canonicalize(from).unwrap_or_else(|_| from.to_owned()),
+        std::fs::canonicalize(to).unwrap_or_else(|_| to.to_owned()),
+    );
+    let a: Vec<_> = from.components().collect();
+    let b: Vec<_> = to.components().collect();
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut parts: Vec<String> = vec!["..".to_owned(); a.len() - common];
+    parts.extend(
+        b[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    parts.join("/")
+}
+
+/// Whether `name` is `snake_case`, as species and state names must be.
+fn is_snake(name: &str) -> bool {
+    name.starts_with(|c: char| c.is_ascii_lowercase())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
 /// The kinds of breakpoint, as the form lists them.
 const BREAK_KINDS: [&str; 4] = ["enters", "leaves", "fires", "condition"];
 
@@ -108,6 +138,8 @@ pub struct EditorApp {
     new_state: String,
     add: inspector::AddForm,
     breakpoint_form: BreakpointForm,
+    /// The new name typed for the selected state.
+    rename: String,
     /// The window was asked to close with unsaved edits: the prompt is up.
     pub closing: bool,
     /// The user chose to close without saving.
@@ -178,6 +210,7 @@ impl EditorApp {
             new_state: String::new(),
             add: inspector::AddForm::default(),
             breakpoint_form: BreakpointForm::default(),
+            rename: String::new(),
             closing: false,
             discard: false,
             status: String::new(),
@@ -217,14 +250,49 @@ impl EditorApp {
 
     /// Applies an edit to the current document and pushes the result into the preview.
     pub fn apply(&mut self, edit: &Edit) {
+        let named = match edit {
+            Edit::AddState(name)
+            | Edit::CopyState { to: name, .. }
+            | Edit::RenameState { to: name, .. } => Some(name),
+            _ => None,
+        };
+        if let Some(name) = named.filter(|n| !is_snake(n)) {
+            self.status = format!(
+                "a state name is snake_case (lowercase letters, digits and `_`), not `{name}`"
+            );
+            return;
+        }
         let doc = &mut self.docs[self.current];
         match doc.apply(edit) {
-            Ok(()) => self.push_to_preview(),
+            Ok(()) => {
+                if let Edit::RenameState { from, to } = edit
+                    && self.graph.selected_state.as_deref() == Some(from.as_str())
+                {
+                    self.graph.selected_state = Some(to.clone());
+                }
+                self.push_to_preview();
+            }
             Err(e) => self.status = format!("could not apply: {e}"),
         }
     }
 
+    /// A state that no longer exists (undone, removed, reloaded) is not shown.
+    fn forget_missing_state(&mut self) {
+        let Some(doc) = self.docs[self.current].shown() else {
+            return;
+        };
+        let gone = self
+            .graph
+            .selected_state
+            .as_deref()
+            .is_some_and(|s| doc.get("states").and_then(|t| t.get(s)).is_none());
+        if gone {
+            self.graph.selected_state = None;
+        }
+    }
+
     fn push_to_preview(&mut self) {
+        self.forget_missing_state();
         if let Some(species) = self.docs[self.current].species.clone() {
             self.preview.update_species(&species);
         }
@@ -261,11 +329,7 @@ impl EditorApp {
     /// Creates a species from a template: its file with a new name, written to the folder.
     pub fn create_species(&mut self, name: &str, template: usize) {
         let name = name.trim();
-        let valid = !name.is_empty()
-            && name
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        if !valid {
+        if !is_snake(name) {
             self.status = "a species name is snake_case: lowercase letters, digits and `_`".into();
             return;
         }
@@ -321,10 +385,79 @@ impl EditorApp {
                 self.docs.push(new);
                 self.current = self.docs.len() - 1;
                 self.graph = GraphView::default();
+                self.status = match self.add_to_scene(&path, NEW_POPULATION) {
+                    Ok(scene) => format!(
+                        "created {} and added {NEW_POPULATION} of it to {}",
+                        path.display(),
+                        scene.display()
+                    ),
+                    Err(e) => format!("created {}, but {e}", path.display()),
+                };
                 self.push_to_preview();
-                self.status = format!("created {}", path.display());
+                // Its fish are the ones shown: the graph stays on it.
+                let status = std::mem::take(&mut self.status);
+                self.select_species(name);
+                self.status = status;
             }
             Err(e) => self.status = format!("could not open {}: {e}", path.display()),
+        }
+    }
+
+    /// Adds `count` fish of the species file at `species` to the open scene, in the scene
+    /// file itself (format kept, as every edit), and runs the scene again with them.
+    fn add_to_scene(&mut self, species: &Path, count: u32) -> Result<PathBuf, String> {
+        let scene_path = self.preview.scene.path.clone();
+        let text = std::fs::read_to_string(&scene_path)
+            .map_err(|e| format!("could not read {}: {e}", scene_path.display()))?;
+        let mut doc: toml_edit::DocumentMut = text
+            .parse()
+            .map_err(|e| format!("{} is not valid TOML: {e}", scene_path.display()))?;
+        let folder = scene_path.parent().unwrap_or(Path::new("."));
+        let mut entry = toml_edit::Table::new();
+        entry.insert("species", toml_edit::value(relative(folder, species)));
+        entry.insert("count", toml_edit::value(i64::from(count)));
+        if !doc.contains_key("population") {
+            doc.insert(
+                "population",
+                toml_edit::Item::ArrayOfTables(toml_edit::ArrayOfTables::new()),
+            );
+        }
+        doc.get_mut("population")
+            .and_then(toml_edit::Item::as_array_of_tables_mut)
+            .ok_or_else(|| {
+                format!(
+                    "`population` in {} is not a list of tables",
+                    scene_path.display()
+                )
+            })?
+            .push(entry);
+        write_atomic(&scene_path, &doc.to_string())
+            .map_err(|e| format!("could not write {}: {e}", scene_path.display()))?;
+        let scene = shoal_schema::load_scene(&scene_path)
+            .map_err(|e| format!("the scene does not load with it: {e}"))?;
+        self.preview.scene = scene;
+        self.preview.species.clone_from(&self.preview.scene.species);
+        self.preview.reset();
+        Ok(scene_path)
+    }
+
+    /// Shows the graph of the selected fish's species when a fish of another is picked.
+    fn follow_selection(&mut self) {
+        let world = &self.preview.world;
+        let Some(fish) = self.preview.selected.filter(|&f| f < world.fish_count()) else {
+            return;
+        };
+        let name = world.plan(world.fish.species(fish)).species.name();
+        let Some(doc) = self.docs.iter().position(|d| {
+            d.species
+                .as_ref()
+                .map_or(d.stem() == name, |s| s.name() == name)
+        }) else {
+            return;
+        };
+        if doc != self.current {
+            self.current = doc;
+            self.graph = GraphView::default();
         }
     }
 
@@ -501,6 +634,7 @@ impl EditorApp {
                 egui::ScrollArea::vertical()
                     .show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
             });
+        self.follow_selection();
         egui::CentralPanel::default().show(ui, |ui| {
             let info = self.graph_info();
             self.graph.sync(&self.docs[self.current]);
@@ -694,7 +828,6 @@ impl EditorApp {
             self.preview.ui(ui, wgpu);
         });
         self.preview_controls(ui);
-        self.breakpoints_ui(ui);
         let p = &mut self.preview;
         if let Some(f) = p.selected.filter(|&f| f < p.world.fish_count()) {
             let s = p.world.fish.species(f);
@@ -710,8 +843,6 @@ impl EditorApp {
                 ));
             }
             self.plot(ui);
-            self.why_ui(ui);
-            self.history_ui(ui);
         } else {
             ui.label("click a fish to follow its state and motivations");
         }
@@ -720,10 +851,25 @@ impl EditorApp {
             && let Some(doc) = self.docs[self.current].shown()
         {
             let errors = self.transition_errors();
-            inspector::state_form(ui, doc, &self.docs[self.current], &state, &errors, edits);
+            inspector::state_form(
+                ui,
+                doc,
+                &self.docs[self.current],
+                &state,
+                &errors,
+                &mut self.rename,
+                edits,
+            );
         } else {
             ui.label("click a state's title in the graph to edit its weights and transitions");
         }
+        ui.separator();
+        // The debugger: why the selected fish did what it did, its history, breakpoints.
+        if self.preview.selected.is_some() {
+            self.why_ui(ui);
+            self.history_ui(ui);
+        }
+        self.breakpoints_ui(ui);
     }
 
     /// Play, step, step back, the scrubbed timeline, the seed, the overlays, the clock and
@@ -857,11 +1003,11 @@ impl EditorApp {
                         let detail = part
                             .detail
                             .as_ref()
-                            .map(|d| format!(" → {d}"))
+                            .map(|d| format!(" -> {d}"))
                             .unwrap_or_default();
                         ui.label(
                             RichText::new(format!(
-                                "    `{}`{detail} → {}",
+                                "    `{}`{detail} -> {}",
                                 part.text,
                                 if exit.parts.len() == 1 || part.detail.is_some() {
                                     why::truth(part.value).to_owned()
@@ -926,7 +1072,7 @@ impl EditorApp {
                 #[expect(clippy::cast_precision_loss, reason = "step counts")]
                 let time = c.step as f64 * dt;
                 let text = format!(
-                    "step {} ({time:.2} s): {} → {} by transitions[{}]; {}",
+                    "step {} ({time:.2} s): {} -> {} by transitions[{}]; {}",
                     c.step,
                     name(c.from),
                     name(c.to),

@@ -66,7 +66,7 @@ pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
             fired_yet |= fired;
             Exit {
                 source_index: t.source_index,
-                label: format!("{} → {}", written.from, written.to),
+                label: format!("{} -> {}", written.from, written.to),
                 priority: t.priority,
                 event,
                 guard: written.when.clone(),
@@ -158,7 +158,7 @@ fn symbol(op: BinOp) -> &'static str {
 #[must_use]
 pub fn number(v: f32) -> String {
     if v.is_infinite() {
-        if v > 0.0 { "∞".into() } else { "-∞".into() }
+        if v > 0.0 { "inf".into() } else { "-inf".into() }
     } else {
         let s = format!("{v:.3}");
         s.trim_end_matches('0').trim_end_matches('.').to_owned()

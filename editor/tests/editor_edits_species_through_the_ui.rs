@@ -78,8 +78,10 @@ fn a_species_created_in_the_ui_saves_and_validates() {
         text.contains("\"catfish\""),
         "tags typed in the form were saved:\n{text}"
     );
+    let template = std::fs::read_to_string(&h.state().docs[0].path).expect("template");
+    let comments: Vec<&str> = template.lines().filter(|l| l.starts_with("# ")).collect();
     assert!(
-        text.contains("# Hunger, the paper's decay-and-top-up model."),
+        !comments.is_empty() && comments.iter().all(|c| text.contains(c)),
         "the template's comments survive"
     );
     let (report, species) = shoal_schema::parse_species(&path, &text);
@@ -479,4 +481,108 @@ fn a_moved_node_is_unsaved_until_saved_and_reloads_where_it_was() {
     let again =
         shoal_editor::SpeciesDoc::open(&root.join("species/neon_tetra.toml")).expect("opens");
     assert_eq!(again.layout.get("flee"), Some(&[321.0, -45.0]));
+}
+
+#[test]
+fn a_species_created_in_the_ui_joins_the_scene_and_has_fish_after_reload() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let scene = "species/scenes/default.toml";
+    let mut h = harness(root, scene);
+    pause(&mut h);
+    h.state_mut().create_species("glass_catfish", 0);
+    h.run_steps(2);
+    let text = std::fs::read_to_string(root.join(scene)).expect("scene");
+    assert!(
+        text.contains("species = \"../glass_catfish.toml\""),
+        "{text}"
+    );
+    assert!(
+        text.contains("The default scene"),
+        "the scene's comments are kept"
+    );
+    let loaded = shoal_schema::load_scene(&root.join(scene)).expect("the scene still loads");
+    assert!(loaded.species.iter().any(|s| s.name() == "glass_catfish"));
+    assert_eq!(
+        h.state().doc().stem(),
+        "glass_catfish",
+        "the graph shows the new species"
+    );
+    // A fresh editor on the scene has its fish, and Reset keeps them.
+    let mut again = harness(root, scene);
+    pause(&mut again);
+    let s = again
+        .state()
+        .preview
+        .species_index("glass_catfish")
+        .expect("in the world");
+    assert_eq!(again.state().preview.world.members(s).len(), 20);
+    again.state_mut().preview.reset();
+    assert_eq!(again.state().preview.world.members(s).len(), 20);
+}
+
+#[test]
+fn renaming_a_state_in_the_form_moves_every_transition_and_keeps_comments() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let path = root.join("species/neon_tetra.toml");
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    h.state_mut().graph.selected_state = Some("flee".into());
+    h.run_steps(2);
+    type_into(&mut h, "Rename to", "bolt");
+    h.get_by_label("Rename").click();
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let text = std::fs::read_to_string(&path).expect("saved");
+    assert!(text.contains("[states.bolt]") && !text.contains("[states.flee]"));
+    assert!(
+        !text.contains("to = \"flee\"") && !text.contains("from = \"flee\""),
+        "no transition names the old state"
+    );
+    assert!(text.contains("# Fear before everything"), "comments kept");
+    assert_eq!(h.state().graph.selected_state.as_deref(), Some("bolt"));
+    shoal_schema::load_species(&path).expect("the renamed file validates");
+    // A name that is not snake_case is refused.
+    type_into(&mut h, "Rename to", "Bad Name!");
+    h.get_by_label("Rename").click();
+    h.run_steps(2);
+    assert!(
+        h.state().status.contains("snake_case"),
+        "{}",
+        h.state().status
+    );
+}
+
+#[test]
+fn picking_a_fish_of_another_species_shows_its_graph_and_a_new_transition_waits() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    let world = &h.state().preview.world;
+    let shark = world.members(world.species_index("bull_shark").expect("sharks"))[0];
+    h.state_mut().preview.select(Some(shark));
+    h.run_steps(2);
+    assert_eq!(h.state().doc().stem(), "bull_shark", "the shark's graph");
+    assert_eq!(
+        h.state().preview.selected,
+        Some(shark),
+        "the fish stays selected"
+    );
+    // A transition drawn now starts as `false`: it moves no fish until its guard is written.
+    h.state_mut().graph.selected_state = Some("wander".into());
+    h.run_steps(2);
+    h.get_by_label("to hunt").click();
+    h.run_steps(2);
+    let doc = h.state().doc();
+    assert!(doc.text().contains("when = \"false\""), "{}", doc.text());
+    assert!(
+        doc.report
+            .diagnostics
+            .iter()
+            .any(|d| d.code == "never-fires"),
+        "shown as unfinished"
+    );
 }

@@ -201,7 +201,7 @@ fn a_breakpoint_on_the_dolphins_flee_stops_at_the_first_flee() {
         fleeing.contains(&u32::try_from(hit.fish).expect("id")),
         "{hit:?}"
     );
-    assert!(hit.what.contains("→ flee"), "{}", hit.what);
+    assert!(hit.what.contains("-> flee"), "{}", hit.what);
     assert!(!h.state().preview.playing, "paused");
     h.run_steps(2);
     assert!(

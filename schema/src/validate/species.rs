@@ -65,12 +65,7 @@ impl<'a> Checker<'a> {
 
     fn identity(&mut self) {
         let name = &self.file.name;
-        let snake = !name.is_empty()
-            && name.starts_with(|c: char| c.is_ascii_lowercase())
-            && name
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        if !snake {
+        if !is_snake(name) {
             let fixed: String = name
                 .trim()
                 .to_lowercase()
@@ -315,6 +310,16 @@ impl<'a> Checker<'a> {
         }
         names
     }
+}
+
+/// Whether `name` is `snake_case`: a lowercase letter, then lowercase letters, digits
+/// and `_` (species, state and event names).
+pub(crate) fn is_snake(name: &str) -> bool {
+    !name.is_empty()
+        && name.starts_with(|c: char| c.is_ascii_lowercase())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
 }
 
 /// How many named guards may name one another in a row: the resolver inlines them one

@@ -220,6 +220,17 @@ impl Checker<'_> {
         let mut used = HashSet::new();
         let mut own = Vec::new();
         for (name, state) in &file.states {
+            if !super::is_snake(name) || name == ANY_STATE {
+                let at = path("states").key(name);
+                let d = Diagnostic::error(
+                    "bad-name",
+                    at.to_string(),
+                    format!("state name `{name}` is not snake_case (or is `any`, which means every state)"),
+                )
+                .at(self.doc.key_span(&at))
+                .help(Some("use lowercase letters, digits and `_`, e.g. `hide_in_weed`; describe it in `description`".into()));
+                self.out.push(d);
+            }
             own.push(self.blend(name, state, nesting, &mut used));
         }
         for (i, name) in file.behaviours.keys().enumerate() {
@@ -399,12 +410,7 @@ impl Checker<'_> {
     /// Whether `name` may name an event: a snake-case word, and not a built-in one when
     /// `emitted`.
     fn event_name(&mut self, name: &str, at: &KeyPath, emitted: bool) -> bool {
-        let word = !name.is_empty()
-            && name.starts_with(|c: char| c.is_ascii_lowercase())
-            && name
-                .chars()
-                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        if !word {
+        if !super::is_snake(name) {
             self.error(
                 "bad-name",
                 at,
@@ -462,6 +468,18 @@ impl Checker<'_> {
                 None => Some(None),
             };
             let actions = self.actions(&t.actions, &at.key("actions"), events);
+            if t.when.trim() == "false" {
+                self.warn(
+                    "never-fires",
+                    &at.key("when"),
+                    format!(
+                        "transition {} → {} has the guard `false`: it never fires",
+                        t.from, t.to
+                    ),
+                )
+                .help =
+                    Some("write the condition it waits for, e.g. when = \"hunger > 0.6\"".into());
+            }
             let key = (&t.from, &t.to, t.when.trim(), t.on.as_deref());
             if !seen.insert(key) {
                 self.error(
