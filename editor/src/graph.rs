@@ -11,6 +11,7 @@ use toml_edit::{DocumentMut, Item};
 
 use super::document::{Layout, SpeciesDoc};
 use super::edit::{Edit, NEW_GUARD};
+use super::layout;
 
 /// One transition leaving a node.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,6 +63,8 @@ pub struct GraphView {
     pub selected_state: Option<String>,
     /// Whether the user moved a node in the last frame.
     pub moved: bool,
+    /// Fit every node in the view at the next frame (on opening, on `F` or the button).
+    pub fit_pending: bool,
 }
 
 impl std::fmt::Debug for GraphView {
@@ -120,11 +123,37 @@ impl GraphView {
             .collect()
     }
 
+    /// Lays every state out again in layers from the initial state (an edit of the
+    /// layout, saved with it), and fits the view to it.
+    pub fn auto_layout(&mut self, doc: &mut SpeciesDoc) {
+        let Some(shown) = doc.shown() else { return };
+        let (states, transitions) = read_machine(shown);
+        let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
+        let mut sized: Vec<(String, usize)> = states.iter().map(|n| (n.clone(), rows(n))).collect();
+        if transitions.iter().any(|(f, _)| f == "any") {
+            sized.push(("any".into(), rows("any")));
+        }
+        let edges: Vec<(String, String)> = transitions
+            .iter()
+            .map(|(f, e)| (f.clone(), e.to.clone()))
+            .collect();
+        let initial = shown
+            .get("initial_state")
+            .and_then(Item::as_str)
+            .unwrap_or_default();
+        doc.layout = layout::layered(&sized, &edges, initial);
+        doc.layout_changed();
+        self.built_from.clear();
+        self.fit_pending = true;
+    }
+
     /// Rebuilds the nodes and wires if the document changed since the last frame.
     pub fn sync(&mut self, doc: &SpeciesDoc) {
         if self.built_from == doc.text() {
             return;
         }
+        // A species seen for the first time is fitted to the view.
+        self.fit_pending |= self.built_from.is_empty();
         doc.text().clone_into(&mut self.built_from);
         // A variant's graph is the merged machine: its parent's states and transitions too.
         let Some(parsed) = doc.shown() else {
@@ -139,14 +168,40 @@ impl GraphView {
             .map(|s| (s.clone(), false))
             .chain(any_used.then(|| ("any".to_owned(), true)))
             .collect();
-        for (k, (name, any)) in names.iter().enumerate() {
+        let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
+        let sized: Vec<(String, usize)> = names.iter().map(|(n, _)| (n.clone(), rows(n))).collect();
+        let edges: Vec<(String, String)> = transitions
+            .iter()
+            .map(|(f, e)| (f.clone(), e.to.clone()))
+            .collect();
+        let initial = parsed
+            .get("initial_state")
+            .and_then(Item::as_str)
+            .unwrap_or_default();
+        let layered = layout::layered(&sized, &edges, initial);
+        for (name, any) in &names {
             let out = transitions
                 .iter()
                 .filter(|(f, _)| f == name)
                 .map(|(_, e)| e.clone())
                 .collect();
+            // Without a saved place: its place in the layered layout, moved down until it
+            // overlaps no placed node.
             let pos = doc.layout.get(name).map_or_else(
-                || default_position(k, names.len()),
+                || {
+                    let wanted = layered.get(name).copied().unwrap_or([0.0, 0.0]);
+                    let at = if doc.layout.is_empty() {
+                        wanted
+                    } else {
+                        layout::free_spot(
+                            &doc.layout,
+                            rows,
+                            egui::pos2(wanted[0], wanted[1]),
+                            rows(name),
+                        )
+                    };
+                    egui::pos2(at[0], at[1])
+                },
                 |p| egui::pos2(p[0], p[1]),
             );
             let id = snarl.insert_node(
@@ -184,15 +239,33 @@ impl GraphView {
 
     /// Shows the graph; returns the edits the user made and updates `layout`.
     pub fn ui(&mut self, ui: &mut egui::Ui, info: &GraphInfo, layout: &mut Layout) -> Vec<Edit> {
+        if ui.input(|i| i.key_pressed(egui::Key::F)) && !ui.ctx().egui_wants_keyboard_input() {
+            self.fit_pending = true;
+        }
+        let view = ui.available_rect_before_wrap();
         let mut viewer = Viewer {
             info,
             edits: Vec::new(),
             selected: &mut self.selected_state,
+            fit: self.fit_pending.then_some(view),
+            placements: Vec::new(),
         };
         SnarlWidget::new()
             .id_salt("state-graph")
             .show(&mut self.snarl, &mut viewer, ui);
+        self.fit_pending = false;
         let edits = viewer.edits;
+        // New and duplicated states where they were asked for, on free ground.
+        let rows_of = |name: &str| {
+            self.snarl
+                .nodes()
+                .find(|n| n.name == name)
+                .map_or(0, |n| n.out.len())
+        };
+        for (name, at) in viewer.placements {
+            let spot = layout::free_spot(layout, rows_of, at, 0);
+            layout.insert(name, spot);
+        }
         self.moved = false;
         for (pos, node) in self.snarl.nodes_pos() {
             let at = [pos.x.round(), pos.y.round()];
@@ -205,17 +278,14 @@ impl GraphView {
     }
 }
 
-/// Nodes on a circle until the user places them.
-fn default_position(k: usize, n: usize) -> egui::Pos2 {
-    #[expect(clippy::cast_precision_loss, reason = "a handful of nodes")]
-    let a = std::f32::consts::TAU * k as f32 / n.max(1) as f32;
-    egui::pos2(170.0 * a.cos() - 110.0, 170.0 * a.sin())
-}
-
 struct Viewer<'a> {
     info: &'a GraphInfo,
     edits: Vec<Edit>,
     selected: &'a mut Option<String>,
+    /// The canvas to fit every node into this frame, if asked.
+    fit: Option<egui::Rect>,
+    /// New states and where they go, in graph coordinates.
+    placements: Vec<(String, egui::Pos2)>,
 }
 
 const FLASH: Color32 = Color32::from_rgb(250, 210, 60);
@@ -380,6 +450,20 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         !node.any
     }
 
+    fn current_transform(
+        &mut self,
+        to_global: &mut egui::emath::TSTransform,
+        snarl: &mut Snarl<StateNode>,
+    ) {
+        if let Some(view) = self.fit.take() {
+            let rects: Vec<egui::Rect> = snarl
+                .nodes_pos()
+                .map(|(p, n)| layout::node_rect([p.x, p.y], n.out.len()))
+                .collect();
+            *to_global = layout::fit(&rects, view);
+        }
+    }
+
     fn show_node_menu(
         &mut self,
         node: NodeId,
@@ -394,9 +478,15 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             ui.close();
         }
         if ui.button("Duplicate state").clicked() {
+            let copy = format!("{name}_copy");
+            let at = snarl
+                .get_node_info(node)
+                .map_or(egui::Pos2::ZERO, |n| n.pos);
+            self.placements
+                .push((copy.clone(), at + egui::vec2(40.0, 40.0)));
             self.edits.push(Edit::CopyState {
                 from: name.clone(),
-                to: format!("{name}_copy"),
+                to: copy,
             });
             ui.close();
         }
@@ -412,7 +502,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
 
     fn show_graph_menu(
         &mut self,
-        _pos: egui::Pos2,
+        pos: egui::Pos2,
         ui: &mut egui::Ui,
         snarl: &mut Snarl<StateNode>,
     ) {
@@ -422,6 +512,8 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                 .map(|i| format!("state_{i}"))
                 .find(|n| !taken.contains(n))
                 .unwrap_or_default();
+            // At the cursor, where the menu was opened.
+            self.placements.push((name.clone(), pos));
             self.edits.push(Edit::AddState(name));
             ui.close();
         }

@@ -9,6 +9,7 @@ mod document;
 mod edit;
 mod graph;
 mod inspector;
+pub mod layout;
 mod preview;
 pub mod timeline;
 pub mod why;
@@ -636,6 +637,23 @@ impl EditorApp {
             });
         self.follow_selection();
         egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                if ui.button("Fit").on_hover_text("show every state (F)").clicked() {
+                    self.graph.fit_pending = true;
+                }
+                if ui
+                    .button("Auto-layout")
+                    .on_hover_text("place the states in columns from the initial state")
+                    .clicked()
+                {
+                    self.graph.auto_layout(&mut self.docs[self.current]);
+                }
+                ui.label(
+                    RichText::new("drag a state's \"new transition\" pin onto a state to add one; right-click a transition's pin to delete it; right-click a state or the canvas for more")
+                        .weak()
+                        .small(),
+                );
+            });
             let info = self.graph_info();
             self.graph.sync(&self.docs[self.current]);
             let layout = &mut self.docs[self.current].layout;

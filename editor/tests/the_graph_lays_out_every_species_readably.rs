@@ -1,0 +1,91 @@
+//! The state graph's automatic layout: no two nodes overlap, and after a fit every node
+//! is inside the view, for every shipped species and for a generated species of 30
+//! states; opened in the editor, a species without a saved layout gets it.
+
+use std::path::Path;
+
+use egui::{Rect, pos2, vec2};
+use shoal_editor::layout::{fit, layered, node_rect};
+
+/// States with their transition rows, `(from, to)` edges, and the initial state.
+type Machine = (Vec<(String, usize)>, Vec<(String, String)>, String);
+
+/// The machine of a species file.
+fn machine(path: &Path) -> Machine {
+    let species = shoal_schema::load_species(path).unwrap_or_else(|e| panic!("{e:?}"));
+    let file = &species.file;
+    let rows = |name: &str| file.transitions.iter().filter(|t| t.from == name).count();
+    let mut states: Vec<(String, usize)> =
+        file.states.keys().map(|s| (s.clone(), rows(s))).collect();
+    if file.transitions.iter().any(|t| t.from == "any") {
+        states.push(("any".into(), rows("any")));
+    }
+    let edges = file
+        .transitions
+        .iter()
+        .map(|t| (t.from.clone(), t.to.clone()))
+        .collect();
+    (states, edges, file.initial_state.clone())
+}
+
+fn check(name: &str, states: &[(String, usize)], edges: &[(String, String)], initial: &str) {
+    let layout = layered(states, edges, initial);
+    assert_eq!(layout.len(), states.len(), "{name}: every state placed");
+    let rects: Vec<(String, Rect)> = states
+        .iter()
+        .map(|(s, rows)| (s.clone(), node_rect(layout[s], *rows)))
+        .collect();
+    for (i, (a, ra)) in rects.iter().enumerate() {
+        for (b, rb) in &rects[i + 1..] {
+            assert!(!ra.intersects(*rb), "{name}: `{a}` and `{b}` overlap");
+        }
+    }
+    for view in [
+        Rect::from_min_size(pos2(300.0, 60.0), vec2(560.0, 500.0)),
+        Rect::from_min_size(pos2(0.0, 0.0), vec2(1100.0, 900.0)),
+    ] {
+        let t = fit(&rects.iter().map(|(_, r)| *r).collect::<Vec<_>>(), view);
+        for (s, r) in &rects {
+            let on_screen = Rect::from_min_max(t * r.min, t * r.max);
+            assert!(
+                view.contains_rect(on_screen),
+                "{name}: `{s}` outside the view"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_shipped_species_lays_out_without_overlap_and_fits() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("species") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let (states, edges, initial) = machine(&path);
+            check(&path.display().to_string(), &states, &edges, &initial);
+            n += 1;
+        }
+    }
+    assert!(n >= 7, "{n} species checked");
+}
+
+#[test]
+fn a_thirty_state_species_lays_out_without_overlap_and_fits() {
+    // A chain with branches back and across, and an `any` escape.
+    let states: Vec<(String, usize)> = (0..30).map(|i| (format!("s{i}"), 1 + i % 3)).collect();
+    let mut edges = Vec::new();
+    for i in 0..30 {
+        edges.push((format!("s{i}"), format!("s{}", (i + 1) % 30)));
+        if i % 3 == 0 {
+            edges.push((format!("s{i}"), format!("s{}", (i * 7) % 30)));
+        }
+        if i % 5 == 0 {
+            edges.push((format!("s{i}"), "s0".to_owned()));
+        }
+    }
+    let mut states = states;
+    states.push(("any".into(), 1));
+    edges.push(("any".into(), "s29".into()));
+    check("thirty states", &states, &edges, "s0");
+}
