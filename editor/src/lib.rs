@@ -70,6 +70,18 @@ pub enum OpenError {
     },
 }
 
+/// The names of species `species`' motivations, in declaration order.
+fn motivation_names(world: &shoal_runtime::World, species: usize) -> Vec<String> {
+    world
+        .plan(species)
+        .species
+        .file
+        .motivations
+        .keys()
+        .cloned()
+        .collect()
+}
+
 /// How many fish of a species created in the editor the scene gets.
 const NEW_POPULATION: u32 = 20;
 
@@ -1049,14 +1061,7 @@ impl EditorApp {
         let world = &self.preview.world;
         let species = world.fish.species(fish);
         let machine = world.plan(species).species.machine.clone();
-        let motivations: Vec<String> = world
-            .plan(species)
-            .species
-            .file
-            .motivations
-            .keys()
-            .cloned()
-            .collect();
+        let motivations = motivation_names(world, species);
         let dt = f64::from(self.preview.scene.file.dt);
         let changes: Vec<timeline::Change> = self
             .preview
@@ -1203,16 +1208,7 @@ impl EditorApp {
     fn plot(&self, ui: &mut egui::Ui) {
         let p = &self.preview;
         let Some(f) = p.selected else { return };
-        let s = p.world.fish.species(f);
-        let names: Vec<String> = p
-            .world
-            .plan(s)
-            .species
-            .file
-            .motivations
-            .keys()
-            .cloned()
-            .collect();
+        let names = motivation_names(&p.world, p.world.fish.species(f));
         egui_plot::Plot::new("motivations")
             .height(120.0)
             .include_y(0.0)

@@ -13,7 +13,7 @@ use super::NO_FISH;
 use super::fish::{Fish, Outcome};
 use super::food::{FOOD_RADIUS, FoodItem};
 use super::kinds::Kinds;
-use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan};
+use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan, in_chain, time_in_chain};
 use super::probe::Probe;
 use crate::body::lanes::{LANES, integrate_lanes};
 use crate::body::locomotion::{limit_turn, settle_touching};
@@ -97,18 +97,11 @@ impl GuardInputs for Inputs<'_> {
     // (a motivation, a count) stay small enough to inline into every comparison.
     #[inline(never)]
     fn in_state(&self, state: usize) -> bool {
-        self.chain.iter().any(|&s| usize::from(s) == state)
+        in_chain(*self.chain, state)
     }
     #[inline(never)]
     fn time_in(&self, state: usize) -> f32 {
-        let Some(level) = self.chain.iter().position(|&s| usize::from(s) == state) else {
-            return 0.0;
-        };
-        let depth = self.chain.iter().take_while(|&&s| s != NO_STATE).count() - 1;
-        match depth - level {
-            d if d == depth => self.time_in_state,
-            d => self.clocks[d],
-        }
+        time_in_chain(*self.chain, *self.clocks, self.time_in_state, state)
     }
 }
 

@@ -142,6 +142,29 @@ pub struct SpeciesPlan {
 /// "No state": the padding of a state's chain of ancestors.
 pub const NO_STATE: u16 = u16::MAX;
 
+/// Whether `state` is in `chain` (a leaf and its ancestors): active, for `in(state)`.
+pub(crate) fn in_chain(chain: [u16; MAX_STATE_DEPTH], state: usize) -> bool {
+    chain.iter().any(|&s| usize::from(s) == state)
+}
+
+/// Seconds since `state` was entered, for a fish in the leaf of `chain` with its
+/// ancestors' `clocks` (by depth) and `time_in_state`; 0 when it is not active.
+pub(crate) fn time_in_chain(
+    chain: [u16; MAX_STATE_DEPTH],
+    clocks: [f32; MAX_STATE_DEPTH - 1],
+    time_in_state: f32,
+    state: usize,
+) -> f32 {
+    let Some(level) = chain.iter().position(|&s| usize::from(s) == state) else {
+        return 0.0;
+    };
+    let depth = chain.iter().take_while(|&&s| s != NO_STATE).count() - 1;
+    match depth - level {
+        d if d == depth => time_in_state,
+        d => clocks[d],
+    }
+}
+
 /// How one state moves the body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateMoves {

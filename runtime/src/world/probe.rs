@@ -5,7 +5,7 @@
 use shoal_schema::expr::GuardInputs;
 use shoal_schema::species::MAX_STATE_DEPTH;
 
-use super::plan::NO_STATE;
+use super::plan::{in_chain, time_in_chain};
 use crate::mind::motivation::MAX_MOTIVATIONS;
 use crate::perception::senses::MAX_SLOTS;
 
@@ -53,16 +53,9 @@ impl GuardInputs for Probe {
         self.speed
     }
     fn in_state(&self, state: usize) -> bool {
-        self.chain.iter().any(|&s| usize::from(s) == state)
+        in_chain(self.chain, state)
     }
     fn time_in(&self, state: usize) -> f32 {
-        let Some(level) = self.chain.iter().position(|&s| usize::from(s) == state) else {
-            return 0.0;
-        };
-        let depth = self.chain.iter().take_while(|&&s| s != NO_STATE).count() - 1;
-        match depth - level {
-            d if d == depth => self.time_in_state,
-            d => self.clocks[d],
-        }
+        time_in_chain(self.chain, self.clocks, self.time_in_state, state)
     }
 }
