@@ -21,6 +21,25 @@ fn inherited_note(file: &SpeciesDoc) -> String {
 /// A row's label, greyed with a note when the value is inherited.
 fn row_label(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -> egui::Response {
     let path: Vec<&str> = key.split('.').collect();
+    // A field with a finding says so where it is: its label in red, the finding beside
+    // it (the help on hover).
+    if let Some(d) = file.report.diagnostics.iter().find(|d| d.key == key) {
+        let colour = if d.is_error() {
+            Color32::LIGHT_RED
+        } else {
+            Color32::YELLOW
+        };
+        let label = ui.label(RichText::new(text).color(colour));
+        let note = ui.label(
+            RichText::new(format!("⚠ {}", d.message))
+                .color(colour)
+                .small(),
+        );
+        if let Some(help) = &d.help {
+            note.on_hover_text(help);
+        }
+        return label;
+    }
     if file.is_inherited(&path) {
         ui.label(RichText::new(format!("{text} (inherited)")).weak())
             .on_hover_text(inherited_note(file))
@@ -108,6 +127,54 @@ fn list_row(
             });
         }
     });
+}
+
+/// The named guards, each an editable expression.
+fn guards_section(ui: &mut egui::Ui, doc: &DocumentMut, file: &SpeciesDoc, edits: &mut Vec<Edit>) {
+    egui::CollapsingHeader::new("guards").show(ui, |ui| {
+        let names: Vec<String> = doc
+            .get("guards")
+            .and_then(Item::as_table_like)
+            .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
+            .unwrap_or_default();
+        for name in names {
+            let text = string_at(doc, &["guards", &name]);
+            text_row(ui, file, &name, &format!("guards.{name}"), text, edits);
+        }
+    });
+}
+
+/// A one-line text field for the string at `key`.
+fn text_row(
+    ui: &mut egui::Ui,
+    file: &SpeciesDoc,
+    label: &str,
+    key: &str,
+    mut text: String,
+    edits: &mut Vec<Edit>,
+) {
+    ui.horizontal(|ui| {
+        let l = row_label(ui, label, file, key);
+        if ui
+            .text_edit_singleline(&mut text)
+            .labelled_by(l.id)
+            .changed()
+        {
+            edits.push(Edit::SetString {
+                key: key.to_owned(),
+                text: text.clone(),
+            });
+        }
+    });
+}
+
+/// The string at a dotted key path of `doc`, or empty.
+fn string_at(doc: &DocumentMut, path: &[&str]) -> String {
+    path.iter()
+        .try_fold(doc.as_item(), |item, p| item.get(p))
+        .and_then(Item::as_str)
+        .unwrap_or_default()
+        .to_owned()
 }
 
 /// The kinds of behaviour the schema declares, as written in files.
@@ -284,6 +351,7 @@ pub fn species_form(
                 }
             });
     }
+    guards_section(ui, doc, file, edits);
     for group in ["motivations", "behaviours"] {
         egui::CollapsingHeader::new(group).show(ui, |ui| {
             let names: Vec<String> = doc
@@ -344,6 +412,17 @@ pub fn state_form(
 ) {
     ui.heading(format!("State `{state}`"));
     rename_row(ui, state, rename, edits);
+    for (label, key) in [("Description", "description"), ("Colour", "color")] {
+        let text = string_at(doc, &["states", state, key]);
+        text_row(
+            ui,
+            file,
+            label,
+            &format!("states.{state}.{key}"),
+            text,
+            edits,
+        );
+    }
     let weights: Vec<(String, f64)> = numbers(doc, &["states", state, "behaviours"]);
     for (key, w) in &weights {
         let behaviour = key.rsplit('.').next().unwrap_or_default().to_owned();

@@ -553,10 +553,13 @@ impl EditorApp {
                     .or_insert_with(|| d.message.clone());
             }
         }
+        // The initial state as written, even while the file has an error elsewhere.
         info.initial = doc
-            .species
-            .as_ref()
-            .map(|s| s.file.initial_state.clone())
+            .shown()
+            .and_then(|d| d.get("initial_state"))
+            .and_then(toml_edit::Item::as_str)
+            .map(str::to_owned)
+            .or_else(|| doc.species.as_ref().map(|s| s.file.initial_state.clone()))
             .unwrap_or_default();
         info
     }
@@ -638,6 +641,17 @@ impl EditorApp {
             .resizable(true)
             .default_size(300.0)
             .show(ui, |ui| {
+                // The findings stay in sight whatever the forms above are scrolled to.
+                if !self.doc().report.diagnostics.is_empty() {
+                    egui::Panel::bottom("diagnostics")
+                        .resizable(true)
+                        .default_size(160.0)
+                        .show(ui, |ui| {
+                            egui::ScrollArea::vertical()
+                                .id_salt("diagnostics")
+                                .show(ui, |ui| self.diagnostics(ui));
+                        });
+                }
                 egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
             });
         egui::Panel::right("preview")
@@ -819,16 +833,17 @@ impl EditorApp {
         if let Some(doc) = self.docs[self.current].shown() {
             inspector::species_form(ui, doc, &self.docs[self.current], &mut self.add, edits);
         }
-        ui.separator();
-        self.diagnostics(ui);
     }
 
-    fn diagnostics(&self, ui: &mut egui::Ui) {
-        let report = &self.doc().report;
+    /// The current file's findings; clicking one about a state or a transition opens
+    /// that state's form (fields with a finding are marked where they are).
+    fn diagnostics(&mut self, ui: &mut egui::Ui) {
+        let report = &self.docs[self.current].report;
         if report.diagnostics.is_empty() {
             return;
         }
         ui.label(RichText::new("Diagnostics").strong());
+        let mut go = None;
         for d in &report.diagnostics {
             let at = report
                 .start_of(d)
@@ -839,11 +854,48 @@ impl EditorApp {
             } else {
                 Color32::YELLOW
             };
-            ui.label(
-                RichText::new(format!("{at} {}: {}", d.key, d.message))
-                    .color(colour)
-                    .small(),
+            let entry = ui.add(
+                egui::Label::new(
+                    RichText::new(format!("{at} {}: {}", d.key, d.message))
+                        .color(colour)
+                        .small(),
+                )
+                .sense(egui::Sense::click()),
             );
+            if entry.on_hover_text("click to go to it").clicked() {
+                go = Some(d.key.clone());
+            }
+        }
+        if let Some(key) = go {
+            self.go_to(&key);
+        }
+    }
+
+    /// Opens the form that holds the value at `key`: a state's for `states.NAME…`, the
+    /// source state's for `transitions[i]…`.
+    fn go_to(&mut self, key: &str) {
+        let state = if let Some(rest) = key.strip_prefix("states.") {
+            rest.split('.').next().map(str::to_owned)
+        } else if let Some(i) = key
+            .strip_prefix("transitions[")
+            .and_then(|r| r.split(']').next())
+            .and_then(|n| n.parse::<usize>().ok())
+        {
+            self.doc()
+                .shown()
+                .and_then(|d| d.get("transitions"))
+                .and_then(toml_edit::Item::as_array_of_tables)
+                .and_then(|list| list.get(i))
+                .and_then(|t| t.get("from"))
+                .and_then(toml_edit::Item::as_str)
+                .filter(|f| *f != "any")
+                .map(str::to_owned)
+        } else {
+            None
+        };
+        match state {
+            Some(s) => self.graph.selected_state = Some(s),
+            None => self.status = format!("`{key}` is marked in the species form on the left"),
         }
     }
 

@@ -586,3 +586,36 @@ fn picking_a_fish_of_another_species_shows_its_graph_and_a_new_transition_waits(
         "shown as unfinished"
     );
 }
+
+#[test]
+fn a_bad_value_is_marked_at_its_field_and_the_findings_stay_in_sight() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness_sized(root, "species/scenes/default.toml", 650.0);
+    pause(&mut h);
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "body.radius".into(),
+        number: -1.0,
+    });
+    h.state_mut().apply(&shoal_editor::Edit::SetGuard {
+        index: 2,
+        when: "calm and not sees_matez".into(),
+    });
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("⚠ `body.radius` is -1").is_some(),
+        "the finding is written at its field"
+    );
+    assert!(
+        h.query_by_label("Diagnostics").is_some(),
+        "the list is on screen at 650 px"
+    );
+    assert!(
+        h.query_by_label_contains("wander (initial)").is_some(),
+        "the initial state is still shown while the file has errors"
+    );
+    // Clicking the finding about transitions[2] opens its source state's form.
+    h.get_by_label_contains("transitions[2].when").click();
+    h.run_steps(2);
+    assert_eq!(h.state().graph.selected_state.as_deref(), Some("flee"));
+}
