@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use shoal_runtime::{Event, World};
 use shoal_schema::Machine;
-use shoal_schema::expr::{self, GuardInputs, Program, Resolver};
+use shoal_schema::expr::{self, GuardInputs, Program};
+use shoal_schema::validate::species::Names;
 
 /// What a breakpoint waits for.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -80,11 +81,7 @@ pub fn save(species: &Path, list: &[Breakpoint]) -> std::io::Result<()> {
 /// The text does not parse, or names what the species does not have.
 pub fn condition(world: &World, species: usize, text: &str) -> Result<Program, String> {
     let ast = expr::parse(text).map_err(|e| e.message)?;
-    let names = Names {
-        world,
-        species,
-        depth: 0,
-    };
+    let names = Names::new(&world.plan(species).species.file);
     expr::compile(&ast, &names).map_err(|e| e.message)
 }
 
@@ -195,84 +192,5 @@ impl GuardInputs for FishInputs<'_> {
     }
     fn time_in(&self, state: usize) -> f32 {
         self.world.time_in(self.fish, state)
-    }
-}
-
-/// Names in a condition: the species' motivations, tags, states and named guards.
-#[derive(Clone, Copy)]
-pub(crate) struct Names<'a> {
-    world: &'a World,
-    species: usize,
-    depth: usize,
-}
-
-impl<'a> Names<'a> {
-    /// The names of species `species` of `world`.
-    pub(crate) fn new(world: &'a World, species: usize) -> Self {
-        Self {
-            world,
-            species,
-            depth: 0,
-        }
-    }
-
-    fn file(&self) -> &'a shoal_schema::SpeciesFile {
-        &self.world.plan(self.species).species.file
-    }
-
-    /// The text of the named guard `name`, if there is one.
-    pub(crate) fn guard_text(&self, name: &str) -> Option<&'a str> {
-        self.file().guards.get(name).map(String::as_str)
-    }
-}
-
-impl Resolver for Names<'_> {
-    fn motivation(&self, name: &str) -> Option<u16> {
-        self.file()
-            .motivations
-            .get_index_of(name)
-            .and_then(|i| u16::try_from(i).ok())
-    }
-    fn tag(&self, name: &str) -> Option<u16> {
-        let sees = &self.file().perception.sees;
-        sees.iter()
-            .position(|t| t == name)
-            .and_then(|i| u16::try_from(i).ok())
-    }
-    fn guard(&self, name: &str) -> Option<Result<Program, String>> {
-        let text = self.file().guards.get(name)?;
-        // The species validated, so its guards do not name each other in a circle; the
-        // depth is a guard against a file changed since.
-        if self.depth > 32 {
-            return Some(Err(format!("guard `{name}` nests too deep")));
-        }
-        let deeper = Names {
-            depth: self.depth + 1,
-            ..*self
-        };
-        Some(
-            expr::parse(text)
-                .map_err(|e| e.message)
-                .and_then(|ast| expr::compile(&ast, &deeper).map_err(|e| e.message)),
-        )
-    }
-    fn names(&self) -> Vec<String> {
-        let f = self.file();
-        f.motivations
-            .keys()
-            .chain(f.guards.keys())
-            .cloned()
-            .collect()
-    }
-    fn tags(&self) -> Vec<String> {
-        self.file().perception.sees.clone()
-    }
-    fn state(&self, name: &str) -> Option<u16> {
-        let m = &self.world.plan(self.species).species.machine;
-        m.state(name).and_then(|i| u16::try_from(i).ok())
-    }
-    fn states(&self) -> Vec<String> {
-        let m = &self.world.plan(self.species).species.machine;
-        m.states.iter().map(|s| s.name.clone()).collect()
     }
 }

@@ -127,21 +127,7 @@ impl GraphView {
     /// layout, saved with it), and fits the view to it.
     pub fn auto_layout(&mut self, doc: &mut SpeciesDoc) {
         let Some(shown) = doc.shown() else { return };
-        let (states, transitions) = read_machine(shown);
-        let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
-        let mut sized: Vec<(String, usize)> = states.iter().map(|n| (n.clone(), rows(n))).collect();
-        if transitions.iter().any(|(f, _)| f == "any") {
-            sized.push(("any".into(), rows("any")));
-        }
-        let edges: Vec<(String, String)> = transitions
-            .iter()
-            .map(|(f, e)| (f.clone(), e.to.clone()))
-            .collect();
-        let initial = shown
-            .get("initial_state")
-            .and_then(Item::as_str)
-            .unwrap_or_default();
-        doc.layout = layout::layered(&sized, &edges, initial);
+        doc.layout = layered_of(shown);
         doc.layout_changed();
         self.built_from.clear();
         self.fit_pending = true;
@@ -169,16 +155,13 @@ impl GraphView {
             .chain(any_used.then(|| ("any".to_owned(), true)))
             .collect();
         let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
-        let sized: Vec<(String, usize)> = names.iter().map(|(n, _)| (n.clone(), rows(n))).collect();
-        let edges: Vec<(String, String)> = transitions
-            .iter()
-            .map(|(f, e)| (f.clone(), e.to.clone()))
-            .collect();
-        let initial = parsed
-            .get("initial_state")
-            .and_then(Item::as_str)
-            .unwrap_or_default();
-        let layered = layout::layered(&sized, &edges, initial);
+        // Only states without a saved place need the layered layout.
+        let unplaced = names.iter().any(|(n, _)| !doc.layout.contains_key(n));
+        let layered = if unplaced {
+            layered_of(parsed)
+        } else {
+            Layout::new()
+        };
         for (name, any) in &names {
             let out = transitions
                 .iter()
@@ -276,6 +259,26 @@ impl GraphView {
         }
         edits
     }
+}
+
+/// The layered layout of the machine written in `doc`: its states, `any` when a
+/// transition leaves from it, each with its transition rows.
+fn layered_of(doc: &DocumentMut) -> Layout {
+    let (states, transitions) = read_machine(doc);
+    let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
+    let mut sized: Vec<(String, usize)> = states.iter().map(|n| (n.clone(), rows(n))).collect();
+    if transitions.iter().any(|(f, _)| f == "any") {
+        sized.push(("any".into(), rows("any")));
+    }
+    let edges: Vec<(String, String)> = transitions
+        .iter()
+        .map(|(f, e)| (f.clone(), e.to.clone()))
+        .collect();
+    let initial = doc
+        .get("initial_state")
+        .and_then(Item::as_str)
+        .unwrap_or_default();
+    layout::layered(&sized, &edges, initial)
 }
 
 struct Viewer<'a> {

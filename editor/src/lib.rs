@@ -27,6 +27,7 @@ use breakpoints::{Breakpoint, Trigger};
 use egui::{Color32, RichText};
 use notify::Watcher as _;
 use shoal_schema::Severity;
+use shoal_schema::validate::species::is_snake;
 
 /// eframe's window options for the editor: a window of `size`, and a wgpu device with
 /// every limit its adapter has (eframe's default asks for WebGL2's limits on GL, which
@@ -102,14 +103,6 @@ fn relative(from: &Path, to: &Path) -> String {
             .map(|c| c.as_os_str().to_string_lossy().into_owned()),
     );
     parts.join("/")
-}
-
-/// Whether `name` is `snake_case`, as species and state names must be.
-fn is_snake(name: &str) -> bool {
-    name.starts_with(|c: char| c.is_ascii_lowercase())
-        && name
-            .chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
 }
 
 /// The kinds of breakpoint, as the form lists them.

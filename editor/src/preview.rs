@@ -179,11 +179,22 @@ impl Preview {
     /// Shows the run as it was after `step` steps (within the recording), paused.
     pub fn seek(&mut self, step: u64) {
         self.playing = false;
-        self.world = self.timeline.world_at(step, self.selected);
+        let world = self.timeline.world_at(step, self.selected);
+        // Scrubbing shows the same fish most of the time: the renderer is built again
+        // only when what it draws them from (a look edited in the recorded run) differs.
+        let drawn = |w: &World| {
+            w.species()
+                .map(|s| (s.file.look.clone(), s.file.body.radius, s.model.clone()))
+                .collect::<Vec<_>>()
+        };
+        let redraw = drawn(&world) != drawn(&self.world);
+        self.world = world;
         self.conditions.clear();
         self.history.clear();
         self.last_transition = None;
-        self.renderer_stale();
+        if redraw {
+            self.renderer_stale();
+        }
     }
 
     /// One step back in the recording.

@@ -3,9 +3,10 @@
 //! probe), e.g. `hunger > 0.7` → `0.42 > 0.7` → false.
 
 use shoal_runtime::{Probe, World};
+use shoal_schema::SpeciesFile;
 use shoal_schema::expr::{self, BinOp, Expr, ExprKind};
 
-use super::breakpoints::Names;
+use shoal_schema::validate::species::Names;
 
 /// One part of a guard, evaluated.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,7 +48,7 @@ pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
     let species = world.fish.species(probe.fish as usize);
     let plan = world.plan(species);
     let machine = &plan.species.machine;
-    let names = Names::new(world, species);
+    let names = Names::new(&plan.species.file);
     let mut fired_yet = false;
     let Some(list) = plan.exits.get(usize::from(probe.state)) else {
         return Vec::new();
@@ -71,7 +72,7 @@ pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
                 event,
                 guard: written.when.clone(),
                 value,
-                parts: parts(&written.when, &names, probe),
+                parts: parts(&written.when, &names, &plan.species.file, probe),
                 fired,
             }
         })
@@ -79,7 +80,7 @@ pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
 }
 
 /// The top-level parts of `guard` (its `and` / `or` operands), evaluated on `probe`.
-fn parts(guard: &str, names: &Names<'_>, probe: &Probe) -> Vec<Part> {
+fn parts(guard: &str, names: &Names<'_>, file: &SpeciesFile, probe: &Probe) -> Vec<Part> {
     let Ok(ast) = expr::parse(guard) else {
         return Vec::new();
     };
@@ -87,7 +88,7 @@ fn parts(guard: &str, names: &Names<'_>, probe: &Probe) -> Vec<Part> {
     flatten(&ast, &mut operands);
     operands
         .into_iter()
-        .map(|e| part(guard, e, names, probe))
+        .map(|e| part(guard, e, names, file, probe))
         .collect()
 }
 
@@ -107,7 +108,7 @@ fn value(e: &Expr, names: &Names<'_>, probe: &Probe) -> f32 {
     expr::compile(e, names).map_or(f32::NAN, |p| p.eval(probe))
 }
 
-fn part(guard: &str, e: &Expr, names: &Names<'_>, probe: &Probe) -> Part {
+fn part(guard: &str, e: &Expr, names: &Names<'_>, file: &SpeciesFile, probe: &Probe) -> Part {
     let text = guard
         .get(e.span.clone())
         .unwrap_or_default()
@@ -120,7 +121,7 @@ fn part(guard: &str, e: &Expr, names: &Names<'_>, probe: &Probe) -> Part {
             symbol(*op),
             number(value(b, names, probe))
         )),
-        ExprKind::Name(name) => names.guard_text(name).map(|t| format!("{name} = {t}")),
+        ExprKind::Name(name) => file.guards.get(name).map(|t| format!("{name} = {t}")),
         _ => None,
     };
     Part {

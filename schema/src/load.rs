@@ -284,6 +284,16 @@ fn parse_typed<T: DeserializeOwned>(
     report: &mut FileReport,
 ) -> Option<(T, SourceDoc)> {
     let doc = parse_doc(text, report)?;
+    typed(text, doc, schema, report)
+}
+
+/// Checks an already parsed document against the schema and types it.
+fn typed<T: DeserializeOwned>(
+    text: &str,
+    doc: SourceDoc,
+    schema: &Json,
+    report: &mut FileReport,
+) -> Option<(T, SourceDoc)> {
     report.diagnostics.extend(keys::check(&doc, schema));
     match toml::from_str::<T>(text) {
         Ok(value) => Some((value, doc)),
@@ -409,18 +419,20 @@ fn parse_species_in(
     chain: &mut Vec<PathBuf>,
 ) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));
-    let extends = SourceDoc::parse(text).ok().and_then(|d| {
-        d.root()
+    // The text is parsed once; a file that extends another is typed after the merge.
+    let parsed = parse_doc(text, &mut report).and_then(|doc| {
+        let extends = doc
+            .root()
             .table()
             .and_then(|t| t.get("extends"))
             .and_then(|i| i.as_str())
-            .map(str::to_owned)
+            .map(str::to_owned);
+        match extends {
+            None => typed::<SpeciesFile>(text, doc, species_walk_schema(), &mut report)
+                .map(|(file, doc)| (file, doc, None)),
+            Some(parent) => parse_extending(path, text, doc, parent, chain, &mut report),
+        }
     });
-    let parsed = match extends {
-        None => parse_typed::<SpeciesFile>(text, species_walk_schema(), &mut report)
-            .map(|(file, doc)| (file, doc, None)),
-        Some(parent) => parse_extending(path, text, parent, chain, &mut report),
-    };
     let Some((file, doc, inherited)) = parsed else {
         report.sort();
         return (report, None);
@@ -563,11 +575,11 @@ fn read_parent(path: &Path, written: &str) -> Result<String, String> {
 fn parse_extending(
     path: &Path,
     text: &str,
+    doc: SourceDoc,
     written: String,
     chain: &mut Vec<PathBuf>,
     report: &mut FileReport,
 ) -> Option<(SpeciesFile, SourceDoc, Option<Inherited>)> {
-    let doc = parse_doc(text, report)?;
     report
         .diagnostics
         .extend(keys::check(&doc, species_walk_schema()));

@@ -109,10 +109,6 @@ pub struct SpeciesPlan {
     pub zones: Option<(Zones, u8)>,
     /// Whether anything reads the nearest fish of a slot (evade, mob, `nearest(tag)`).
     pub reads_nearest: bool,
-    /// The body's limits, for the integrator.
-    pub limits: Limits,
-    /// Its steering gain (see [`Agent::gain`]).
-    pub steer_gain: f32,
     /// Per state, the body as that state moves it: limits for the integrator, and the
     /// agent's cruise speed, top speed, force and gain.
     pub moves: Vec<StateMoves>,
@@ -340,8 +336,6 @@ impl SpeciesPlan {
             straggler_bias: prey.map_or(0.0, |p| p.straggler_bias),
             switch_ratio: prey.map_or(1.0, |p| p.switch_ratio),
             swim: species.swim,
-            limits: Limits::of(&file.body),
-            steer_gain: Agent::steer_gain(file.body.max_force, file.body.max_speed),
             behaviours,
             species: species.clone(),
         })

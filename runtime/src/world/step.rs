@@ -51,6 +51,7 @@ impl Tally {
         self.food_eaters.clear();
         self.emitters.clear();
         self.events.clear();
+        self.probe = None;
     }
 
     fn add(&mut self, f: &Fish, o: &Outcome, state_base: &[usize], record_events: bool) {
@@ -204,7 +205,6 @@ impl World {
                 let mut forces = [Vec3::ZERO; CHUNK];
                 // What each fish did this step: the job's, not the fish's to keep.
                 let mut outcomes = [Outcome::NONE; CHUNK];
-                tally.probe = None;
                 for (k, ((f, force), o)) in fish
                     .iter_mut()
                     .zip(&mut forces)

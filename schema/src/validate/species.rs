@@ -314,7 +314,8 @@ impl<'a> Checker<'a> {
 
 /// Whether `name` is `snake_case`: a lowercase letter, then lowercase letters, digits
 /// and `_` (species, state and event names).
-pub(crate) fn is_snake(name: &str) -> bool {
+#[must_use]
+pub fn is_snake(name: &str) -> bool {
     !name.is_empty()
         && name.starts_with(|c: char| c.is_ascii_lowercase())
         && name
@@ -326,15 +327,19 @@ pub(crate) fn is_snake(name: &str) -> bool {
 /// within another, so the chain's length is bounded rather than the stack.
 pub const MAX_GUARD_NESTING: usize = 32;
 
-/// Resolves names in guards: motivations, sensed tags, and other guards (inlined).
-struct Names<'a> {
+/// Resolves names in guards for one species: motivations, sensed tags, states, and
+/// other guards (inlined, cycles and over-long chains refused). Tools that compile an
+/// expression against a species (the editor's breakpoints and "why (not)") use it too.
+pub struct Names<'a> {
     file: &'a SpeciesFile,
     compiled: RefCell<HashMap<String, Result<Program, String>>>,
     visiting: RefCell<Vec<String>>,
 }
 
 impl<'a> Names<'a> {
-    fn new(file: &'a SpeciesFile) -> Self {
+    /// The names of `file`.
+    #[must_use]
+    pub fn new(file: &'a SpeciesFile) -> Self {
         Self {
             file,
             compiled: RefCell::default(),

@@ -543,8 +543,8 @@ impl Checker<'_> {
         while let Some(s) = queue.pop_front() {
             let via_any = if any_done { &[][..] } else { &from_any[..] };
             any_done = true;
-            let own: Vec<usize> = machine.chain(s).flat_map(|a| out[a].clone()).collect();
-            for &to in own.iter().chain(via_any) {
+            let own = machine.chain(s).flat_map(|a| &out[a]);
+            for &to in own.chain(via_any) {
                 if !reached[to] {
                     reached[to] = true;
                     queue.push_back(to);
