@@ -2,10 +2,15 @@
 //! an output pin labelled with its editable guard and priority and wired to its target;
 //! the last pin of every node makes a new transition when dragged onto a state.
 
+use std::cell::RefCell;
 use std::collections::HashMap;
+use std::rc::Rc;
 
-use egui::{Color32, RichText};
-use egui_snarl::ui::{PinInfo, SnarlViewer, SnarlWidget};
+use egui::{Color32, LayerId, Painter, Pos2, Rect, RichText, Shape, Stroke, vec2};
+use egui_snarl::ui::{
+    BackgroundPattern, PinInfo, PinWireInfo, SnarlPin, SnarlStyle, SnarlViewer, SnarlWidget,
+    WireStyle,
+};
 use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
 use toml_edit::{DocumentMut, Item};
 
@@ -22,8 +27,29 @@ pub struct OutEdge {
     pub to: String,
     /// Guard text being edited.
     pub when: String,
+    /// The event it waits for (empty: none).
+    pub on: String,
     /// Priority.
     pub priority: i32,
+}
+
+impl OutEdge {
+    /// What its wire is labelled with: the event and the guard, shortened.
+    #[must_use]
+    pub fn label(&self) -> String {
+        let when = self.when.trim();
+        let text = match (self.on.as_str(), when) {
+            ("", w) => w.to_owned(),
+            (on, "" | "true") => format!("on {on}"),
+            (on, w) => format!("on {on} if {w}"),
+        };
+        const MAX: usize = 28;
+        if text.chars().count() > MAX {
+            format!("{}...", text.chars().take(MAX - 3).collect::<String>())
+        } else {
+            text
+        }
+    }
 }
 
 /// A node: a state, or the `any` pseudo-state.
@@ -65,6 +91,15 @@ pub struct GraphView {
     pub moved: bool,
     /// Fit every node in the view at the next frame (on opening, on `F` or the button).
     pub fit_pending: bool,
+    /// Each state's parent, for the group frames.
+    nesting: HashMap<String, String>,
+    /// Each state's colour (its `color`, as the preview tints its fish), for its wires.
+    colours: HashMap<String, Color32>,
+    /// Where each node was drawn last frame, in graph coordinates.
+    rects: HashMap<String, Rect>,
+    /// The view last fitted and the transform the fit gave, until the user pans or
+    /// zooms: a canvas resized meanwhile is fitted again.
+    fitted: Option<(egui::emath::TSTransform, Rect)>,
 }
 
 impl std::fmt::Debug for GraphView {
@@ -104,6 +139,7 @@ pub fn read_machine(doc: &DocumentMut) -> (Vec<String>, Vec<(String, OutEdge)>) 
                     index,
                     to: s("to"),
                     when: s("when"),
+                    on: s("on"),
                     priority,
                 },
             ));
@@ -146,6 +182,13 @@ impl GraphView {
             return;
         };
         let (states, transitions) = read_machine(parsed);
+        self.nesting = state_strings(parsed, "parent");
+        self.colours = state_strings(parsed, "color")
+            .into_iter()
+            .filter_map(|(k, c)| {
+                shoal_schema::Color::parse(&c).map(|c| (k, Color32::from_rgb(c.0[0], c.0[1], c.0[2])))
+            })
+            .collect();
         let mut snarl = Snarl::new();
         let mut ids: HashMap<String, NodeId> = HashMap::new();
         let any_used = transitions.iter().any(|(f, _)| f == "any");
@@ -225,19 +268,70 @@ impl GraphView {
         if ui.input(|i| i.key_pressed(egui::Key::F)) && !ui.ctx().egui_wants_keyboard_input() {
             self.fit_pending = true;
         }
-        let view = ui.available_rect_before_wrap();
+        // What is in sight of the canvas (a row above it may be wider than the panel).
+        let view = ui.available_rect_before_wrap().intersect(ui.clip_rect());
+        if self.fitted.is_some_and(|(_, v)| v != view) {
+            self.fit_pending = true;
+        }
+        let frames = group_frames(&self.nesting, &self.rects, &self.colours);
         let mut viewer = Viewer {
             info,
             edits: Vec::new(),
             selected: &mut self.selected_state,
             fit: self.fit_pending.then_some(view),
             placements: Vec::new(),
+            frames: &frames,
+            colours: &self.colours,
+            spots: PinSpots::default(),
+            rects: HashMap::new(),
+            seen: None,
+            fitted_to: None,
         };
+        let mut style = SnarlStyle::new();
+        // A cubic wire: its middle is halfway between its ends, where its label goes.
+        style.wire_style = Some(WireStyle::Bezier3);
+        // Handles a sixth of the wire's length, as `wire_point` draws it.
+        style.upscale_wire_frame = Some(true);
+        style.downscale_wire_frame = Some(true);
+        // As far out as a fit may go, so a large machine is seen whole.
+        style.min_scale = Some(layout::MIN_SCALE);
         SnarlWidget::new()
             .id_salt("state-graph")
+            .style(style)
             .show(&mut self.snarl, &mut viewer, ui);
         self.fit_pending = false;
-        let edits = viewer.edits;
+        let Viewer {
+            edits,
+            placements,
+            spots,
+            rects: drawn,
+            seen,
+            fitted_to,
+            ..
+        } = viewer;
+        self.fitted = match (fitted_to, self.fitted) {
+            (Some(t), _) => Some((t, view)),
+            // Panned or zoomed since the fit: the view stays where the user put it.
+            (None, Some((t, _))) if !seen.is_some_and(|s| same_view(s, t)) => None,
+            (None, kept) => kept,
+        };
+        let nodes: Vec<Rect> = drawn.values().copied().collect();
+        label_wires(
+            ui.ctx(),
+            &self.snarl,
+            &spots.borrow(),
+            &nodes,
+            self.selected_state.as_deref(),
+        );
+        let rects: HashMap<String, Rect> = drawn
+            .iter()
+            .filter_map(|(id, r)| self.snarl.get_node(*id).map(|n| (n.name.clone(), *r)))
+            .collect();
+        if rects != self.rects {
+            // The frames around groups follow their states at the next frame.
+            ui.ctx().request_repaint();
+            self.rects = rects;
+        }
         // New and duplicated states where they were asked for, on free ground.
         let rows_of = |name: &str| {
             self.snarl
@@ -245,7 +339,7 @@ impl GraphView {
                 .find(|n| n.name == name)
                 .map_or(0, |n| n.out.len())
         };
-        for (name, at) in viewer.placements {
+        for (name, at) in placements {
             let spot = layout::free_spot(layout, rows_of, at, 0);
             layout.insert(name, spot);
         }
@@ -261,14 +355,31 @@ impl GraphView {
     }
 }
 
+/// Whether two transforms show the same view (the graph widget keeps its transform in
+/// a form of its own, so a round trip is not bit for bit).
+fn same_view(a: egui::emath::TSTransform, b: egui::emath::TSTransform) -> bool {
+    (a.scaling - b.scaling).abs() <= 1e-4 * b.scaling
+        && (a.translation - b.translation).length() <= 0.5
+}
+
 /// The layered layout of the machine written in `doc`: its states, `any` when a
 /// transition leaves from it, each with its transition rows.
 fn layered_of(doc: &DocumentMut) -> Layout {
     let (states, transitions) = read_machine(doc);
     let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
-    let mut sized: Vec<(String, usize)> = states.iter().map(|n| (n.clone(), rows(n))).collect();
+    let parents = state_strings(doc, "parent");
+    let initials = state_strings(doc, "initial");
+    let mut nodes: Vec<layout::Node> = states
+        .iter()
+        .map(|n| layout::Node {
+            name: n.clone(),
+            rows: rows(n),
+            parent: parents.get(n).cloned(),
+            initial: initials.get(n).cloned(),
+        })
+        .collect();
     if transitions.iter().any(|(f, _)| f == "any") {
-        sized.push(("any".into(), rows("any")));
+        nodes.push(layout::Node::top("any", rows("any")));
     }
     let edges: Vec<(String, String)> = transitions
         .iter()
@@ -278,7 +389,185 @@ fn layered_of(doc: &DocumentMut) -> Layout {
         .get("initial_state")
         .and_then(Item::as_str)
         .unwrap_or_default();
-    layout::layered(&sized, &edges, initial)
+    layout::layered(&nodes, &edges, initial)
+}
+
+/// The string value of `key` of each state that has one (`parent`, `color`, ...).
+fn state_strings(doc: &DocumentMut, key: &str) -> HashMap<String, String> {
+    doc.get("states")
+        .and_then(Item::as_table_like)
+        .map(|states| {
+            states
+                .iter()
+                .filter_map(|(name, st)| {
+                    let value = st.as_table_like()?.get(key)?.as_str()?;
+                    Some((name.to_owned(), value.to_owned()))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A group's frame: where, and its parent's colour.
+#[derive(Debug, Clone, Copy)]
+struct GroupFrame {
+    rect: Rect,
+    colour: Color32,
+}
+
+/// The frame of every parent state around its node and all its descendants' (as drawn
+/// last frame), outermost first, so inner frames are painted over outer ones.
+fn group_frames(
+    nesting: &HashMap<String, String>,
+    rects: &HashMap<String, Rect>,
+    colours: &HashMap<String, Color32>,
+) -> Vec<GroupFrame> {
+    // A frame reaches out further the more levels it holds.
+    fn frame(
+        name: &str,
+        nesting: &HashMap<String, String>,
+        rects: &HashMap<String, Rect>,
+        depth: usize,
+    ) -> Option<Rect> {
+        let own = *rects.get(name)?;
+        let inner = nesting
+            .iter()
+            .filter(|(_, p)| p.as_str() == name)
+            .filter_map(|(child, _)| {
+                (depth < 8).then(|| frame(child, nesting, rects, depth + 1))?
+            })
+            .fold(own, Rect::union);
+        let has_children = nesting.values().any(|p| p == name);
+        Some(if has_children {
+            inner.expand(layout::GROUP_PAD)
+        } else {
+            own
+        })
+    }
+    let mut parents: Vec<&String> = nesting.values().collect();
+    parents.sort();
+    parents.dedup();
+    let depth = |name: &String| {
+        std::iter::successors(Some(name), |n| nesting.get(*n))
+            .take(9)
+            .count()
+    };
+    parents.sort_by_key(|p| depth(p));
+    parents
+        .into_iter()
+        .filter_map(|p| {
+            Some(GroupFrame {
+                rect: frame(p, nesting, rects, 0)?,
+                colour: colours.get(p).copied().unwrap_or(NO_COLOUR),
+            })
+        })
+        .collect()
+}
+
+/// Where a pin was drawn this frame, for the labels painted over the wires.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum PinSpot {
+    Out(OutPinId),
+    In(InPinId),
+}
+
+/// The pins drawn this frame: where, on which layer, inside which clip.
+type PinSpots = Rc<RefCell<HashMap<PinSpot, (Pos2, LayerId, Rect)>>>;
+
+/// A pin that remembers where it was drawn; a state's input is drawn as the arrowhead
+/// every wire into the state ends in.
+struct Pin {
+    info: PinInfo,
+    arrow: Option<Color32>,
+    spot: PinSpot,
+    spots: PinSpots,
+}
+
+impl SnarlPin for Pin {
+    fn draw(
+        self,
+        snarl_style: &SnarlStyle,
+        style: &egui::Style,
+        rect: Rect,
+        painter: &Painter,
+    ) -> PinWireInfo {
+        self.spots.borrow_mut().insert(
+            self.spot,
+            (rect.center(), painter.layer_id(), painter.clip_rect()),
+        );
+        let Some(colour) = self.arrow else {
+            return self.info.draw(snarl_style, style, rect, painter);
+        };
+        let (c, h) = (rect.center(), rect.width().min(rect.height()) * 0.55);
+        painter.add(Shape::convex_polygon(
+            vec![c + vec2(-h, -h), c + vec2(h, 0.0), c + vec2(-h, h)],
+            colour,
+            Stroke::NONE,
+        ));
+        PinWireInfo {
+            color: WIRE_IN,
+            style: WireStyle::Bezier3,
+        }
+    }
+}
+
+/// Writes each transition's event and guard beside its wire, over the nodes: at the
+/// first point along the wire, from its middle outwards, where the label covers no node
+/// and no other label; the wires of the selected state brighter than the rest.
+fn label_wires(
+    ctx: &egui::Context,
+    snarl: &Snarl<StateNode>,
+    spots: &HashMap<PinSpot, (Pos2, LayerId, Rect)>,
+    nodes: &[Rect],
+    selected: Option<&str>,
+) {
+    let mut taken: Vec<Rect> = Vec::new();
+    for (out, inp) in snarl.wires() {
+        let (Some(&(from, layer, clip)), Some(&(to, _, _))) =
+            (spots.get(&PinSpot::Out(out)), spots.get(&PinSpot::In(inp)))
+        else {
+            continue;
+        };
+        let (source, target) = (&snarl[out.node], &snarl[inp.node]);
+        let Some(edge) = source.out.get(out.output) else {
+            continue;
+        };
+        if out.node == inp.node {
+            continue; // a self-transition says so in its row
+        }
+        let touches = selected.is_some_and(|s| s == source.name || s == target.name);
+        let (text, fill) = if touches || selected.is_none() {
+            (Color32::from_gray(235), Color32::from_black_alpha(210))
+        } else {
+            (Color32::from_gray(150), Color32::from_black_alpha(140))
+        };
+        let painter = ctx.layer_painter(layer).with_clip_rect(clip);
+        let galley = painter.layout_no_wrap(edge.label(), egui::FontId::proportional(11.0), text);
+        let size = galley.size() + vec2(4.0, 4.0);
+        let spot = |t: f32| Rect::from_center_size(wire_point(from, to, t), size);
+        let at = [0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8]
+            .into_iter()
+            .map(spot)
+            .find(|r| !nodes.iter().chain(&taken).any(|n| n.intersects(*r)))
+            .unwrap_or_else(|| spot(0.5));
+        taken.push(at);
+        painter.rect_filled(at, 3.0, fill);
+        painter.galley(at.min + vec2(2.0, 2.0), galley, text);
+    }
+}
+
+/// The point at `t` along a wire from `from` to `to`, drawn as the graph draws it: a
+/// cubic leaving rightwards and arriving from the left, its handles a sixth of its
+/// length.
+fn wire_point(from: Pos2, to: Pos2, t: f32) -> Pos2 {
+    let handle = vec2((to - from).length() / 6.0, 0.0);
+    let (p0, p1, p2, p3) = (from, from + handle, to - handle, to);
+    let u = 1.0 - t;
+    let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+    Pos2::new(
+        w[0] * p0.x + w[1] * p1.x + w[2] * p2.x + w[3] * p3.x,
+        w[0] * p0.y + w[1] * p1.y + w[2] * p2.y + w[3] * p3.y,
+    )
 }
 
 struct Viewer<'a> {
@@ -289,10 +578,37 @@ struct Viewer<'a> {
     fit: Option<egui::Rect>,
     /// New states and where they go, in graph coordinates.
     placements: Vec<(String, egui::Pos2)>,
+    /// The groups' frames, painted under the nodes.
+    frames: &'a [GroupFrame],
+    /// Each state's colour.
+    colours: &'a HashMap<String, Color32>,
+    /// Where the pins were drawn this frame.
+    spots: PinSpots,
+    /// Where the nodes were drawn this frame.
+    rects: HashMap<NodeId, Rect>,
+    /// The view's transform this frame, as the user left it.
+    seen: Option<egui::emath::TSTransform>,
+    /// The transform a fit gave this frame.
+    fitted_to: Option<egui::emath::TSTransform>,
+}
+
+impl Viewer<'_> {
+    fn pin(&self, info: PinInfo, arrow: Option<Color32>, spot: PinSpot) -> Pin {
+        Pin {
+            info,
+            arrow,
+            spot,
+            spots: self.spots.clone(),
+        }
+    }
 }
 
 const FLASH: Color32 = Color32::from_rgb(250, 210, 60);
 const ACTIVE: Color32 = Color32::from_rgb(90, 200, 120);
+/// The wires and frame of a state without a `color`.
+const NO_COLOUR: Color32 = Color32::from_rgb(120, 140, 175);
+/// The colour a wire takes at its arrowhead end (a wire is the mean of its two ends').
+const WIRE_IN: Color32 = Color32::from_gray(200);
 
 impl SnarlViewer<StateNode> for Viewer<'_> {
     fn title(&mut self, node: &StateNode) -> String {
@@ -347,11 +663,44 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
 
     fn show_input(
         &mut self,
-        _pin: &InPin,
+        pin: &InPin,
         _ui: &mut egui::Ui,
         _snarl: &mut Snarl<StateNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
-        PinInfo::circle()
+        self.pin(PinInfo::circle(), Some(WIRE_IN), PinSpot::In(pin.id))
+    }
+
+    fn final_node_rect(
+        &mut self,
+        node: NodeId,
+        rect: Rect,
+        _ui: &mut egui::Ui,
+        _snarl: &mut Snarl<StateNode>,
+    ) {
+        self.rects.insert(node, rect);
+    }
+
+    fn draw_background(
+        &mut self,
+        background: Option<&BackgroundPattern>,
+        viewport: &Rect,
+        snarl_style: &SnarlStyle,
+        style: &egui::Style,
+        painter: &Painter,
+        _snarl: &Snarl<StateNode>,
+    ) {
+        if let Some(background) = background {
+            background.draw(viewport, snarl_style, style, painter);
+        }
+        for f in self.frames {
+            painter.rect(
+                f.rect,
+                8.0,
+                f.colour.gamma_multiply(0.12),
+                Stroke::new(1.5, f.colour.gamma_multiply(0.8)),
+                egui::StrokeKind::Outside,
+            );
+        }
     }
 
     fn outputs(&mut self, node: &StateNode) -> usize {
@@ -364,11 +713,13 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         ui: &mut egui::Ui,
         snarl: &mut Snarl<StateNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
+        let spot = PinSpot::Out(pin.id);
         let node = &mut snarl[pin.id.node];
+        let colour = self.colours.get(&node.name).copied().unwrap_or(NO_COLOUR);
         let Some(edge) = node.out.get_mut(pin.id.output) else {
             ui.label(RichText::new("new transition ->").weak())
                 .on_hover_text("drag from here onto a state");
-            return PinInfo::triangle();
+            return self.pin(PinInfo::triangle(), None, spot);
         };
         let flashing = self.info.flash == Some(edge.index);
         let error = self.info.transition_errors.get(&edge.index);
@@ -397,16 +748,22 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             guard.on_hover_text(e);
             ui.label(RichText::new("⚠").color(Color32::LIGHT_RED));
         }
+        // Laid out right to left: the event reads before the guard.
+        if !edge.on.is_empty() {
+            ui.label(RichText::new(format!("on {}", edge.on)).italics())
+                .on_hover_text("fires when the fish receives this event and its guard holds");
+        }
         if edge.to == node.name {
             ui.label("self")
                 .on_hover_text("a self-transition: re-enters the state, resetting time_in_state");
         }
-        let pin_info = PinInfo::circle();
-        if flashing {
+        let pin_info = PinInfo::circle().with_wire_color(colour);
+        let pin_info = if flashing {
             pin_info.with_fill(FLASH)
         } else {
-            pin_info
-        }
+            pin_info.with_fill(colour)
+        };
+        self.pin(pin_info, None, spot)
     }
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<StateNode>) {
@@ -458,12 +815,14 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         to_global: &mut egui::emath::TSTransform,
         snarl: &mut Snarl<StateNode>,
     ) {
+        self.seen = Some(*to_global);
         if let Some(view) = self.fit.take() {
             let rects: Vec<egui::Rect> = snarl
                 .nodes_pos()
                 .map(|(p, n)| layout::node_rect([p.x, p.y], n.out.len()))
                 .collect();
             *to_global = layout::fit(&rects, view);
+            self.fitted_to = Some(*to_global);
         }
     }
 

@@ -1,8 +1,9 @@
-//! Where the state graph's nodes go: a layered layout (states in rows by how many
-//! transitions they are from the initial state, `any` at the top; the canvas beside the
-//! preview is taller than it is wide), and the view that fits every node in the canvas.
+//! Where the state graph's nodes go: a layered layout (states in columns by how many
+//! transitions they are from the initial state, left to right as the wires run, `any`
+//! first, a parent's children kept together below it, inside its frame), and the view
+//! that fits every node in the canvas.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 
 use egui::emath::TSTransform;
 use egui::{Pos2, Rect, Vec2, vec2};
@@ -24,69 +25,241 @@ pub fn node_size(rows: usize) -> Vec2 {
     vec2(300.0, HEADER + ROW * (rows + 1.0))
 }
 
-/// A layered layout of `states` (each with its number of transition rows), given the
-/// transitions `(from, to)` and the initial state: each state in the layer of its
-/// distance from the initial one (unreachable ones last, `any` first), layers top to
-/// bottom, the states of a layer side by side and centred.
+/// A state as the layout sees it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Node {
+    /// Its name (`any` for the pseudo-state).
+    pub name: String,
+    /// Its transition rows.
+    pub rows: usize,
+    /// The state it is nested in, if any.
+    pub parent: Option<String>,
+    /// The child it enters first, when it is a parent.
+    pub initial: Option<String>,
+}
+
+impl Node {
+    /// A state at the top level.
+    #[must_use]
+    pub fn top(name: &str, rows: usize) -> Self {
+        Self {
+            name: name.to_owned(),
+            rows,
+            parent: None,
+            initial: None,
+        }
+    }
+}
+
+/// Room between a group's frame and what it holds (the graph draws the frame half of
+/// this out from its states, so the frames of neighbours never touch).
+pub const GROUP_PAD: f32 = 16.0;
+/// Space between two layers: room for the wires and their labels.
+const LAYER_GAP: f32 = 110.0;
+
+/// A layered layout of `nodes`, given the transitions `(from, to)` and the initial
+/// state, left to right as the wires run (out of a state's right side, into the next
+/// one's left): each top-level state, with everything nested in it as one block, in the
+/// layer of its distance from the initial one (`any` first, unreachable ones last); the
+/// states of a layer one under the other. A group is the parent's node at its top left
+/// and its children in a column below it, indented, in the order they are reached from
+/// its initial child, inside the room its frame needs.
 #[must_use]
-pub fn layered(states: &[(String, usize)], edges: &[(String, String)], initial: &str) -> Layout {
-    let index: HashMap<&str, usize> = states
-        .iter()
-        .enumerate()
-        .map(|(i, (s, _))| (s.as_str(), i))
+pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str) -> Layout {
+    let nodes = &well_nested(nodes);
+    let machine = Machine { nodes, edges };
+    let tops: Vec<usize> = (0..nodes.len())
+        .filter(|&i| nodes[i].parent.is_none())
         .collect();
-    let mut column = vec![usize::MAX; states.len()];
-    let mut queue = VecDeque::new();
-    if let Some(&start) = index.get(initial) {
-        column[start] = 1;
-        queue.push_back(start);
-    }
-    while let Some(s) = queue.pop_front() {
-        for (from, to) in edges {
-            let (Some(&f), Some(&t)) = (index.get(from.as_str()), index.get(to.as_str())) else {
-                continue;
-            };
-            if f == s && column[t] == usize::MAX {
-                column[t] = column[s] + 1;
-                queue.push_back(t);
-            }
-        }
-    }
-    let last = column
-        .iter()
-        .filter(|&&c| c != usize::MAX)
-        .max()
-        .copied()
-        .unwrap_or(1)
-        + 1;
-    for (c, (name, _)) in column.iter_mut().zip(states) {
-        if name == "any" {
-            *c = 0;
-        } else if *c == usize::MAX {
-            // Reached only through `any` (or not at all): a column of their own.
-            *c = last;
-        }
-    }
+    let start = machine.top_of(initial, None);
     let mut layout = Layout::new();
-    let mut y = 0.0;
-    for layer in 0..=last {
-        let members: Vec<usize> = (0..states.len()).filter(|&i| column[i] == layer).collect();
-        if members.is_empty() {
-            continue;
-        }
-        let width = node_size(0).x + GAP;
-        #[expect(clippy::cast_precision_loss, reason = "a handful of states a layer")]
-        let mut x = -(members.len() as f32) * width / 2.0;
-        let mut tallest: f32 = 0.0;
-        for i in members {
-            layout.insert(states[i].0.clone(), [x.round(), y]);
-            tallest = tallest.max(node_size(states[i].1).y);
-            x += width;
-        }
-        y += (tallest + GAP).round();
+    for (name, at) in machine.level(&tops, start).places {
+        layout.insert(name, [at.x.round(), at.y.round()]);
     }
     layout
 }
+
+/// `nodes` with every parent that is not a state, or that is part of a cycle of
+/// parents, taken away (a file with errors still draws).
+fn well_nested(nodes: &[Node]) -> Vec<Node> {
+    let parent_of = |name: &str| {
+        nodes
+            .iter()
+            .find(|n| n.name == name)
+            .map(|n| n.parent.as_deref())
+    };
+    let reaches_top = |node: &Node| {
+        let mut at = node.parent.as_deref();
+        for _ in 0..nodes.len() {
+            match at {
+                None => return true,
+                Some(p) => match parent_of(p) {
+                    None => return false,
+                    Some(up) => at = up,
+                },
+            }
+        }
+        false
+    };
+    nodes
+        .iter()
+        .map(|n| Node {
+            parent: n.parent.clone().filter(|_| reaches_top(n)),
+            ..n.clone()
+        })
+        .collect()
+}
+
+/// The states and transitions being laid out.
+struct Machine<'a> {
+    nodes: &'a [Node],
+    edges: &'a [(String, String)],
+}
+
+/// States laid out, relative to the top left corner of the room they take.
+struct Block {
+    size: Vec2,
+    places: Vec<(String, Vec2)>,
+}
+
+impl Machine<'_> {
+    fn index(&self, name: &str) -> Option<usize> {
+        self.nodes.iter().position(|n| n.name == name)
+    }
+
+    fn parent(&self, i: usize) -> Option<usize> {
+        self.nodes[i].parent.as_deref().and_then(|p| self.index(p))
+    }
+
+    /// The state `name` is in (itself or an ancestor) whose parent is `level` (`None`:
+    /// the top level), if it is in one.
+    fn top_of(&self, name: &str, level: Option<usize>) -> Option<usize> {
+        let mut at = self.index(name)?;
+        loop {
+            let up = self.parent(at);
+            if up == level {
+                return Some(at);
+            }
+            at = up?;
+        }
+    }
+
+    /// The layer of each of `members` (siblings): `any` 0, then how many transitions
+    /// from `start` (a transition of a state inside a member, or of `any`, leaves from
+    /// the member), unreachable ones after all others.
+    fn ranks(&self, members: &[usize], start: Option<usize>) -> Vec<usize> {
+        let level = members.first().and_then(|&m| self.parent(m));
+        let mut rank: Vec<Option<usize>> = vec![None; members.len()];
+        let slot = |i: usize| members.iter().position(|&m| m == i);
+        let mut queue = VecDeque::new();
+        if let Some(s) = start.and_then(slot) {
+            rank[s] = Some(1);
+            queue.push_back(s);
+        }
+        while let Some(s) = queue.pop_front() {
+            let next: Vec<usize> = self
+                .edges
+                .iter()
+                .filter(|(f, _)| f == "any" || self.top_of(f, level) == Some(members[s]))
+                .filter_map(|(_, to)| self.top_of(to, level).and_then(slot))
+                .collect();
+            for t in next {
+                if rank[t].is_none() {
+                    rank[t] = Some(rank[s].unwrap_or(0) + 1);
+                    queue.push_back(t);
+                }
+            }
+        }
+        let last = rank.iter().flatten().max().map_or(1, |r| r + 1);
+        members
+            .iter()
+            .zip(&rank)
+            .map(|(&m, r)| match r {
+                _ if self.nodes[m].name == "any" => 0,
+                Some(r) => *r,
+                None => last,
+            })
+            .collect()
+    }
+
+    /// The top level: its states in layers left to right, those of a layer one under
+    /// the other.
+    fn level(&self, members: &[usize], start: Option<usize>) -> Block {
+        let rank = self.ranks(members, start);
+        let mut places = Vec::new();
+        let (mut x, mut height): (f32, f32) = (0.0, 0.0);
+        for layer in 0..=rank.iter().copied().max().unwrap_or(0) {
+            let in_layer: Vec<usize> = members
+                .iter()
+                .zip(&rank)
+                .filter(|(_, r)| **r == layer)
+                .map(|(&m, _)| m)
+                .collect();
+            if in_layer.is_empty() {
+                continue;
+            }
+            let column = self.column(&in_layer);
+            places.extend(column.places.into_iter().map(|(n, at)| (n, at + vec2(x, 0.0))));
+            x += column.size.x + LAYER_GAP;
+            height = height.max(column.size.y);
+        }
+        Block {
+            size: vec2((x - LAYER_GAP).max(0.0), height),
+            places,
+        }
+    }
+
+    /// `members` one under the other, in the order given.
+    fn column(&self, members: &[usize]) -> Block {
+        let mut places = Vec::new();
+        let (mut y, mut width): (f32, f32) = (0.0, 0.0);
+        for &m in members {
+            let b = self.block(m);
+            places.extend(b.places.into_iter().map(|(n, at)| (n, at + vec2(0.0, y))));
+            y += b.size.y + GAP;
+            width = width.max(b.size.x);
+        }
+        Block {
+            size: vec2(width, (y - GAP).max(0.0)),
+            places,
+        }
+    }
+
+    /// The block of `nodes[i]`: its node alone, or its group (the parent's node at the
+    /// top left, its children's level below it, the frame's room around).
+    fn block(&self, i: usize) -> Block {
+        let node = &self.nodes[i];
+        let own = node_size(node.rows);
+        let children: Vec<usize> = (0..self.nodes.len())
+            .filter(|&c| self.parent(c) == Some(i))
+            .collect();
+        if children.is_empty() {
+            return Block {
+                size: own,
+                places: vec![(node.name.clone(), Vec2::ZERO)],
+            };
+        }
+        let pad = GROUP_PAD * 2.0;
+        let initial = node.initial.as_deref().and_then(|s| self.top_of(s, Some(i)));
+        // Children in a column under their parent, indented, in the order they are
+        // reached from the initial child.
+        let rank = self.ranks(&children, initial.or(children.first().copied()));
+        let mut order: Vec<(usize, usize)> = rank.into_iter().zip(children).collect();
+        order.sort_unstable();
+        let ordered: Vec<usize> = order.into_iter().map(|(_, c)| c).collect();
+        let inner = self.column(&ordered);
+        let below = vec2(pad, pad + own.y + GAP);
+        let mut places = vec![(node.name.clone(), vec2(pad, pad))];
+        places.extend(inner.places.into_iter().map(|(n, at)| (n, at + below)));
+        Block {
+            size: vec2(own.x.max(inner.size.x) + 2.0 * pad, below.y + inner.size.y + pad),
+            places,
+        }
+    }
+}
+
+/// The smallest scale a fit (and the user's zoom) goes to.
+pub const MIN_SCALE: f32 = 0.05;
 
 /// The transform from graph to screen that shows every rect of `nodes` inside `view`,
 /// with a margin, no larger than life.
@@ -98,7 +271,7 @@ pub fn fit(nodes: &[Rect], view: Rect) -> TSTransform {
     let area = view.shrink(24.0);
     let scale = (area.width() / bounds.width().max(1.0))
         .min(area.height() / bounds.height().max(1.0))
-        .clamp(0.05, 1.0);
+        .clamp(MIN_SCALE, 1.0);
     TSTransform {
         scaling: scale,
         translation: area.center().to_vec2() - bounds.center().to_vec2() * scale,

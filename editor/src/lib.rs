@@ -11,6 +11,7 @@ mod graph;
 mod inspector;
 pub mod layout;
 mod preview;
+mod split;
 pub mod timeline;
 pub mod why;
 
@@ -18,6 +19,7 @@ pub use document::{Layout, SpeciesDoc, write_atomic};
 pub use edit::{Edit, EditError};
 pub use graph::{GraphInfo, GraphView};
 pub use preview::Preview;
+pub use split::Split;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -150,6 +152,8 @@ pub struct EditorApp {
     pub closing: bool,
     /// The user chose to close without saving.
     discard: bool,
+    /// How the window is shared between the graph and the preview.
+    pub split: Split,
     /// The last thing that happened, for the status bar.
     pub status: String,
     changes: Option<(
@@ -219,6 +223,7 @@ impl EditorApp {
             rename: String::new(),
             closing: false,
             discard: false,
+            split: Split::default(),
             status: String::new(),
             changes,
         };
@@ -630,9 +635,10 @@ impl EditorApp {
         }
         let mut edits = Vec::new();
         self.toolbar(ui);
+        let width = ui.available_width();
         egui::Panel::left("species")
             .resizable(true)
-            .default_size(300.0)
+            .default_size(Split::forms_width(width))
             .show(ui, |ui| {
                 // The findings stay in sight whatever the forms above are scrolled to.
                 if !self.doc().report.diagnostics.is_empty() {
@@ -647,9 +653,12 @@ impl EditorApp {
                 }
                 egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
             });
-        egui::Panel::right("preview")
+        // One panel memory per split, so that choosing a split gives its widths.
+        let (preview_width, range) = self.split.preview_width(width);
+        egui::Panel::right(egui::Id::new(("preview", self.split.label())))
             .resizable(true)
-            .default_size(520.0)
+            .default_size(preview_width)
+            .size_range(range)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical()
                     .show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
@@ -667,11 +676,9 @@ impl EditorApp {
                 {
                     self.graph.auto_layout(&mut self.docs[self.current]);
                 }
-                ui.label(
-                    RichText::new("drag a state's \"new transition\" pin onto a state to add one; right-click a transition's pin to delete it; right-click a state or the canvas for more")
-                        .weak()
-                        .small(),
-                );
+                let help = "drag a state's \"new transition\" pin onto a state to add one; right-click a transition's pin or its wire to delete it; right-click a state or the canvas for more";
+                ui.add(egui::Label::new(RichText::new(help).weak().small()).truncate())
+                    .on_hover_text(help);
             });
             let info = self.graph_info();
             self.graph.sync(&self.docs[self.current]);
@@ -748,6 +755,12 @@ impl EditorApp {
                     );
                 } else {
                     ui.label(RichText::new("valid").color(Color32::LIGHT_GREEN));
+                }
+                ui.separator();
+                ui.label("View");
+                for split in Split::ALL {
+                    ui.selectable_value(&mut self.split, split, split.label())
+                        .on_hover_text("how the graph and the preview share the window");
                 }
                 if !self.status.is_empty() {
                     ui.separator();
@@ -898,7 +911,10 @@ impl EditorApp {
         edits: &mut Vec<Edit>,
         wgpu: Option<&egui_wgpu::RenderState>,
     ) {
-        let height = (ui.available_width() * 0.6).max(120.0);
+        // As tall as a 5:3 picture, leaving the controls below it in sight.
+        let height = (ui.available_width() * 0.6)
+            .min(ui.ctx().content_rect().height() * 0.55)
+            .max(120.0);
         ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
             self.preview.ui(ui, wgpu);
         });
