@@ -186,7 +186,8 @@ impl GraphView {
         self.colours = state_strings(parsed, "color")
             .into_iter()
             .filter_map(|(k, c)| {
-                shoal_schema::Color::parse(&c).map(|c| (k, Color32::from_rgb(c.0[0], c.0[1], c.0[2])))
+                shoal_schema::Color::parse(&c)
+                    .map(|c| (k, Color32::from_rgb(c.0[0], c.0[1], c.0[2])))
             })
             .collect();
         let mut snarl = Snarl::new();
@@ -295,10 +296,11 @@ impl GraphView {
         style.downscale_wire_frame = Some(true);
         // As far out as a fit may go, so a large machine is seen whole.
         style.min_scale = Some(layout::MIN_SCALE);
-        SnarlWidget::new()
-            .id_salt("state-graph")
-            .style(style)
-            .show(&mut self.snarl, &mut viewer, ui);
+        SnarlWidget::new().id_salt("state-graph").style(style).show(
+            &mut self.snarl,
+            &mut viewer,
+            ui,
+        );
         self.fit_pending = false;
         let Viewer {
             edits,

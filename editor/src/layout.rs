@@ -199,7 +199,12 @@ impl Machine<'_> {
                 continue;
             }
             let column = self.column(&in_layer);
-            places.extend(column.places.into_iter().map(|(n, at)| (n, at + vec2(x, 0.0))));
+            places.extend(
+                column
+                    .places
+                    .into_iter()
+                    .map(|(n, at)| (n, at + vec2(x, 0.0))),
+            );
             x += column.size.x + LAYER_GAP;
             height = height.max(column.size.y);
         }
@@ -240,7 +245,10 @@ impl Machine<'_> {
             };
         }
         let pad = GROUP_PAD * 2.0;
-        let initial = node.initial.as_deref().and_then(|s| self.top_of(s, Some(i)));
+        let initial = node
+            .initial
+            .as_deref()
+            .and_then(|s| self.top_of(s, Some(i)));
         // Children in a column under their parent, indented, in the order they are
         // reached from the initial child.
         let rank = self.ranks(&children, initial.or(children.first().copied()));
@@ -252,7 +260,10 @@ impl Machine<'_> {
         let mut places = vec![(node.name.clone(), vec2(pad, pad))];
         places.extend(inner.places.into_iter().map(|(n, at)| (n, at + below)));
         Block {
-            size: vec2(own.x.max(inner.size.x) + 2.0 * pad, below.y + inner.size.y + pad),
+            size: vec2(
+                own.x.max(inner.size.x) + 2.0 * pad,
+                below.y + inner.size.y + pad,
+            ),
             places,
         }
     }

@@ -12,6 +12,7 @@ mod inspector;
 pub mod layout;
 mod preview;
 mod split;
+pub mod strip;
 pub mod timeline;
 pub mod why;
 
@@ -71,6 +72,13 @@ pub enum OpenError {
         #[source]
         source: std::io::Error,
     },
+}
+
+/// The scene's `[[population]]` list.
+fn populations(doc: &mut toml_edit::DocumentMut) -> Result<&mut toml_edit::ArrayOfTables, String> {
+    doc.get_mut("population")
+        .and_then(toml_edit::Item::as_array_of_tables_mut)
+        .ok_or_else(|| "`population` is not a list of tables".to_owned())
 }
 
 /// The names of species `species`' motivations, in declaration order.
@@ -154,6 +162,8 @@ pub struct EditorApp {
     discard: bool,
     /// How the window is shared between the graph and the preview.
     pub split: Split,
+    /// A population count being typed or dragged, not yet written: `(index, count)`.
+    pending_count: Option<(usize, u32)>,
     /// The last thing that happened, for the status bar.
     pub status: String,
     changes: Option<(
@@ -224,6 +234,7 @@ impl EditorApp {
             closing: false,
             discard: false,
             split: Split::default(),
+            pending_count: None,
             status: String::new(),
             changes,
         };
@@ -417,42 +428,82 @@ impl EditorApp {
     /// Adds `count` fish of the species file at `species` to the open scene, in the scene
     /// file itself (format kept, as every edit), and runs the scene again with them.
     fn add_to_scene(&mut self, species: &Path, count: u32) -> Result<PathBuf, String> {
+        let folder = self
+            .preview
+            .scene
+            .path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .to_owned();
+        let path = relative(&folder, species);
+        self.edit_scene(|doc| {
+            let mut entry = toml_edit::Table::new();
+            entry.insert("species", toml_edit::value(path));
+            entry.insert("count", toml_edit::value(i64::from(count)));
+            if !doc.contains_key("population") {
+                doc.insert(
+                    "population",
+                    toml_edit::Item::ArrayOfTables(toml_edit::ArrayOfTables::new()),
+                );
+            }
+            populations(doc)?.push(entry);
+            Ok(())
+        })
+    }
+
+    /// Sets the count of the scene's population `index`, in the scene file.
+    ///
+    /// # Errors
+    /// The scene file cannot be read, edited or written, or does not load with it.
+    pub fn set_population(&mut self, index: usize, count: u32) -> Result<PathBuf, String> {
+        self.edit_scene(|doc| {
+            let entry = populations(doc)?
+                .get_mut(index)
+                .ok_or_else(|| format!("the scene has no population {index}"))?;
+            // The number replaced, its comments and spacing kept.
+            let decor = entry
+                .get("count")
+                .and_then(toml_edit::Item::as_value)
+                .map(|v| v.decor().clone());
+            let mut value = toml_edit::Value::from(i64::from(count));
+            if let Some(decor) = decor {
+                *value.decor_mut() = decor;
+            }
+            entry.insert("count", toml_edit::Item::Value(value));
+            Ok(())
+        })
+    }
+
+    /// Edits the scene file with its format kept (as species files are), reloads it and
+    /// restarts the preview on it. The file is put back as it was when the scene does
+    /// not load with the edit.
+    fn edit_scene(
+        &mut self,
+        edit: impl FnOnce(&mut toml_edit::DocumentMut) -> Result<(), String>,
+    ) -> Result<PathBuf, String> {
         let scene_path = self.preview.scene.path.clone();
         let text = std::fs::read_to_string(&scene_path)
             .map_err(|e| format!("could not read {}: {e}", scene_path.display()))?;
         let mut doc: toml_edit::DocumentMut = text
             .parse()
             .map_err(|e| format!("{} is not valid TOML: {e}", scene_path.display()))?;
-        let folder = scene_path.parent().unwrap_or(Path::new("."));
-        let mut entry = toml_edit::Table::new();
-        entry.insert("species", toml_edit::value(relative(folder, species)));
-        entry.insert("count", toml_edit::value(i64::from(count)));
-        if !doc.contains_key("population") {
-            doc.insert(
-                "population",
-                toml_edit::Item::ArrayOfTables(toml_edit::ArrayOfTables::new()),
-            );
-        }
-        doc.get_mut("population")
-            .and_then(toml_edit::Item::as_array_of_tables_mut)
-            .ok_or_else(|| {
-                format!(
-                    "`population` in {} is not a list of tables",
-                    scene_path.display()
-                )
-            })?
-            .push(entry);
+        edit(&mut doc).map_err(|e| format!("{e} in {}", scene_path.display()))?;
         write_atomic(&scene_path, &doc.to_string())
             .map_err(|e| format!("could not write {}: {e}", scene_path.display()))?;
-        let scene = shoal_schema::load_scene(&scene_path)
-            .map_err(|e| format!("the scene does not load with it: {e}"))?;
+        let scene = match shoal_schema::load_scene(&scene_path) {
+            Ok(scene) => scene,
+            Err(e) => {
+                // The file as it was: an edit the scene refuses is not kept.
+                let _ = write_atomic(&scene_path, &text);
+                return Err(format!("the scene would not load with it: {e}"));
+            }
+        };
         self.preview.scene = scene;
         self.preview.species.clone_from(&self.preview.scene.species);
         self.preview.reset();
         Ok(scene_path)
     }
 
-    /// Shows the graph of the selected fish's species when a fish of another is picked.
     fn follow_selection(&mut self) {
         let world = &self.preview.world;
         let Some(fish) = self.preview.selected.filter(|&f| f < world.fish_count()) else {
@@ -786,6 +837,67 @@ impl EditorApp {
         });
     }
 
+    /// The scene's populations, each count editable: written to the scene file (its
+    /// format kept) when the user lets go of the number, and the preview restarts.
+    fn populations_ui(&mut self, ui: &mut egui::Ui) {
+        let scene = &self.preview.scene;
+        let file = scene
+            .path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let rows: Vec<(String, u32)> = scene
+            .file
+            .population
+            .iter()
+            .zip(&scene.species)
+            .map(|(p, s)| (s.name().to_owned(), p.count))
+            .collect();
+        egui::CollapsingHeader::new(format!("Scene: {file}"))
+            .id_salt("scene")
+            .show(ui, |ui| {
+                for (i, (species, count)) in rows.iter().enumerate() {
+                    ui.horizontal(|ui| {
+                        let mut value = match self.pending_count {
+                            Some((j, v)) if j == i => v,
+                            _ => *count,
+                        };
+                        let l = ui.label(species);
+                        let r = ui
+                            .add(
+                                egui::DragValue::new(&mut value)
+                                    .range(0..=10_000_000)
+                                    .suffix(" fish"),
+                            )
+                            .labelled_by(l.id)
+                            .on_hover_text("fish of this species at the start of the scene");
+                        if r.changed() {
+                            self.pending_count = Some((i, value));
+                        }
+                        let let_go = r.drag_stopped()
+                            || r.lost_focus()
+                            || (r.changed() && !r.dragged() && !r.has_focus());
+                        if let_go
+                            && let Some((j, v)) = self.pending_count.take()
+                            && rows.get(j).is_some_and(|(_, c)| *c != v)
+                        {
+                            self.status = match self.set_population(j, v) {
+                                Ok(path) => format!("{} has {v} {}", path.display(), rows[j].0),
+                                Err(e) => e,
+                            };
+                        }
+                    });
+                }
+                ui.label(
+                    RichText::new(
+                        "written to the scene file when you let go; the preview restarts",
+                    )
+                    .weak()
+                    .small(),
+                );
+            });
+    }
+
     fn species_panel(&mut self, ui: &mut egui::Ui, edits: &mut Vec<Edit>) {
         ui.heading("Species");
         let stems: Vec<(String, bool)> = self
@@ -803,6 +915,7 @@ impl EditorApp {
                 self.select_species(stem);
             }
         }
+        self.populations_ui(ui);
         egui::CollapsingHeader::new("New species")
             .default_open(true)
             .show(ui, |ui| {
@@ -966,6 +1079,7 @@ impl EditorApp {
     /// Play, step, step back, the scrubbed timeline, the seed, the overlays, the clock and
     /// the pause a breakpoint made.
     fn preview_controls(&mut self, ui: &mut egui::Ui) {
+        let shown = self.preview.species_index(&self.docs[self.current].stem());
         let p = &mut self.preview;
         ui.horizontal(|ui| {
             if ui
@@ -1013,6 +1127,10 @@ impl EditorApp {
         );
         if scrub.changed() {
             p.seek(at.min(end));
+        }
+        let marks = strip::marks(&p.timeline, &p.world, p.selected, shown);
+        if let Some(step) = strip::show(ui, &marks, start, end, p.world.steps()) {
+            p.seek(step);
         }
         scrub.on_hover_text(format!(
             "the recorded run: drag to go back and forth; keyframes every {} steps ({} of {} MiB); editing while back replays from there with the edit",
@@ -1278,8 +1396,7 @@ impl EditorApp {
             .show(ui, |plot| {
                 for (m, name) in names.iter().enumerate() {
                     let points: Vec<[f64; 2]> = p
-                        .history
-                        .iter()
+                        .plotted()
                         .filter_map(|(t, v)| v.get(m).map(|v| [*t, f64::from(*v)]))
                         .collect();
                     plot.line(egui_plot::Line::new(
@@ -1287,6 +1404,10 @@ impl EditorApp {
                         egui_plot::PlotPoints::from(points),
                     ));
                 }
+                // The step shown: scrubbed back, the plot ends there.
+                plot.vline(
+                    egui_plot::VLine::new("", p.world.time()).color(Color32::from_white_alpha(90)),
+                );
             });
     }
 

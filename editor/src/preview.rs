@@ -1,7 +1,7 @@
 //! The live preview: the scene's world stepping in real time, drawn by the renderer into
 //! an image in the editor, with timeline controls, fish picking and a follow camera.
 
-use std::collections::VecDeque;
+use std::collections::BTreeMap;
 
 use glam::Vec3;
 use shoal_runtime::{Event, World};
@@ -14,8 +14,13 @@ use shoal_render::{Camera, Caps, Frame, Gpu, Overlays, RenderError, Renderer, Un
 use super::breakpoints::{self, Breakpoint, Hit, Trigger};
 use super::timeline::{self, Timeline};
 
-/// Seconds of motivation history kept for the plot.
-const HISTORY: usize = 600;
+/// The colour the selected fish is marked in.
+const SELECTED: egui::Color32 = egui::Color32::from_rgb(255, 220, 60);
+
+/// Steps of motivation history the plot shows, up to the step shown.
+pub const PLOT_STEPS: u64 = 600;
+/// Most steps of the selected fish's motivations kept.
+const MAX_TRACE: usize = 200_000;
 
 /// The simulation and its picture.
 pub struct Preview {
@@ -37,8 +42,9 @@ pub struct Preview {
     pub follow: bool,
     /// Overlays drawn on the picture.
     pub overlays: Overlays,
-    /// Recent `(time, values)` of the selected fish's motivations.
-    pub history: VecDeque<(f64, Vec<f32>)>,
+    /// The selected fish's motivations at each step it was watched: step, then time and
+    /// values. A rewind keeps it (the run is the run), an edit drops what came after.
+    pub trace: BTreeMap<u64, (f64, Vec<f32>)>,
     /// The last transition the selected fish took, and when.
     pub last_transition: Option<(usize, f64)>,
     painter: Option<Painter>,
@@ -87,7 +93,7 @@ impl Preview {
                 state_colors: true,
                 ..Overlays::default()
             },
-            history: VecDeque::new(),
+            trace: BTreeMap::new(),
             last_transition: None,
             painter: None,
             no_picture: None,
@@ -138,7 +144,7 @@ impl Preview {
         self.timeline = Timeline::new(&self.world, self.scene.file.dt, timeline::BUDGET);
         self.conditions.clear();
         self.hit = None;
-        self.history.clear();
+        self.trace.clear();
         self.last_transition = None;
         self.renderer_stale();
         if self.selected.is_some_and(|s| s >= self.world.fish_count()) {
@@ -167,6 +173,7 @@ impl Preview {
                 // Made at the step shown: a rewound run goes on from here with the edit.
                 self.timeline
                     .edit_at(self.world.steps(), i, species.clone());
+                self.trace.split_off(&(self.world.steps() + 1));
                 self.conditions.clear();
                 self.renderer_stale();
             }
@@ -190,7 +197,7 @@ impl Preview {
         let redraw = drawn(&world) != drawn(&self.world);
         self.world = world;
         self.conditions.clear();
-        self.history.clear();
+        self.sample();
         self.last_transition = None;
         if redraw {
             self.renderer_stale();
@@ -278,14 +285,32 @@ impl Preview {
                     self.last_transition = Some((usize::from(transition), self.world.time()));
                 }
             }
-            let s = self.world.fish.species(fish);
-            let n = self.world.plan(s).motivations.len();
-            let values = (0..n).map(|m| self.world.motivation(fish, m)).collect();
-            self.history.push_back((self.world.time(), values));
-            while self.history.len() > HISTORY {
-                self.history.pop_front();
-            }
         }
+        self.sample();
+    }
+
+    /// Keeps the selected fish's motivations at the step shown, for the plot.
+    fn sample(&mut self) {
+        let Some(fish) = self.selected.filter(|&f| f < self.world.fish_count()) else {
+            return;
+        };
+        let s = self.world.fish.species(fish);
+        let n = self.world.plan(s).motivations.len();
+        let values = (0..n).map(|m| self.world.motivation(fish, m)).collect();
+        self.trace
+            .insert(self.world.steps(), (self.world.time(), values));
+        while self.trace.len() > MAX_TRACE {
+            self.trace.pop_first();
+        }
+    }
+
+    /// The plot's points: `(time, values)` of the selected fish over the last
+    /// [`PLOT_STEPS`] steps up to the one shown.
+    pub fn plotted(&self) -> impl Iterator<Item = &(f64, Vec<f32>)> {
+        let now = self.world.steps();
+        self.trace
+            .range(now.saturating_sub(PLOT_STEPS)..=now)
+            .map(|(_, v)| v)
     }
 
     /// Selects a fish (clearing its history).
@@ -293,7 +318,7 @@ impl Preview {
         if self.selected != fish {
             self.selected = fish;
             self.world.set_probe(fish);
-            self.history.clear();
+            self.trace.clear();
             self.last_transition = None;
         }
     }
@@ -362,6 +387,7 @@ impl Preview {
                 .unwrap_or_else(|| "no picture yet".into());
             ui.label(format!("3D preview unavailable: {text}"))
         };
+        self.mark_selected(ui, &camera, response.rect);
         if response.dragged() {
             let d = response.drag_delta();
             self.yaw += d.x * 0.01;
@@ -377,6 +403,40 @@ impl Preview {
             let local = p - response.rect.min;
             self.select(self.pick(&camera, local, w, h));
         }
+    }
+
+    /// A ring around the selected fish on the picture in `rect`, and its number, so it
+    /// can be told from its school.
+    fn mark_selected(&self, ui: &egui::Ui, camera: &Camera, rect: egui::Rect) {
+        let Some(f) = self.selected.filter(|&f| f < self.world.fish_count()) else {
+            return;
+        };
+        if !self.world.fish.alive(f) {
+            return;
+        }
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "a panel's size in pixels"
+        )]
+        let (w, h) = (rect.width() as u32, rect.height() as u32);
+        let Some((x, y)) = camera.project(self.world.fish.pos(f), w, h) else {
+            return;
+        };
+        let at = rect.min + egui::vec2(x, y);
+        if !rect.contains(at) {
+            return;
+        }
+        let painter = ui.painter().with_clip_rect(rect);
+        painter.circle_stroke(at, 11.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
+        painter.circle_stroke(at, 11.0, egui::Stroke::new(1.5, SELECTED));
+        painter.text(
+            at + egui::vec2(13.0, -13.0),
+            egui::Align2::LEFT_BOTTOM,
+            format!("#{f}"),
+            egui::FontId::proportional(12.0),
+            SELECTED,
+        );
     }
 
     /// The living fish nearest to a click, within 16 pixels.

@@ -68,7 +68,10 @@ mod tests {
                 let (preview, range) = split.preview_width(width);
                 let graph = width - forms - preview;
                 assert!(range.contains(&preview), "{split:?} at {width}");
-                assert!(graph >= MIN_PANE && preview >= MIN_PANE, "{split:?} at {width}");
+                assert!(
+                    graph >= MIN_PANE && preview >= MIN_PANE,
+                    "{split:?} at {width}"
+                );
             }
             let even = Split::Even.preview_width(width).0;
             assert!(Split::Preview.preview_width(width).0 > even);

@@ -9,7 +9,7 @@ use shoal_schema::Species;
 /// What the recording may hold, in bytes of keyframes: 256 MiB.
 pub const BUDGET: usize = 256 << 20;
 
-/// Most transitions kept in the history.
+/// Most transitions, and most events received, kept in the history.
 const MAX_CHANGES: usize = 200_000;
 
 /// One transition a fish took.
@@ -29,6 +29,18 @@ pub struct Change {
     pub motivations: Vec<f32>,
 }
 
+/// The events a fish received in one step (the bits of its inbox, as the world's
+/// `event_names` name them), to be read in the next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Signal {
+    /// The step they were delivered in.
+    pub step: u64,
+    /// The fish.
+    pub fish: u32,
+    /// The events, a bit each.
+    pub events: u32,
+}
+
 /// The recorded run.
 pub struct Timeline {
     /// `(step, world)` in step order; the first is where the run starts.
@@ -44,6 +56,8 @@ pub struct Timeline {
     edits: Vec<(u64, usize, Species)>,
     /// Every transition of every fish, in step order.
     changes: Vec<Change>,
+    /// Every event every fish received, in step order.
+    signals: Vec<Signal>,
 }
 
 impl std::fmt::Debug for Timeline {
@@ -69,6 +83,7 @@ impl Timeline {
             end: world.steps(),
             edits: Vec::new(),
             changes: Vec::new(),
+            signals: Vec::new(),
         }
     }
 
@@ -102,6 +117,12 @@ impl Timeline {
         &self.changes
     }
 
+    /// The events received, in step order.
+    #[must_use]
+    pub fn signals(&self) -> &[Signal] {
+        &self.signals
+    }
+
     /// Records the live world after a step past the end; a world stepped again over
     /// recorded time (after a rewind) adds nothing.
     pub fn record(&mut self, world: &World) {
@@ -128,6 +149,15 @@ impl Timeline {
                     to,
                     transition,
                     motivations: (0..n).map(|m| world.motivation(fish as usize, m)).collect(),
+                });
+            }
+        }
+        for f in world.fish.iter() {
+            if f.inbox != 0 && self.signals.len() < MAX_CHANGES {
+                self.signals.push(Signal {
+                    step,
+                    fish: f.id,
+                    events: f.inbox,
                 });
             }
         }
@@ -183,6 +213,7 @@ impl Timeline {
         self.keys.retain(|(s, _)| *s <= step);
         self.edits.retain(|(s, _, _)| *s < step);
         self.changes.retain(|c| c.step <= step);
+        self.signals.retain(|c| c.step <= step);
         self.edits.push((step, index, species));
         self.end = step;
     }

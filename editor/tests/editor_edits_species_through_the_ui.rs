@@ -619,3 +619,39 @@ fn a_bad_value_is_marked_at_its_field_and_the_findings_stay_in_sight() {
     h.run_steps(2);
     assert_eq!(h.state().graph.selected_state.as_deref(), Some("flee"));
 }
+
+#[test]
+fn a_population_count_set_in_the_scene_form_is_written_and_the_preview_restarts_with_it() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let scene = "species/scenes/default.toml";
+    let before = std::fs::read_to_string(root.join(scene)).expect("scene");
+    let mut h = harness(root, scene);
+    pause(&mut h);
+    h.get_by_label("Scene: default.toml").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "neon_tetra")
+        .click();
+    h.run_steps(2);
+    // Focused, the count is a text field: its digits replaced by typing.
+    h.key_press(egui::Key::End);
+    for _ in 0..3 {
+        h.key_press(egui::Key::Backspace);
+    }
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "neon_tetra")
+        .type_text("45");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    let after = std::fs::read_to_string(root.join(scene)).expect("scene");
+    assert_eq!(
+        after,
+        before.replacen("count = 120", "count = 45", 1),
+        "only the number changed, every comment kept"
+    );
+    let tetra = h
+        .state()
+        .preview
+        .species_index("neon_tetra")
+        .expect("tetras");
+    assert_eq!(h.state().preview.world.members(tetra).len(), 45);
+}

@@ -5,20 +5,29 @@
 use std::path::Path;
 
 use egui::{Rect, pos2, vec2};
-use shoal_editor::layout::{fit, layered, node_rect};
+use shoal_editor::layout::{GROUP_PAD, Node, fit, layered, node_rect};
 
-/// States with their transition rows, `(from, to)` edges, and the initial state.
-type Machine = (Vec<(String, usize)>, Vec<(String, String)>, String);
+/// States with their transition rows and parents, `(from, to)` edges, and the initial
+/// state.
+type Machine = (Vec<Node>, Vec<(String, String)>, String);
 
 /// The machine of a species file.
 fn machine(path: &Path) -> Machine {
     let species = shoal_schema::load_species(path).unwrap_or_else(|e| panic!("{e:?}"));
     let file = &species.file;
     let rows = |name: &str| file.transitions.iter().filter(|t| t.from == name).count();
-    let mut states: Vec<(String, usize)> =
-        file.states.keys().map(|s| (s.clone(), rows(s))).collect();
+    let mut states: Vec<Node> = file
+        .states
+        .iter()
+        .map(|(s, st)| Node {
+            name: s.clone(),
+            rows: rows(s),
+            parent: st.parent.clone(),
+            initial: st.initial.clone(),
+        })
+        .collect();
     if file.transitions.iter().any(|t| t.from == "any") {
-        states.push(("any".into(), rows("any")));
+        states.push(Node::top("any", rows("any")));
     }
     let edges = file
         .transitions
@@ -28,12 +37,12 @@ fn machine(path: &Path) -> Machine {
     (states, edges, file.initial_state.clone())
 }
 
-fn check(name: &str, states: &[(String, usize)], edges: &[(String, String)], initial: &str) {
+fn check(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
     let layout = layered(states, edges, initial);
     assert_eq!(layout.len(), states.len(), "{name}: every state placed");
     let rects: Vec<(String, Rect)> = states
         .iter()
-        .map(|(s, rows)| (s.clone(), node_rect(layout[s], *rows)))
+        .map(|n| (n.name.clone(), node_rect(layout[&n.name], n.rows)))
         .collect();
     for (i, (a, ra)) in rects.iter().enumerate() {
         for (b, rb) in &rects[i + 1..] {
@@ -73,7 +82,9 @@ fn every_shipped_species_lays_out_without_overlap_and_fits() {
 #[test]
 fn a_thirty_state_species_lays_out_without_overlap_and_fits() {
     // A chain with branches back and across, and an `any` escape.
-    let states: Vec<(String, usize)> = (0..30).map(|i| (format!("s{i}"), 1 + i % 3)).collect();
+    let states: Vec<Node> = (0..30)
+        .map(|i| Node::top(&format!("s{i}"), 1 + i % 3))
+        .collect();
     let mut edges = Vec::new();
     for i in 0..30 {
         edges.push((format!("s{i}"), format!("s{}", (i + 1) % 30)));
@@ -85,7 +96,59 @@ fn a_thirty_state_species_lays_out_without_overlap_and_fits() {
         }
     }
     let mut states = states;
-    states.push(("any".into(), 1));
+    states.push(Node::top("any", 1));
     edges.push(("any".into(), "s29".into()));
     check("thirty states", &states, &edges, "s0");
+}
+
+#[test]
+fn nested_states_are_laid_out_together_inside_their_parents_frame() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/guppy.toml");
+    let (states, edges, initial) = machine(&path);
+    let layout = layered(&states, &edges, &initial);
+    let rect = |n: &Node| node_rect(layout[&n.name], n.rows);
+    let inside = |n: &Node, group: &str| {
+        let mut at = Some(n);
+        while let Some(node) = at {
+            if node.name == group {
+                return true;
+            }
+            at = node
+                .parent
+                .as_ref()
+                .and_then(|p| states.iter().find(|s| &s.name == p));
+        }
+        false
+    };
+    let parents: Vec<&Node> = states
+        .iter()
+        .filter(|p| states.iter().any(|c| c.parent.as_ref() == Some(&p.name)))
+        .collect();
+    assert_eq!(parents.len(), 2, "the guppy has two groups");
+    for p in &parents {
+        // The frame the graph draws: around the parent and all it holds.
+        let frame = states
+            .iter()
+            .filter(|n| inside(n, &p.name))
+            .map(rect)
+            .reduce(Rect::union)
+            .expect("a group")
+            .expand(GROUP_PAD);
+        for n in states.iter().filter(|n| !inside(n, &p.name)) {
+            assert!(
+                !frame.intersects(rect(n)),
+                "`{}` is inside the frame of `{}`",
+                n.name,
+                p.name
+            );
+        }
+        for c in states.iter().filter(|c| c.parent.as_ref() == Some(&p.name)) {
+            assert!(
+                rect(c).min.y > rect(p).max.y,
+                "`{}` is below its parent `{}`",
+                c.name,
+                p.name
+            );
+        }
+    }
 }

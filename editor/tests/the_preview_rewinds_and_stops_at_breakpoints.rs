@@ -309,3 +309,78 @@ fn the_why_not_panel_reads_what_the_runtime_read() {
         "the panel is on screen"
     );
 }
+
+#[test]
+fn the_motivation_plot_ends_at_the_scrubbed_step_with_the_runs_values() {
+    let mut h = paused(&default_scene());
+    let fish = 3;
+    h.state_mut().preview.select(Some(fish));
+    let from = h.state().preview.world.steps();
+    while h.state().preview.world.steps() < 200 {
+        h.state_mut().preview.step_once();
+    }
+    h.state_mut().preview.seek(120);
+    h.run_steps(1);
+    let then = fresh(120);
+    let p = &h.state().preview;
+    let plotted: Vec<&(f64, Vec<f32>)> = p.plotted().collect();
+    let (time, values) = plotted.last().expect("points up to the step shown");
+    assert!(
+        (time - then.time()).abs() < 1e-9,
+        "the plot ends at step 120"
+    );
+    let n = then.plan(then.fish.species(fish)).motivations.len();
+    let expected: Vec<f32> = (0..n).map(|m| then.motivation(fish, m)).collect();
+    assert_eq!(values, &expected, "the run's motivations at step 120");
+    let watched = usize::try_from(120 - from).expect("steps");
+    assert_eq!(
+        plotted.len(),
+        watched,
+        "a point a step watched, none after the one shown"
+    );
+    h.state_mut().preview.to_end();
+    assert_eq!(
+        h.state().preview.plotted().count(),
+        watched + 80,
+        "and back at the end, the rest"
+    );
+}
+
+#[test]
+fn the_timeline_strip_marks_the_first_dolphin_flee_and_the_events_fish_received() {
+    let (expected, fleeing) = first_dolphin_flee();
+    let mut h = paused(&default_scene());
+    let fish = fleeing[0] as usize;
+    h.state_mut().preview.select(Some(fish));
+    while h.state().preview.world.steps() < expected {
+        h.state_mut().preview.step_once();
+    }
+    let p = &h.state().preview;
+    let marks = shoal_editor::strip::marks(&p.timeline, &p.world, Some(fish), None);
+    let first_flee = marks
+        .iter()
+        .filter(|m| m.transition && m.text.ends_with("-> flee"))
+        .map(|m| m.step)
+        .min();
+    assert_eq!(first_flee, Some(expected), "{marks:?}");
+    // With no fish selected: the events each species' fish received (a hunter's
+    // `ate` and `caught`), a mark a step, each one the timeline recorded.
+    let mut named = Vec::new();
+    for species in 0..p.world.species().len() {
+        let mut steps: Vec<u64> = p
+            .timeline
+            .signals()
+            .iter()
+            .filter(|s| p.world.fish.species(s.fish as usize) == species)
+            .map(|s| s.step)
+            .collect();
+        steps.dedup();
+        let marks = shoal_editor::strip::marks(&p.timeline, &p.world, None, Some(species));
+        assert_eq!(marks.iter().map(|m| m.step).collect::<Vec<_>>(), steps);
+        named.extend(marks.into_iter().map(|m| m.text));
+    }
+    assert!(
+        named.iter().any(|t| t.contains("received ate, caught")),
+        "a hunter caught a fish before a dolphin fled: {named:?}"
+    );
+}

@@ -106,6 +106,8 @@ pub struct World {
     probe: u32,
     /// What the probed fish's guards read in the last step.
     probed: Option<Probe>,
+    /// The scene's event names, each the bit of its place in a fish's inbox.
+    event_names: Vec<String>,
     /// Fish that may respawn this step.
     dead: Vec<u32>,
     events: Vec<Event>,
@@ -213,6 +215,7 @@ impl World {
             food_eaten: 0,
             probe: NO_FISH,
             probed: None,
+            event_names: events.into_names(),
             dead: Vec::new(),
             events: Vec::new(),
             record_events: true,
@@ -383,6 +386,7 @@ impl World {
         let rebuilt = Self::empty(self.tank.clone(), &all, self.seed)?;
         self.plans = rebuilt.plans;
         self.kinds = rebuilt.kinds;
+        self.event_names = rebuilt.event_names;
         self.cell = rebuilt.cell;
         self.stats.state_time[index] = vec![0.0; species.machine.states.len()];
         for i in 0..self.fish.len() {
@@ -402,6 +406,12 @@ impl World {
             self.reset_motivations(i);
         }
         Ok(())
+    }
+
+    /// The scene's event names: bit `i` of a fish's inbox is event `i`.
+    #[must_use]
+    pub fn event_names(&self) -> &[String] {
+        &self.event_names
     }
 
     /// Simulated seconds so far.

@@ -206,6 +206,12 @@ impl Default for EventTable {
 }
 
 impl EventTable {
+    /// The names, in bit order.
+    #[must_use]
+    pub fn into_names(self) -> Vec<String> {
+        self.names
+    }
+
     /// The bit of an event, adding it if new.
     ///
     /// # Errors
