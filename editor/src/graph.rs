@@ -37,13 +37,13 @@ impl OutEdge {
     /// What its wire is labelled with: the event and the guard, shortened.
     #[must_use]
     pub fn label(&self) -> String {
+        const MAX: usize = 28;
         let when = self.when.trim();
         let text = match (self.on.as_str(), when) {
             ("", w) => w.to_owned(),
             (on, "" | "true") => format!("on {on}"),
             (on, w) => format!("on {on} if {w}"),
         };
-        const MAX: usize = 28;
         if text.chars().count() > MAX {
             format!("{}...", text.chars().take(MAX - 3).collect::<String>())
         } else {
@@ -159,18 +159,20 @@ impl GraphView {
             .collect()
     }
 
-    /// Lays every state out again in layers from the initial state (an edit of the
-    /// layout, saved with it), and fits the view to it.
-    pub fn auto_layout(&mut self, doc: &mut SpeciesDoc) {
+    /// Lays every state out again in layers from the initial state, for a canvas of
+    /// `aspect` (width over height): an edit of the layout, saved with it; and fits the
+    /// view to it.
+    pub fn auto_layout(&mut self, doc: &mut SpeciesDoc, aspect: f32) {
         let Some(shown) = doc.shown() else { return };
-        doc.layout = layered_of(shown);
+        doc.layout = layered_of(shown, aspect);
         doc.layout_changed();
         self.built_from.clear();
         self.fit_pending = true;
     }
 
-    /// Rebuilds the nodes and wires if the document changed since the last frame.
-    pub fn sync(&mut self, doc: &SpeciesDoc) {
+    /// Rebuilds the nodes and wires if the document changed since the last frame; states
+    /// without a saved place are laid out for a canvas of `aspect`.
+    pub fn sync(&mut self, doc: &SpeciesDoc, aspect: f32) {
         if self.built_from == doc.text() {
             return;
         }
@@ -202,7 +204,7 @@ impl GraphView {
         // Only states without a saved place need the layered layout.
         let unplaced = names.iter().any(|(n, _)| !doc.layout.contains_key(n));
         let layered = if unplaced {
-            layered_of(parsed)
+            layered_of(parsed, aspect)
         } else {
             Layout::new()
         };
@@ -366,7 +368,7 @@ fn same_view(a: egui::emath::TSTransform, b: egui::emath::TSTransform) -> bool {
 
 /// The layered layout of the machine written in `doc`: its states, `any` when a
 /// transition leaves from it, each with its transition rows.
-fn layered_of(doc: &DocumentMut) -> Layout {
+fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
     let (states, transitions) = read_machine(doc);
     let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
     let parents = state_strings(doc, "parent");
@@ -391,7 +393,7 @@ fn layered_of(doc: &DocumentMut) -> Layout {
         .get("initial_state")
         .and_then(Item::as_str)
         .unwrap_or_default();
-    layout::layered(&nodes, &edges, initial)
+    layout::layered(&nodes, &edges, initial, aspect)
 }
 
 /// The string value of `key` of each state that has one (`parent`, `color`, ...).

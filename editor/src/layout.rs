@@ -65,9 +65,13 @@ const LAYER_GAP: f32 = 110.0;
 /// and its children in a column below it, indented, in the order they are reached from
 /// its initial child, inside the room its frame needs.
 #[must_use]
-pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str) -> Layout {
+pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str, aspect: f32) -> Layout {
     let nodes = &well_nested(nodes);
-    let machine = Machine { nodes, edges };
+    let machine = Machine {
+        nodes,
+        edges,
+        aspect: aspect.clamp(0.2, 5.0),
+    };
     let tops: Vec<usize> = (0..nodes.len())
         .filter(|&i| nodes[i].parent.is_none())
         .collect();
@@ -114,6 +118,8 @@ fn well_nested(nodes: &[Node]) -> Vec<Node> {
 struct Machine<'a> {
     nodes: &'a [Node],
     edges: &'a [(String, String)],
+    /// The canvas's width over its height.
+    aspect: f32,
 }
 
 /// States laid out, relative to the top left corner of the room they take.
@@ -183,33 +189,48 @@ impl Machine<'_> {
     }
 
     /// The top level: its states in layers left to right, those of a layer one under
-    /// the other.
+    /// the other; the layers wrapped into rows, as many a row as shows them largest in a
+    /// canvas of the machine's aspect.
     fn level(&self, members: &[usize], start: Option<usize>) -> Block {
         let rank = self.ranks(members, start);
+        let columns: Vec<Block> = (0..=rank.iter().copied().max().unwrap_or(0))
+            .map(|layer| {
+                let in_layer: Vec<usize> = members
+                    .iter()
+                    .zip(&rank)
+                    .filter(|(_, r)| **r == layer)
+                    .map(|(&m, _)| m)
+                    .collect();
+                self.column(&in_layer)
+            })
+            .filter(|c| !c.places.is_empty())
+            .collect();
+        let size_with = |per_row: usize| {
+            columns.chunks(per_row).fold(Vec2::ZERO, |size, row| {
+                let width = row.iter().map(|c| c.size.x + LAYER_GAP).sum::<f32>() - LAYER_GAP;
+                let height = row.iter().map(|c| c.size.y).fold(0.0, f32::max);
+                vec2(size.x.max(width), size.y + height + LAYER_GAP)
+            }) - vec2(0.0, LAYER_GAP)
+        };
+        let scale = |size: Vec2| (self.aspect / size.x.max(1.0)).min(1.0 / size.y.max(1.0));
+        // The most layers a row among those that show the machine largest.
+        let per_row = (1..=columns.len().max(1))
+            .max_by(|&a, &b| scale(size_with(a)).total_cmp(&scale(size_with(b))))
+            .unwrap_or(1);
         let mut places = Vec::new();
-        let (mut x, mut height): (f32, f32) = (0.0, 0.0);
-        for layer in 0..=rank.iter().copied().max().unwrap_or(0) {
-            let in_layer: Vec<usize> = members
-                .iter()
-                .zip(&rank)
-                .filter(|(_, r)| **r == layer)
-                .map(|(&m, _)| m)
-                .collect();
-            if in_layer.is_empty() {
-                continue;
+        let mut y = 0.0;
+        for row in columns.chunks(per_row) {
+            let mut x = 0.0;
+            let mut height: f32 = 0.0;
+            for c in row {
+                places.extend(c.places.iter().map(|(n, at)| (n.clone(), *at + vec2(x, y))));
+                x += c.size.x + LAYER_GAP;
+                height = height.max(c.size.y);
             }
-            let column = self.column(&in_layer);
-            places.extend(
-                column
-                    .places
-                    .into_iter()
-                    .map(|(n, at)| (n, at + vec2(x, 0.0))),
-            );
-            x += column.size.x + LAYER_GAP;
-            height = height.max(column.size.y);
+            y += height + LAYER_GAP;
         }
         Block {
-            size: vec2((x - LAYER_GAP).max(0.0), height),
+            size: size_with(per_row),
             places,
         }
     }

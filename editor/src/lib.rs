@@ -162,6 +162,8 @@ pub struct EditorApp {
     discard: bool,
     /// How the window is shared between the graph and the preview.
     pub split: Split,
+    /// The split and window width the panels were last sized for.
+    split_applied: Option<(Split, f32)>,
     /// A population count being typed or dragged, not yet written: `(index, count)`.
     pending_count: Option<(usize, u32)>,
     /// The last thing that happened, for the status bar.
@@ -235,6 +237,7 @@ impl EditorApp {
             discard: false,
             split: Split::default(),
             pending_count: None,
+            split_applied: None,
             status: String::new(),
             changes,
         };
@@ -687,9 +690,19 @@ impl EditorApp {
         let mut edits = Vec::new();
         self.toolbar(ui);
         let width = ui.available_width();
-        egui::Panel::left("species")
+        // A new split, or a resized window, sets the panels' widths from the window's;
+        // in between they keep whatever the user dragged them to.
+        let resize = self.split_applied != Some((self.split, width));
+        self.split_applied = Some((self.split, width));
+        let sized = |panel: egui::Panel, size: f32| {
+            if resize {
+                panel.exact_size(size)
+            } else {
+                panel.default_size(size)
+            }
+        };
+        sized(egui::Panel::left("species"), Split::forms_width(width))
             .resizable(true)
-            .default_size(Split::forms_width(width))
             .show(ui, |ui| {
                 // The findings stay in sight whatever the forms above are scrolled to.
                 if !self.doc().report.diagnostics.is_empty() {
@@ -704,35 +717,39 @@ impl EditorApp {
                 }
                 egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
             });
-        // One panel memory per split, so that choosing a split gives its widths.
         let (preview_width, range) = self.split.preview_width(width);
-        egui::Panel::right(egui::Id::new(("preview", self.split.label())))
-            .resizable(true)
-            .default_size(preview_width)
-            .size_range(range)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
-            });
+        sized(
+            egui::Panel::right("preview").size_range(range),
+            preview_width,
+        )
+        .resizable(true)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
+        });
         self.follow_selection();
         egui::CentralPanel::default().show(ui, |ui| {
+            // A new layout is made to the canvas's shape.
+            let canvas = ui.available_rect_before_wrap().intersect(ui.clip_rect());
+            let aspect = canvas.width() / canvas.height().max(1.0);
             ui.horizontal(|ui| {
                 if ui.button("Fit").on_hover_text("show every state (F)").clicked() {
                     self.graph.fit_pending = true;
                 }
                 if ui
                     .button("Auto-layout")
-                    .on_hover_text("place the states in columns from the initial state")
+                    .on_hover_text(
+                        "place the states in layers from the initial state, left to right, wrapped to the canvas",
+                    )
                     .clicked()
                 {
-                    self.graph.auto_layout(&mut self.docs[self.current]);
+                    self.graph.auto_layout(&mut self.docs[self.current], aspect);
                 }
                 let help = "drag a state's \"new transition\" pin onto a state to add one; right-click a transition's pin or its wire to delete it; right-click a state or the canvas for more";
                 ui.add(egui::Label::new(RichText::new(help).weak().small()).truncate())
                     .on_hover_text(help);
             });
             let info = self.graph_info();
-            self.graph.sync(&self.docs[self.current]);
+            self.graph.sync(&self.docs[self.current], aspect);
             let layout = &mut self.docs[self.current].layout;
             edits.extend(self.graph.ui(ui, &info, layout));
             if self.graph.moved {

@@ -408,10 +408,10 @@ impl Preview {
     /// A ring around the selected fish on the picture in `rect`, and its number, so it
     /// can be told from its school.
     fn mark_selected(&self, ui: &egui::Ui, camera: &Camera, rect: egui::Rect) {
-        let Some(f) = self.selected.filter(|&f| f < self.world.fish_count()) else {
+        let Some(fish) = self.selected.filter(|&f| f < self.world.fish_count()) else {
             return;
         };
-        if !self.world.fish.alive(f) {
+        if !self.world.fish.alive(fish) {
             return;
         }
         #[expect(
@@ -419,8 +419,8 @@ impl Preview {
             clippy::cast_sign_loss,
             reason = "a panel's size in pixels"
         )]
-        let (w, h) = (rect.width() as u32, rect.height() as u32);
-        let Some((x, y)) = camera.project(self.world.fish.pos(f), w, h) else {
+        let (width, height) = (rect.width() as u32, rect.height() as u32);
+        let Some((x, y)) = camera.project(self.world.fish.pos(fish), width, height) else {
             return;
         };
         let at = rect.min + egui::vec2(x, y);
@@ -433,7 +433,7 @@ impl Preview {
         painter.text(
             at + egui::vec2(13.0, -13.0),
             egui::Align2::LEFT_BOTTOM,
-            format!("#{f}"),
+            format!("#{fish}"),
             egui::FontId::proportional(12.0),
             SELECTED,
         );

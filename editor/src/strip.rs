@@ -115,8 +115,7 @@ pub fn show(ui: &mut egui::Ui, marks: &[Mark], start: u64, end: u64, now: u64) -
         painter.vline(x, band, Stroke::new(1.5, colour));
     }
     painter.vline(x_of(now), rect.y_range(), Stroke::new(2.0, Color32::WHITE));
-    let pointer = response.hover_pos();
-    if let Some(p) = pointer {
+    if let Some(p) = response.hover_pos() {
         let near: Vec<&Mark> = marks
             .iter()
             .filter(|m| (x_of(m.step) - p.x).abs() <= 3.0)

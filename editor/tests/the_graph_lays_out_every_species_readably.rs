@@ -38,7 +38,22 @@ fn machine(path: &Path) -> Machine {
 }
 
 fn check(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
-    let layout = layered(states, edges, initial);
+    for aspect in [0.6, 1.0, 1.8] {
+        check_for(name, states, edges, initial, aspect);
+    }
+}
+
+/// The bounds of every node of a layout.
+fn bounds(states: &[Node], layout: &shoal_editor::Layout) -> Rect {
+    states
+        .iter()
+        .map(|n| node_rect(layout[&n.name], n.rows))
+        .reduce(Rect::union)
+        .expect("states")
+}
+
+fn check_for(name: &str, states: &[Node], edges: &[(String, String)], initial: &str, aspect: f32) {
+    let layout = layered(states, edges, initial, aspect);
     assert_eq!(layout.len(), states.len(), "{name}: every state placed");
     let rects: Vec<(String, Rect)> = states
         .iter()
@@ -105,7 +120,7 @@ fn a_thirty_state_species_lays_out_without_overlap_and_fits() {
 fn nested_states_are_laid_out_together_inside_their_parents_frame() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/guppy.toml");
     let (states, edges, initial) = machine(&path);
-    let layout = layered(&states, &edges, &initial);
+    let layout = layered(&states, &edges, &initial, 0.7);
     let rect = |n: &Node| node_rect(layout[&n.name], n.rows);
     let inside = |n: &Node, group: &str| {
         let mut at = Some(n);
@@ -151,4 +166,25 @@ fn nested_states_are_laid_out_together_inside_their_parents_frame() {
             );
         }
     }
+}
+
+#[test]
+fn layers_wrap_into_rows_to_the_shape_of_the_canvas() {
+    let states: Vec<Node> = (0..12).map(|i| Node::top(&format!("s{i}"), 1)).collect();
+    let edges: Vec<(String, String)> = (0..11)
+        .map(|i| (format!("s{i}"), format!("s{}", i + 1)))
+        .collect();
+    let shape = |aspect: f32| {
+        let b = bounds(&states, &layered(&states, &edges, "s0", aspect));
+        b.width() / b.height()
+    };
+    let (tall, wide) = (shape(0.6), shape(3.0));
+    assert!(
+        tall < 1.5,
+        "a chain of twelve in a tall canvas wraps: {tall}"
+    );
+    assert!(
+        wide > 3.0 * tall,
+        "and runs on in a wide one: {wide} vs {tall}"
+    );
 }
