@@ -100,6 +100,8 @@ pub struct GraphView {
     /// The view last fitted and the transform the fit gave, until the user pans or
     /// zooms: a canvas resized meanwhile is fitted again.
     fitted: Option<(egui::emath::TSTransform, Rect)>,
+    /// From graph to screen coordinates, as last drawn.
+    to_screen: egui::emath::TSTransform,
 }
 
 impl std::fmt::Debug for GraphView {
@@ -149,6 +151,13 @@ pub fn read_machine(doc: &DocumentMut) -> (Vec<String>, Vec<(String, OutEdge)>) 
 }
 
 impl GraphView {
+    /// The transform from graph to screen coordinates the graph was last drawn with
+    /// (what the graph's widgets report is in graph coordinates).
+    #[must_use]
+    pub fn to_screen(&self) -> egui::emath::TSTransform {
+        self.to_screen
+    }
+
     /// The names of the states on the graph, in node order.
     #[must_use]
     pub fn state_names(&self) -> Vec<String> {
@@ -313,6 +322,7 @@ impl GraphView {
             fitted_to,
             ..
         } = viewer;
+        self.to_screen = fitted_to.or(seen).unwrap_or_default();
         self.fitted = match (fitted_to, self.fitted) {
             (Some(t), _) => Some((t, view)),
             // Panned or zoomed since the fit: the view stays where the user put it.
@@ -597,6 +607,32 @@ struct Viewer<'a> {
 }
 
 impl Viewer<'_> {
+    /// A state's menu: make it initial, duplicate it, delete it.
+    fn state_menu(&mut self, node: NodeId, ui: &mut egui::Ui, snarl: &mut Snarl<StateNode>) {
+        let name = snarl[node].name.clone();
+        if ui.button("Set as initial state").clicked() {
+            self.edits.push(Edit::SetInitial(name.clone()));
+            ui.close();
+        }
+        if ui.button("Duplicate state").clicked() {
+            let copy = format!("{name}_copy");
+            let at = snarl
+                .get_node_info(node)
+                .map_or(egui::Pos2::ZERO, |n| n.pos);
+            self.placements
+                .push((copy.clone(), at + egui::vec2(40.0, 40.0)));
+            self.edits.push(Edit::CopyState {
+                from: name.clone(),
+                to: copy,
+            });
+            ui.close();
+        }
+        if ui.button("Delete state").clicked() {
+            self.edits.push(Edit::RemoveState(name));
+            ui.close();
+        }
+    }
+
     fn pin(&self, info: PinInfo, arrow: Option<Color32>, spot: PinSpot) -> Pin {
         Pin {
             info,
@@ -648,9 +684,16 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             text = text.color(ACTIVE);
         }
         let selected = self.selected.as_deref() == Some(n.name.as_str());
-        if ui.selectable_label(selected, text).clicked() && !n.any {
-            *self.selected = Some(n.name.clone());
+        let any = n.any;
+        let title = ui.selectable_label(selected, text);
+        if title.clicked() && !any {
+            *self.selected = Some(snarl[node].name.clone());
         }
+        // The state's menu opens from its title too, not only from the header around it.
+        if !any {
+            title.context_menu(|ui| self.state_menu(node, ui, snarl));
+        }
+        let n = &snarl[node];
         if !n.any {
             ui.label(RichText::new(format!("{count} fish")).small())
                 .on_hover_text("fish in this state in the preview");
@@ -838,28 +881,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         ui: &mut egui::Ui,
         snarl: &mut Snarl<StateNode>,
     ) {
-        let name = snarl[node].name.clone();
-        if ui.button("Set as initial state").clicked() {
-            self.edits.push(Edit::SetInitial(name.clone()));
-            ui.close();
-        }
-        if ui.button("Duplicate state").clicked() {
-            let copy = format!("{name}_copy");
-            let at = snarl
-                .get_node_info(node)
-                .map_or(egui::Pos2::ZERO, |n| n.pos);
-            self.placements
-                .push((copy.clone(), at + egui::vec2(40.0, 40.0)));
-            self.edits.push(Edit::CopyState {
-                from: name.clone(),
-                to: copy,
-            });
-            ui.close();
-        }
-        if ui.button("Delete state").clicked() {
-            self.edits.push(Edit::RemoveState(name));
-            ui.close();
-        }
+        self.state_menu(node, ui, snarl);
     }
 
     fn has_graph_menu(&mut self, _pos: egui::Pos2, _snarl: &mut Snarl<StateNode>) -> bool {

@@ -655,3 +655,38 @@ fn a_population_count_set_in_the_scene_form_is_written_and_the_preview_restarts_
         .expect("tetras");
     assert_eq!(h.state().preview.world.members(tetra).len(), 45);
 }
+
+#[test]
+fn a_states_menu_opens_from_its_title() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    // The title reads `▶ wander (initial)` while the selected fish is in it.
+    let title = h
+        .query_by_label("wander (initial)")
+        .or_else(|| h.query_by_label("▶ wander (initial)"))
+        .expect("the title of the initial state")
+        .rect()
+        .center();
+    // The graph's widgets are placed in graph coordinates: the click goes where the
+    // title is on screen.
+    let at = h.state().graph.to_screen() * title;
+    h.hover_at(at);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Secondary,
+            pressed,
+            modifiers: egui::Modifiers::default(),
+        });
+    }
+    h.run_steps(2);
+    h.get_by_label("Duplicate state").click();
+    h.run_steps(3);
+    assert!(
+        h.state().graph_states().contains(&"wander_copy".to_owned()),
+        "{:?}",
+        h.state().graph_states()
+    );
+}
