@@ -18,8 +18,36 @@ fn inherited_note(file: &SpeciesDoc) -> String {
     )
 }
 
-/// A row's label, greyed with a note when the value is inherited.
+/// Where the key to reveal (a finding clicked) is kept until its field is drawn.
+fn reveal_id() -> egui::Id {
+    egui::Id::new("inspector-reveal")
+}
+
+/// Asks the forms to open the section holding `key` and scroll its field into sight.
+pub fn reveal(ctx: &egui::Context, key: &str) {
+    ctx.data_mut(|d| d.insert_temp(reveal_id(), key.to_owned()));
+}
+
+/// Whether the field to reveal is inside `section` (a section's header opens for it).
+fn revealing(ui: &egui::Ui, section: &str) -> Option<bool> {
+    let key: Option<String> = ui.data(|d| d.get_temp(reveal_id()));
+    key.filter(|k| k.split('.').next() == Some(section))
+        .map(|_| true)
+}
+
+/// A row's label, greyed with a note when the value is inherited; the field asked to be
+/// revealed is scrolled into sight.
 fn row_label(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -> egui::Response {
+    let label = row_label_text(ui, text, file, key);
+    let wanted: Option<String> = ui.data(|d| d.get_temp(reveal_id()));
+    if wanted.as_deref() == Some(key) {
+        label.scroll_to_me(Some(egui::Align::Center));
+        ui.data_mut(|d| d.remove::<String>(reveal_id()));
+    }
+    label
+}
+
+fn row_label_text(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -> egui::Response {
     let path: Vec<&str> = key.split('.').collect();
     // A field with a finding says so where it is: its label in red, the finding beside
     // it (the help on hover).
@@ -131,17 +159,19 @@ fn list_row(
 
 /// The named guards, each an editable expression.
 fn guards_section(ui: &mut egui::Ui, doc: &DocumentMut, file: &SpeciesDoc, edits: &mut Vec<Edit>) {
-    egui::CollapsingHeader::new("guards").show(ui, |ui| {
-        let names: Vec<String> = doc
-            .get("guards")
-            .and_then(Item::as_table_like)
-            .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
-            .unwrap_or_default();
-        for name in names {
-            let text = string_at(doc, &["guards", &name]);
-            text_row(ui, file, &name, &format!("guards.{name}"), text, edits);
-        }
-    });
+    egui::CollapsingHeader::new("guards")
+        .open(revealing(ui, "guards"))
+        .show(ui, |ui| {
+            let names: Vec<String> = doc
+                .get("guards")
+                .and_then(Item::as_table_like)
+                .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
+                .unwrap_or_default();
+            for name in names {
+                let text = string_at(doc, &["guards", &name]);
+                text_row(ui, file, &name, &format!("guards.{name}"), text, edits);
+            }
+        });
 }
 
 /// A one-line text field for the string at `key`.
@@ -342,6 +372,7 @@ pub fn species_form(
     for section in ["body", "perception"] {
         egui::CollapsingHeader::new(section)
             .default_open(section == "body")
+            .open(revealing(ui, section))
             .show(ui, |ui| {
                 for (key, v) in numbers(doc, &[section]) {
                     number_row(ui, file, &key, v, edits);
@@ -353,30 +384,32 @@ pub fn species_form(
     }
     guards_section(ui, doc, file, edits);
     for group in ["motivations", "behaviours"] {
-        egui::CollapsingHeader::new(group).show(ui, |ui| {
-            let names: Vec<String> = doc
-                .get(group)
-                .and_then(Item::as_table_like)
-                .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
-                .unwrap_or_default();
-            for name in names {
-                let kind = doc
+        egui::CollapsingHeader::new(group)
+            .open(revealing(ui, group))
+            .show(ui, |ui| {
+                let names: Vec<String> = doc
                     .get(group)
-                    .and_then(|g| g.get(&name))
-                    .and_then(|t| t.get("model").or_else(|| t.get("kind")))
-                    .and_then(Item::as_str)
-                    .unwrap_or("?")
-                    .to_owned();
-                ui.label(RichText::new(format!("{name} ({kind})")).strong());
-                for (key, v) in numbers(doc, &[group, &name]) {
-                    number_row(ui, file, &key, v, edits);
+                    .and_then(Item::as_table_like)
+                    .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
+                    .unwrap_or_default();
+                for name in names {
+                    let kind = doc
+                        .get(group)
+                        .and_then(|g| g.get(&name))
+                        .and_then(|t| t.get("model").or_else(|| t.get("kind")))
+                        .and_then(Item::as_str)
+                        .unwrap_or("?")
+                        .to_owned();
+                    ui.label(RichText::new(format!("{name} ({kind})")).strong());
+                    for (key, v) in numbers(doc, &[group, &name]) {
+                        number_row(ui, file, &key, v, edits);
+                    }
+                    for (key, items) in lists(doc, &[group, &name]) {
+                        list_row(ui, file, &key, items, edits);
+                    }
                 }
-                for (key, items) in lists(doc, &[group, &name]) {
-                    list_row(ui, file, &key, items, edits);
-                }
-            }
-            add_row(ui, group, add, edits);
-        });
+                add_row(ui, group, add, edits);
+            });
     }
 }
 

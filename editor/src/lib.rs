@@ -1003,13 +1003,13 @@ impl EditorApp {
             }
         }
         if let Some(key) = go {
-            self.go_to(&key);
+            self.go_to(ui.ctx(), &key);
         }
     }
 
     /// Opens the form that holds the value at `key`: a state's for `states.NAME…`, the
     /// source state's for `transitions[i]…`.
-    fn go_to(&mut self, key: &str) {
+    fn go_to(&mut self, ctx: &egui::Context, key: &str) {
         let state = if let Some(rest) = key.strip_prefix("states.") {
             rest.split('.').next().map(str::to_owned)
         } else if let Some(i) = key
@@ -1031,7 +1031,10 @@ impl EditorApp {
         };
         match state {
             Some(s) => self.graph.selected_state = Some(s),
-            None => self.status = format!("`{key}` is marked in the species form on the left"),
+            None => {
+                inspector::reveal(ctx, key);
+                self.status = format!("`{key}` is marked in the species form on the left");
+            }
         }
     }
 

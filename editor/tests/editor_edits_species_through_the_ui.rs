@@ -690,3 +690,26 @@ fn a_states_menu_opens_from_its_title() {
         h.state().graph_states()
     );
 }
+
+#[test]
+fn clicking_a_finding_in_a_closed_section_opens_it_at_the_field() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness_sized(root, "species/scenes/default.toml", 650.0);
+    pause(&mut h);
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "perception.range".into(),
+        number: -2.0,
+    });
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("⚠ `perception.range`").is_none(),
+        "the perception section starts closed"
+    );
+    h.get_by_label_contains("perception.range:").click();
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("⚠ `perception.range`").is_some(),
+        "its section opened, the finding written at the field"
+    );
+}
