@@ -1029,12 +1029,11 @@ impl EditorApp {
         } else {
             None
         };
-        match state {
-            Some(s) => self.graph.selected_state = Some(s),
-            None => {
-                inspector::reveal(ctx, key);
-                self.status = format!("`{key}` is marked in the species form on the left");
-            }
+        if let Some(s) = state {
+            self.graph.selected_state = Some(s);
+        } else {
+            inspector::reveal(ctx, key);
+            self.status = format!("`{key}` is marked in the species form on the left");
         }
     }
 
