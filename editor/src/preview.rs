@@ -18,7 +18,7 @@ use super::timeline::{self, Timeline};
 const SELECTED: egui::Color32 = egui::Color32::from_rgb(255, 220, 60);
 
 /// Steps of motivation history the plot shows, up to the step shown.
-pub const PLOT_STEPS: u64 = 600;
+const PLOT_STEPS: u64 = 600;
 /// Most steps of the selected fish's motivations kept.
 const MAX_TRACE: usize = 200_000;
 
@@ -305,7 +305,7 @@ impl Preview {
     }
 
     /// The plot's points: `(time, values)` of the selected fish over the last
-    /// [`PLOT_STEPS`] steps up to the one shown.
+    /// 600 steps up to the one shown.
     pub fn plotted(&self) -> impl Iterator<Item = &(f64, Vec<f32>)> {
         let now = self.world.steps();
         self.trace

@@ -47,7 +47,7 @@ impl Split {
     }
 
     /// The preview panel's width in a window `width` wide, and the range a drag may
-    /// take it to (the graph keeps at least [`MIN_PANE`]).
+    /// take it to (the graph keeps at least 220 points).
     #[must_use]
     pub fn preview_width(self, width: f32) -> (f32, std::ops::RangeInclusive<f32>) {
         let rest = (width - Self::forms_width(width)).max(2.0 * MIN_PANE);
