@@ -536,7 +536,10 @@ fn label_wires(
     selected: Option<&str>,
 ) {
     let mut taken: Vec<Rect> = Vec::new();
-    for (out, inp) in snarl.wires() {
+    // The same places every frame and every run: the wires in a fixed order.
+    let mut wires: Vec<(OutPinId, InPinId)> = snarl.wires().collect();
+    wires.sort_unstable();
+    for (out, inp) in wires {
         let (Some(&(from, layer, clip)), Some(&(to, _, _))) =
             (spots.get(&PinSpot::Out(out)), spots.get(&PinSpot::In(inp)))
         else {

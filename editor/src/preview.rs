@@ -50,6 +50,8 @@ pub struct Preview {
     painter: Option<Painter>,
     /// Why there is no picture, when there is none.
     pub no_picture: Option<String>,
+    /// Where the selected fish was ringed on screen last frame, if it was.
+    pub marked: Option<egui::Pos2>,
     /// The run so far, for rewinding.
     pub timeline: Timeline,
     /// Where the run pauses.
@@ -97,6 +99,7 @@ impl Preview {
             last_transition: None,
             painter: None,
             no_picture: None,
+            marked: None,
             timeline: Timeline::new(&world_placeholder(), 1.0, 0),
             breakpoints: Vec::new(),
             conditions: Vec::new(),
@@ -407,7 +410,8 @@ impl Preview {
 
     /// A ring around the selected fish on the picture in `rect`, and its number, so it
     /// can be told from its school.
-    fn mark_selected(&self, ui: &egui::Ui, camera: &Camera, rect: egui::Rect) {
+    fn mark_selected(&mut self, ui: &egui::Ui, camera: &Camera, rect: egui::Rect) {
+        self.marked = None;
         let Some(fish) = self.selected.filter(|&f| f < self.world.fish_count()) else {
             return;
         };
@@ -427,6 +431,7 @@ impl Preview {
         if !rect.contains(at) {
             return;
         }
+        self.marked = Some(at);
         let painter = ui.painter().with_clip_rect(rect);
         painter.circle_stroke(at, 11.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
         painter.circle_stroke(at, 11.0, egui::Stroke::new(1.5, SELECTED));

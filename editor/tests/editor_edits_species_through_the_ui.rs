@@ -713,3 +713,63 @@ fn clicking_a_finding_in_a_closed_section_opens_it_at_the_field() {
         "its section opened, the finding written at the field"
     );
 }
+
+#[test]
+fn the_selected_fish_is_ringed_in_the_preview() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    // A fish in the picture: the first alive one that the preview marks.
+    let mut at = None;
+    for fish in 0..h.state().preview.world.fish_count() {
+        h.state_mut().preview.select(Some(fish));
+        h.run_steps(2);
+        if let Some(p) = h.state().preview.marked {
+            at = Some(p);
+            break;
+        }
+    }
+    let at = at.expect("some fish is in the picture");
+    let yellow_on_ring = |h: &mut Harness<'_, EditorApp>| {
+        let image = h.render().expect("a picture of the window");
+        let scale = h.ctx.pixels_per_point();
+        let mut n = 0;
+        for dy in -14_i16..=14 {
+            for dx in -14_i16..=14 {
+                let r = f32::from(dx).hypot(f32::from(dy));
+                if !(9.0..=13.0).contains(&r) {
+                    continue;
+                }
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_sign_loss,
+                    reason = "a point on screen as a pixel"
+                )]
+                let (x, y) = (
+                    ((at.x + f32::from(dx)) * scale) as u32,
+                    ((at.y + f32::from(dy)) * scale) as u32,
+                );
+                let [r, g, b, _] = image.get_pixel(x, y).0;
+                n += usize::from(r > 200 && g > 170 && b < 120);
+            }
+        }
+        n
+    };
+    let ringed = yellow_on_ring(&mut h);
+    assert!(
+        ringed >= 20,
+        "the ring's yellow around the fish: {ringed} pixels"
+    );
+    h.state_mut().preview.select(None);
+    h.run_steps(2);
+    let bare = yellow_on_ring(&mut h);
+    assert!(
+        bare < ringed / 4,
+        "no ring without a selection: {bare} pixels"
+    );
+    assert!(
+        h.state().preview.marked.is_none(),
+        "no ring without a selection"
+    );
+}
