@@ -734,11 +734,11 @@ fn the_selected_fish_is_ringed_in_the_preview() {
     let yellow_on_ring = |h: &mut Harness<'_, EditorApp>| {
         let image = h.render().expect("a picture of the window");
         let scale = h.ctx.pixels_per_point();
-        let mut n = 0;
+        let mut count = 0;
         for dy in -14_i16..=14 {
             for dx in -14_i16..=14 {
-                let r = f32::from(dx).hypot(f32::from(dy));
-                if !(9.0..=13.0).contains(&r) {
+                let radius = f32::from(dx).hypot(f32::from(dy));
+                if !(9.0..=13.0).contains(&radius) {
                     continue;
                 }
                 #[expect(
@@ -746,15 +746,15 @@ fn the_selected_fish_is_ringed_in_the_preview() {
                     clippy::cast_sign_loss,
                     reason = "a point on screen as a pixel"
                 )]
-                let (x, y) = (
+                let (px, py) = (
                     ((at.x + f32::from(dx)) * scale) as u32,
                     ((at.y + f32::from(dy)) * scale) as u32,
                 );
-                let [r, g, b, _] = image.get_pixel(x, y).0;
-                n += usize::from(r > 200 && g > 170 && b < 120);
+                let [red, green, blue, _] = image.get_pixel(px, py).0;
+                count += usize::from(red > 200 && green > 170 && blue < 120);
             }
         }
-        n
+        count
     };
     let ringed = yellow_on_ring(&mut h);
     assert!(
