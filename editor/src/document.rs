@@ -274,6 +274,13 @@ impl SpeciesDoc {
     /// The file could not be written.
     pub fn save(&mut self) -> std::io::Result<()> {
         write_atomic(&self.path, &self.text)?;
+        // Only the states the file has (and `any`): a removed or renamed state's place
+        // is not kept.
+        if let Some(doc) = self.shown() {
+            let (states, _) = super::graph::read_machine(doc);
+            self.layout
+                .retain(|name, _| name == "any" || states.contains(name));
+        }
         if !self.layout.is_empty() {
             let json = serde_json::to_string_pretty(&self.layout).unwrap_or_default();
             write_atomic(&layout_path(&self.path), &(json + "\n"))?;

@@ -8,8 +8,8 @@ use std::rc::Rc;
 
 use egui::{Color32, LayerId, Painter, Pos2, Rect, RichText, Shape, Stroke, vec2};
 use egui_snarl::ui::{
-    BackgroundPattern, PinInfo, PinWireInfo, SnarlPin, SnarlStyle, SnarlViewer, SnarlWidget,
-    WireStyle,
+    AnyPins, BackgroundPattern, PinInfo, PinWireInfo, SnarlPin, SnarlStyle, SnarlViewer,
+    SnarlWidget, WireStyle,
 };
 use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
 use toml_edit::{DocumentMut, Item};
@@ -91,6 +91,8 @@ pub struct GraphView {
     pub moved: bool,
     /// Fit every node in the view at the next frame (on opening, on `F` or the button).
     pub fit_pending: bool,
+    /// Zoom by this factor about the view's centre at the next frame.
+    pub zoom_pending: Option<f32>,
     /// Each state's parent, for the group frames.
     nesting: HashMap<String, String>,
     /// Each state's colour (its `color`, as the preview tints its fish), for its wires.
@@ -176,6 +178,8 @@ impl GraphView {
         doc.layout = layered_of(shown, aspect);
         doc.layout_changed();
         self.built_from.clear();
+        // Where the nodes were is no guide to where they go.
+        self.rects.clear();
         self.fit_pending = true;
     }
 
@@ -291,6 +295,8 @@ impl GraphView {
             edits: Vec::new(),
             selected: &mut self.selected_state,
             fit: self.fit_pending.then_some(view),
+            zoom: self.zoom_pending.take().map(|f| (f, view.center())),
+            drawn_before: &self.rects,
             placements: Vec::new(),
             frames: &frames,
             colours: &self.colours,
@@ -307,6 +313,7 @@ impl GraphView {
         style.downscale_wire_frame = Some(true);
         // As far out as a fit may go, so a large machine is seen whole.
         style.min_scale = Some(layout::MIN_SCALE);
+        style.max_scale = Some(MAX_SCALE);
         SnarlWidget::new().id_salt("state-graph").style(style).show(
             &mut self.snarl,
             &mut viewer,
@@ -593,6 +600,10 @@ struct Viewer<'a> {
     selected: &'a mut Option<String>,
     /// The canvas to fit every node into this frame, if asked.
     fit: Option<egui::Rect>,
+    /// A zoom asked for this frame: its factor and the point it keeps in place.
+    zoom: Option<(f32, Pos2)>,
+    /// Where each state was drawn last frame (its real size, for a fit).
+    drawn_before: &'a HashMap<String, Rect>,
     /// New states and where they go, in graph coordinates.
     placements: Vec<(String, egui::Pos2)>,
     /// The groups' frames, painted under the nodes.
@@ -636,6 +647,25 @@ impl Viewer<'_> {
         }
     }
 
+    /// Wires `pins` to `target`: an existing transition's pin retargets it, the "new
+    /// transition" pin adds one (starting as `false`).
+    fn connect_pins(&mut self, pins: &[OutPinId], target: &str, snarl: &Snarl<StateNode>) {
+        for pin in pins {
+            let source = &snarl[pin.node];
+            self.edits.push(match source.out.get(pin.output) {
+                Some(edge) => Edit::Retarget {
+                    index: edge.index,
+                    to: target.to_owned(),
+                },
+                None => Edit::AddTransition {
+                    from: source.name.clone(),
+                    to: target.to_owned(),
+                    when: NEW_GUARD.into(),
+                },
+            });
+        }
+    }
+
     fn pin(&self, info: PinInfo, arrow: Option<Color32>, spot: PinSpot) -> Pin {
         Pin {
             info,
@@ -648,6 +678,8 @@ impl Viewer<'_> {
 
 const FLASH: Color32 = Color32::from_rgb(250, 210, 60);
 const ACTIVE: Color32 = Color32::from_rgb(90, 200, 120);
+/// The largest zoom.
+const MAX_SCALE: f32 = 2.0;
 /// The wires and frame of a state without a `color`.
 const NO_COLOUR: Color32 = Color32::from_rgb(120, 140, 175);
 /// The colour a wire takes at its arrowhead end (a wire is the mean of its two ends').
@@ -818,18 +850,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<StateNode>) {
         let target = snarl[to.id.node].name.clone();
-        let source = &snarl[from.id.node];
-        match source.out.get(from.id.output) {
-            Some(edge) => self.edits.push(Edit::Retarget {
-                index: edge.index,
-                to: target,
-            }),
-            None => self.edits.push(Edit::AddTransition {
-                from: source.name.clone(),
-                to: target,
-                when: NEW_GUARD.into(),
-            }),
-        }
+        self.connect_pins(&[from.id], &target, snarl);
     }
 
     fn disconnect(&mut self, from: &OutPin, _to: &InPin, snarl: &mut Snarl<StateNode>) {
@@ -866,10 +887,26 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         snarl: &mut Snarl<StateNode>,
     ) {
         self.seen = Some(*to_global);
+        if let Some((factor, about)) = self.zoom.take() {
+            let scaling = (to_global.scaling * factor).clamp(layout::MIN_SCALE, MAX_SCALE);
+            let keep = to_global.inverse() * about;
+            *to_global = egui::emath::TSTransform {
+                scaling,
+                translation: about.to_vec2() - keep.to_vec2() * scaling,
+            };
+        }
         if let Some(view) = self.fit.take() {
+            // Each node at its size as drawn (a long guard makes it wider than the
+            // layout's estimate), with its group's frame.
             let rects: Vec<egui::Rect> = snarl
                 .nodes_pos()
-                .map(|(p, n)| layout::node_rect([p.x, p.y], n.out.len()))
+                .map(|(p, n)| {
+                    let estimate = layout::node_rect([p.x, p.y], n.out.len());
+                    self.drawn_before
+                        .get(&n.name)
+                        .map_or(estimate, |r| Rect::from_min_size(p, r.size()))
+                })
+                .chain(self.frames.iter().map(|f| f.rect))
                 .collect();
             *to_global = layout::fit(&rects, view);
             self.fitted_to = Some(*to_global);
@@ -885,6 +922,64 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         snarl: &mut Snarl<StateNode>,
     ) {
         self.state_menu(node, ui, snarl);
+    }
+
+    fn has_dropped_wire_menu(&mut self, src: AnyPins, _snarl: &mut Snarl<StateNode>) -> bool {
+        matches!(src, AnyPins::Out(_))
+    }
+
+    /// A wire dropped on a state (not only on its input pin) connects to it; dropped on
+    /// empty canvas, it offers the states to connect to.
+    fn show_dropped_wire_menu(
+        &mut self,
+        pos: egui::Pos2,
+        ui: &mut egui::Ui,
+        src: AnyPins,
+        snarl: &mut Snarl<StateNode>,
+    ) {
+        let AnyPins::Out(pins) = src else {
+            ui.close();
+            return;
+        };
+        let pins = pins.to_vec();
+        let on = self
+            .drawn_before
+            .iter()
+            .find(|(name, r)| name.as_str() != "any" && r.expand(4.0).contains(pos))
+            .map(|(name, _)| name.clone());
+        if let Some(target) = on {
+            self.connect_pins(&pins, &target, snarl);
+            ui.close();
+            return;
+        }
+        ui.label(RichText::new("Transition to").weak());
+        let mut names: Vec<String> = snarl
+            .nodes()
+            .filter(|n| !n.any)
+            .map(|n| n.name.clone())
+            .collect();
+        names.sort();
+        for name in names {
+            if ui.button(&name).clicked() {
+                self.connect_pins(&pins, &name, snarl);
+                ui.close();
+            }
+        }
+        let existing: Vec<usize> = pins
+            .iter()
+            .filter_map(|p| snarl[p.node].out.get(p.output).map(|e| e.index))
+            .collect();
+        if !existing.is_empty() {
+            ui.separator();
+            if ui.button("Delete the transition").clicked() {
+                let mut indices = existing;
+                // Highest first, so earlier removals do not shift later indices.
+                indices.sort_unstable_by(|a, b| b.cmp(a));
+                self.edits
+                    .extend(indices.into_iter().map(Edit::RemoveTransition));
+                ui.close();
+            }
+        }
     }
 
     fn has_graph_menu(&mut self, _pos: egui::Pos2, _snarl: &mut Snarl<StateNode>) -> bool {

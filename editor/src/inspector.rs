@@ -58,14 +58,18 @@ fn row_label_text(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -
             Color32::YELLOW
         };
         let label = ui.label(RichText::new(text).color(colour));
-        let note = ui.label(
-            RichText::new(format!("⚠ {}", d.message))
-                .color(colour)
-                .small(),
+        // Cut to the room there is (the whole finding on hover and in the list below),
+        // so that a long one never widens the panel.
+        let message = super::drawable(&d.message);
+        let note = ui.add(
+            egui::Label::new(RichText::new(format!("⚠ {message}")).color(colour).small())
+                .truncate(),
         );
-        if let Some(help) = &d.help {
-            note.on_hover_text(help);
-        }
+        let hover = match &d.help {
+            Some(help) => format!("{message}\n{}", super::drawable(help)),
+            None => message,
+        };
+        note.on_hover_text(hover);
         return label;
     }
     if file.is_inherited(&path) {
@@ -496,7 +500,7 @@ pub fn state_form(
         .filter(|b| !weights.iter().any(|(k, _)| k.ends_with(&format!(".{b}"))))
         .collect();
     if !missing.is_empty() {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("Blend in");
             for b in missing {
                 if ui.small_button(format!("+ {b}")).clicked() {
@@ -526,11 +530,20 @@ fn transitions_out(
     let (states, transitions) = read_machine(doc);
     ui.label(RichText::new("Transitions out").strong());
     for (from, edge) in transitions.iter().filter(|(f, _)| f == state || f == "any") {
-        ui.horizontal(|ui| {
-            let text = format!(
-                "{from} -> {} when `{}` (p {})",
-                edge.to, edge.when, edge.priority
-            );
+        ui.horizontal_wrapped(|ui| {
+            let text = if edge.on.is_empty() {
+                format!(
+                    "{from} -> {} when `{}` (p {})",
+                    edge.to, edge.when, edge.priority
+                )
+            } else {
+                format!(
+                    "{from} -> {} {} (p {})",
+                    edge.to,
+                    edge.label(),
+                    edge.priority
+                )
+            };
             if file.transition_inherited(edge.index) {
                 ui.label(RichText::new(format!("{text} (inherited)")).weak())
                     .on_hover_text(inherited_note(file));
@@ -557,7 +570,7 @@ fn transitions_out(
             ui.label(RichText::new(e).color(Color32::LIGHT_RED).small());
         }
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Add transition to");
         for target in &states {
             if ui.small_button(format!("to {target}")).clicked() {

@@ -74,6 +74,24 @@ pub enum OpenError {
     },
 }
 
+/// A message as the editor's font can draw it: the arrows and signs of the command
+/// line's messages that the font lacks written out.
+pub(crate) fn drawable(text: &str) -> String {
+    text.replace('→', "->")
+        .replace('←', "<-")
+        .replace('∞', "inf")
+        .replace('≤', "<=")
+        .replace('≥', ">=")
+        .replace('…', "...")
+}
+
+/// Text fields a share of their panel's width, not a fixed one, so a row with a label,
+/// a field and a button fits a narrow panel instead of widening it.
+fn fit_text_fields(ui: &mut egui::Ui) {
+    let width = (ui.available_width() * 0.55).clamp(80.0, 280.0);
+    ui.spacing_mut().text_edit_width = width;
+}
+
 /// The scene's `[[population]]` list.
 fn populations(doc: &mut toml_edit::DocumentMut) -> Result<&mut toml_edit::ArrayOfTables, String> {
     doc.get_mut("population")
@@ -287,14 +305,32 @@ impl EditorApp {
             );
             return;
         }
+        // A deletion is said, so that a stray right-click on a wire is not silent.
+        let removed = match edit {
+            Edit::RemoveTransition(i) => self.docs[self.current]
+                .shown()
+                .and_then(|d| graph::read_machine(d).1.get(*i).cloned())
+                .map(|(from, e)| {
+                    format!(
+                        "removed the transition {from} -> {} (Undo brings it back)",
+                        e.to
+                    )
+                }),
+            _ => None,
+        };
         let doc = &mut self.docs[self.current];
         match doc.apply(edit) {
             Ok(()) => {
-                if let Edit::RenameState { from, to } = edit
-                    && self.graph.selected_state.as_deref() == Some(from.as_str())
-                {
-                    self.graph.selected_state = Some(to.clone());
+                if let Edit::RenameState { from, to } = edit {
+                    // The node stays where it was, under its new name.
+                    if let Some(at) = doc.layout.remove(from) {
+                        doc.layout.insert(to.clone(), at);
+                    }
+                    if self.graph.selected_state.as_deref() == Some(from.as_str()) {
+                        self.graph.selected_state = Some(to.clone());
+                    }
                 }
+                self.status = removed.unwrap_or_default();
                 self.push_to_preview();
             }
             Err(e) => self.status = format!("could not apply: {e}"),
@@ -557,7 +593,7 @@ impl EditorApp {
                 .and_then(|rest| rest.split(']').next())
                 .and_then(|n| n.parse().ok());
             if let Some(i) = index {
-                out.entry(i).or_insert_with(|| d.message.clone());
+                out.entry(i).or_insert_with(|| drawable(&d.message));
             }
         }
         out
@@ -602,7 +638,7 @@ impl EditorApp {
             if parts.first() == Some(&"states") && parts.len() > 1 {
                 info.state_errors
                     .entry(parts[1].to_owned())
-                    .or_insert_with(|| d.message.clone());
+                    .or_insert_with(|| drawable(&d.message));
             }
         }
         // The initial state as written, even while the file has an error elsewhere.
@@ -701,22 +737,28 @@ impl EditorApp {
                 panel.default_size(size)
             }
         };
-        sized(egui::Panel::left("species"), Split::forms_width(width))
-            .resizable(true)
-            .show(ui, |ui| {
-                // The findings stay in sight whatever the forms above are scrolled to.
-                if !self.doc().report.diagnostics.is_empty() {
-                    egui::Panel::bottom("diagnostics")
-                        .resizable(true)
-                        .default_size(160.0)
-                        .show(ui, |ui| {
-                            egui::ScrollArea::vertical()
-                                .id_salt("diagnostics")
-                                .show(ui, |ui| self.diagnostics(ui));
-                        });
-                }
-                egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
-            });
+        // Rows wrap or are cut to the panel (a long finding is truncated at its field),
+        // and a panel grows no further than its range.
+        sized(
+            egui::Panel::left("species").size_range(160.0..=(width * 0.4).max(200.0)),
+            Split::forms_width(width),
+        )
+        .resizable(true)
+        .show(ui, |ui| {
+            // The findings stay in sight whatever the forms above are scrolled to.
+            if !self.doc().report.diagnostics.is_empty() {
+                egui::Panel::bottom("diagnostics")
+                    .resizable(true)
+                    .default_size(160.0)
+                    .show(ui, |ui| {
+                        egui::ScrollArea::vertical()
+                            .id_salt("diagnostics")
+                            .show(ui, |ui| self.diagnostics(ui));
+                    });
+            }
+            fit_text_fields(ui);
+            egui::ScrollArea::vertical().show(ui, |ui| self.species_panel(ui, &mut edits));
+        });
         let (preview_width, range) = self.split.preview_width(width);
         sized(
             egui::Panel::right("preview").size_range(range),
@@ -724,6 +766,7 @@ impl EditorApp {
         )
         .resizable(true)
         .show(ui, |ui| {
+            fit_text_fields(ui);
             egui::ScrollArea::vertical().show(ui, |ui| self.preview_panel(ui, &mut edits, wgpu));
         });
         self.follow_selection();
@@ -734,6 +777,15 @@ impl EditorApp {
             ui.horizontal(|ui| {
                 if ui.button("Fit").on_hover_text("show every state (F)").clicked() {
                     self.graph.fit_pending = true;
+                }
+                for (text, factor) in [("-", 0.8), ("+", 1.25)] {
+                    if ui
+                        .button(text)
+                        .on_hover_text("zoom the graph (or ctrl + scroll; scroll pans)")
+                        .clicked()
+                    {
+                        self.graph.zoom_pending = Some(factor);
+                    }
                 }
                 if ui
                     .button("Auto-layout")
@@ -824,16 +876,19 @@ impl EditorApp {
                 } else {
                     ui.label(RichText::new("valid").color(Color32::LIGHT_GREEN));
                 }
-                ui.separator();
-                ui.label("View");
-                for split in Split::ALL {
-                    ui.selectable_value(&mut self.split, split, split.label())
-                        .on_hover_text("how the graph and the preview share the window");
-                }
-                if !self.status.is_empty() {
-                    ui.separator();
-                    ui.label(&self.status);
-                }
+                // The split at the right end, where messages on the left never move it.
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    for split in Split::ALL.into_iter().rev() {
+                        ui.selectable_value(&mut self.split, split, split.label())
+                            .on_hover_text("how the graph and the preview share the window");
+                    }
+                    ui.label("View");
+                    if !self.status.is_empty() {
+                        ui.separator();
+                        ui.add(egui::Label::new(&self.status).truncate())
+                            .on_hover_text(&self.status);
+                    }
+                });
             });
             let conflict = self.docs[self.current].conflict.is_some();
             if conflict {
@@ -917,20 +972,26 @@ impl EditorApp {
 
     fn species_panel(&mut self, ui: &mut egui::Ui, edits: &mut Vec<Edit>) {
         ui.heading("Species");
-        let stems: Vec<(String, bool)> = self
+        let stems: Vec<(String, bool, bool)> = self
             .docs
             .iter()
-            .map(|d| (d.stem(), d.report.has_errors()))
+            .map(|d| (d.stem(), d.report.has_errors(), d.is_dirty()))
             .collect();
-        for (i, (stem, bad)) in stems.iter().enumerate() {
+        for (i, (stem, bad, dirty)) in stems.iter().enumerate() {
             let text = if *bad {
                 RichText::new(format!("{stem} ⚠")).color(Color32::LIGHT_RED)
             } else {
                 RichText::new(stem)
             };
-            if ui.selectable_label(i == self.current, text).clicked() {
-                self.select_species(stem);
-            }
+            ui.horizontal(|ui| {
+                if ui.selectable_label(i == self.current, text).clicked() {
+                    self.select_species(stem);
+                }
+                if *dirty {
+                    ui.label(RichText::new("unsaved").small().color(Color32::YELLOW))
+                        .on_hover_text("this file has edits not yet saved");
+                }
+            });
         }
         self.populations_ui(ui);
         egui::CollapsingHeader::new("New species")
@@ -992,7 +1053,7 @@ impl EditorApp {
             };
             let entry = ui.add(
                 egui::Label::new(
-                    RichText::new(format!("{at} {}: {}", d.key, d.message))
+                    RichText::new(format!("{at} {}: {}", d.key, drawable(&d.message)))
                         .color(colour)
                         .small(),
                 )
@@ -1100,7 +1161,7 @@ impl EditorApp {
     fn preview_controls(&mut self, ui: &mut egui::Ui) {
         let shown = self.preview.species_index(&self.docs[self.current].stem());
         let p = &mut self.preview;
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui
                 .button(if p.playing { "Pause" } else { "Play" })
                 .clicked()
@@ -1157,7 +1218,7 @@ impl EditorApp {
             p.timeline.bytes() >> 20,
             timeline::BUDGET >> 20
         ));
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             let l = ui.label("Seed");
             ui.add(egui::DragValue::new(&mut p.seed)).labelled_by(l.id);
             if ui.button("Reset").clicked() {

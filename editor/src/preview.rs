@@ -189,7 +189,15 @@ impl Preview {
     /// Shows the run as it was after `step` steps (within the recording), paused.
     pub fn seek(&mut self, step: u64) {
         self.playing = false;
-        let world = self.timeline.world_at(step, self.selected);
+        // The steps replayed on the way are the selected fish's too: the plot gets them.
+        let mut seen = Vec::new();
+        let selected = self.selected;
+        let world = self.timeline.world_at_each(step, selected, |w| {
+            if let Some(values) = selected.and_then(|f| motivations(w, f)) {
+                seen.push((w.steps(), (w.time(), values)));
+            }
+        });
+        self.trace.extend(seen);
         // Scrubbing shows the same fish most of the time: the renderer is built again
         // only when what it draws them from (a look edited in the recorded run) differs.
         let drawn = |w: &World| {
@@ -294,12 +302,9 @@ impl Preview {
 
     /// Keeps the selected fish's motivations at the step shown, for the plot.
     fn sample(&mut self) {
-        let Some(fish) = self.selected.filter(|&f| f < self.world.fish_count()) else {
+        let Some(values) = self.selected.and_then(|f| motivations(&self.world, f)) else {
             return;
         };
-        let s = self.world.fish.species(fish);
-        let n = self.world.plan(s).motivations.len();
-        let values = (0..n).map(|m| self.world.motivation(fish, m)).collect();
         self.trace
             .insert(self.world.steps(), (self.world.time(), values));
         while self.trace.len() > MAX_TRACE {
@@ -316,13 +321,21 @@ impl Preview {
             .map(|(_, v)| v)
     }
 
-    /// Selects a fish (clearing its history).
+    /// Selects a fish (clearing its history). The step shown is found again with the
+    /// fish watched, so its guards (Why (not)) and its recent motivations (the plot) are
+    /// there at once, without stepping.
     pub fn select(&mut self, fish: Option<usize>) {
         if self.selected != fish {
             self.selected = fish;
             self.world.set_probe(fish);
             self.trace.clear();
             self.last_transition = None;
+            let now = self.world.steps();
+            if fish.is_some() && now > self.timeline.start() {
+                let playing = self.playing;
+                self.seek(now);
+                self.playing = playing;
+            }
         }
     }
 
@@ -591,6 +604,14 @@ impl Painter {
             }
         }
     }
+}
+
+/// Fish `fish`'s motivations, in declaration order, if it is in `world`.
+fn motivations(world: &World, fish: usize) -> Option<Vec<f32>> {
+    (fish < world.fish_count()).then(|| {
+        let n = world.plan(world.fish.species(fish)).motivations.len();
+        (0..n).map(|m| world.motivation(fish, m)).collect()
+    })
 }
 
 /// A world with nothing in it, for the moment before the first reset.

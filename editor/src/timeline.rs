@@ -183,6 +183,18 @@ impl Timeline {
     /// read in the step that led there: at least that step is stepped again).
     #[must_use]
     pub fn world_at(&self, step: u64, probe: Option<usize>) -> World {
+        self.world_at_each(step, probe, |_| {})
+    }
+
+    /// [`Timeline::world_at`], calling `each` with the world after every step it takes
+    /// on the way.
+    #[must_use]
+    pub fn world_at_each(
+        &self,
+        step: u64,
+        probe: Option<usize>,
+        mut each: impl FnMut(&World),
+    ) -> World {
         let step = step.clamp(self.start(), self.end);
         let before = step.saturating_sub(1).max(self.start());
         let at = self.keys.partition_point(|(s, _)| *s <= before).max(1) - 1;
@@ -193,6 +205,7 @@ impl Timeline {
         while now < step {
             self.apply_edits(&mut world, now);
             world.step(self.dt);
+            each(&world);
             now = world.steps();
         }
         world

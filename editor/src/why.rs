@@ -81,6 +81,19 @@ pub fn exits(world: &World, probe: &Probe) -> Vec<Exit> {
 
 /// The top-level parts of `guard` (its `and` / `or` operands), evaluated on `probe`.
 fn parts(guard: &str, names: &Names<'_>, file: &SpeciesFile, probe: &Probe) -> Vec<Part> {
+    parts_within(guard, names, file, probe, 0)
+}
+
+/// How deep named guards are opened (the validator bounds their chains).
+const NAMED_DEPTH: usize = 4;
+
+fn parts_within(
+    guard: &str,
+    names: &Names<'_>,
+    file: &SpeciesFile,
+    probe: &Probe,
+    depth: usize,
+) -> Vec<Part> {
     let Ok(ast) = expr::parse(guard) else {
         return Vec::new();
     };
@@ -88,8 +101,31 @@ fn parts(guard: &str, names: &Names<'_>, file: &SpeciesFile, probe: &Probe) -> V
     flatten(&ast, &mut operands);
     operands
         .into_iter()
-        .map(|e| part(guard, e, names, file, probe))
+        .map(|e| part(guard, e, names, file, probe, depth))
         .collect()
+}
+
+/// A named guard opened: what it stands for, and its parts with their values
+/// (`afraid = fear > 0.4: 0.12 > 0.4`).
+fn named(
+    name: &str,
+    names: &Names<'_>,
+    file: &SpeciesFile,
+    probe: &Probe,
+    depth: usize,
+) -> Option<String> {
+    let text = file.guards.get(name)?;
+    if depth >= NAMED_DEPTH {
+        return Some(format!("{name} = {text}"));
+    }
+    let inner: Vec<String> = parts_within(text, names, file, probe, depth + 1)
+        .into_iter()
+        .map(|p| {
+            p.detail
+                .unwrap_or_else(|| format!("{} = {}", p.text, number(p.value)))
+        })
+        .collect();
+    Some(format!("{name} = {text}: {}", inner.join("; ")))
 }
 
 /// The operands of a chain of `and` and `or`.
@@ -108,7 +144,14 @@ fn value(e: &Expr, names: &Names<'_>, probe: &Probe) -> f32 {
     expr::compile(e, names).map_or(f32::NAN, |p| p.eval(probe))
 }
 
-fn part(guard: &str, e: &Expr, names: &Names<'_>, file: &SpeciesFile, probe: &Probe) -> Part {
+fn part(
+    guard: &str,
+    e: &Expr,
+    names: &Names<'_>,
+    file: &SpeciesFile,
+    probe: &Probe,
+    depth: usize,
+) -> Part {
     let text = guard
         .get(e.span.clone())
         .unwrap_or_default()
@@ -121,7 +164,7 @@ fn part(guard: &str, e: &Expr, names: &Names<'_>, file: &SpeciesFile, probe: &Pr
             symbol(*op),
             number(value(b, names, probe))
         )),
-        ExprKind::Name(name) => file.guards.get(name).map(|t| format!("{name} = {t}")),
+        ExprKind::Name(name) => named(name, names, file, probe, depth),
         _ => None,
     };
     Part {

@@ -530,11 +530,24 @@ fn renaming_a_state_in_the_form_moves_every_transition_and_keeps_comments() {
     pause(&mut h);
     h.state_mut().graph.selected_state = Some("flee".into());
     h.run_steps(2);
+    let place = h.state().doc().layout.get("flee").copied();
+    assert!(place.is_some(), "flee has a place on the graph");
     type_into(&mut h, "Rename to", "bolt");
     h.get_by_label("Rename").click();
     h.run_steps(2);
+    assert_eq!(
+        h.state().doc().layout.get("bolt").copied(),
+        place,
+        "the renamed state stays where it was"
+    );
     h.get_by_label("Save").click();
     h.run_steps(2);
+    let layout = std::fs::read_to_string(root.join("species/neon_tetra.layout.json"))
+        .expect("the layout is saved");
+    assert!(
+        layout.contains("\"bolt\"") && !layout.contains("\"flee\""),
+        "the saved layout has the new name only: {layout}"
+    );
     let text = std::fs::read_to_string(&path).expect("saved");
     assert!(text.contains("[states.bolt]") && !text.contains("[states.flee]"));
     assert!(
@@ -772,4 +785,22 @@ fn the_selected_fish_is_ringed_in_the_preview() {
         h.state().preview.marked.is_none(),
         "no ring without a selection"
     );
+}
+
+#[test]
+fn removing_a_transition_from_the_graph_says_so_and_undo_brings_it_back() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    let before = h.state().doc().text().to_owned();
+    h.state_mut().apply(&shoal_editor::Edit::RemoveTransition(0));
+    h.run_steps(1);
+    let status = h.state().status.clone();
+    assert!(
+        status.starts_with("removed the transition any -> flee"),
+        "{status}"
+    );
+    h.state_mut().undo();
+    assert_eq!(h.state().doc().text(), before);
 }

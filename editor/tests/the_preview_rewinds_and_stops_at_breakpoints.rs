@@ -263,7 +263,7 @@ fn the_why_not_panel_reads_what_the_runtime_read() {
     let fish = world.members(dolphin)[0];
     h.state_mut().select_species("dolphin");
     h.state_mut().preview.select(Some(fish));
-    let (mut steps, mut fired) = (0, 0);
+    let (mut steps, mut fired, mut named) = (0, 0, 0);
     for _ in 0..3000 {
         h.state_mut().preview.step_once();
         let world = &h.state().preview.world;
@@ -296,12 +296,25 @@ fn the_why_not_panel_reads_what_the_runtime_read() {
             let all = e.parts.iter().all(|p| p.value != 0.0 && !p.value.is_nan());
             assert_eq!(all, e.value != 0.0, "{}: {:?}", e.guard, e.parts);
         }
+        // A named guard is opened, its parts with their values: `scared = fear > 0.5:
+        // 0.12 > 0.5`.
+        let guards = &world.plan(dolphin).species.file.guards;
+        for p in exits.iter().flat_map(|e| &e.parts) {
+            if let Some(text) = guards.get(&p.text) {
+                let detail = p.detail.as_deref().unwrap_or_default();
+                assert!(
+                    detail.starts_with(&format!("{} = {text}: ", p.text)),
+                    "{detail}"
+                );
+                named += 1;
+            }
+        }
         steps += 1;
         fired += usize::from(taken.is_some());
     }
     assert!(
-        steps > 300 && fired > 0,
-        "{steps} steps, {fired} transitions checked"
+        steps > 300 && fired > 0 && named > 0,
+        "{steps} steps, {fired} transitions, {named} named guards checked"
     );
     h.run_steps(2);
     assert!(
@@ -315,7 +328,23 @@ fn the_motivation_plot_ends_at_the_scrubbed_step_with_the_runs_values() {
     let mut h = paused(&default_scene());
     let fish = 3;
     h.state_mut().preview.select(Some(fish));
-    let from = h.state().preview.world.steps();
+    // Selected, the fish's steps since the keyframe before are replayed for the plot
+    // at once.
+    let now = h.state().preview.world.steps();
+    let from = h
+        .state()
+        .preview
+        .trace
+        .keys()
+        .next()
+        .copied()
+        .expect("a trace");
+    assert_eq!(h.state().preview.trace.keys().last(), Some(&now));
+    assert!(
+        h.state().preview.world.probed().is_some(),
+        "Why (not) at once"
+    );
+    let from = from - 1;
     while h.state().preview.world.steps() < 200 {
         h.state_mut().preview.step_once();
     }
