@@ -104,6 +104,10 @@ pub struct GraphView {
     fitted: Option<(egui::emath::TSTransform, Rect)>,
     /// From graph to screen coordinates, as last drawn.
     to_screen: egui::emath::TSTransform,
+    /// Where the output pins were drawn last frame.
+    out_pins: Vec<(OutPinId, Pos2)>,
+    /// The output pin a wire is being dragged from, when the drag began on one.
+    wire_from: Option<OutPinId>,
 }
 
 impl std::fmt::Debug for GraphView {
@@ -158,6 +162,17 @@ impl GraphView {
     #[must_use]
     pub fn to_screen(&self) -> egui::emath::TSTransform {
         self.to_screen
+    }
+
+    /// Where, on screen, the output pin of row `row` of `state` was drawn last frame
+    /// (its transitions in file order, then the "new transition" pin).
+    #[must_use]
+    pub fn output_pin(&self, state: &str, row: usize) -> Option<Pos2> {
+        let node = self.snarl.node_ids().find(|(_, n)| n.name == state)?.0;
+        self.out_pins
+            .iter()
+            .find(|(pin, _)| pin.node == node && pin.output == row)
+            .map(|(_, at)| self.to_screen * *at)
     }
 
     /// The names of the states on the graph, in node order.
@@ -289,6 +304,7 @@ impl GraphView {
         if self.fitted.is_some_and(|(_, v)| v != view) {
             self.fit_pending = true;
         }
+        let (released, pointer) = self.watch_wire_drag(ui);
         let frames = group_frames(&self.nesting, &self.rects, &self.colours);
         let mut viewer = Viewer {
             info,
@@ -305,23 +321,13 @@ impl GraphView {
             seen: None,
             fitted_to: None,
         };
-        let mut style = SnarlStyle::new();
-        // A cubic wire: its middle is halfway between its ends, where its label goes.
-        style.wire_style = Some(WireStyle::Bezier3);
-        // Handles a sixth of the wire's length, as `wire_point` draws it.
-        style.upscale_wire_frame = Some(true);
-        style.downscale_wire_frame = Some(true);
-        // As far out as a fit may go, so a large machine is seen whole.
-        style.min_scale = Some(layout::MIN_SCALE);
-        style.max_scale = Some(MAX_SCALE);
-        SnarlWidget::new().id_salt("state-graph").style(style).show(
-            &mut self.snarl,
-            &mut viewer,
-            ui,
-        );
+        SnarlWidget::new()
+            .id_salt("state-graph")
+            .style(graph_style())
+            .show(&mut self.snarl, &mut viewer, ui);
         self.fit_pending = false;
         let Viewer {
-            edits,
+            mut edits,
             placements,
             spots,
             rects: drawn,
@@ -336,11 +342,22 @@ impl GraphView {
             (None, Some((t, _))) if !seen.is_some_and(|s| same_view(s, t)) => None,
             (None, kept) => kept,
         };
+        if released {
+            self.drop_on_state(pointer, &drawn, &mut edits);
+        }
+        let spots = spots.borrow();
+        self.out_pins = spots
+            .iter()
+            .filter_map(|(spot, (at, _, _))| match spot {
+                PinSpot::Out(pin) => Some((*pin, *at)),
+                PinSpot::In(_) => None,
+            })
+            .collect();
         let nodes: Vec<Rect> = drawn.values().copied().collect();
         label_wires(
             ui.ctx(),
             &self.snarl,
-            &spots.borrow(),
+            &spots,
             &nodes,
             self.selected_state.as_deref(),
         );
@@ -353,7 +370,71 @@ impl GraphView {
             ui.ctx().request_repaint();
             self.rects = rects;
         }
-        // New and duplicated states where they were asked for, on free ground.
+        self.place(placements, layout);
+        edits
+    }
+
+    /// Notes a press on an output pin (the start of a wire's drag); returns whether the
+    /// primary button was released this frame, and where the pointer is, in graph
+    /// coordinates.
+    fn watch_wire_drag(&mut self, ui: &egui::Ui) -> (bool, Option<Pos2>) {
+        let (pressed, released, pointer) = ui.input(|i| {
+            (
+                i.pointer.primary_pressed(),
+                i.pointer.primary_released(),
+                i.pointer.interact_pos(),
+            )
+        });
+        let pointer = pointer.map(|p| self.to_screen.inverse() * p);
+        if pressed {
+            self.wire_from = pointer.and_then(|at| {
+                self.out_pins
+                    .iter()
+                    .find(|(_, p)| p.distance(at) <= 10.0)
+                    .map(|(pin, _)| *pin)
+            });
+        }
+        (released, pointer)
+    }
+
+    /// The graph widget connects a wire dropped on a state's input pin, and offers a
+    /// menu for one dropped on the canvas; one dropped anywhere else on a state (its
+    /// title, its rows) connects to that state.
+    fn drop_on_state(
+        &mut self,
+        pointer: Option<Pos2>,
+        drawn: &HashMap<NodeId, Rect>,
+        edits: &mut Vec<Edit>,
+    ) {
+        let (Some(pin), Some(at)) = (self.wire_from.take(), pointer) else {
+            return;
+        };
+        let start = self
+            .out_pins
+            .iter()
+            .find(|(p, _)| *p == pin)
+            .map(|(_, a)| *a);
+        // A click on a pin is not a drop, and the widget may have connected it already.
+        let connected = edits
+            .iter()
+            .any(|e| matches!(e, Edit::Retarget { .. } | Edit::AddTransition { .. }));
+        if connected || !start.is_some_and(|p| p.distance(at) > 20.0) {
+            return;
+        }
+        let target = drawn
+            .iter()
+            .find(|(_, r)| r.contains(at))
+            .and_then(|(id, _)| self.snarl.get_node(*id))
+            .filter(|n| !n.any)
+            .map(|n| n.name.clone());
+        if let Some(target) = target {
+            edits.extend(connect_edits(&[pin], &target, &self.snarl));
+        }
+    }
+
+    /// Puts new and duplicated states where they were asked for, on free ground, and
+    /// records every node's place (a node dragged is a move of the layout).
+    fn place(&mut self, placements: Vec<(String, Pos2)>, layout: &mut Layout) {
         let rows_of = |name: &str| {
             self.snarl
                 .nodes()
@@ -372,8 +453,41 @@ impl GraphView {
                 self.moved |= old.map(f32::to_bits) != at.map(f32::to_bits);
             }
         }
-        edits
     }
+}
+
+/// The edits that wire `pins` to `target`: an existing transition's pin retargets it,
+/// the "new transition" pin adds one (starting as `false`).
+fn connect_edits(pins: &[OutPinId], target: &str, snarl: &Snarl<StateNode>) -> Vec<Edit> {
+    pins.iter()
+        .map(|pin| {
+            let source = &snarl[pin.node];
+            match source.out.get(pin.output) {
+                Some(edge) => Edit::Retarget {
+                    index: edge.index,
+                    to: target.to_owned(),
+                },
+                None => Edit::AddTransition {
+                    from: source.name.clone(),
+                    to: target.to_owned(),
+                    when: NEW_GUARD.into(),
+                },
+            }
+        })
+        .collect()
+}
+
+/// How the graph widget draws: cubic wires whose middle is halfway between their ends
+/// (where the labels go), with handles a sixth of their length (as `wire_point` draws
+/// them); zoomed out as far as a fit may go.
+fn graph_style() -> SnarlStyle {
+    let mut style = SnarlStyle::new();
+    style.wire_style = Some(WireStyle::Bezier3);
+    style.upscale_wire_frame = Some(true);
+    style.downscale_wire_frame = Some(true);
+    style.min_scale = Some(layout::MIN_SCALE);
+    style.max_scale = Some(MAX_SCALE);
+    style
 }
 
 /// Whether two transforms show the same view (the graph widget keeps its transform in
@@ -647,23 +761,8 @@ impl Viewer<'_> {
         }
     }
 
-    /// Wires `pins` to `target`: an existing transition's pin retargets it, the "new
-    /// transition" pin adds one (starting as `false`).
     fn connect_pins(&mut self, pins: &[OutPinId], target: &str, snarl: &Snarl<StateNode>) {
-        for pin in pins {
-            let source = &snarl[pin.node];
-            self.edits.push(match source.out.get(pin.output) {
-                Some(edge) => Edit::Retarget {
-                    index: edge.index,
-                    to: target.to_owned(),
-                },
-                None => Edit::AddTransition {
-                    from: source.name.clone(),
-                    to: target.to_owned(),
-                    when: NEW_GUARD.into(),
-                },
-            });
-        }
+        self.edits.extend(connect_edits(pins, target, snarl));
     }
 
     fn pin(&self, info: PinInfo, arrow: Option<Color32>, spot: PinSpot) -> Pin {

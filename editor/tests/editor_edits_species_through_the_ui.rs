@@ -794,7 +794,8 @@ fn removing_a_transition_from_the_graph_says_so_and_undo_brings_it_back() {
     let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
     let before = h.state().doc().text().to_owned();
-    h.state_mut().apply(&shoal_editor::Edit::RemoveTransition(0));
+    h.state_mut()
+        .apply(&shoal_editor::Edit::RemoveTransition(0));
     h.run_steps(1);
     let status = h.state().status.clone();
     assert!(
@@ -803,4 +804,51 @@ fn removing_a_transition_from_the_graph_says_so_and_undo_brings_it_back() {
     );
     h.state_mut().undo();
     assert_eq!(h.state().doc().text(), before);
+}
+
+#[test]
+fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    let rows =
+        |h: &Harness<'_, EditorApp>| h.state().doc().text().matches("[[transitions]]").count();
+    let before = rows(&h);
+    // School's pins: one per transition it has, then the "new transition" pin.
+    let school_rows = h.state().doc().text().matches("from = \"school\"").count();
+    let from = h
+        .state()
+        .graph
+        .output_pin("school", school_rows)
+        .expect("school's new-transition pin");
+    let target = h
+        .query_by_label("wander (initial)")
+        .or_else(|| h.query_by_label("▶ wander (initial)"))
+        .expect("wander's title")
+        .rect()
+        .center();
+    let to = h.state().graph.to_screen() * target;
+    let button = |pressed, pos| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(button(true, from));
+    h.run_steps(1);
+    for k in 1..=5_u8 {
+        h.hover_at(from + (to - from) * f32::from(k) / 5.0);
+        h.run_steps(1);
+    }
+    h.event(button(false, to));
+    h.run_steps(3);
+    assert_eq!(rows(&h), before + 1, "one transition more");
+    let text = h.state().doc().text();
+    assert!(
+        text.contains("from = \"school\"\nto = \"wander\"\nwhen = \"false\""),
+        "school -> wander, unfinished: {text}"
+    );
 }
