@@ -360,6 +360,7 @@ impl GraphView {
             &spots,
             &nodes,
             self.selected_state.as_deref(),
+            (self.to_screen, view),
         );
         let rects: HashMap<String, Rect> = drawn
             .iter()
@@ -648,20 +649,26 @@ impl SnarlPin for Pin {
 
 /// Writes each transition's event and guard beside its wire, over the nodes: at the
 /// first point along the wire, from its middle outwards, where the label covers no node
-/// and no other label; the wires of the selected state brighter than the rest.
+/// and no other label; the wires of the selected state brighter than the rest. Painted
+/// in screen coordinates (`to_screen` from the graph's), inside `view`, on a layer of
+/// their own above the graph.
 fn label_wires(
     ctx: &egui::Context,
     snarl: &Snarl<StateNode>,
     spots: &HashMap<PinSpot, (Pos2, LayerId, Rect)>,
     nodes: &[Rect],
     selected: Option<&str>,
+    (to_screen, view): (egui::emath::TSTransform, Rect),
 ) {
+    let layer = LayerId::new(egui::Order::Middle, egui::Id::new("wire-labels"));
+    let painter = ctx.layer_painter(layer).with_clip_rect(view);
+    let font = egui::FontId::proportional((11.0 * to_screen.scaling).max(5.0));
     let mut taken: Vec<Rect> = Vec::new();
     // The same places every frame and every run: the wires in a fixed order.
     let mut wires: Vec<(OutPinId, InPinId)> = snarl.wires().collect();
     wires.sort_unstable();
     for (out, inp) in wires {
-        let (Some(&(from, layer, clip)), Some(&(to, _, _))) =
+        let (Some(&(from, _, _)), Some(&(to, _, _))) =
             (spots.get(&PinSpot::Out(out)), spots.get(&PinSpot::In(inp)))
         else {
             continue;
@@ -679,9 +686,9 @@ fn label_wires(
         } else {
             (Color32::from_gray(150), Color32::from_black_alpha(140))
         };
-        let painter = ctx.layer_painter(layer).with_clip_rect(clip);
-        let galley = painter.layout_no_wrap(edge.label(), egui::FontId::proportional(11.0), text);
-        let size = galley.size() + vec2(4.0, 4.0);
+        let galley = painter.layout_no_wrap(edge.label(), font.clone(), text);
+        // Where the label goes is found in graph coordinates, where the nodes are.
+        let size = galley.size() / to_screen.scaling + vec2(4.0, 4.0);
         let spot = |t: f32| Rect::from_center_size(wire_point(from, to, t), size);
         let at = [0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8]
             .into_iter()
@@ -689,8 +696,9 @@ fn label_wires(
             .find(|r| !nodes.iter().chain(&taken).any(|n| n.intersects(*r)))
             .unwrap_or_else(|| spot(0.5));
         taken.push(at);
-        painter.rect_filled(at, 3.0, fill);
-        painter.galley(at.min + vec2(2.0, 2.0), galley, text);
+        let on_screen = Rect::from_min_max(to_screen * at.min, to_screen * at.max);
+        painter.rect_filled(on_screen, 3.0, fill);
+        painter.galley(on_screen.center() - galley.size() / 2.0, galley, text);
     }
 }
 
