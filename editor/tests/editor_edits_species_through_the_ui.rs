@@ -669,30 +669,38 @@ fn a_population_count_set_in_the_scene_form_is_written_and_the_preview_restarts_
     assert_eq!(h.state().preview.world.members(tetra).len(), 45);
 }
 
+/// Where on screen a state's title is (`▶ TITLE` while the selected fish is in it): the
+/// graph's widgets report graph coordinates.
+fn title_on_screen(h: &Harness<'_, EditorApp>, title: &str) -> egui::Pos2 {
+    let active = format!("▶ {title}");
+    let at = h
+        .query_by_label(title)
+        .or_else(|| h.query_by_label(&active))
+        .map(|n| n.rect().center())
+        .expect("the state's title");
+    h.state().graph.to_screen() * at
+}
+
+/// A press or release of a mouse button at `pos`.
+fn button(button: egui::PointerButton, pressed: bool, pos: egui::Pos2) -> egui::Event {
+    egui::Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    }
+}
+
 #[test]
 fn a_states_menu_opens_from_its_title() {
     let tmp = scratch();
     let root = tmp.path();
     let mut h = harness(root, "species/scenes/default.toml");
     pause(&mut h);
-    // The title reads `▶ wander (initial)` while the selected fish is in it.
-    let title = h
-        .query_by_label("wander (initial)")
-        .or_else(|| h.query_by_label("▶ wander (initial)"))
-        .expect("the title of the initial state")
-        .rect()
-        .center();
-    // The graph's widgets are placed in graph coordinates: the click goes where the
-    // title is on screen.
-    let at = h.state().graph.to_screen() * title;
+    let at = title_on_screen(&h, "wander (initial)");
     h.hover_at(at);
     for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Secondary,
-            pressed,
-            modifiers: egui::Modifiers::default(),
-        });
+        h.event(button(egui::PointerButton::Secondary, pressed, at));
     }
     h.run_steps(2);
     h.get_by_label("Duplicate state").click();
@@ -822,28 +830,17 @@ fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
         .graph
         .output_pin("school", school_rows)
         .expect("school's new-transition pin");
-    let target = h
-        .query_by_label("wander (initial)")
-        .or_else(|| h.query_by_label("▶ wander (initial)"))
-        .expect("wander's title")
-        .rect()
-        .center();
-    let to = h.state().graph.to_screen() * target;
-    let button = |pressed, pos| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::default(),
-    };
+    let to = title_on_screen(&h, "wander (initial)");
+    let primary = egui::PointerButton::Primary;
     h.hover_at(from);
     h.run_steps(1);
-    h.event(button(true, from));
+    h.event(button(primary, true, from));
     h.run_steps(1);
     for k in 1..=5_u8 {
         h.hover_at(from + (to - from) * f32::from(k) / 5.0);
         h.run_steps(1);
     }
-    h.event(button(false, to));
+    h.event(button(primary, false, to));
     h.run_steps(3);
     assert_eq!(rows(&h), before + 1, "one transition more");
     let text = h.state().doc().text();
