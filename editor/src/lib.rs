@@ -1374,7 +1374,18 @@ impl EditorApp {
     /// The breakpoints of the current species: a list, and a row to add one.
     fn breakpoints_ui(&mut self, ui: &mut egui::Ui) {
         let species = self.doc().stem();
-        let Some(machine) = self.doc().species.as_ref().map(|s| s.machine.clone()) else {
+        // While the file has errors, the breakpoints stay on the version the preview runs.
+        let running = self
+            .preview
+            .species_index(&species)
+            .map(|i| self.preview.species[i].machine.clone());
+        let Some(machine) = self
+            .doc()
+            .species
+            .as_ref()
+            .map(|s| s.machine.clone())
+            .or(running)
+        else {
             return;
         };
         let mut changed = false;

@@ -413,3 +413,19 @@ fn the_timeline_strip_marks_the_first_dolphin_flee_and_the_events_fish_received(
         "a hunter caught a fish before a dolphin fled: {named:?}"
     );
 }
+
+#[test]
+fn breakpoints_stay_in_sight_while_the_species_file_has_errors() {
+    let mut h = paused(&default_scene());
+    h.state_mut().select_species("neon_tetra");
+    h.state_mut().apply(&shoal_editor::Edit::SetNumber {
+        key: "body.radius".into(),
+        number: -1.0,
+    });
+    h.run_steps(2);
+    assert!(h.state().doc().report.has_errors(), "the file has an error");
+    assert!(
+        h.query_by_label("Breakpoints").is_some(),
+        "the breakpoints are still offered, on the version the preview runs"
+    );
+}
