@@ -348,7 +348,7 @@ impl GraphView {
         let spots = spots.borrow();
         self.out_pins = spots
             .iter()
-            .filter_map(|(spot, (at, _, _))| match spot {
+            .filter_map(|(spot, at)| match spot {
                 PinSpot::Out(pin) => Some((*pin, *at)),
                 PinSpot::In(_) => None,
             })
@@ -607,8 +607,8 @@ enum PinSpot {
     In(InPinId),
 }
 
-/// The pins drawn this frame: where, on which layer, inside which clip.
-type PinSpots = Rc<RefCell<HashMap<PinSpot, (Pos2, LayerId, Rect)>>>;
+/// Where the pins were drawn this frame, in graph coordinates.
+type PinSpots = Rc<RefCell<HashMap<PinSpot, Pos2>>>;
 
 /// A pin that remembers where it was drawn; a state's input is drawn as the arrowhead
 /// every wire into the state ends in.
@@ -627,10 +627,7 @@ impl SnarlPin for Pin {
         rect: Rect,
         painter: &Painter,
     ) -> PinWireInfo {
-        self.spots.borrow_mut().insert(
-            self.spot,
-            (rect.center(), painter.layer_id(), painter.clip_rect()),
-        );
+        self.spots.borrow_mut().insert(self.spot, rect.center());
         let Some(colour) = self.arrow else {
             return self.info.draw(snarl_style, style, rect, painter);
         };
@@ -655,7 +652,7 @@ impl SnarlPin for Pin {
 fn label_wires(
     ctx: &egui::Context,
     snarl: &Snarl<StateNode>,
-    spots: &HashMap<PinSpot, (Pos2, LayerId, Rect)>,
+    spots: &HashMap<PinSpot, Pos2>,
     nodes: &[Rect],
     selected: Option<&str>,
     (to_screen, view): (egui::emath::TSTransform, Rect),
@@ -668,7 +665,7 @@ fn label_wires(
     let mut wires: Vec<(OutPinId, InPinId)> = snarl.wires().collect();
     wires.sort_unstable();
     for (out, inp) in wires {
-        let (Some(&(from, _, _)), Some(&(to, _, _))) =
+        let (Some(&from), Some(&to)) =
             (spots.get(&PinSpot::Out(out)), spots.get(&PinSpot::In(inp)))
         else {
             continue;

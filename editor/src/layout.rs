@@ -13,7 +13,7 @@ use super::document::Layout;
 /// Room for a node's header, and for each of its transition rows.
 const HEADER: f32 = 70.0;
 const ROW: f32 = 26.0;
-/// Space between two nodes, and between two layers.
+/// Space between two nodes one under the other.
 const GAP: f32 = 40.0;
 
 /// The size a node of `rows` transitions takes on the canvas, at most (a little more
@@ -51,8 +51,8 @@ impl Node {
     }
 }
 
-/// Room between a group's frame and what it holds (the graph draws the frame half of
-/// this out from its states, so the frames of neighbours never touch).
+/// How far out from its states the graph draws a group's frame. The layout leaves
+/// twice this around a group, so the frames of neighbours never touch.
 pub const GROUP_PAD: f32 = 16.0;
 /// Space between two layers: room for the wires and their labels.
 const LAYER_GAP: f32 = 110.0;

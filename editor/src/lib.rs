@@ -543,6 +543,7 @@ impl EditorApp {
         Ok(scene_path)
     }
 
+    /// Shows the graph of the selected fish's species when a fish of another is picked.
     fn follow_selection(&mut self) {
         let world = &self.preview.world;
         let Some(fish) = self.preview.selected.filter(|&f| f < world.fish_count()) else {
