@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use shoal_schema::{FileReport, Species};
 use toml_edit::DocumentMut;
 
-use super::edit::{Edit, EditError};
+use crate::command::Side;
+use crate::edit::{Edit, EditError};
+use crate::journal::{self, Journal};
+use crate::merge::{self, Conflict, Merged};
 
 /// Where each state's node sits on the graph canvas, kept beside the species file (not in
 /// its comments) as `NAME.layout.json`.
@@ -32,10 +35,18 @@ pub struct SpeciesDoc {
     pub layout: Layout,
     /// Whether a node moved since the last save.
     layout_moved: bool,
-    undo: Vec<(String, Option<String>)>,
-    redo: Vec<String>,
-    /// Text found on disk that differs from ours while we have unsaved edits.
-    pub conflict: Option<String>,
+    /// A drag of nodes is going on: its moves are one undo step.
+    dragging: bool,
+    undo: Vec<(Snapshot, Option<String>)>,
+    redo: Vec<Snapshot>,
+    /// A change on disk that clashes with unsaved edits, until the user settles it.
+    pub conflict: Option<Conflict>,
+    /// A recovery journal found on opening, until recovered or discarded.
+    pub recovery: Option<journal::Found>,
+    /// What the journal last written holds.
+    journaled: Option<Journal>,
+    /// When the journal was last written.
+    journaled_at: Option<std::time::Instant>,
     /// For a species that `extends` another: what it inherits merged with what it writes,
     /// as shown (edits still go to this file's own text).
     view: Option<Inherited>,
@@ -49,6 +60,20 @@ struct Inherited {
     own_transitions: Vec<usize>,
     parent: String,
 }
+
+/// What undo goes back to: the text, the nodes' places and whether they were moved.
+#[derive(Debug, Clone)]
+struct Snapshot {
+    text: String,
+    layout: Layout,
+    layout_moved: bool,
+}
+
+/// How often, at most, unsaved edits are journaled.
+const JOURNAL_EVERY: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// The undo target of node moves.
+const LAYOUT: &str = "layout";
 
 fn layout_path(path: &Path) -> PathBuf {
     path.with_extension("layout.json")
@@ -74,9 +99,13 @@ impl SpeciesDoc {
             species: None,
             layout,
             layout_moved: false,
+            dragging: false,
             undo: Vec::new(),
             redo: Vec::new(),
             conflict: None,
+            recovery: journal::find(path, &text),
+            journaled: None,
+            journaled_at: None,
             view: None,
         };
         doc.set_text(text);
@@ -111,9 +140,44 @@ impl SpeciesDoc {
         self.text != self.saved || self.layout_moved
     }
 
-    /// A node was moved: the layout is part of what is saved.
-    pub fn layout_changed(&mut self) {
+    /// Nodes were moved from where `before` had them: an undo step (merged with the
+    /// last while `dragging` goes on), and the layout is part of what is saved.
+    pub fn layout_moved(&mut self, before: Layout, dragging: bool) {
+        let same_drag = self.dragging
+            && self
+                .undo
+                .last()
+                .is_some_and(|(_, t)| t.as_deref() == Some(LAYOUT));
+        if !same_drag {
+            let mut snapshot = self.snapshot();
+            snapshot.layout = before;
+            self.undo.push((snapshot, Some(LAYOUT.to_owned())));
+            self.redo.clear();
+        }
+        self.dragging = dragging;
         self.layout_moved = true;
+    }
+
+    /// Puts every node at a new place (an auto-layout): one undo step.
+    pub fn set_layout(&mut self, layout: Layout) {
+        self.undo.push((self.snapshot(), None));
+        self.redo.clear();
+        self.layout = layout;
+        self.layout_moved = true;
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            text: self.text.clone(),
+            layout: self.layout.clone(),
+            layout_moved: self.layout_moved,
+        }
+    }
+
+    fn restore(&mut self, snapshot: Snapshot) {
+        self.layout = snapshot.layout;
+        self.layout_moved = snapshot.layout_moved;
+        self.set_text(snapshot.text);
     }
 
     fn set_text(&mut self, text: String) {
@@ -223,13 +287,12 @@ impl SpeciesDoc {
         let Some(doc) = self.doc.as_mut() else {
             return Err(EditError("fix the TOML syntax error first".into()));
         };
-        let before = doc.to_string();
         let mut draft = doc.clone();
         edit.apply(&mut draft)?;
         let target = edit.target();
         let merge = target.is_some() && self.undo.last().is_some_and(|(_, t)| *t == target);
         if !merge {
-            self.undo.push((before, target));
+            self.undo.push((self.snapshot(), target));
         }
         self.redo.clear();
         self.set_text(draft.to_string());
@@ -238,21 +301,21 @@ impl SpeciesDoc {
 
     /// Undoes the last edit; `false` if there is none.
     pub fn undo(&mut self) -> bool {
-        let Some((text, _)) = self.undo.pop() else {
+        let Some((snapshot, _)) = self.undo.pop() else {
             return false;
         };
-        self.redo.push(std::mem::take(&mut self.text));
-        self.set_text(text);
+        self.redo.push(self.snapshot());
+        self.restore(snapshot);
         true
     }
 
     /// Redoes the last undone edit; `false` if there is none.
     pub fn redo(&mut self) -> bool {
-        let Some(text) = self.redo.pop() else {
+        let Some(snapshot) = self.redo.pop() else {
             return false;
         };
-        self.undo.push((std::mem::take(&mut self.text), None));
-        self.set_text(text);
+        self.undo.push((self.snapshot(), None));
+        self.restore(snapshot);
         true
     }
 
@@ -269,15 +332,23 @@ impl SpeciesDoc {
     }
 
     /// Writes the text (and the layout) atomically: a temporary file, then a rename.
+    /// The journal goes once the edits are on disk.
     ///
     /// # Errors
-    /// The file could not be written.
+    /// The file could not be written, or a change on disk still clashes with the edits
+    /// (saving then would overwrite it).
     pub fn save(&mut self) -> std::io::Result<()> {
+        if let Some(c) = &self.conflict {
+            return Err(std::io::Error::other(format!(
+                "the file changed on disk and {} change(s) clash with yours: choose in each clash first",
+                c.open()
+            )));
+        }
         write_atomic(&self.path, &self.text)?;
         // Only the states the file has (and `any`): a removed or renamed state's place
         // is not kept.
         if let Some(doc) = self.shown() {
-            let (states, _) = super::graph::read_machine(doc);
+            let (states, _) = crate::machine::read_machine(doc);
             self.layout
                 .retain(|name, _| name == "any" || states.contains(name));
         }
@@ -290,42 +361,135 @@ impl SpeciesDoc {
         }
         self.saved.clone_from(&self.text);
         self.layout_moved = false;
-        self.conflict = None;
+        self.forget_journal();
         Ok(())
     }
 
-    /// Looks at the file on disk: reloads it when we have no unsaved edits, or records a
-    /// conflict to offer the user when we do. Returns whether anything changed.
+    /// Looks at the file on disk: reloads it when we have no unsaved edits, and merges
+    /// it with them when we do (what only the disk changed is taken; lines both changed
+    /// become a conflict to settle). Returns whether anything changed.
     pub fn check_disk(&mut self) -> bool {
         let Ok(disk) = std::fs::read_to_string(&self.path) else {
             return false;
         };
-        if disk == self.saved || Some(&disk) == self.conflict.as_ref() {
+        let seen = self.conflict.as_ref().is_some_and(|c| c.disk == disk);
+        if disk == self.saved || seen {
             return false;
         }
-        if self.is_dirty() {
-            self.conflict = Some(disk);
-        } else {
-            self.undo.push((std::mem::take(&mut self.text), None));
-            self.saved.clone_from(&disk);
-            self.set_text(disk);
+        if !self.is_dirty() {
+            self.replace_text(disk.clone());
+            self.saved = disk;
+            return true;
+        }
+        match merge::three_way(&self.saved, &self.text, &disk) {
+            Merged::Clean(text) => {
+                self.conflict = None;
+                self.replace_text(text);
+                self.saved = disk;
+            }
+            Merged::Clashes(conflict) => self.conflict = Some(conflict),
         }
         true
     }
 
-    /// Resolves a conflict by taking the disk version (our edits stay undoable).
+    /// The text becomes `text`, as one undo step.
+    fn replace_text(&mut self, text: String) {
+        self.undo.push((self.snapshot(), None));
+        self.redo.clear();
+        self.set_text(text);
+    }
+
+    /// Takes the disk's version whole, edits and all (they stay undoable).
     pub fn take_disk(&mut self) {
-        if let Some(disk) = self.conflict.take() {
-            self.undo.push((std::mem::take(&mut self.text), None));
-            self.saved.clone_from(&disk);
-            self.set_text(disk);
+        if let Some(c) = self.conflict.take() {
+            self.replace_text(c.disk.clone());
+            self.saved = c.disk;
         }
     }
 
-    /// Resolves a conflict by keeping our version (the next save overwrites the disk).
-    pub fn keep_mine(&mut self) {
-        if let Some(disk) = self.conflict.take() {
-            self.saved = disk;
+    /// Settles clash `index` of the conflict with `side`; once every clash is settled,
+    /// the merge becomes the text (unsaved, undoable).
+    pub fn resolve(&mut self, index: usize, side: Side) {
+        if let Some(c) = &mut self.conflict {
+            c.choose(index, side);
+        }
+        self.finish_merge();
+    }
+
+    /// Settles every clash of the conflict with `side`.
+    pub fn resolve_all(&mut self, side: Side) {
+        if let Some(c) = &mut self.conflict {
+            for i in 0..c.open() + c.parts.len() {
+                c.choose(i, side);
+            }
+        }
+        self.finish_merge();
+    }
+
+    fn finish_merge(&mut self) {
+        let Some(text) = self.conflict.as_ref().and_then(Conflict::resolved) else {
+            return;
+        };
+        if let Some(c) = self.conflict.take() {
+            self.replace_text(text);
+            self.saved = c.disk;
+        }
+    }
+
+    /// Writes the journal when there are unsaved edits it does not hold yet, at most
+    /// once a second; removes it when there are none. Returns whether a write is still
+    /// due (the caller looks again a little later).
+    ///
+    /// # Errors
+    /// The journal could not be written.
+    pub fn journal(&mut self) -> std::io::Result<bool> {
+        if !self.is_dirty() {
+            if self.journaled.is_some() {
+                self.forget_journal();
+            }
+            return Ok(false);
+        }
+        let now = Journal {
+            text: self.text.clone(),
+            layout: self.layout.clone(),
+        };
+        if self.journaled.as_ref() == Some(&now) {
+            return Ok(false);
+        }
+        if self
+            .journaled_at
+            .is_some_and(|t| t.elapsed() < JOURNAL_EVERY)
+        {
+            return Ok(true);
+        }
+        journal::write(&self.path, &now)?;
+        self.journaled = Some(now);
+        self.journaled_at = Some(std::time::Instant::now());
+        Ok(false)
+    }
+
+    /// Removes the journal: the edits were saved or thrown away.
+    pub fn forget_journal(&mut self) {
+        journal::remove(&self.path);
+        self.journaled = None;
+    }
+
+    /// Takes the journal found on opening: its text and places become the unsaved
+    /// edits (nothing is written to the file until the user saves).
+    pub fn recover(&mut self) {
+        if let Some(found) = self.recovery.take() {
+            self.undo.push((self.snapshot(), None));
+            self.redo.clear();
+            self.layout = found.journal.layout;
+            self.layout_moved = true;
+            self.set_text(found.journal.text);
+        }
+    }
+
+    /// Throws the journal found on opening away; the file stays as it is.
+    pub fn discard_recovery(&mut self) {
+        if self.recovery.take().is_some() {
+            journal::remove(&self.path);
         }
     }
 }
@@ -375,8 +539,9 @@ mod tests {
             !layout_path(&path).exists(),
             "no layout file without a move"
         );
+        let before = doc.layout.clone();
         doc.layout.insert("school".into(), [300.0, 40.0]);
-        doc.layout_changed();
+        doc.layout_moved(before, false);
         doc.save().expect("saves");
         assert!(layout_path(&path).exists(), "a moved node is saved");
     }
@@ -431,12 +596,63 @@ mod tests {
             "unsaved edits are never silently replaced"
         );
         assert!(doc.text().contains("mass = 2"));
-        doc.keep_mine();
+        assert!(doc.save().is_err(), "a clash is never saved over");
+        doc.resolve_all(Side::Mine);
         doc.save().expect("save");
         assert!(
             std::fs::read_to_string(&path)
                 .expect("read")
                 .contains("mass = 2")
         );
+    }
+
+    #[test]
+    fn a_disk_change_to_another_key_merges_into_unsaved_edits() {
+        let (_dir, path) = temp_copy();
+        let mut doc = SpeciesDoc::open(&path).expect("opens");
+        let original = doc.text().to_owned();
+        doc.apply(&Edit::SetNumber {
+            key: "body.max_speed".into(),
+            number: 4.4,
+        })
+        .expect("edit");
+        std::fs::write(
+            &path,
+            original.replace("cruise_speed = ", "cruise_speed = 1"),
+        )
+        .expect("write");
+        assert!(doc.check_disk());
+        assert!(doc.conflict.is_none(), "lines apart: no clash");
+        doc.save().expect("save");
+        let saved = std::fs::read_to_string(&path).expect("read");
+        assert!(saved.contains("max_speed = 4.4"), "mine kept:\n{saved}");
+        assert!(
+            saved.contains("cruise_speed = 1"),
+            "the disk's kept:\n{saved}"
+        );
+    }
+
+    #[test]
+    fn undo_and_redo_put_moved_nodes_back() {
+        let (_dir, path) = temp_copy();
+        let mut doc = SpeciesDoc::open(&path).expect("opens");
+        doc.layout.insert("school".into(), [0.0, 0.0]);
+        let start = doc.layout.clone();
+        // A drag over three frames is one step.
+        for x in [10.0, 20.0, 30.0] {
+            let before = doc.layout.clone();
+            doc.layout.insert("school".into(), [x, 0.0]);
+            doc.layout_moved(before, x < 30.0);
+        }
+        let moved = doc.layout.clone();
+        let mut laid = moved.clone();
+        laid.insert("school".into(), [500.0, 500.0]);
+        doc.set_layout(laid.clone());
+        assert!(doc.undo());
+        assert_eq!(doc.layout, moved, "undo takes the auto-layout back");
+        assert!(doc.undo());
+        assert_eq!(doc.layout, start, "and the whole drag");
+        assert!(doc.redo() && doc.redo());
+        assert_eq!(doc.layout, laid);
     }
 }

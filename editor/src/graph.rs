@@ -6,7 +6,7 @@ use std::cell::RefCell;
 use std::collections::HashMap;
 use std::rc::Rc;
 
-use egui::{Color32, LayerId, Painter, Pos2, Rect, RichText, Shape, Stroke, vec2};
+use egui::{Color32, LayerId, Painter, Pos2, Rect, RichText, Shape, Stroke, Vec2, vec2};
 use egui_snarl::ui::{
     AnyPins, BackgroundPattern, PinInfo, PinWireInfo, SnarlPin, SnarlStyle, SnarlViewer,
     SnarlWidget, WireStyle,
@@ -17,40 +17,8 @@ use toml_edit::{DocumentMut, Item};
 use super::document::{Layout, SpeciesDoc};
 use super::edit::{Edit, NEW_GUARD};
 use super::layout;
-
-/// One transition leaving a node.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OutEdge {
-    /// Index in `[[transitions]]`.
-    pub index: usize,
-    /// Target state.
-    pub to: String,
-    /// Guard text being edited.
-    pub when: String,
-    /// The event it waits for (empty: none).
-    pub on: String,
-    /// Priority.
-    pub priority: i32,
-}
-
-impl OutEdge {
-    /// What its wire is labelled with: the event and the guard, shortened.
-    #[must_use]
-    pub fn label(&self) -> String {
-        const MAX: usize = 28;
-        let when = self.when.trim();
-        let text = match (self.on.as_str(), when) {
-            ("", w) => w.to_owned(),
-            (on, "" | "true") => format!("on {on}"),
-            (on, w) => format!("on {on} if {w}"),
-        };
-        if text.chars().count() > MAX {
-            format!("{}...", text.chars().take(MAX - 3).collect::<String>())
-        } else {
-            text
-        }
-    }
-}
+use super::machine::{OutEdge, read_machine, state_strings};
+use super::route::{self, Routed};
 
 /// A node: a state, or the `any` pseudo-state.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,6 +72,8 @@ pub struct GraphView {
     fitted: Option<(egui::emath::TSTransform, Rect)>,
     /// From graph to screen coordinates, as last drawn.
     to_screen: egui::emath::TSTransform,
+    /// The routed wires, and what they were routed from.
+    routes: Option<(RouteKey, Vec<Routed>)>,
     /// Where the output pins were drawn last frame.
     out_pins: Vec<(OutPinId, Pos2)>,
     /// The output pin a wire is being dragged from, when the drag began on one.
@@ -116,44 +86,6 @@ impl std::fmt::Debug for GraphView {
             .field("selected_state", &self.selected_state)
             .finish_non_exhaustive()
     }
-}
-
-/// States and transitions as written, read leniently from the TOML document so that a
-/// file with semantic errors still draws.
-#[must_use]
-pub fn read_machine(doc: &DocumentMut) -> (Vec<String>, Vec<(String, OutEdge)>) {
-    let states: Vec<String> = doc
-        .get("states")
-        .and_then(Item::as_table_like)
-        .map(|t| t.iter().map(|(k, _)| k.to_owned()).collect())
-        .unwrap_or_default();
-    let mut transitions = Vec::new();
-    if let Some(list) = doc.get("transitions").and_then(Item::as_array_of_tables) {
-        for (index, t) in list.iter().enumerate() {
-            let s = |k: &str| {
-                t.get(k)
-                    .and_then(Item::as_str)
-                    .unwrap_or_default()
-                    .to_owned()
-            };
-            let priority = t
-                .get("priority")
-                .and_then(Item::as_integer)
-                .and_then(|p| i32::try_from(p).ok())
-                .unwrap_or(0);
-            transitions.push((
-                s("from"),
-                OutEdge {
-                    index,
-                    to: s("to"),
-                    when: s("when"),
-                    on: s("on"),
-                    priority,
-                },
-            ));
-        }
-    }
-    (states, transitions)
 }
 
 impl GraphView {
@@ -186,12 +118,12 @@ impl GraphView {
     }
 
     /// Lays every state out again in layers from the initial state, for a canvas of
-    /// `aspect` (width over height): an edit of the layout, saved with it; and fits the
-    /// view to it.
+    /// `aspect` (width over height): an edit of the layout (undone like any), saved with
+    /// it; and fits the view to it.
     pub fn auto_layout(&mut self, doc: &mut SpeciesDoc, aspect: f32) {
         let Some(shown) = doc.shown() else { return };
-        doc.layout = layered_of(shown, aspect);
-        doc.layout_changed();
+        let laid = layered_of(shown, aspect);
+        doc.set_layout(laid);
         self.built_from.clear();
         // Where the nodes were is no guide to where they go.
         self.rects.clear();
@@ -308,6 +240,7 @@ impl GraphView {
         let frames = group_frames(&self.nesting, &self.rects, &self.colours);
         let mut viewer = Viewer {
             info,
+            dragging: self.wire_from,
             edits: Vec::new(),
             selected: &mut self.selected_state,
             fit: self.fit_pending.then_some(view),
@@ -353,15 +286,12 @@ impl GraphView {
                 PinSpot::In(_) => None,
             })
             .collect();
-        let nodes: Vec<Rect> = drawn.values().copied().collect();
-        label_wires(
-            ui.ctx(),
-            &self.snarl,
-            &spots,
-            &nodes,
-            self.selected_state.as_deref(),
-            (self.to_screen, view),
-        );
+        let wires = self.wires(&drawn, &spots);
+        let colours = &self.colours;
+        let selected = self.selected_state.as_deref();
+        if let Some(index) = draw_wires(ui, &wires, colours, selected, (self.to_screen, view)) {
+            edits.push(Edit::RemoveTransition(index));
+        }
         let rects: HashMap<String, Rect> = drawn
             .iter()
             .filter_map(|(id, r)| self.snarl.get_node(*id).map(|n| (n.name.clone(), *r)))
@@ -528,22 +458,6 @@ fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
     layout::layered(&nodes, &edges, initial, aspect)
 }
 
-/// The string value of `key` of each state that has one (`parent`, `color`, ...).
-fn state_strings(doc: &DocumentMut, key: &str) -> HashMap<String, String> {
-    doc.get("states")
-        .and_then(Item::as_table_like)
-        .map(|states| {
-            states
-                .iter()
-                .filter_map(|(name, st)| {
-                    let value = st.as_table_like()?.get(key)?.as_str()?;
-                    Some((name.to_owned(), value.to_owned()))
-                })
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
 /// A group's frame: where, and its parent's colour.
 #[derive(Debug, Clone, Copy)]
 struct GroupFrame {
@@ -610,11 +524,9 @@ enum PinSpot {
 /// Where the pins were drawn this frame, in graph coordinates.
 type PinSpots = Rc<RefCell<HashMap<PinSpot, Pos2>>>;
 
-/// A pin that remembers where it was drawn; a state's input is drawn as the arrowhead
-/// every wire into the state ends in.
+/// A pin that remembers where it was drawn (the routed wires start at the output pins).
 struct Pin {
     info: PinInfo,
-    arrow: Option<Color32>,
     spot: PinSpot,
     spots: PinSpots,
 }
@@ -628,93 +540,196 @@ impl SnarlPin for Pin {
         painter: &Painter,
     ) -> PinWireInfo {
         self.spots.borrow_mut().insert(self.spot, rect.center());
-        let Some(colour) = self.arrow else {
-            return self.info.draw(snarl_style, style, rect, painter);
+        self.info.draw(snarl_style, style, rect, painter)
+    }
+}
+
+/// A transition's wire as drawn: routed around the nodes, into its target.
+#[derive(Debug, Clone)]
+struct DrawnWire {
+    routed: Routed,
+    /// Its transition's index in the file.
+    index: usize,
+    /// Its full label.
+    label: String,
+    source: String,
+    target: String,
+}
+
+/// What the routes were computed from: the nodes' rects, the pins and the labels.
+type RouteKey = (Vec<[i32; 4]>, Vec<(i32, i32, usize, usize, String)>);
+
+impl GraphView {
+    /// Every transition's wire between two nodes as drawn this frame, routed around the
+    /// nodes (routed again only when a node, a pin or a label changed).
+    fn wires(
+        &mut self,
+        drawn: &HashMap<NodeId, Rect>,
+        spots: &HashMap<PinSpot, Pos2>,
+    ) -> Vec<DrawnWire> {
+        let mut ids: Vec<NodeId> = drawn.keys().copied().collect();
+        ids.sort_unstable();
+        let rects: Vec<Rect> = ids.iter().map(|id| drawn[id]).collect();
+        let slot = |id: NodeId| ids.iter().position(|&i| i == id);
+        let mut wires = Vec::new();
+        let mut names = Vec::new();
+        let mut pairs: Vec<(OutPinId, InPinId)> = self.snarl.wires().collect();
+        pairs.sort_unstable();
+        for (out, inp) in pairs {
+            let (Some(&from), Some(source), Some(target)) = (
+                spots.get(&PinSpot::Out(out)),
+                slot(out.node),
+                slot(inp.node),
+            ) else {
+                continue;
+            };
+            let Some(edge) = self.snarl[out.node].out.get(out.output) else {
+                continue;
+            };
+            // A self-transition says so in its row.
+            if source == target {
+                continue;
+            }
+            wires.push(route::Wire {
+                from,
+                source,
+                target,
+                edge: edge.index,
+                label: edge.label(),
+            });
+            names.push((
+                self.snarl[out.node].name.clone(),
+                self.snarl[inp.node].name.clone(),
+            ));
+        }
+        #[expect(clippy::cast_possible_truncation, reason = "canvas coordinates")]
+        let key: RouteKey = (
+            rects
+                .iter()
+                .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v.round() as i32))
+                .collect(),
+            wires
+                .iter()
+                .map(|w| {
+                    (
+                        w.from.x.round() as i32,
+                        w.from.y.round() as i32,
+                        w.target,
+                        w.edge,
+                        w.label.clone(),
+                    )
+                })
+                .collect(),
+        );
+        if self.routes.as_ref().is_none_or(|(k, _)| *k != key) {
+            let routed = route::route(&rects, &wires, &label_size);
+            self.routes = Some((key, routed));
+        }
+        let routed = self
+            .routes
+            .as_ref()
+            .map(|(_, r)| r.clone())
+            .unwrap_or_default();
+        wires
+            .into_iter()
+            .zip(routed)
+            .zip(names)
+            .map(|((w, routed), (source, target))| DrawnWire {
+                routed,
+                index: w.edge,
+                label: w.label,
+                source,
+                target,
+            })
+            .collect()
+    }
+}
+
+/// The size of a label at the graph's own scale (11 points of the proportional font,
+/// about 6.2 points a character; the placing leaves a margin).
+fn label_size(text: &str) -> Vec2 {
+    #[expect(clippy::cast_precision_loss, reason = "short labels")]
+    let chars = text.chars().count() as f32;
+    vec2(chars * 6.2 + 4.0, 15.0)
+}
+
+/// Draws the routed wires, their arrowheads and their labels, in screen coordinates
+/// (`to_screen` from the graph's), inside `view`, on a layer above the graph; the wires
+/// of the selected state brighter than the rest. A shortened label shows its full text
+/// on hover. Returns the transition whose wire was right-clicked, to remove it.
+fn draw_wires(
+    ui: &egui::Ui,
+    wires: &[DrawnWire],
+    colours: &HashMap<String, Color32>,
+    selected: Option<&str>,
+    (to_screen, view): (egui::emath::TSTransform, Rect),
+) -> Option<usize> {
+    let layer = LayerId::new(egui::Order::Middle, egui::Id::new("wires"));
+    let canvas = ui.ctx().layer_painter(layer).with_clip_rect(view);
+    let font = egui::FontId::proportional((11.0 * to_screen.scaling).max(5.0));
+    let width = (2.0 * to_screen.scaling).clamp(1.0, 3.0);
+    let pointer = ui
+        .input(|i| i.pointer.hover_pos())
+        .filter(|p| view.contains(*p));
+    let mut removed = None;
+    for w in wires {
+        let touches = selected.is_some_and(|s| s == w.source || s == w.target);
+        let base = colours.get(&w.source).copied().unwrap_or(NO_COLOUR);
+        let (colour, text, fill) = if touches || selected.is_none() {
+            (
+                base,
+                Color32::from_gray(235),
+                Color32::from_black_alpha(210),
+            )
+        } else {
+            (
+                base.gamma_multiply(0.45),
+                Color32::from_gray(150),
+                Color32::from_black_alpha(140),
+            )
         };
-        let (c, h) = (rect.center(), rect.width().min(rect.height()) * 0.55);
-        painter.add(Shape::convex_polygon(
-            vec![c + vec2(-h, -h), c + vec2(h, 0.0), c + vec2(-h, h)],
+        let points: Vec<Pos2> = w.routed.points.iter().map(|p| to_screen * *p).collect();
+        let near = pointer.is_some_and(|p| {
+            points.windows(2).any(|s| {
+                egui::emath::Rect::from_two_pos(s[0], s[1])
+                    .expand(5.0)
+                    .contains(p)
+            })
+        });
+        let stroke = Stroke::new(if near { width + 1.5 } else { width }, colour);
+        canvas.add(Shape::line(points, stroke));
+        canvas.add(Shape::convex_polygon(
+            w.routed.arrow.iter().map(|p| to_screen * *p).collect(),
             colour,
             Stroke::NONE,
         ));
-        PinWireInfo {
-            color: WIRE_IN,
-            style: WireStyle::Bezier3,
+        if near && ui.input(|i| i.pointer.secondary_clicked()) {
+            removed = Some(w.index);
         }
-    }
-}
-
-/// Writes each transition's event and guard beside its wire, over the nodes: at the
-/// first point along the wire, from its middle outwards, where the label covers no node
-/// and no other label; the wires of the selected state brighter than the rest. Painted
-/// in screen coordinates (`to_screen` from the graph's), inside `view`, on a layer of
-/// their own above the graph.
-fn label_wires(
-    ctx: &egui::Context,
-    snarl: &Snarl<StateNode>,
-    spots: &HashMap<PinSpot, Pos2>,
-    nodes: &[Rect],
-    selected: Option<&str>,
-    (to_screen, view): (egui::emath::TSTransform, Rect),
-) {
-    let layer = LayerId::new(egui::Order::Middle, egui::Id::new("wire-labels"));
-    let painter = ctx.layer_painter(layer).with_clip_rect(view);
-    let font = egui::FontId::proportional((11.0 * to_screen.scaling).max(5.0));
-    let mut taken: Vec<Rect> = Vec::new();
-    // The same places every frame and every run: the wires in a fixed order.
-    let mut wires: Vec<(OutPinId, InPinId)> = snarl.wires().collect();
-    wires.sort_unstable();
-    for (out, inp) in wires {
-        let (Some(&from), Some(&to)) =
-            (spots.get(&PinSpot::Out(out)), spots.get(&PinSpot::In(inp)))
-        else {
+        let Some((at, shown)) = &w.routed.label else {
             continue;
         };
-        let (source, target) = (&snarl[out.node], &snarl[inp.node]);
-        let Some(edge) = source.out.get(out.output) else {
-            continue;
-        };
-        if out.node == inp.node {
-            continue; // a self-transition says so in its row
-        }
-        let touches = selected.is_some_and(|s| s == source.name || s == target.name);
-        let (text, fill) = if touches || selected.is_none() {
-            (Color32::from_gray(235), Color32::from_black_alpha(210))
-        } else {
-            (Color32::from_gray(150), Color32::from_black_alpha(140))
-        };
-        let galley = painter.layout_no_wrap(edge.label(), font.clone(), text);
-        // Where the label goes is found in graph coordinates, where the nodes are.
-        let size = galley.size() / to_screen.scaling + vec2(4.0, 4.0);
-        let spot = |t: f32| Rect::from_center_size(wire_point(from, to, t), size);
-        let at = [0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8]
-            .into_iter()
-            .map(spot)
-            .find(|r| !nodes.iter().chain(&taken).any(|n| n.intersects(*r)))
-            .unwrap_or_else(|| spot(0.5));
-        taken.push(at);
+        let galley = canvas.layout_no_wrap(shown.clone(), font.clone(), text);
         let on_screen = Rect::from_min_max(to_screen * at.min, to_screen * at.max);
-        painter.rect_filled(on_screen, 3.0, fill);
-        painter.galley(on_screen.center() - galley.size() / 2.0, galley, text);
+        canvas.rect_filled(on_screen, 3.0, fill);
+        canvas.galley(on_screen.center() - galley.size() / 2.0, galley, text);
+        if shown != &w.label && pointer.is_some_and(|p| on_screen.contains(p)) {
+            egui::Tooltip::always_open(
+                ui.ctx().clone(),
+                layer,
+                egui::Id::new(("wire label", w.index)),
+                egui::PopupAnchor::Pointer,
+            )
+            .show(|ui| ui.label(&w.label));
+        }
     }
-}
-
-/// The point at `t` along a wire from `from` to `to`, drawn as the graph draws it: a
-/// cubic leaving rightwards and arriving from the left, its handles a sixth of its
-/// length.
-fn wire_point(from: Pos2, to: Pos2, t: f32) -> Pos2 {
-    let handle = vec2((to - from).length() / 6.0, 0.0);
-    let (p0, p1, p2, p3) = (from, from + handle, to - handle, to);
-    let u = 1.0 - t;
-    let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
-    Pos2::new(
-        w[0] * p0.x + w[1] * p1.x + w[2] * p2.x + w[3] * p3.x,
-        w[0] * p0.y + w[1] * p1.y + w[2] * p2.y + w[3] * p3.y,
-    )
+    removed
 }
 
 struct Viewer<'a> {
     info: &'a GraphInfo,
+    /// The output pin a wire is being dragged from: its wire shows while it moves.
+    dragging: Option<OutPinId>,
     edits: Vec<Edit>,
     selected: &'a mut Option<String>,
     /// The canvas to fit every node into this frame, if asked.
@@ -770,10 +785,9 @@ impl Viewer<'_> {
         self.edits.extend(connect_edits(pins, target, snarl));
     }
 
-    fn pin(&self, info: PinInfo, arrow: Option<Color32>, spot: PinSpot) -> Pin {
+    fn pin(&self, info: PinInfo, spot: PinSpot) -> Pin {
         Pin {
             info,
-            arrow,
             spot,
             spots: self.spots.clone(),
         }
@@ -853,7 +867,12 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         _ui: &mut egui::Ui,
         _snarl: &mut Snarl<StateNode>,
     ) -> impl egui_snarl::ui::SnarlPin + 'static {
-        self.pin(PinInfo::circle(), Some(WIRE_IN), PinSpot::In(pin.id))
+        self.pin(
+            PinInfo::circle()
+                .with_fill(WIRE_IN)
+                .with_wire_color(Color32::TRANSPARENT),
+            PinSpot::In(pin.id),
+        )
     }
 
     fn final_node_rect(
@@ -905,7 +924,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         let Some(edge) = node.out.get_mut(pin.id.output) else {
             ui.label(RichText::new("new transition ->").weak())
                 .on_hover_text("drag from here onto a state");
-            return self.pin(PinInfo::triangle(), None, spot);
+            return self.pin(PinInfo::triangle(), spot);
         };
         let flashing = self.info.flash == Some(edge.index);
         let error = self.info.transition_errors.get(&edge.index);
@@ -943,13 +962,20 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             ui.label("self")
                 .on_hover_text("a self-transition: re-enters the state, resetting time_in_state");
         }
-        let pin_info = PinInfo::circle().with_wire_color(colour);
+        // The graph widget's own wires are not drawn (the routed ones are), but for the
+        // one being dragged to a new target.
+        let wire = if self.dragging == Some(pin.id) {
+            colour
+        } else {
+            Color32::TRANSPARENT
+        };
+        let pin_info = PinInfo::circle().with_wire_color(wire);
         let pin_info = if flashing {
             pin_info.with_fill(FLASH)
         } else {
             pin_info.with_fill(colour)
         };
-        self.pin(pin_info, None, spot)
+        self.pin(pin_info, spot)
     }
 
     fn connect(&mut self, from: &OutPin, to: &InPin, snarl: &mut Snarl<StateNode>) {
@@ -957,10 +983,9 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         self.connect_pins(&[from.id], &target, snarl);
     }
 
-    fn disconnect(&mut self, from: &OutPin, _to: &InPin, snarl: &mut Snarl<StateNode>) {
-        if let Some(edge) = snarl[from.id.node].out.get(from.id.output) {
-            self.edits.push(Edit::RemoveTransition(edge.index));
-        }
+    fn disconnect(&mut self, _from: &OutPin, _to: &InPin, _snarl: &mut Snarl<StateNode>) {
+        // The widget's wires are hidden under the routed ones, which take right-clicks
+        // themselves (`draw_wires`): a hidden wire under the pointer removes nothing.
     }
 
     fn drop_outputs(&mut self, pin: &OutPin, snarl: &mut Snarl<StateNode>) {

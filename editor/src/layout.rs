@@ -3,12 +3,13 @@
 //! first, a parent's children kept together below it, inside its frame), and the view
 //! that fits every node in the canvas.
 
-use std::collections::VecDeque;
-
 use egui::emath::TSTransform;
-use egui::{Pos2, Rect, Vec2, vec2};
+use egui::{Pos2, Rect, Vec2, pos2, vec2};
+use petgraph::stable_graph::{NodeIndex, StableDiGraph};
+use rust_sugiyama::configure::{Config, CrossingMinimization};
 
-use super::document::Layout;
+use crate::document::Layout;
+use crate::route::{self, Wire};
 
 /// Room for a node's header, and for each of its transition rows.
 const HEADER: f32 = 70.0;
@@ -59,11 +60,12 @@ const LAYER_GAP: f32 = 110.0;
 
 /// A layered layout of `nodes`, given the transitions `(from, to)` and the initial
 /// state, left to right as the wires run (out of a state's right side, into the next
-/// one's left): each top-level state, with everything nested in it as one block, in the
-/// layer of its distance from the initial one (`any` first, unreachable ones last); the
-/// states of a layer one under the other. A group is the parent's node at its top left
-/// and its children in a column below it, indented, in the order they are reached from
-/// its initial child, inside the room its frame needs.
+/// one's left), for a canvas of `aspect` (width over height). Each level of nesting is
+/// laid out by Sugiyama's method (cycle breaking, layers, crossing reduction,
+/// coordinates), a parent with everything nested in it as one block: the parent's node
+/// at its top left, its children's own layout below it, inside its frame. Of the
+/// crossing reductions tried (median and barycentre, with and without transposing
+/// neighbours), the one whose routed wires cross least is kept.
 #[must_use]
 pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str, aspect: f32) -> Layout {
     let nodes = &well_nested(nodes);
@@ -72,15 +74,81 @@ pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str, aspect
         edges,
         aspect: aspect.clamp(0.2, 5.0),
     };
-    let tops: Vec<usize> = (0..nodes.len())
-        .filter(|&i| nodes[i].parent.is_none())
-        .collect();
-    let start = machine.top_of(initial, None);
-    let mut layout = Layout::new();
-    for (name, at) in machine.level(&tops, start).places {
-        layout.insert(name, [at.x.round(), at.y.round()]);
+    let tried = [
+        (CrossingMinimization::Median, true),
+        (CrossingMinimization::Barycenter, true),
+        (CrossingMinimization::Barycenter, false),
+    ];
+    tried
+        .into_iter()
+        .map(|(c, transpose)| machine.layout(initial, &config(c, transpose)))
+        .min_by_key(|layout| crossings_of(nodes, edges, layout))
+        .unwrap_or_default()
+}
+
+/// The plain barycentric layered layout: Sugiyama's method with the barycentre heuristic
+/// alone (no transposing), the yardstick [`layered`] is measured against.
+#[must_use]
+pub fn plain_barycentric(nodes: &[Node], edges: &[(String, String)], initial: &str) -> Layout {
+    let nodes = &well_nested(nodes);
+    let machine = Machine {
+        nodes,
+        edges,
+        aspect: 1.0,
+    };
+    machine.layout(initial, &config(CrossingMinimization::Barycenter, false))
+}
+
+/// The crate's settings for one way of reducing crossings.
+fn config(c_minimization: CrossingMinimization, transpose: bool) -> Config {
+    Config {
+        vertex_spacing: 0.0,
+        c_minimization,
+        transpose,
+        ..Config::default()
     }
-    layout
+}
+
+/// The nodes' rects and the wires between them in `layout`: each transition leaves
+/// from its row's pin on its state's right side (the graph's rows, in file order).
+#[must_use]
+pub fn wires_of(
+    nodes: &[Node],
+    edges: &[(String, String)],
+    layout: &Layout,
+) -> (Vec<Rect>, Vec<Wire>) {
+    let rects: Vec<Rect> = nodes
+        .iter()
+        .map(|n| node_rect(layout.get(&n.name).copied().unwrap_or_default(), n.rows))
+        .collect();
+    let index = |name: &str| nodes.iter().position(|n| n.name == name);
+    let mut row = vec![0usize; nodes.len()];
+    let mut wires = Vec::new();
+    for (edge, (f, t)) in edges.iter().enumerate() {
+        let Some(source) = index(f) else { continue };
+        let k = row[source];
+        row[source] += 1;
+        let Some(target) = index(t).filter(|&t| t != source) else {
+            continue;
+        };
+        #[expect(clippy::cast_precision_loss, reason = "a handful of rows")]
+        let y = rects[source].top() + HEADER + ROW * (k as f32 + 0.5);
+        wires.push(Wire {
+            from: pos2(rects[source].right(), y),
+            source,
+            target,
+            edge,
+            label: String::new(),
+        });
+    }
+    (rects, wires)
+}
+
+/// How many times the routed wires of `layout` cross.
+#[must_use]
+pub fn crossings_of(nodes: &[Node], edges: &[(String, String)], layout: &Layout) -> usize {
+    let (rects, wires) = wires_of(nodes, edges, layout);
+    route::crossings(&route::route(&rects, &wires, &|_| Vec2::ZERO))
 }
 
 /// `nodes` with every parent that is not a state, or that is part of a cycle of
@@ -129,6 +197,19 @@ struct Block {
 }
 
 impl Machine<'_> {
+    /// Every state placed, with `config`'s crossing reduction.
+    fn layout(&self, initial: &str, config: &Config) -> Layout {
+        let tops: Vec<usize> = (0..self.nodes.len())
+            .filter(|&i| self.nodes[i].parent.is_none())
+            .collect();
+        let start = self.top_of(initial, None);
+        self.level(&tops, start, config)
+            .places
+            .into_iter()
+            .map(|(name, at)| (name, [at.x.round(), at.y.round()]))
+            .collect()
+    }
+
     fn index(&self, name: &str) -> Option<usize> {
         self.nodes.iter().position(|n| n.name == name)
     }
@@ -150,110 +231,167 @@ impl Machine<'_> {
         }
     }
 
-    /// The layer of each of `members` (siblings): `any` 0, then how many transitions
-    /// from `start` (a transition of a state inside a member, or of `any`, leaves from
-    /// the member), unreachable ones after all others.
-    fn ranks(&self, members: &[usize], start: Option<usize>) -> Vec<usize> {
+    /// `members` (siblings, each with what is nested in it as one block) in layers left
+    /// to right as the wires between them run: cycles broken, layers assigned, crossings
+    /// reduced and coordinates given by Sugiyama's method (the `rust-sugiyama` crate),
+    /// with `config`. Parts not joined by any wire are stacked top to bottom, the one
+    /// holding `start` first.
+    fn level(&self, members: &[usize], start: Option<usize>, config: &Config) -> Block {
         let level = members.first().and_then(|&m| self.parent(m));
-        let mut rank: Vec<Option<usize>> = vec![None; members.len()];
+        let blocks: Vec<Block> = members.iter().map(|&m| self.block(m, config)).collect();
         let slot = |i: usize| members.iter().position(|&m| m == i);
-        let mut queue = VecDeque::new();
-        if let Some(s) = start.and_then(slot) {
-            rank[s] = Some(1);
-            queue.push_back(s);
-        }
-        while let Some(s) = queue.pop_front() {
-            let next: Vec<usize> = self
-                .edges
-                .iter()
-                .filter(|(f, _)| f == "any" || self.top_of(f, level) == Some(members[s]))
-                .filter_map(|(_, to)| self.top_of(to, level).and_then(slot))
-                .collect();
-            for t in next {
-                if rank[t].is_none() {
-                    rank[t] = Some(rank[s].unwrap_or(0) + 1);
-                    queue.push_back(t);
-                }
+        let mut graph: StableDiGraph<usize, ()> = StableDiGraph::new();
+        let ids: Vec<NodeIndex> = (0..members.len()).map(|k| graph.add_node(k)).collect();
+        let mut joined = std::collections::BTreeSet::new();
+        for (f, t) in self.edges {
+            let a = self.top_of(f, level).and_then(slot);
+            let b = self.top_of(t, level).and_then(slot);
+            if let (Some(a), Some(b)) = (a, b)
+                && a != b
+                && joined.insert((a, b))
+            {
+                graph.add_edge(ids[a], ids[b], ());
             }
         }
-        let last = rank.iter().flatten().max().map_or(1, |r| r + 1);
-        members
-            .iter()
-            .zip(&rank)
-            .map(|(&m, r)| match r {
-                _ if self.nodes[m].name == "any" => 0,
-                Some(r) => *r,
-                None => last,
+        // The crate lays layers top to bottom: it is given each block turned a quarter,
+        // with the room between layers and between neighbours as part of its size.
+        let size = |_: NodeIndex, &k: &usize| {
+            let s = blocks[k].size;
+            (f64::from(s.y + GAP), f64::from(s.x + LAYER_GAP))
+        };
+        let parts = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            rust_sugiyama::from_graph(&graph, &size, config)
+        }))
+        .unwrap_or_default();
+        let mut placed: Vec<Vec<(usize, Vec2)>> = parts
+            .into_iter()
+            .map(|(part, _, _)| {
+                part.into_iter()
+                    .filter_map(|(id, (along, layer))| {
+                        let k = *graph.node_weight(id)?;
+                        #[expect(clippy::cast_possible_truncation, reason = "canvas units")]
+                        let centre = vec2(layer as f32, along as f32);
+                        Some((k, centre - blocks[k].size / 2.0))
+                    })
+                    .collect()
             })
+            .collect();
+        // Whatever the crate left out (it never should) goes in a part of its own.
+        for k in 0..members.len() {
+            if !placed.iter().flatten().any(|(j, _)| *j == k) {
+                placed.push(vec![(k, Vec2::ZERO)]);
+            }
+        }
+        let first = start.and_then(slot);
+        placed.sort_by_key(|part| {
+            let min = part.iter().map(|(k, _)| *k).min().unwrap_or(usize::MAX);
+            (!part.iter().any(|(k, _)| Some(*k) == first), min)
+        });
+        let placed: Vec<Vec<(usize, Vec2)>> = placed
+            .into_iter()
+            .flat_map(|part| self.wrap(&blocks, part))
+            .collect();
+        self.pack(&blocks, &placed)
+    }
+
+    /// A part whose layers run on too long for the canvas, cut into rows of layers (as
+    /// many layers a row as show it largest on a canvas of the machine's aspect), each
+    /// row a part of its own.
+    fn wrap(&self, blocks: &[Block], part: Vec<(usize, Vec2)>) -> Vec<Vec<(usize, Vec2)>> {
+        // The part's layers, left to right, by the centre line their blocks share.
+        let mut layers: Vec<(f32, Vec<(usize, Vec2)>)> = Vec::new();
+        for (k, at) in part {
+            let centre = at.x + blocks[k].size.x / 2.0;
+            match layers.iter_mut().find(|(c, _)| (c - centre).abs() < 1.0) {
+                Some((_, members)) => members.push((k, at)),
+                None => layers.push((centre, vec![(k, at)])),
+            }
+        }
+        layers.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let extent = |members: &[(usize, Vec2)], axis: fn(Vec2) -> f32| {
+            let lo = members
+                .iter()
+                .map(|(_, at)| axis(*at))
+                .fold(f32::INFINITY, f32::min);
+            let hi = members
+                .iter()
+                .map(|(k, at)| axis(*at + blocks[*k].size))
+                .fold(f32::NEG_INFINITY, f32::max);
+            (lo, hi)
+        };
+        let size_with = |per_row: usize| {
+            layers.chunks(per_row).fold(Vec2::ZERO, |size, row| {
+                let all: Vec<(usize, Vec2)> = row.iter().flat_map(|(_, m)| m.clone()).collect();
+                let (x0, x1) = extent(&all, |v| v.x);
+                let (y0, y1) = extent(&all, |v| v.y);
+                vec2(size.x.max(x1 - x0), size.y + (y1 - y0) + GAP * 2.0)
+            })
+        };
+        let scale = |size: Vec2| (self.aspect / size.x.max(1.0)).min(1.0 / size.y.max(1.0));
+        let per_row = (1..=layers.len().max(1))
+            .max_by(|&a, &b| {
+                scale(size_with(a))
+                    .total_cmp(&scale(size_with(b)))
+                    .then(a.cmp(&b))
+            })
+            .unwrap_or(1);
+        layers
+            .chunks(per_row)
+            .map(|row| row.iter().flat_map(|(_, m)| m.clone()).collect())
             .collect()
     }
 
-    /// The top level: its states in layers left to right, those of a layer one under
-    /// the other; the layers wrapped into rows, as many a row as shows them largest in a
-    /// canvas of the machine's aspect.
-    fn level(&self, members: &[usize], start: Option<usize>) -> Block {
-        let rank = self.ranks(members, start);
-        let columns: Vec<Block> = (0..=rank.iter().copied().max().unwrap_or(0))
-            .map(|layer| {
-                let in_layer: Vec<usize> = members
+    /// Parts placed by the crate, each as `(block, top left)`, packed into rows about as
+    /// wide as a canvas of the machine's aspect would show them best.
+    fn pack(&self, blocks: &[Block], parts: &[Vec<(usize, Vec2)>]) -> Block {
+        let boxes: Vec<(Vec2, Vec2)> = parts
+            .iter()
+            .map(|part| {
+                let min = part
                     .iter()
-                    .zip(&rank)
-                    .filter(|(_, r)| **r == layer)
-                    .map(|(&m, _)| m)
-                    .collect();
-                self.column(&in_layer)
+                    .fold(Vec2::splat(f32::INFINITY), |m, (_, at)| m.min(*at));
+                let max = part
+                    .iter()
+                    .fold(Vec2::splat(f32::NEG_INFINITY), |m, (k, at)| {
+                        m.max(*at + blocks[*k].size)
+                    });
+                (min, max - min)
             })
-            .filter(|c| !c.places.is_empty())
             .collect();
-        let size_with = |per_row: usize| {
-            columns.chunks(per_row).fold(Vec2::ZERO, |size, row| {
-                let width = row.iter().map(|c| c.size.x + LAYER_GAP).sum::<f32>() - LAYER_GAP;
-                let height = row.iter().map(|c| c.size.y).fold(0.0, f32::max);
-                vec2(size.x.max(width), size.y + height + LAYER_GAP)
-            }) - vec2(0.0, LAYER_GAP)
-        };
-        let scale = |size: Vec2| (self.aspect / size.x.max(1.0)).min(1.0 / size.y.max(1.0));
-        // The most layers a row among those that show the machine largest.
-        let per_row = (1..=columns.len().max(1))
-            .max_by(|&a, &b| scale(size_with(a)).total_cmp(&scale(size_with(b))))
-            .unwrap_or(1);
+        let area: f32 = boxes
+            .iter()
+            .map(|(_, s)| (s.x + LAYER_GAP) * (s.y + GAP))
+            .sum();
+        let widest = boxes.iter().map(|(_, s)| s.x).fold(0.0, f32::max);
+        let row_width = widest.max((area * self.aspect).sqrt());
+        let (mut x, mut y, mut row_height, mut width) = (0.0f32, 0.0f32, 0.0f32, 0.0f32);
         let mut places = Vec::new();
-        let mut y = 0.0;
-        for row in columns.chunks(per_row) {
-            let mut x = 0.0;
-            let mut height: f32 = 0.0;
-            for c in row {
-                places.extend(c.places.iter().map(|(n, at)| (n.clone(), *at + vec2(x, y))));
-                x += c.size.x + LAYER_GAP;
-                height = height.max(c.size.y);
+        for (part, (min, size)) in parts.iter().zip(&boxes) {
+            if x > 0.0 && x + size.x > row_width {
+                (x, y, row_height) = (0.0, y + row_height + GAP * 2.0, 0.0);
             }
-            y += height + LAYER_GAP;
+            for (k, at) in part {
+                let offset = *at - *min + vec2(x, y);
+                places.extend(
+                    blocks[*k]
+                        .places
+                        .iter()
+                        .map(|(n, p)| (n.clone(), *p + offset)),
+                );
+            }
+            x += size.x + LAYER_GAP;
+            width = width.max(x - LAYER_GAP);
+            row_height = row_height.max(size.y);
         }
         Block {
-            size: size_with(per_row),
-            places,
-        }
-    }
-
-    /// `members` one under the other, in the order given.
-    fn column(&self, members: &[usize]) -> Block {
-        let mut places = Vec::new();
-        let (mut y, mut width): (f32, f32) = (0.0, 0.0);
-        for &m in members {
-            let b = self.block(m);
-            places.extend(b.places.into_iter().map(|(n, at)| (n, at + vec2(0.0, y))));
-            y += b.size.y + GAP;
-            width = width.max(b.size.x);
-        }
-        Block {
-            size: vec2(width, (y - GAP).max(0.0)),
+            size: vec2(width, y + row_height),
             places,
         }
     }
 
     /// The block of `nodes[i]`: its node alone, or its group (the parent's node at the
     /// top left, its children's level below it, the frame's room around).
-    fn block(&self, i: usize) -> Block {
+    fn block(&self, i: usize, config: &Config) -> Block {
         let node = &self.nodes[i];
         let own = node_size(node.rows);
         let children: Vec<usize> = (0..self.nodes.len())
@@ -270,13 +408,8 @@ impl Machine<'_> {
             .initial
             .as_deref()
             .and_then(|s| self.top_of(s, Some(i)));
-        // Children in a column under their parent, indented, in the order they are
-        // reached from the initial child.
-        let rank = self.ranks(&children, initial.or(children.first().copied()));
-        let mut order: Vec<(usize, usize)> = rank.into_iter().zip(children).collect();
-        order.sort_unstable();
-        let ordered: Vec<usize> = order.into_iter().map(|(_, c)| c).collect();
-        let inner = self.column(&ordered);
+        // Children laid out as a level of their own under their parent, indented.
+        let inner = self.level(&children, initial.or(children.first().copied()), config);
         let below = vec2(pad, pad + own.y + GAP);
         let mut places = vec![(node.name.clone(), vec2(pad, pad))];
         places.extend(inner.places.into_iter().map(|(n, at)| (n, at + below)));

@@ -464,12 +464,13 @@ fn a_moved_node_is_unsaved_until_saved_and_reloads_where_it_was() {
     // Move the `flee` node: the graph puts it where the layout says, and reports it
     // moved.
     let current = h.state().current;
+    let before = h.state().docs[current].layout.clone();
     h.state_mut().docs[current]
         .layout
         .insert("flee".into(), [321.0, -45.0]);
     h.state_mut().graph = shoal_editor::GraphView::default();
     h.run_steps(1);
-    h.state_mut().docs[current].layout_changed();
+    h.state_mut().docs[current].layout_moved(before, false);
     assert!(
         h.state().doc().is_dirty(),
         "a moved node is an unsaved edit"
@@ -548,7 +549,8 @@ fn renaming_a_state_in_the_form_moves_every_transition_and_keeps_comments() {
         "saving wrote a layout file though no node was moved"
     );
     let current = h.state().current;
-    h.state_mut().docs[current].layout_changed();
+    let before = h.state().docs[current].layout.clone();
+    h.state_mut().docs[current].layout_moved(before, false);
     h.get_by_label("Save").click();
     h.run_steps(2);
     let layout = std::fs::read_to_string(root.join("species/neon_tetra.layout.json"))

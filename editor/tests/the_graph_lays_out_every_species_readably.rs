@@ -1,15 +1,99 @@
-//! The state graph's automatic layout: no two nodes overlap, and after a fit every node
-//! is inside the view, for every shipped species and for a generated species of 30
-//! states; opened in the editor, a species without a saved layout gets it.
+//! The state graph's automatic layout: no two nodes overlap, after a fit every node is
+//! inside the view, every wire runs around the nodes and ends in an arrowhead at its
+//! target's border, no label covers a node or another label, and the wires cross no
+//! more often than in a plain barycentric layered layout, for every shipped species and
+//! for a generated species of 30 states.
 
 use std::path::Path;
 
 use egui::{Rect, pos2, vec2};
-use shoal_editor::layout::{GROUP_PAD, Node, fit, layered, node_rect};
+use shoal_editor::layout::{
+    GROUP_PAD, Node, crossings_of, fit, layered, node_rect, plain_barycentric, wires_of,
+};
+use shoal_editor::route::{self, Routed};
 
 /// States with their transition rows and parents, `(from, to)` edges, and the initial
 /// state.
 type Machine = (Vec<Node>, Vec<(String, String)>, String);
+
+/// A label's size in the graph's font, about.
+fn measure(text: &str) -> egui::Vec2 {
+    #[expect(clippy::cast_precision_loss, reason = "short labels")]
+    vec2(text.chars().count() as f32 * 6.5, 14.0)
+}
+
+/// The wires of a layout: around every node, into their target's border, arrowheads
+/// and labels clear of every node, labels clear of each other; returns how often the
+/// wires cross.
+fn check_wires(
+    name: &str,
+    states: &[Node],
+    edges: &[(String, String)],
+    layout: &shoal_editor::Layout,
+) -> usize {
+    let (rects, mut wires) = wires_of(states, edges, layout);
+    for w in &mut wires {
+        w.label = format!("{} -> {} if hunger > 0.4", edges[w.edge].0, edges[w.edge].1);
+    }
+    let routed: Vec<Routed> = route::route(&rects, &wires, &measure);
+    for (w, r) in wires.iter().zip(&routed) {
+        let target = rects[w.target];
+        let what = format!("{name}: {} -> {}", edges[w.edge].0, edges[w.edge].1);
+        for s in r.points.windows(2) {
+            let span = Rect::from_two_pos(s[0], s[1]);
+            for n in &rects {
+                assert!(
+                    !span.intersects(n.shrink(0.5)),
+                    "{what} runs under a node: {:?}",
+                    r.points
+                );
+            }
+        }
+        let tip = r.arrow[0];
+        assert!(
+            (tip.x - target.left()).abs() <= 2.0
+                && (target.top()..=target.bottom()).contains(&tip.y),
+            "{what}: the arrowhead is not at the target's border"
+        );
+        for p in r.arrow {
+            assert!(
+                rects.iter().all(|n| !n.shrink(0.5).contains(p)),
+                "{what}: arrowhead under a node"
+            );
+        }
+    }
+    let labels: Vec<Rect> = routed
+        .iter()
+        .filter_map(|r| r.label.as_ref().map(|l| l.0))
+        .collect();
+    for (i, a) in labels.iter().enumerate() {
+        assert!(
+            rects.iter().all(|n| !n.intersects(*a)),
+            "{name}: a label covers a node"
+        );
+        for b in &labels[i + 1..] {
+            assert!(!a.intersects(*b), "{name}: two labels overlap");
+        }
+    }
+    assert!(
+        labels.len() * 10 >= wires.len() * 9,
+        "{name}: only {} of {} wires labelled",
+        labels.len(),
+        wires.len()
+    );
+    route::crossings(&routed)
+}
+
+/// Crossings of the layout against the plain barycentric one's, said and checked.
+fn check_crossings(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
+    let ours = crossings_of(states, edges, &layered(states, edges, initial, 1.0));
+    let plain = crossings_of(states, edges, &plain_barycentric(states, edges, initial));
+    println!("crossings {name}: {ours} (plain barycentric {plain})");
+    assert!(
+        ours <= plain,
+        "{name}: {ours} crossings, more than the plain layout's {plain}"
+    );
+}
 
 /// The machine of a species file.
 fn machine(path: &Path) -> Machine {
@@ -41,6 +125,7 @@ fn check(name: &str, states: &[Node], edges: &[(String, String)], initial: &str)
     for aspect in [0.6, 1.0, 1.8] {
         check_for(name, states, edges, initial, aspect);
     }
+    check_crossings(name, states, edges, initial);
 }
 
 /// The bounds of every node of a layout.
@@ -54,6 +139,7 @@ fn bounds(states: &[Node], layout: &shoal_editor::Layout) -> Rect {
 
 fn check_for(name: &str, states: &[Node], edges: &[(String, String)], initial: &str, aspect: f32) {
     let layout = layered(states, edges, initial, aspect);
+    check_wires(name, states, edges, &layout);
     assert_eq!(layout.len(), states.len(), "{name}: every state placed");
     let rects: Vec<(String, Rect)> = states
         .iter()

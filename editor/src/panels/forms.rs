@@ -6,9 +6,10 @@ use shoal_schema::species::{BehaviourKind, MotivationModel};
 use strum::IntoEnumIterator as _;
 use toml_edit::{DocumentMut, Item, Value};
 
-use super::document::SpeciesDoc;
-use super::edit::{Edit, NEW_GUARD};
-use super::graph::read_machine;
+use crate::document::SpeciesDoc;
+use crate::edit::{Edit, NEW_GUARD};
+use crate::machine::read_machine;
+use crate::text::drawable;
 
 /// The hover text of a value a variant inherits.
 fn inherited_note(file: &SpeciesDoc) -> String {
@@ -60,13 +61,13 @@ fn row_label_text(ui: &mut egui::Ui, text: &str, file: &SpeciesDoc, key: &str) -
         let label = ui.label(RichText::new(text).color(colour));
         // Cut to the room there is (the whole finding on hover and in the list below),
         // so that a long one never widens the panel.
-        let message = super::drawable(&d.message);
+        let message = drawable(&d.message);
         let note = ui.add(
             egui::Label::new(RichText::new(format!("⚠ {message}")).color(colour).small())
                 .truncate(),
         );
         let hover = match &d.help {
-            Some(help) => format!("{message}\n{}", super::drawable(help)),
+            Some(help) => format!("{message}\n{}", drawable(help)),
             None => message,
         };
         note.on_hover_text(hover);
