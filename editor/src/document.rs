@@ -1,7 +1,6 @@
 //! One open species file: its text (the source of truth), validation, undo history, node
 //! layout, and saving that is atomic and never loses an unsaved or external change.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use shoal_schema::{FileReport, Species};
@@ -10,11 +9,8 @@ use toml_edit::DocumentMut;
 use crate::command::Side;
 use crate::edit::{Edit, EditError};
 use crate::journal::{self, Journal};
+use crate::layout::Layout;
 use crate::merge::{self, Conflict, Merged};
-
-/// Where each state's node sits on the graph canvas, kept beside the species file (not in
-/// its comments) as `NAME.layout.json`.
-pub type Layout = BTreeMap<String, [f32; 2]>;
 
 /// An open species file.
 #[derive(Debug)]

@@ -14,9 +14,10 @@ use egui_snarl::ui::{
 use egui_snarl::{InPin, InPinId, NodeId, OutPin, OutPinId, Snarl};
 use toml_edit::{DocumentMut, Item};
 
-use super::document::{Layout, SpeciesDoc};
+use super::document::SpeciesDoc;
 use super::edit::{Edit, NEW_GUARD};
 use super::layout;
+use super::layout::Layout;
 use super::machine::{OutEdge, read_machine, state_strings};
 use super::route::{self, Routed};
 
@@ -929,7 +930,11 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         let flashing = self.info.flash == Some(edge.index);
         let error = self.info.transition_errors.get(&edge.index);
         // Outputs lay out right to left: the priority sits by the pin, the guard before it.
-        let priority = ui.add(egui::DragValue::new(&mut edge.priority).prefix("p "));
+        let priority = ui.add(
+            egui::DragValue::new(&mut edge.priority)
+                .prefix("p ")
+                .update_while_editing(false),
+        );
         if priority.changed() {
             self.edits.push(Edit::SetPriority {
                 index: edge.index,

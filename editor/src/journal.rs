@@ -7,7 +7,7 @@ use std::time::SystemTime;
 
 use serde::{Deserialize, Serialize};
 
-use crate::document::Layout;
+use crate::layout::Layout;
 
 /// What a journal keeps: the unsaved text and node places.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -3,13 +3,18 @@
 //! first, a parent's children kept together below it, inside its frame), and the view
 //! that fits every node in the canvas.
 
+use std::collections::BTreeMap;
+
 use egui::emath::TSTransform;
 use egui::{Pos2, Rect, Vec2, pos2, vec2};
 use petgraph::stable_graph::{NodeIndex, StableDiGraph};
 use rust_sugiyama::configure::{Config, CrossingMinimization};
 
-use crate::document::Layout;
 use crate::route::{self, Wire};
+
+/// Where each state's node sits on the graph canvas, kept beside the species file (not in
+/// its comments) as `NAME.layout.json`.
+pub type Layout = BTreeMap<String, [f32; 2]>;
 
 /// Room for a node's header, and for each of its transition rows.
 const HEADER: f32 = 70.0;

@@ -33,10 +33,11 @@ pub mod why;
 
 pub use app::{EditorApp, OpenError};
 pub use command::{Command, Side};
-pub use document::{Layout, SpeciesDoc, write_atomic};
+pub use document::{SpeciesDoc, write_atomic};
 pub use edit::{Edit, EditError};
 pub use graph::{GraphInfo, GraphView};
 pub use journal::path_for as journal_path;
+pub use layout::Layout;
 pub use merge::{Conflict, Part};
 pub use preview::Preview;
 pub use split::Split;

@@ -84,17 +84,21 @@ fn parts_of(marked: &str) -> Vec<Part> {
                     std::mem::take(&mut base),
                     std::mem::take(&mut disk),
                 );
-                if let Some(text) = by_key(&b, &m, &d) {
-                    agreed.push_str(&text);
-                } else {
-                    if !agreed.is_empty() {
-                        parts.push(Part::Agreed(std::mem::take(&mut agreed)));
+                let clash = Part::Clash {
+                    mine: m.clone(),
+                    disk: d.clone(),
+                    chosen: None,
+                };
+                for part in by_key(&b, &m, &d).unwrap_or_else(|| vec![clash]) {
+                    match part {
+                        Part::Agreed(text) => agreed.push_str(&text),
+                        clash @ Part::Clash { .. } => {
+                            if !agreed.is_empty() {
+                                parts.push(Part::Agreed(std::mem::take(&mut agreed)));
+                            }
+                            parts.push(clash);
+                        }
                     }
-                    parts.push(Part::Clash {
-                        mine: m,
-                        disk: d,
-                        chosen: None,
-                    });
                 }
                 at = At::Agreed;
             }
@@ -110,9 +114,10 @@ fn parts_of(marked: &str) -> Vec<Part> {
     parts
 }
 
-/// Lines merged one by one when the three sides have the same keys in the same order
-/// and no line was changed differently by both; `None` otherwise.
-fn by_key(base: &str, mine: &str, disk: &str) -> Option<String> {
+/// Lines merged one by one when the three sides have the same keys in the same order:
+/// a line one side changed takes that side's, a line both changed differently is a
+/// clash of its own. `None` when the keys do not line up.
+fn by_key(base: &str, mine: &str, disk: &str) -> Option<Vec<Part>> {
     let key = |line: &str| line.split('=').next().unwrap_or(line).trim().to_owned();
     let lines = |t: &str| {
         t.split_inclusive('\n')
@@ -120,24 +125,31 @@ fn by_key(base: &str, mine: &str, disk: &str) -> Option<String> {
             .collect::<Vec<_>>()
     };
     let (b, m, d) = (lines(base), lines(mine), lines(disk));
-    if b.len() != m.len() || b.len() != d.len() {
-        return None;
-    }
-    b.iter()
-        .zip(&m)
-        .zip(&d)
-        .map(|((b, m), d)| {
-            if key(b) != key(m) || key(b) != key(d) {
-                None
-            } else if m == b || m == d {
-                Some(d.as_str())
-            } else if d == b {
-                Some(m.as_str())
-            } else {
-                None
-            }
-        })
-        .collect()
+    let aligned = b.len() == m.len()
+        && b.len() == d.len()
+        && b.iter()
+            .zip(&m)
+            .zip(&d)
+            .all(|((b, m), d)| key(b) == key(m) && key(b) == key(d));
+    aligned.then(|| {
+        b.iter()
+            .zip(m)
+            .zip(d)
+            .map(|((b, m), d)| {
+                if m == *b || m == d {
+                    Part::Agreed(d)
+                } else if d == *b {
+                    Part::Agreed(m)
+                } else {
+                    Part::Clash {
+                        mine: m,
+                        disk: d,
+                        chosen: None,
+                    }
+                }
+            })
+            .collect()
+    })
 }
 
 impl Conflict {

@@ -9,25 +9,8 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use shoal_editor::EditorApp;
 
-/// A scratch copy of the project's species (and assets) so tests never touch the repo,
-/// in a temporary folder removed when the returned handle is dropped.
-fn scratch() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let root = dir.path();
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    for dir in ["species", "species/scenes", "assets"] {
-        std::fs::create_dir_all(root.join(dir)).expect("scratch dir");
-        for entry in std::fs::read_dir(repo.join(dir)).expect("repo dir") {
-            let path = entry.expect("entry").path();
-            if path.is_file() {
-                std::fs::copy(&path, root.join(dir).join(path.file_name().expect("name")))
-                    .expect("copy");
-            }
-        }
-    }
-    std::fs::write(root.join("shoal.toml"), "# project root marker\n").expect("marker");
-    dir
-}
+mod common;
+use common::scratch;
 
 fn harness(root: &Path, scene: &str) -> Harness<'static, EditorApp> {
     harness_sized(root, scene, 900.0)

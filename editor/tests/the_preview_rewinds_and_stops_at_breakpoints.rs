@@ -19,27 +19,17 @@ fn harness(scene: &Path) -> Harness<'static, EditorApp> {
         .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
 }
 
+mod common;
+
 thread_local! {
     /// The scratch copies a test made, removed when its thread ends.
     static SCRATCH: std::cell::RefCell<Vec<tempfile::TempDir>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// The default scene in a scratch copy of the project's species and assets: edits made
-/// in a test (and their recovery journals) never touch the repository, nor another
-/// test's files.
+/// The default scene in a scratch copy of the project: edits made in a test (and their
+/// recovery journals) never touch the repository, nor another test's files.
 fn default_scene() -> std::path::PathBuf {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    for sub in ["species", "species/scenes", "assets"] {
-        std::fs::create_dir_all(dir.path().join(sub)).expect("scratch dir");
-        for entry in std::fs::read_dir(repo.join(sub)).expect("repo dir") {
-            let path = entry.expect("entry").path();
-            if path.is_file() {
-                let to = dir.path().join(sub).join(path.file_name().expect("name"));
-                std::fs::copy(&path, to).expect("copy");
-            }
-        }
-    }
+    let dir = common::scratch();
     let scene = dir.path().join("species/scenes/default.toml");
     SCRATCH.with(|s| s.borrow_mut().push(dir));
     scene

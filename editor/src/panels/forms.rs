@@ -243,7 +243,13 @@ fn number_row(ui: &mut egui::Ui, file: &SpeciesDoc, key: &str, value: f64, edits
         let l = row_label(ui, label, file, key);
         let speed = (v.abs() * 0.01).max(0.001);
         if ui
-            .add(egui::DragValue::new(&mut v).speed(speed))
+            .add(
+                egui::DragValue::new(&mut v)
+                    .speed(speed)
+                    // What is typed stays until Enter or leaving the field, however
+                    // invalid on the way (`0` on the way to `0.7`).
+                    .update_while_editing(false),
+            )
             .labelled_by(l.id)
             .changed()
         {

@@ -45,7 +45,8 @@ impl ScenePanel {
         let mut asked = None;
         egui::CollapsingHeader::new(title)
             .id_salt("scene")
-            .default_open(!pending.is_empty())
+            // Work waiting to be written stays in sight.
+            .open((!pending.is_empty()).then_some(true))
             .show(ui, |ui| {
                 for (i, (p, s)) in scene.file.population.iter().zip(&scene.species).enumerate() {
                     if let Some(c) = self.count_row(ui, i, s.name(), p.count) {
