@@ -33,6 +33,9 @@ pub struct SpeciesDoc {
     layout_moved: bool,
     /// A drag of nodes is going on: its moves are one undo step.
     dragging: bool,
+    /// Counts the times the layout was replaced from outside the graph (an auto-layout,
+    /// an undo): the graph then places its nodes again.
+    layout_revision: u64,
     undo: Vec<(Snapshot, Option<String>)>,
     redo: Vec<Snapshot>,
     /// A change on disk that clashes with unsaved edits, until the user settles it.
@@ -96,6 +99,7 @@ impl SpeciesDoc {
             layout,
             layout_moved: false,
             dragging: false,
+            layout_revision: 0,
             undo: Vec::new(),
             redo: Vec::new(),
             conflict: None,
@@ -160,6 +164,13 @@ impl SpeciesDoc {
         self.redo.clear();
         self.layout = layout;
         self.layout_moved = true;
+        self.layout_revision += 1;
+    }
+
+    /// Changes each time the layout is replaced from outside the graph.
+    #[must_use]
+    pub fn layout_revision(&self) -> u64 {
+        self.layout_revision
     }
 
     fn snapshot(&self) -> Snapshot {
@@ -171,6 +182,9 @@ impl SpeciesDoc {
     }
 
     fn restore(&mut self, snapshot: Snapshot) {
+        if self.layout != snapshot.layout {
+            self.layout_revision += 1;
+        }
         self.layout = snapshot.layout;
         self.layout_moved = snapshot.layout_moved;
         self.set_text(snapshot.text);
@@ -478,6 +492,7 @@ impl SpeciesDoc {
             self.redo.clear();
             self.layout = found.journal.layout;
             self.layout_moved = true;
+            self.layout_revision += 1;
             self.set_text(found.journal.text);
         }
     }

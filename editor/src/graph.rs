@@ -54,6 +54,8 @@ pub struct GraphInfo {
 pub struct GraphView {
     snarl: Snarl<StateNode>,
     built_from: String,
+    /// The document's layout revision the nodes were placed from.
+    built_revision: u64,
     /// The state picked in the graph, for the inspector.
     pub selected_state: Option<String>,
     /// Whether the user moved a node in the last frame.
@@ -134,9 +136,10 @@ impl GraphView {
     /// Rebuilds the nodes and wires if the document changed since the last frame; states
     /// without a saved place are laid out for a canvas of `aspect`.
     pub fn sync(&mut self, doc: &SpeciesDoc, aspect: f32) {
-        if self.built_from == doc.text() {
+        if self.built_from == doc.text() && self.built_revision == doc.layout_revision() {
             return;
         }
+        self.built_revision = doc.layout_revision();
         // A species seen for the first time is fitted to the view.
         self.fit_pending |= self.built_from.is_empty();
         doc.text().clone_into(&mut self.built_from);

@@ -91,15 +91,21 @@ pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str, aspect
         .unwrap_or_default()
 }
 
-/// The plain barycentric layered layout: Sugiyama's method with the barycentre heuristic
-/// alone (no transposing), the yardstick [`layered`] is measured against.
+/// The plain barycentric layered layout for a canvas of `aspect`: Sugiyama's method with
+/// the barycentre heuristic alone (no transposing), the yardstick [`layered`] is measured
+/// against.
 #[must_use]
-pub fn plain_barycentric(nodes: &[Node], edges: &[(String, String)], initial: &str) -> Layout {
+pub fn plain_barycentric(
+    nodes: &[Node],
+    edges: &[(String, String)],
+    initial: &str,
+    aspect: f32,
+) -> Layout {
     let nodes = &well_nested(nodes);
     let machine = Machine {
         nodes,
         edges,
-        aspect: 1.0,
+        aspect: aspect.clamp(0.2, 5.0),
     };
     machine.layout(initial, &config(CrossingMinimization::Barycenter, false))
 }

@@ -843,3 +843,38 @@ fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
         "school -> wander, unfinished: {text}"
     );
 }
+
+#[test]
+fn auto_layout_is_undone_and_redone_like_any_edit() {
+    let tmp = scratch();
+    let mut h = harness(tmp.path(), "species/scenes/default.toml");
+    pause(&mut h);
+    h.state_mut().select_species("dolphin");
+    h.run_steps(3);
+    let current = h.state().current;
+    // The user's own places first: every node somewhere else.
+    let before = h.state().docs[current].layout.clone();
+    let mine: shoal_editor::Layout = before
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _))| {
+            #[expect(clippy::cast_precision_loss, reason = "a handful of states")]
+            let at = [i as f32 * 500.0, -300.0];
+            (name.clone(), at)
+        })
+        .collect();
+    h.state_mut().docs[current].layout_moved(before, false);
+    h.state_mut().docs[current].layout.clone_from(&mine);
+    h.state_mut().graph = shoal_editor::GraphView::default();
+    h.run_steps(2);
+    h.get_by_label("Auto-layout").click();
+    h.run_steps(3);
+    let laid = h.state().doc().layout.clone();
+    assert_ne!(laid, mine, "auto-layout moved the nodes");
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().doc().layout, mine, "undo puts them back");
+    h.get_by_label("Redo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().doc().layout, laid, "redo lays them out again");
+}
