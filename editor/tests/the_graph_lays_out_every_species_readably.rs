@@ -84,15 +84,19 @@ fn check_wires(
     route::crossings(&routed)
 }
 
-/// Crossings of the layout against the plain barycentric one's, said and checked.
+/// Crossings of the layout against the plain barycentric one's for the same canvas
+/// shapes, said and checked.
 fn check_crossings(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
-    let ours = crossings_of(states, edges, &layered(states, edges, initial, 1.0));
-    let plain = crossings_of(states, edges, &plain_barycentric(states, edges, initial));
-    println!("crossings {name}: {ours} (plain barycentric {plain})");
-    assert!(
-        ours <= plain,
-        "{name}: {ours} crossings, more than the plain layout's {plain}"
-    );
+    for aspect in [0.6, 1.0, 1.8] {
+        let ours = crossings_of(states, edges, &layered(states, edges, initial, aspect));
+        let plain = plain_barycentric(states, edges, initial, aspect);
+        let plain = crossings_of(states, edges, &plain);
+        println!("crossings {name} at aspect {aspect}: {ours} (plain barycentric {plain})");
+        assert!(
+            ours <= plain,
+            "{name}: {ours} crossings, more than the plain layout's {plain}"
+        );
+    }
 }
 
 /// The machine of a species file.
