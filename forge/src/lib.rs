@@ -5,6 +5,7 @@
 //! Every format is made from the same [`Finding`]s, with paths relative to the working
 //! directory, as the forges expect.
 
+pub mod files;
 mod finding;
 pub mod github;
 pub mod gitlab;

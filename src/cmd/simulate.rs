@@ -5,8 +5,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use shoal_runtime::{World, metrics};
+use shoal_runtime::World;
 use shoal_schema::Loader;
+use shoal_study::record::TRAJECTORY_COLUMNS;
+use shoal_study::{Recorder, group_stats};
 
 /// Arguments of `shoal simulate`.
 #[derive(Debug, clap::Args)]
@@ -56,7 +58,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let dt = args.dt.unwrap_or(scene.file.dt);
     let mut world =
         World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
-    let names: Vec<String> = world.species().map(|s| s.name().to_owned()).collect();
+    let recorder = Recorder::new(&world);
+    let names = recorder.names().to_vec();
 
     let mut metrics_csv = None;
     let mut traj_csv = None;
@@ -66,21 +69,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         let staged = super::output::stage(out, "metrics.csv")?;
         let metrics_path = staged.target;
         let mut m = csv::Writer::from_writer(staged.file);
-        let mut header = vec!["step".to_owned(), "time".to_owned()];
-        for n in &names {
-            header.extend(METRICS.iter().map(|m| format!("{n}_{m}")));
-        }
-        header.push("kills".into());
-        m.write_record(&header)
+        m.write_record(recorder.metrics_header())
             .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         metrics_csv = Some((m, metrics_path));
         let staged = super::output::stage(out, "trajectories.csv")?;
         let traj_path = staged.target;
         let mut t = csv::Writer::from_writer(staged.file);
-        t.write_record([
-            "step", "time", "fish", "species", "state", "x", "y", "z", "vx", "vy", "vz",
-        ])
-        .with_context(|| format!("could not write `{}`", traj_path.display()))?;
+        t.write_record(TRAJECTORY_COLUMNS)
+            .with_context(|| format!("could not write `{}`", traj_path.display()))?;
         traj_csv = Some((t, traj_path));
     }
 
@@ -99,26 +95,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     for step in 1..=args.steps {
         world.step(dt);
         if let Some((m, metrics_path)) = metrics_csv.as_mut() {
-            let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
-            for s in 0..names.len() {
-                let g = group_stats(&world, s);
-                row.extend(metric_values(&g).map(|v| {
-                    if v.fract() == 0.0 {
-                        format!("{v:.0}")
-                    } else {
-                        format!("{v:.4}")
-                    }
-                }));
-            }
-            row.push(world.stats().kills.iter().sum::<u64>().to_string());
-            m.write_record(&row)
+            m.write_record(recorder.metrics_row(&world, step))
                 .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         }
         if let Some((t, traj_path)) = traj_csv.as_mut()
             && step % args.every.max(1) == 0
         {
-            write_positions(t, &world, step, &names)
-                .with_context(|| format!("could not write `{}`", traj_path.display()))?;
+            for row in recorder.trajectory_rows(&world, step) {
+                t.write_record(row)
+                    .with_context(|| format!("could not write `{}`", traj_path.display()))?;
+            }
         }
         bar.inc(1);
     }
@@ -143,70 +129,6 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
-}
-
-/// One trajectory row per living fish.
-fn write_positions(
-    t: &mut csv::Writer<impl std::io::Write>,
-    world: &World,
-    step: u64,
-    names: &[String],
-) -> Result<()> {
-    for i in 0..world.fish_count() {
-        if !world.fish.alive(i) {
-            continue;
-        }
-        let (p, v) = (world.fish.pos(i), world.fish.vel(i));
-        let s = world.fish.species(i);
-        t.write_record([
-            step.to_string(),
-            format!("{:.4}", world.time()),
-            i.to_string(),
-            names[s].clone(),
-            world.state_name(i).to_owned(),
-            format!("{:.4}", p.x),
-            format!("{:.4}", p.y),
-            format!("{:.4}", p.z),
-            format!("{:.4}", v.x),
-            format!("{:.4}", v.y),
-            format!("{:.4}", v.z),
-        ])?;
-    }
-    Ok(())
-}
-
-/// The per-species columns of `metrics.csv` and `sweep.csv`, after `SPECIES_`.
-pub const METRICS: [&str; 8] = [
-    "alive",
-    "polarisation",
-    "rotation",
-    "groups",
-    "largest_group",
-    "largest_polarisation",
-    "largest_rotation",
-    "nn_distance",
-];
-
-/// The group measures of species `s`. Two fish are in one group when a chain of fish,
-/// each within one perception range of the next, joins them: each could see the next.
-pub fn group_stats(world: &World, s: usize) -> metrics::GroupStats {
-    let link = world.plan(s).species.file.perception.range;
-    metrics::GroupStats::of(world, &world.members(s), link)
-}
-
-/// The measures in the order of [`METRICS`].
-#[expect(clippy::cast_precision_loss, reason = "fish counts")]
-pub fn metric_values(g: &metrics::GroupStats) -> [f64; 8] {
-    [
-        g.alive as f64,
-        f64::from(g.polarisation),
-        f64::from(g.rotation),
-        g.groups as f64,
-        g.largest as f64,
-        f64::from(g.largest_polarisation),
-        f64::from(g.largest_rotation),
-        f64::from(g.nearest_neighbour),
-    ]
 }
 
 /// The time spent anywhere inside each state: a leaf's own, a parent's the sum of its

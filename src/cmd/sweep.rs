@@ -11,9 +11,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
-use serde_json::Value as Json;
-use shoal_runtime::World;
-use shoal_schema::Scene;
+use shoal_study::{Run, Sweep};
 
 /// Arguments of `shoal sweep`.
 #[derive(Debug, clap::Args)]
@@ -87,37 +85,7 @@ fn parse_vary(text: &str) -> Result<Vary, String> {
     let (key, range) = text
         .split_once('=')
         .ok_or_else(|| format!("`{text}`: write KEY=START:END:STEP or KEY=V1,V2,…"))?;
-    let number = |s: &str| {
-        s.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("`{key}`: `{s}` is not a number"))
-    };
-    let values = if range.contains(':') {
-        let parts: Vec<f64> = range.split(':').map(number).collect::<Result<_, _>>()?;
-        let [start, end, step] = parts[..] else {
-            return Err(format!("`{key}`: a range is START:END:STEP"));
-        };
-        if step <= 0.0 || end < start {
-            return Err(format!(
-                "`{key}`: a range needs START ≤ END and a STEP above 0"
-            ));
-        }
-        let count = ((end - start) / step + 1e-9).floor() + 1.0;
-        if count > 10_000.0 {
-            return Err(format!("`{key}`: {count} values; at most 10,000"));
-        }
-        #[expect(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            reason = "checked to be at most 10,000"
-        )]
-        let count = count as u32;
-        (0..count).map(|i| start + f64::from(i) * step).collect()
-    } else {
-        range.split(',').map(number).collect::<Result<_, _>>()?
-    };
+    let values = shoal_study::parse_values(key.trim(), range).map_err(|e| e.to_string())?;
     Ok(Vary {
         key: key.trim().to_owned(),
         values,
@@ -141,143 +109,6 @@ fn share(text: &str) -> Result<f64, String> {
     }
 }
 
-/// Sets the number at dotted `path` (array items by index) inside `value`; the key must
-/// be there already (every key with a default is, once a file is typed).
-fn set_path(value: &mut Json, path: &[&str], x: f64, shown: &str) -> Result<()> {
-    let mut at = value;
-    for (i, part) in path.iter().enumerate() {
-        let here = path[..i].join(".");
-        at = match at {
-            Json::Object(map) => {
-                let keys: Vec<String> = map.keys().cloned().collect();
-                map.get_mut(*part).with_context(|| {
-                    let hint = shoal_schema::expr::suggest(part, keys.iter().map(String::as_str))
-                        .unwrap_or_else(|| format!("keys there: {}", keys.join(", ")));
-                    format!("`--vary {shown}`: there is no key `{part}` in `{here}` ({hint})")
-                })?
-            }
-            Json::Array(items) => {
-                let len = items.len();
-                part.parse::<usize>()
-                    .ok()
-                    .and_then(|k| items.get_mut(k))
-                    .with_context(|| {
-                        format!("`--vary {shown}`: `{here}` is a list of {len}; `{part}` is not an index in it")
-                    })?
-            }
-            _ => bail!("`--vary {shown}`: `{here}` is not a table"),
-        };
-    }
-    anyhow::ensure!(
-        at.is_number(),
-        "`--vary {shown}`: `{}` is not a number",
-        path.join(".")
-    );
-    *at = serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number);
-    Ok(())
-}
-
-/// The scene with each key of `values` set, revalidated.
-fn configured(scene: &Scene, keys: &[Vary], values: &[f64]) -> Result<Scene> {
-    let mut scene = scene.clone();
-    for (vary, &x) in keys.iter().zip(values) {
-        let (owner, path) = vary
-            .key
-            .split_once('.')
-            .with_context(|| format!("`--vary {}`: write SPECIES.key or scene.key", vary.key))?;
-        let path: Vec<&str> = path.split('.').collect();
-        if owner == "scene" {
-            let mut json = serde_json::to_value(&scene.file)?;
-            set_path(&mut json, &path, x, &vary.key)?;
-            scene.file = serde_json::from_value(json)
-                .with_context(|| format!("`--vary {}` = {x} makes the scene invalid", vary.key))?;
-            continue;
-        }
-        let index = scene
-            .species
-            .iter()
-            .position(|s| s.name() == owner)
-            .with_context(|| {
-                let names: Vec<&str> = scene
-                    .species
-                    .iter()
-                    .map(shoal_schema::Species::name)
-                    .collect();
-                format!(
-                    "`--vary {}`: no species `{owner}` in the scene (its species: {}; or `scene`)",
-                    vary.key,
-                    names.join(", ")
-                )
-            })?;
-        let species = &scene.species[index];
-        let mut json = serde_json::to_value(&species.file)?;
-        set_path(&mut json, &path, x, &vary.key)?;
-        let text = toml::to_string(&json)?;
-        let (report, parsed) = shoal_schema::parse_species(&species.path, &text);
-        scene.species[index] = parsed.with_context(|| {
-            let why: Vec<String> = report
-                .diagnostics
-                .iter()
-                .map(|d| d.message.clone())
-                .collect();
-            format!(
-                "`--vary {}` = {x} makes `{owner}` invalid: {}",
-                vary.key,
-                why.join("; ")
-            )
-        })?;
-    }
-    Ok(scene)
-}
-
-/// Every combination of the keys' values, the first key varying slowest.
-fn combinations(keys: &[Vary]) -> Vec<Vec<f64>> {
-    keys.iter().fold(vec![Vec::new()], |acc, k| {
-        acc.iter()
-            .flat_map(|prefix| {
-                k.values.iter().map(move |&v| {
-                    let mut c = prefix.clone();
-                    c.push(v);
-                    c
-                })
-            })
-            .collect()
-    })
-}
-
-/// One run of a configured scene: its measures for `sweep.csv`.
-fn run_one(scene: &Scene, args: &Args, seed: u64) -> Result<Vec<f64>> {
-    let mut world =
-        World::from_scene_with_seed(scene, seed).context("could not build the world")?;
-    world.record_events = false;
-    #[expect(
-        clippy::cast_precision_loss,
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "step counts"
-    )]
-    let from = (args.steps as f64 * (1.0 - args.last)) as u64;
-    let species = world.species().len();
-    let mut sums = vec![0.0_f64; species * super::simulate::METRICS.len()];
-    let mut samples = 0.0;
-    for step in 1..=args.steps {
-        world.step(scene.file.dt);
-        if step > from && (step - from).is_multiple_of(args.every) {
-            samples += 1.0;
-            for s in 0..species {
-                let row = super::simulate::metric_values(&super::simulate::group_stats(&world, s));
-                for (k, v) in row.iter().enumerate() {
-                    sums[s * row.len() + k] += v;
-                }
-            }
-        }
-    }
-    Ok(sums
-        .into_iter()
-        .map(|v| v / f64::max(samples, 1.0))
-        .collect())
-}
-
 /// Runs the command.
 ///
 /// # Errors
@@ -294,23 +125,30 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     }
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
-    let combos = combinations(&args.vary);
-    // Every combination is configured (and validated) once, before anything runs: a
-    // bad key fails at once, and replicates share their scene.
-    let scenes: Vec<Scene> = combos
-        .iter()
-        .map(|values| configured(&scene, &args.vary, values))
-        .collect::<Result<_>>()?;
-    let runs: Vec<(u64, usize, u64)> = (0..combos.len())
-        .flat_map(|c| (0..args.replicates).map(move |r| (c, r)))
-        .enumerate()
-        .map(|(i, (c, r))| (i as u64, c, r))
-        .filter(|(i, _, _)| args.shard.is_none_or(|(k, n)| i % n == k - 1))
+    let sweep = Sweep {
+        vary: args
+            .vary
+            .iter()
+            .map(|v| (v.key.clone(), v.values.clone()))
+            .collect(),
+        replicates: args.replicates,
+        steps: args.steps,
+        last: args.last,
+        every: args.every,
+    };
+    // Every combination is configured (and validated) once, before anything runs.
+    let scenes = sweep
+        .scenes(&scene)
+        .map_err(|e| anyhow::anyhow!("--vary {e}"))?;
+    let runs: Vec<Run> = sweep
+        .runs()
+        .into_iter()
+        .filter(|run| args.shard.is_none_or(|(k, n)| run.index % n == k - 1))
         .collect();
     eprintln!(
         "sweep over {} key(s): {} combination(s) × {} replicate(s), {} run(s) here, {} steps each",
         args.vary.len(),
-        combos.len(),
+        scenes.len(),
         args.replicates,
         runs.len(),
         args.steps
@@ -321,28 +159,17 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     );
     let rows: Vec<Result<Vec<String>>> = runs
         .par_iter()
-        .map(|&(index, combo, replicate)| {
-            let seed = scene.file.seed.wrapping_add(replicate);
-            let measured = run_one(&scenes[combo], args, seed);
+        .map(|&run| {
+            let row = sweep
+                .row(run, &scenes[run.combination])
+                .context("could not build the world");
             bar.inc(1);
-            let mut row = vec![index.to_string(), replicate.to_string(), seed.to_string()];
-            row.extend(combos[combo].iter().map(f64::to_string));
-            row.extend(measured?.iter().map(|v| format!("{v:.6}")));
-            Ok(row)
+            row
         })
         .collect();
     bar.finish_and_clear();
-    let mut header = vec!["run".to_owned(), "replicate".to_owned(), "seed".to_owned()];
-    header.extend(args.vary.iter().map(|v| v.key.clone()));
-    for s in &scene.species {
-        header.extend(
-            super::simulate::METRICS
-                .iter()
-                .map(|m| format!("{}_{m}", s.name())),
-        );
-    }
     let mut csv = csv::Writer::from_writer(Vec::new());
-    csv.write_record(&header)?;
+    csv.write_record(sweep.header(&scene))?;
     for row in rows {
         csv.write_record(row?)?;
     }

@@ -1,7 +1,7 @@
 //! `shoal validate PATH...`: located diagnostics for CI.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
@@ -35,55 +35,6 @@ enum Format {
     Gitlab,
 }
 
-/// Files under a folder that are tool configuration, not species or scenes.
-const NOT_SPECIES: [&str; 3] = ["Cargo.toml", "shoal.toml", "rust-toolchain.toml"];
-
-/// Every species or scene file under `path`, sorted so output is stable: `.toml` files,
-/// not in hidden folders, not tool configuration. A symlink is followed only where it
-/// stays inside the project; links that lead out are listed in `skipped`. A file named
-/// on the command line is taken whatever its name.
-fn collect(path: &Path, out: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> Result<()> {
-    if !path.is_dir() {
-        if !path.exists() {
-            anyhow::ensure!(
-                std::fs::symlink_metadata(path).is_err(),
-                "`{}` is a symbolic link that leads nowhere (a loop, or a missing target)",
-                path.display()
-            );
-            anyhow::bail!("`{}` does not exist", path.display());
-        }
-        out.push(path.to_owned());
-        return Ok(());
-    }
-    let root = shoal_schema::validate::assets::project_root(&path.join("x"));
-    let hidden = |e: &walkdir::DirEntry| {
-        e.depth() > 0 && e.file_name().to_str().is_some_and(|n| n.starts_with('.'))
-    };
-    for entry in walkdir::WalkDir::new(path)
-        .sort_by_file_name()
-        .into_iter()
-        .filter_entry(|e| !hidden(e))
-    {
-        let entry = entry.with_context(|| format!("could not list `{}`", path.display()))?;
-        let name = entry.file_name().to_string_lossy();
-        if !name.ends_with(".toml") || NOT_SPECIES.contains(&name.as_ref()) {
-            continue;
-        }
-        if entry.file_type().is_dir() {
-            continue;
-        }
-        let file = entry.into_path();
-        if std::fs::symlink_metadata(&file).is_ok_and(|m| m.file_type().is_symlink())
-            && !shoal_schema::validate::assets::inside(&file, &root)
-        {
-            skipped.push(file);
-            continue;
-        }
-        out.push(file);
-    }
-    Ok(())
-}
-
 /// Runs the command.
 ///
 /// # Errors
@@ -91,7 +42,7 @@ fn collect(path: &Path, out: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> R
 pub fn run(args: &Args) -> Result<ExitCode> {
     let (mut files, mut skipped) = (Vec::new(), Vec::new());
     for path in &args.paths {
-        collect(path, &mut files, &mut skipped)?;
+        shoal_forge::files::collect(path, &mut files, &mut skipped)?;
     }
     for link in &skipped {
         eprintln!(

@@ -1,0 +1,129 @@
+"""Shoal from Python: fish behaviour as data.
+
+Validate species files, load a scene and change its keys by the dotted names
+``shoal sweep`` uses, step a world and read it as NumPy arrays, run ``simulate`` and
+``sweep`` into pandas DataFrames with the same columns and values as the command line's
+CSV files, and spread a sweep over a Dask cluster you already have.
+"""
+
+from __future__ import annotations
+
+import io
+import itertools
+from typing import Any, Iterable, Mapping, Sequence
+
+import pandas as pd
+
+from shoal._native import Finding, Scene, World, SweepPlan, load_scene, simulate_csv
+from shoal._native import validate as _validate
+
+__all__ = [
+    "Finding",
+    "Scene",
+    "World",
+    "load_scene",
+    "simulate",
+    "sweep",
+    "validate",
+]
+
+
+def validate(paths: str | Sequence[str]) -> list[Finding]:
+    """Every finding in the species and scene files at ``paths`` (files or folders).
+
+    The same findings ``shoal validate`` prints, each with its ``code``, ``severity``,
+    ``file``, ``line``, ``column``, ``key`` and ``message``.
+    """
+    if isinstance(paths, (str, bytes)) or hasattr(paths, "__fspath__"):
+        paths = [paths]
+    return _validate([str(p) for p in paths])
+
+
+def _progress(total: int, desc: str):
+    """A tqdm bar (the notebook one where a notebook runs), or ``None`` without tqdm."""
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=total, desc=desc, leave=False)
+
+
+def step(world: World, n: int, chunk: int = 100) -> World:
+    """Steps ``world`` ``n`` times with a progress bar where tqdm is installed."""
+    bar = _progress(n, "stepping") if n >= 10 * chunk else None
+    done = 0
+    while done < n:
+        k = min(chunk, n - done)
+        world.step(k)
+        done += k
+        if bar is not None:
+            bar.update(k)
+    if bar is not None:
+        bar.close()
+    return world
+
+
+def simulate(
+    scene: Scene, steps: int, every: int = 10, seed: int | None = None
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Runs ``scene`` for ``steps`` steps and returns ``(trajectories, metrics)``.
+
+    The DataFrames have the columns and values of ``shoal simulate --out``'s
+    ``trajectories.csv`` (a row per living fish every ``every`` steps) and
+    ``metrics.csv`` (a row per step).
+    """
+    metrics, trajectories = simulate_csv(scene, steps, every, seed)
+    return pd.read_csv(io.StringIO(trajectories)), pd.read_csv(io.StringIO(metrics))
+
+
+def _run_task(scene_path: str, settings: list, vary: list, options: dict, run: tuple) -> list[str]:
+    """One sweep run on a worker: the scene loaded and configured there, one row back."""
+    scene = load_scene(scene_path)
+    for key, value in settings:
+        scene.set(key, value)
+    plan = SweepPlan(scene, vary, **options)
+    return plan.row(*run)
+
+
+def sweep(
+    scene: Scene,
+    vary: Mapping[str, Iterable[float]],
+    replicates: int = 1,
+    steps: int = 3000,
+    last: float = 0.5,
+    every: int = 10,
+    client: Any = None,
+) -> pd.DataFrame:
+    """Runs every combination of the ``vary`` keys' values ``replicates`` times.
+
+    Returns the rows ``shoal sweep`` writes to ``sweep.csv``: run, replicate, seed, the
+    varied keys' values, and each species' group measures averaged over the last
+    ``last`` share of each run. Keys are named as ``shoal sweep --vary`` names them; the
+    first key varies slowest.
+
+    With a ``dask.distributed.Client``, each run is a task on its workers and the rows
+    are gathered in run order; without one, the runs go one after the other here.
+    """
+    vary_list = [(key, [float(v) for v in values]) for key, values in vary.items()]
+    options = dict(replicates=replicates, steps=steps, last=last, every=every)
+    plan = SweepPlan(scene, vary_list, **options)
+    runs = plan.runs()
+    if client is None:
+        bar = _progress(len(runs), "sweeping")
+        rows = []
+        for run in runs:
+            rows.append(plan.row(*run))
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+    else:
+        path, settings = str(scene.path), scene.settings
+        futures = [
+            client.submit(_run_task, path, settings, vary_list, options, run, pure=False)
+            for run in runs
+        ]
+        rows = client.gather(futures)
+    text = io.StringIO()
+    pd.DataFrame(rows, columns=plan.header).to_csv(text, index=False)
+    return pd.read_csv(io.StringIO(text.getvalue()))

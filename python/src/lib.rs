@@ -1,0 +1,482 @@
+//! The native half of the `shoal` Python package: validation findings, scenes edited by
+//! dotted keys, worlds stepped with the GIL released and read as `NumPy` arrays, and the
+//! rows `shoal simulate` and `shoal sweep` write. The Python half (`shoal/__init__.py`)
+//! turns rows into pandas `DataFrame`s and spreads sweeps over Dask.
+
+use std::path::PathBuf;
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyIOError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use shoal_runtime::World as RuntimeWorld;
+use shoal_schema::Loader;
+use shoal_study::{Recorder, Run, Setting, Sweep};
+
+/// A located finding of the validator, as `shoal validate` prints it.
+#[pyclass(frozen, get_all, module = "shoal._native")]
+#[derive(Debug, Clone)]
+struct Finding {
+    /// The diagnostic's code (`unknown-key`, ...).
+    code: String,
+    /// `error` or `warning`.
+    severity: String,
+    /// The file, relative to the working directory when inside it.
+    file: String,
+    /// The line, from 1 (0 when the finding has no place in the file).
+    line: usize,
+    /// The column, from 1 (0 when unplaced).
+    column: usize,
+    /// The dotted key it is about.
+    key: String,
+    /// What is wrong, and the help on a line of its own.
+    message: String,
+}
+
+#[pymethods]
+impl Finding {
+    fn __repr__(&self) -> String {
+        format!(
+            "{}:{}:{}: {} [{}] {}",
+            self.file, self.line, self.column, self.severity, self.code, self.message
+        )
+    }
+}
+
+/// Every finding in the species and scene files at `paths` (files, or folders searched
+/// as `shoal validate` searches them).
+#[pyfunction]
+#[expect(
+    clippy::needless_pass_by_value,
+    reason = "pyo3 hands arguments over owned"
+)]
+fn validate(paths: Vec<PathBuf>) -> PyResult<Vec<Finding>> {
+    let (mut files, mut skipped) = (Vec::new(), Vec::new());
+    for path in &paths {
+        shoal_forge::files::collect(path, &mut files, &mut skipped)
+            .map_err(|e| PyIOError::new_err(e.to_string()))?;
+    }
+    let mut loader = Loader::new();
+    for file in &files {
+        if let Err(shoal_schema::LoadError::Io { path, source }) = loader.any(file) {
+            return Err(PyIOError::new_err(format!(
+                "could not read `{}`: {source}",
+                path.display()
+            )));
+        }
+    }
+    let cwd = std::env::current_dir().unwrap_or_default();
+    let reports = loader.reports();
+    let names: Vec<String> = reports
+        .iter()
+        .map(|r| shoal_forge::relative_path(&r.path, &cwd))
+        .collect();
+    Ok(shoal_forge::findings(reports, &names)
+        .iter()
+        .map(|f| Finding {
+            code: f.diagnostic.code.to_owned(),
+            severity: match f.diagnostic.severity {
+                shoal_schema::Severity::Error => "error",
+                shoal_schema::Severity::Warning => "warning",
+            }
+            .to_owned(),
+            file: f.path.to_owned(),
+            line: f.start.map_or(0, |s| s.line),
+            column: f.start.map_or(0, |s| s.column),
+            key: f.diagnostic.key.clone(),
+            message: f.full_message(),
+        })
+        .collect())
+}
+
+/// A scene with its species, loaded and validated; edited by dotted keys.
+#[pyclass(module = "shoal._native")]
+#[derive(Debug, Clone)]
+struct Scene {
+    path: PathBuf,
+    loaded: shoal_schema::Scene,
+    /// The settings made since loading, in order (what a copy elsewhere repeats).
+    settings: Vec<(String, f64)>,
+}
+
+/// Loads a scene and its species, with every finding in the error when it is invalid.
+#[pyfunction]
+fn load_scene(path: PathBuf) -> PyResult<Scene> {
+    let mut checker = Loader::new();
+    match checker.scene(&path) {
+        Ok(loaded) => Ok(Scene {
+            path,
+            loaded,
+            settings: Vec::new(),
+        }),
+        Err(e) => {
+            let found: String = checker
+                .reports()
+                .iter()
+                .filter(|r| !r.diagnostics.is_empty())
+                .map(|r| r.render(false))
+                .collect();
+            Err(PyValueError::new_err(format!(
+                "could not load scene `{}`: {e}\n{found}",
+                path.display()
+            )))
+        }
+    }
+}
+
+#[pymethods]
+impl Scene {
+    /// Sets the number at a dotted key, as `shoal sweep --vary` names it
+    /// (`couzin_mill.behaviours.school.orientation`, `scene.seed`); the scene is
+    /// validated with it, and unchanged when it is refused.
+    fn set(&mut self, key: &str, value: f64) -> PyResult<()> {
+        let setting = Setting {
+            key: key.to_owned(),
+            value,
+        };
+        self.loaded = shoal_study::configured(&self.loaded, &[setting])
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        self.settings.push((key.to_owned(), value));
+        Ok(())
+    }
+
+    /// The file it was loaded from.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.path.clone()
+    }
+
+    /// The settings made since loading, in order.
+    #[getter]
+    fn settings(&self) -> Vec<(String, f64)> {
+        self.settings.clone()
+    }
+
+    /// The scene's own seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.loaded.file.seed
+    }
+
+    /// The scene's step, in seconds.
+    #[getter]
+    fn dt(&self) -> f32 {
+        self.loaded.file.dt
+    }
+
+    /// Its species' names, in the scene's order.
+    #[getter]
+    fn species(&self) -> Vec<String> {
+        self.loaded
+            .species
+            .iter()
+            .map(|s| s.name().to_owned())
+            .collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scene(\"{}\", species={:?}, settings={:?})",
+            self.path.display(),
+            self.species(),
+            self.settings
+        )
+    }
+}
+
+/// A running world.
+#[pyclass(module = "shoal._native")]
+struct World {
+    world: RuntimeWorld,
+    dt: f32,
+}
+
+#[pymethods]
+impl World {
+    #[new]
+    #[pyo3(signature = (scene, seed = None))]
+    fn new(scene: &Scene, seed: Option<u64>) -> PyResult<Self> {
+        let seed = seed.unwrap_or(scene.loaded.file.seed);
+        let world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self {
+            world,
+            dt: scene.loaded.file.dt,
+        })
+    }
+
+    /// Steps the world `n` times at the scene's `dt`, with the GIL released (other
+    /// Python threads run meanwhile).
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
+        let n = u64::try_from(n)
+            .map_err(|_| PyValueError::new_err(format!("a step count is 0 or more, not {n}")))?;
+        let (world, dt) = (&mut self.world, self.dt);
+        py.detach(|| {
+            for _ in 0..n {
+                world.step(dt);
+            }
+        });
+        Ok(())
+    }
+
+    /// Steps taken so far.
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.world.steps()
+    }
+
+    /// Simulated time, in seconds.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.world.time()
+    }
+
+    /// How many fish slots (eaten fish keep theirs until they respawn).
+    fn __len__(&self) -> usize {
+        self.world.fish_count()
+    }
+
+    /// Every fish's position, an `(n, 3)` float32 array.
+    fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        let w = &self.world;
+        vectors(py, w.fish_count(), |i| w.fish.pos(i).to_array())
+    }
+
+    /// Every fish's velocity, an `(n, 3)` float32 array.
+    fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        let w = &self.world;
+        vectors(py, w.fish_count(), |i| w.fish.vel(i).to_array())
+    }
+
+    /// Each fish's species, as an index into `species_names()`: an int32 array.
+    fn species<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let w = &self.world;
+        let out: Vec<i32> = (0..w.fish_count())
+            .map(|i| i32::try_from(w.fish.species(i)).unwrap_or(-1))
+            .collect();
+        PyArray1::from_vec(py, out)
+    }
+
+    /// The names of the species, in the world's order.
+    fn species_names(&self) -> Vec<String> {
+        self.world.species().map(|s| s.name().to_owned()).collect()
+    }
+
+    /// Whether each fish is alive: a bool array.
+    fn alive<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        let w = &self.world;
+        PyArray1::from_vec(py, (0..w.fish_count()).map(|i| w.fish.alive(i)).collect())
+    }
+
+    /// Each fish's current state's name.
+    fn states(&self) -> Vec<String> {
+        let w = &self.world;
+        (0..w.fish_count())
+            .map(|i| w.state_name(i).to_owned())
+            .collect()
+    }
+
+    /// Each fish's motivation `name`, a float32 array: NaN for fish whose species has
+    /// no such motivation.
+    fn motivation<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let w = &self.world;
+        let index: Vec<Option<usize>> = (0..w.species().len())
+            .map(|s| {
+                w.plan(s)
+                    .species
+                    .file
+                    .motivations
+                    .keys()
+                    .position(|k| k == name)
+            })
+            .collect();
+        if index.iter().all(Option::is_none) {
+            return Err(PyValueError::new_err(format!(
+                "no species of this world has a motivation `{name}`"
+            )));
+        }
+        let out: Vec<f32> = (0..w.fish_count())
+            .map(|i| index[w.fish.species(i)].map_or(f32::NAN, |k| w.motivation(i, k)))
+            .collect();
+        Ok(PyArray1::from_vec(py, out))
+    }
+
+    /// The group measures `shoal simulate` prints, per species, in the world's order:
+    /// `{species: {measure: value}}`.
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let w = &self.world;
+        let out = PyDict::new(py);
+        for (s, species) in w.species().enumerate() {
+            let values = shoal_study::metric_values(&shoal_study::group_stats(w, s));
+            let named = PyDict::new(py);
+            for (m, v) in shoal_study::METRICS.iter().zip(values) {
+                named.set_item(*m, v)?;
+            }
+            out.set_item(species.name(), named)?;
+        }
+        Ok(out)
+    }
+}
+
+/// An `(n, 3)` array of `each(i)`, filled in one pass and handed to `NumPy` whole (the
+/// buffer is moved, not copied again).
+fn vectors(py: Python<'_>, n: usize, each: impl Fn(usize) -> [f32; 3]) -> Bound<'_, PyArray2<f32>> {
+    let flat: Vec<f32> = (0..n).flat_map(&each).collect();
+    let array = numpy::ndarray::Array2::from_shape_vec((n, 3), flat)
+        .unwrap_or_else(|_| numpy::ndarray::Array2::zeros((0, 3)));
+    PyArray2::from_owned_array(py, array)
+}
+
+/// Runs `scene` for `steps` steps from `seed` and returns `(metrics.csv,
+/// trajectories.csv)` as `shoal simulate --out` writes them (trajectory rows every
+/// `every` steps), with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (scene, steps, every = 10, seed = None))]
+fn simulate_csv(
+    py: Python<'_>,
+    scene: &Scene,
+    steps: i64,
+    every: i64,
+    seed: Option<u64>,
+) -> PyResult<(String, String)> {
+    let steps = u64::try_from(steps)
+        .map_err(|_| PyValueError::new_err(format!("a step count is 0 or more, not {steps}")))?;
+    let every = u64::try_from(every)
+        .ok()
+        .filter(|&e| e >= 1)
+        .ok_or_else(|| PyValueError::new_err(format!("`every` is 1 or more, not {every}")))?;
+    let seed = seed.unwrap_or(scene.loaded.file.seed);
+    let mut world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let dt = scene.loaded.file.dt;
+    py.detach(|| {
+        let recorder = Recorder::new(&world);
+        let mut metrics = csv::Writer::from_writer(Vec::new());
+        let mut trajectories = csv::Writer::from_writer(Vec::new());
+        metrics.write_record(recorder.metrics_header())?;
+        trajectories.write_record(shoal_study::record::TRAJECTORY_COLUMNS)?;
+        for step in 1..=steps {
+            world.step(dt);
+            metrics.write_record(recorder.metrics_row(&world, step))?;
+            if step % every == 0 {
+                for row in recorder.trajectory_rows(&world, step) {
+                    trajectories.write_record(row)?;
+                }
+            }
+        }
+        let text = |w: csv::Writer<Vec<u8>>| {
+            w.into_inner()
+                .map_err(|e| csv::Error::from(e.into_error()))
+                .map(|b| String::from_utf8_lossy(&b).into_owned())
+        };
+        Ok::<_, csv::Error>((text(metrics)?, text(trajectories)?))
+    })
+    .map_err(|e| PyIOError::new_err(e.to_string()))
+}
+
+/// A sweep prepared: the combinations configured and validated once.
+#[pyclass(module = "shoal._native")]
+struct SweepPlan {
+    sweep: Sweep,
+    scenes: Vec<shoal_schema::Scene>,
+    header: Vec<String>,
+}
+
+#[pymethods]
+impl SweepPlan {
+    /// Prepares a sweep of `scene` over `vary` (`[(key, [values])]`, the first key
+    /// varying slowest) as `shoal sweep` runs it.
+    #[new]
+    #[pyo3(signature = (scene, vary, replicates = 1, steps = 3000, last = 0.5, every = 10))]
+    fn new(
+        scene: &Scene,
+        vary: Vec<(String, Vec<f64>)>,
+        replicates: i64,
+        steps: i64,
+        last: f64,
+        every: i64,
+    ) -> PyResult<Self> {
+        let positive = |what: &str, v: i64| {
+            u64::try_from(v)
+                .ok()
+                .filter(|&v| v >= 1)
+                .ok_or_else(|| PyValueError::new_err(format!("`{what}` is 1 or more, not {v}")))
+        };
+        if !(last > 0.0 && last <= 1.0) {
+            return Err(PyValueError::new_err(format!(
+                "`last` is a share in (0, 1], not {last}"
+            )));
+        }
+        if vary.is_empty() || vary.iter().any(|(_, v)| v.is_empty()) {
+            return Err(PyValueError::new_err(
+                "`vary` names at least one key, each with values",
+            ));
+        }
+        let sweep = Sweep {
+            vary,
+            replicates: positive("replicates", replicates)?,
+            steps: positive("steps", steps)?,
+            last,
+            every: positive("every", every)?,
+        };
+        let scenes = sweep
+            .scenes(&scene.loaded)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let header = sweep.header(&scene.loaded);
+        Ok(Self {
+            sweep,
+            scenes,
+            header,
+        })
+    }
+
+    /// The columns of `sweep.csv`.
+    #[getter]
+    fn header(&self) -> Vec<String> {
+        self.header.clone()
+    }
+
+    /// Every run as `(index, combination, replicate)`, in row order.
+    fn runs(&self) -> Vec<(u64, usize, u64)> {
+        self.sweep
+            .runs()
+            .into_iter()
+            .map(|r| (r.index, r.combination, r.replicate))
+            .collect()
+    }
+
+    /// Runs one run, with the GIL released, and returns its `sweep.csv` row.
+    fn row(
+        &self,
+        py: Python<'_>,
+        index: u64,
+        combination: usize,
+        replicate: u64,
+    ) -> PyResult<Vec<String>> {
+        let scene = self
+            .scenes
+            .get(combination)
+            .ok_or_else(|| PyValueError::new_err(format!("no combination {combination}")))?;
+        let run = Run {
+            index,
+            combination,
+            replicate,
+        };
+        py.detach(|| self.sweep.row(run, scene))
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+}
+
+/// The native module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
+    m.add_function(wrap_pyfunction!(load_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate_csv, m)?)?;
+    m.add_class::<Finding>()?;
+    m.add_class::<Scene>()?;
+    m.add_class::<World>()?;
+    m.add_class::<SweepPlan>()?;
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! Keys of a scene or of one of its species, set by their dotted names as `shoal sweep`
+//! writes them (`couzin_mill.behaviours.school.orientation`, `scene.world.size.0`), the
+//! result validated as the files are.
+
+use serde_json::Value as Json;
+use shoal_schema::Scene;
+
+/// Why a key could not be set.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KeyError {
+    /// The key is not `OWNER.dotted.path`.
+    #[error("`{key}`: write SPECIES.key or scene.key")]
+    NoOwner {
+        /// The key as given.
+        key: String,
+    },
+    /// No species of the scene has that name.
+    #[error("`{key}`: no species `{owner}` in the scene (its species: {names}; or `scene`)")]
+    NoSpecies {
+        /// The key as given.
+        key: String,
+        /// The species it names.
+        owner: String,
+        /// The scene's species, comma separated.
+        names: String,
+    },
+    /// A part of the path is not there.
+    #[error("`{key}`: there is no key `{part}` in `{within}` ({hint})")]
+    NoKey {
+        /// The key as given.
+        key: String,
+        /// The missing part.
+        part: String,
+        /// Where it was looked for.
+        within: String,
+        /// The nearest key, or the keys there.
+        hint: String,
+    },
+    /// A part indexes a list wrongly.
+    #[error("`{key}`: `{within}` is a list of {len}; `{part}` is not an index in it")]
+    NoIndex {
+        /// The key as given.
+        key: String,
+        /// The bad index.
+        part: String,
+        /// The list.
+        within: String,
+        /// Its length.
+        len: usize,
+    },
+    /// A part goes into something that is neither a table nor a list.
+    #[error("`{key}`: `{within}` is not a table")]
+    NotATable {
+        /// The key as given.
+        key: String,
+        /// The value that is not.
+        within: String,
+    },
+    /// The key holds no number.
+    #[error("`{key}`: `{path}` is not a number")]
+    NotANumber {
+        /// The key as given.
+        key: String,
+        /// Its path inside its owner.
+        path: String,
+    },
+    /// The value makes the owner's file invalid.
+    #[error("`{key}` = {value} makes `{owner}` invalid: {why}")]
+    Invalid {
+        /// The key as given.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The scene or species.
+        owner: String,
+        /// The validator's findings.
+        why: String,
+    },
+    /// A value list is not numbers.
+    #[error("`{key}`: {why}")]
+    Values {
+        /// The key as given.
+        key: String,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+/// One key and the value it is set to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    /// `OWNER.dotted.path`.
+    pub key: String,
+    /// The value.
+    pub value: f64,
+}
+
+/// Values written `START:END:STEP` (END included, at most 10,000) or `V1,V2,...`.
+///
+/// # Errors
+/// Not numbers, or a range that is empty, backwards or too long.
+pub fn parse_values(key: &str, text: &str) -> Result<Vec<f64>, KeyError> {
+    let bad = |why: String| KeyError::Values {
+        key: key.to_owned(),
+        why,
+    };
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| bad(format!("`{s}` is not a number")))
+    };
+    if !text.contains(':') {
+        return text.split(',').map(number).collect();
+    }
+    let parts: Vec<f64> = text.split(':').map(number).collect::<Result<_, _>>()?;
+    let [start, end, step] = parts[..] else {
+        return Err(bad("a range is START:END:STEP".into()));
+    };
+    if step <= 0.0 || end < start {
+        return Err(bad("a range needs START ≤ END and a STEP above 0".into()));
+    }
+    let count = ((end - start) / step + 1e-9).floor() + 1.0;
+    if count > 10_000.0 {
+        return Err(bad(format!("{count} values; at most 10,000")));
+    }
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "checked to be at most 10,000"
+    )]
+    let count = count as u32;
+    Ok((0..count).map(|i| start + f64::from(i) * step).collect())
+}
+
+/// Sets the number at dotted `path` (list items by index) inside `value`; the key must
+/// be there already (every key with a default is, once a file is typed).
+fn set_path(value: &mut Json, path: &[&str], x: f64, key: &str) -> Result<(), KeyError> {
+    let mut at = value;
+    for (i, part) in path.iter().enumerate() {
+        let within = path[..i].join(".");
+        at = match at {
+            Json::Object(map) => {
+                let keys: Vec<String> = map.keys().cloned().collect();
+                let hint = shoal_schema::expr::suggest(part, keys.iter().map(String::as_str))
+                    .unwrap_or_else(|| format!("keys there: {}", keys.join(", ")));
+                map.get_mut(*part).ok_or_else(|| KeyError::NoKey {
+                    key: key.to_owned(),
+                    part: (*part).to_owned(),
+                    within,
+                    hint,
+                })?
+            }
+            Json::Array(items) => {
+                let len = items.len();
+                part.parse::<usize>()
+                    .ok()
+                    .and_then(|k| items.get_mut(k))
+                    .ok_or_else(|| KeyError::NoIndex {
+                        key: key.to_owned(),
+                        part: (*part).to_owned(),
+                        within,
+                        len,
+                    })?
+            }
+            _ => {
+                return Err(KeyError::NotATable {
+                    key: key.to_owned(),
+                    within,
+                });
+            }
+        };
+    }
+    if !at.is_number() {
+        return Err(KeyError::NotANumber {
+            key: key.to_owned(),
+            path: path.join("."),
+        });
+    }
+    *at = serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number);
+    Ok(())
+}
+
+/// `scene` with every setting made, each owner revalidated.
+///
+/// # Errors
+/// A key that is not there or holds no number, or a value its file refuses.
+pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError> {
+    let mut scene = scene.clone();
+    for Setting { key, value } in settings {
+        let (owner, path) = key
+            .split_once('.')
+            .ok_or_else(|| KeyError::NoOwner { key: key.clone() })?;
+        let path: Vec<&str> = path.split('.').collect();
+        let invalid = |why: String| KeyError::Invalid {
+            key: key.clone(),
+            value: *value,
+            owner: owner.to_owned(),
+            why,
+        };
+        if owner == "scene" {
+            let mut json = serde_json::to_value(&scene.file).map_err(|e| invalid(e.to_string()))?;
+            set_path(&mut json, &path, *value, key)?;
+            scene.file = serde_json::from_value(json).map_err(|e| invalid(e.to_string()))?;
+            continue;
+        }
+        let index = scene
+            .species
+            .iter()
+            .position(|s| s.name() == owner)
+            .ok_or_else(|| KeyError::NoSpecies {
+                key: key.clone(),
+                owner: owner.to_owned(),
+                names: scene
+                    .species
+                    .iter()
+                    .map(shoal_schema::Species::name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })?;
+        let species = &scene.species[index];
+        let mut json = serde_json::to_value(&species.file).map_err(|e| invalid(e.to_string()))?;
+        set_path(&mut json, &path, *value, key)?;
+        let text = toml::to_string(&json).map_err(|e| invalid(e.to_string()))?;
+        let (report, parsed) = shoal_schema::parse_species(&species.path, &text);
+        scene.species[index] = parsed.ok_or_else(|| {
+            let why: Vec<String> = report
+                .diagnostics
+                .iter()
+                .map(|d| d.message.clone())
+                .collect();
+            invalid(why.join("; "))
+        })?;
+    }
+    Ok(scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_and_lists_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_values("k", "0:1:0.5"), Ok(vec![0.0, 0.5, 1.0]));
+        assert_eq!(parse_values("k", "1,3"), Ok(vec![1.0, 3.0]));
+        assert!(parse_values("k", "1:0:1").is_err());
+        assert!(parse_values("k", "a").is_err_and(|e| e.to_string().contains("`a`")));
+    }
+}
