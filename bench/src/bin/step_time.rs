@@ -27,14 +27,14 @@ struct Args {
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    let mut loader = shoal_schema::Loader::new();
-    let loaded = loader.scene(&args.scene);
-    for report in loader.reports() {
+    let mut checker = shoal_schema::Loader::new();
+    let result = checker.scene(&args.scene);
+    for report in checker.reports() {
         if !report.diagnostics.is_empty() {
             eprint!("{}", report.render(false));
         }
     }
-    let scene = loaded.with_context(|| format!("could not load `{}`", args.scene.display()))?;
+    let scene = result.with_context(|| format!("could not load `{}`", args.scene.display()))?;
     let mut world = shoal_runtime::World::from_scene_with_seed(&scene, args.seed)?;
     let start = Instant::now();
     for _ in 0..args.steps {
