@@ -626,3 +626,54 @@ fn world_placeholder() -> World {
     World::empty(shoal_runtime::Tank::open(Vec3::ONE), &[], 0)
         .expect("a world with no species always builds")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every living fish's place on a `w` x `h` picture.
+    fn on_screen(p: &Preview, camera: &Camera, w: u32, h: u32) -> Vec<(usize, egui::Vec2)> {
+        (0..p.world.fish_count())
+            .filter(|&i| p.world.fish.alive(i))
+            .filter_map(|i| {
+                camera
+                    .project(p.world.fish.pos(i), w, h)
+                    .map(|(x, y)| (i, egui::vec2(x, y)))
+            })
+            .collect()
+    }
+
+    #[test]
+    #[expect(clippy::cast_precision_loss, reason = "pixel coordinates")]
+    fn a_click_near_a_fish_picks_the_nearest_and_a_click_on_water_none() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/scenes/default.toml");
+        let preview = Preview::new(shoal_schema::load_scene(&path).expect("scene"));
+        let (w, h) = (800, 480);
+        let camera = preview.camera();
+        let fish = on_screen(&preview, &camera, w, h);
+        assert!(fish.len() > 50, "the fish are in the picture");
+        // A few pixels beside a fish (a click that misses the body) still picks one:
+        // the nearest to the click.
+        let at = fish[0].1 + egui::vec2(9.0, 5.0);
+        let picked = preview
+            .pick(&camera, at, w, h)
+            .expect("a fish near the click");
+        let nearest = fish
+            .iter()
+            .min_by(|a, b| (a.1 - at).length().total_cmp(&(b.1 - at).length()))
+            .map(|(i, _)| *i);
+        assert_eq!(Some(picked), nearest);
+        // Where no fish is within 16 pixels, nothing is picked.
+        let far = (0..h)
+            .step_by(8)
+            .flat_map(|y| {
+                (0..w)
+                    .step_by(8)
+                    .map(move |x| egui::vec2(x as f32, y as f32))
+            })
+            .find(|p| fish.iter().all(|(_, f)| (*f - *p).length() > 24.0))
+            .expect("open water somewhere");
+        assert_eq!(preview.pick(&camera, far, w, h), None);
+    }
+}

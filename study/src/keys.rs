@@ -178,7 +178,14 @@ fn set_path(value: &mut Json, path: &[&str], x: f64, key: &str) -> Result<(), Ke
             path: path.join("."),
         });
     }
-    *at = serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number);
+    // A whole number keeps an integer key an integer (a population's `count`).
+    let integer = at.is_u64() || at.is_i64();
+    *at = if integer && x.fract() == 0.0 && x.abs() < 9.0e15 {
+        #[expect(clippy::cast_possible_truncation, reason = "whole and within i64")]
+        Json::from(x as i64)
+    } else {
+        serde_json::Number::from_f64(x).map_or(Json::Null, Json::Number)
+    };
     Ok(())
 }
 
@@ -239,6 +246,42 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn default_scene() -> Scene {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/scenes/default.toml");
+        shoal_schema::load_scene(&path).expect("the default scene")
+    }
+
+    #[test]
+    fn numbers_are_set_at_dotted_keys_integers_as_integers() {
+        let scene = default_scene();
+        let set = |key: &str, value: f64| {
+            configured(
+                &scene,
+                &[Setting {
+                    key: key.into(),
+                    value,
+                }],
+            )
+        };
+        let faster = set("neon_tetra.body.max_speed", 5.0).expect("a species key");
+        assert!((faster.species[0].file.body.max_speed - 5.0).abs() < 1e-6);
+        let crowd = set("scene.population.0.count", 300.0).expect("an integer key");
+        assert_eq!(crowd.file.population[0].count, 300);
+        assert!(
+            set("scene.population.0.count", 2.5).is_err(),
+            "a count is whole"
+        );
+        assert!(matches!(
+            set("neon_tetra.body.max_sped", 1.0),
+            Err(KeyError::NoKey { hint, .. }) if hint.contains("max_speed")
+        ));
+        assert!(matches!(
+            set("salmon.body.mass", 1.0),
+            Err(KeyError::NoSpecies { .. })
+        ));
+    }
 
     #[test]
     fn ranges_and_lists_parse_and_bad_ones_say_why() {
