@@ -429,9 +429,7 @@ impl SpeciesDoc {
     /// Settles every clash of the conflict with `side`.
     pub fn resolve_all(&mut self, side: Side) {
         if let Some(c) = &mut self.conflict {
-            for i in 0..c.open() + c.parts.len() {
-                c.choose(i, side);
-            }
+            c.choose_all(side);
         }
         self.finish_merge();
     }
@@ -459,11 +457,12 @@ impl SpeciesDoc {
             }
             return Ok(false);
         }
-        let now = Journal {
-            text: self.text.clone(),
-            layout: self.layout.clone(),
-        };
-        if self.journaled.as_ref() == Some(&now) {
+        // Called every frame: nothing is copied until there is something to write.
+        let held = self
+            .journaled
+            .as_ref()
+            .is_some_and(|j| j.text == self.text && j.layout == self.layout);
+        if held {
             return Ok(false);
         }
         if self
@@ -472,6 +471,10 @@ impl SpeciesDoc {
         {
             return Ok(true);
         }
+        let now = Journal {
+            text: self.text.clone(),
+            layout: self.layout.clone(),
+        };
         journal::write(&self.path, &now)?;
         self.journaled = Some(now);
         self.journaled_at = Some(std::time::Instant::now());

@@ -84,12 +84,14 @@ fn parts_of(marked: &str) -> Vec<Part> {
                     std::mem::take(&mut base),
                     std::mem::take(&mut disk),
                 );
-                let clash = Part::Clash {
-                    mine: m.clone(),
-                    disk: d.clone(),
-                    chosen: None,
-                };
-                for part in by_key(&b, &m, &d).unwrap_or_else(|| vec![clash]) {
+                let merged = by_key(&b, &m, &d).unwrap_or_else(|| {
+                    vec![Part::Clash {
+                        mine: m,
+                        disk: d,
+                        chosen: None,
+                    }]
+                });
+                for part in merged {
                     match part {
                         Part::Agreed(text) => agreed.push_str(&text),
                         clash @ Part::Clash { .. } => {
@@ -160,6 +162,15 @@ impl Conflict {
             .iter()
             .filter(|p| matches!(p, Part::Clash { chosen: None, .. }))
             .count()
+    }
+
+    /// Settles every clash with `side`.
+    pub fn choose_all(&mut self, side: Side) {
+        for part in &mut self.parts {
+            if let Part::Clash { chosen, .. } = part {
+                *chosen = Some(side);
+            }
+        }
     }
 
     /// Settles clash `index` (counting clashes only) with `side`.

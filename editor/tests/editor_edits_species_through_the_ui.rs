@@ -17,11 +17,7 @@ fn harness(root: &Path, scene: &str) -> Harness<'static, EditorApp> {
 }
 
 fn harness_sized(root: &Path, scene: &str, height: f32) -> Harness<'static, EditorApp> {
-    let scene = root.join(scene);
-    Harness::builder()
-        .with_size(egui::vec2(1500.0, height))
-        .wgpu()
-        .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
+    common::editor(&root.join(scene), height)
 }
 
 fn pause(h: &mut Harness<'_, EditorApp>) {

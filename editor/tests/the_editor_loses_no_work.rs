@@ -14,11 +14,7 @@ mod common;
 use common::scratch;
 
 fn harness(scene: &Path) -> Harness<'static, EditorApp> {
-    let scene = scene.to_owned();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1500.0, 900.0))
-        .wgpu()
-        .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"));
+    let mut h = common::editor(scene, 900.0);
     h.state_mut().preview.playing = false;
     h.run_steps(2);
     h

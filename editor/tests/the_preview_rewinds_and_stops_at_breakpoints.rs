@@ -12,11 +12,7 @@ use shoal_editor::breakpoints::{Breakpoint, Trigger};
 use shoal_runtime::{Event, World};
 
 fn harness(scene: &Path) -> Harness<'static, EditorApp> {
-    let scene = scene.to_owned();
-    Harness::builder()
-        .with_size(egui::vec2(1500.0, 900.0))
-        .wgpu()
-        .build_eframe(move |_| EditorApp::open(&scene).expect("the editor opens"))
+    common::editor(scene, 900.0)
 }
 
 mod common;

@@ -9,7 +9,6 @@ CSV files, and spread a sweep over a Dask cluster you already have.
 from __future__ import annotations
 
 import io
-import itertools
 from typing import Any, Iterable, Mapping, Sequence
 
 import pandas as pd
@@ -76,13 +75,14 @@ def simulate(
     return pd.read_csv(io.StringIO(trajectories)), pd.read_csv(io.StringIO(metrics))
 
 
-def _run_task(scene_path: str, settings: list, vary: list, options: dict, run: tuple) -> list[str]:
-    """One sweep run on a worker: the scene loaded and configured there, one row back."""
+def _run_task(scene_path: str, settings: list, values: list, options: dict, run: tuple) -> list[str]:
+    """One sweep run on a worker: the scene loaded and edited there, only the run's own
+    combination configured (`values`: its keys each with its one value), one row back."""
     scene = load_scene(scene_path)
     for key, value in settings:
         scene.set(key, value)
-    plan = SweepPlan(scene, vary, **options)
-    return plan.row(*run)
+    index, _, replicate = run
+    return SweepPlan(scene, values, **options).row(index, 0, replicate)
 
 
 def sweep(
@@ -119,8 +119,12 @@ def sweep(
             bar.close()
     else:
         path, settings = str(scene.path), scene.settings
+
+        def own(combination: int) -> list:
+            return [(key, [v]) for (key, _), v in zip(vary_list, plan.values(combination))]
+
         futures = [
-            client.submit(_run_task, path, settings, vary_list, options, run, pure=False)
+            client.submit(_run_task, path, settings, own(run[1]), options, run, pure=False)
             for run in runs
         ]
         rows = client.gather(futures)

@@ -446,6 +446,11 @@ impl SweepPlan {
             .collect()
     }
 
+    /// The values of combination `combination`, in the order of the keys.
+    fn values(&self, combination: usize) -> Vec<f64> {
+        self.sweep.values(combination)
+    }
+
     /// Runs one run, with the GIL released, and returns its `sweep.csv` row.
     fn row(
         &self,

@@ -36,27 +36,41 @@ pub struct Run {
 }
 
 impl Sweep {
-    /// Every combination of the keys' values, the first key varying slowest.
+    /// How many combinations of values there are.
+    #[must_use]
+    pub fn count(&self) -> usize {
+        self.vary.iter().map(|(_, values)| values.len()).product()
+    }
+
+    /// The values of combination `index`, the first key varying slowest (the digits of
+    /// `index` in the mixed radix of the keys' value counts).
+    #[must_use]
+    pub fn values(&self, index: usize) -> Vec<f64> {
+        let mut rest = index;
+        let mut out: Vec<f64> = self
+            .vary
+            .iter()
+            .rev()
+            .map(|(_, values)| {
+                let digit = rest % values.len().max(1);
+                rest /= values.len().max(1);
+                values.get(digit).copied().unwrap_or(f64::NAN)
+            })
+            .collect();
+        out.reverse();
+        out
+    }
+
+    /// Every combination of the keys' values, in order.
     #[must_use]
     pub fn combinations(&self) -> Vec<Vec<f64>> {
-        self.vary.iter().fold(vec![Vec::new()], |acc, (_, values)| {
-            acc.iter()
-                .flat_map(|prefix| {
-                    values.iter().map(move |&v| {
-                        let mut c = prefix.clone();
-                        c.push(v);
-                        c
-                    })
-                })
-                .collect()
-        })
+        (0..self.count()).map(|c| self.values(c)).collect()
     }
 
     /// Every run, in order.
     #[must_use]
     pub fn runs(&self) -> Vec<Run> {
-        let combinations = self.combinations().len();
-        (0..combinations)
+        (0..self.count())
             .flat_map(|c| (0..self.replicates).map(move |r| (c, r)))
             .zip(0..)
             .map(|((combination, replicate), index)| Run {
@@ -125,9 +139,7 @@ impl Sweep {
             run.replicate.to_string(),
             seed.to_string(),
         ];
-        if let Some(values) = self.combinations().get(run.combination) {
-            row.extend(values.iter().map(f64::to_string));
-        }
+        row.extend(self.values(run.combination).iter().map(f64::to_string));
         row.extend(
             self.measure(configured, seed)?
                 .iter()
@@ -166,5 +178,42 @@ impl Sweep {
             .into_iter()
             .map(|v| v / f64::max(samples, 1.0))
             .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn combinations_run_the_first_key_slowest() {
+        let sweep = Sweep {
+            vary: vec![
+                ("a".into(), vec![1.0, 2.0]),
+                ("b".into(), vec![3.0, 4.0, 5.0]),
+            ],
+            replicates: 2,
+            steps: 1,
+            last: 0.5,
+            every: 1,
+        };
+        assert_eq!(sweep.count(), 6);
+        assert_eq!(
+            sweep.combinations(),
+            [
+                [1.0, 3.0],
+                [1.0, 4.0],
+                [1.0, 5.0],
+                [2.0, 3.0],
+                [2.0, 4.0],
+                [2.0, 5.0]
+            ]
+        );
+        let runs = sweep.runs();
+        assert_eq!(runs.len(), 12);
+        assert_eq!(
+            (runs[3].combination, runs[3].replicate, runs[3].index),
+            (1, 1, 3)
+        );
     }
 }

@@ -11,6 +11,15 @@ use crate::edit::{Edit, NEW_GUARD};
 use crate::machine::read_machine;
 use crate::text::drawable;
 
+/// The items of a comma-separated list as typed, blanks dropped.
+fn comma_separated(text: &str) -> Vec<String> {
+    text.split(',')
+        .map(str::trim)
+        .filter(|t| !t.is_empty())
+        .map(str::to_owned)
+        .collect()
+}
+
 /// The hover text of a value a variant inherits.
 fn inherited_note(file: &SpeciesDoc) -> String {
     format!(
@@ -148,12 +157,7 @@ fn list_row(
             .on_hover_text("tags, comma separated")
             .changed()
         {
-            let items = text
-                .split(',')
-                .map(str::trim)
-                .filter(|t| !t.is_empty())
-                .map(str::to_owned)
-                .collect();
+            let items = comma_separated(&text);
             edits.push(Edit::SetList {
                 key: key.to_owned(),
                 items,
@@ -368,12 +372,7 @@ pub fn species_form(
             .on_hover_text("comma separated, e.g. prey, tetra")
             .changed()
         {
-            let items = tags
-                .split(',')
-                .map(str::trim)
-                .filter(|t| !t.is_empty())
-                .map(str::to_owned)
-                .collect();
+            let items = comma_separated(&tags);
             edits.push(Edit::SetList {
                 key: "tags".into(),
                 items,

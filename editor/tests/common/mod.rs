@@ -23,3 +23,16 @@ pub fn scratch() -> tempfile::TempDir {
     std::fs::write(root.join("shoal.toml"), "# project root marker\n").expect("marker");
     dir
 }
+
+/// The editor on `scene` in a headless window 1500 points wide and `height` tall.
+#[must_use]
+pub fn editor(
+    scene: &Path,
+    height: f32,
+) -> egui_kittest::Harness<'static, shoal_editor::EditorApp> {
+    let scene = scene.to_owned();
+    egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1500.0, height))
+        .wgpu()
+        .build_eframe(move |_| shoal_editor::EditorApp::open(&scene).expect("the editor opens"))
+}
