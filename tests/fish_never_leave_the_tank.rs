@@ -1,4 +1,4 @@
-//! No fish ever leaves the world box or passes through terrain or rocks, and nothing goes
+//! No fish ever leaves the world box (or a round tank's wall) or passes through terrain or rocks, and nothing goes
 //! NaN, over long runs with random schema-valid body parameters (property test).
 
 mod common;
@@ -29,6 +29,12 @@ fn run_checked(scene: &shoal_schema::Scene, seconds: f32) -> Result<(), TestCase
                 p.cmpge(lo).all() && p.cmple(hi).all(),
                 "fish {i} left the box: {p}"
             );
+            if let Some(round) = world.tank.round {
+                prop_assert!(
+                    p.x.hypot(p.z) <= round + 1e-3,
+                    "fish {i} left the round tank: {p}"
+                );
+            }
             prop_assert!(
                 p.y >= world.tank.floor(p.x, p.z) - 1e-3,
                 "fish {i} is under the sand: {p}"
@@ -48,6 +54,19 @@ fn run_checked(scene: &shoal_schema::Scene, seconds: f32) -> Result<(), TestCase
 fn shipped_default_scene_stays_in_the_tank_for_two_minutes() {
     let scene = common::scene("species/scenes/default.toml");
     run_checked(&scene, 120.0).expect("all fish stay in the water");
+}
+
+#[test]
+fn default_scene_in_a_round_tank_stays_inside_its_wall() {
+    let mut scene = common::scene("species/scenes/default.toml");
+    let side = scene.file.world.size[0].min(scene.file.world.size[2]);
+    scene.file.world.size[0] = side;
+    scene.file.world.size[2] = side;
+    scene.file.world.shape = shoal_schema::TankShape::Cylinder;
+    scene.file.obstacles.clear();
+    let world = World::from_scene(&scene).expect("world");
+    assert_eq!(world.tank.round, Some(side / 2.0));
+    run_checked(&scene, 60.0).expect("all fish stay inside the round wall");
 }
 
 proptest! {

@@ -74,7 +74,7 @@ pub use json_schema::{FileKind, key_schema, scene_schema, species_schema};
 pub use load::{LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_species};
 pub use read::{MAX_FILE_BYTES, read_capped};
 pub use scene::{
-    Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, Terrain, WorldBox,
+    Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, TankShape, Terrain, WorldBox,
 };
 pub use species::{SpeciesFile, SwimParams};
 pub use write::{permissions_for, write_atomic};

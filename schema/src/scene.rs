@@ -122,6 +122,30 @@ pub struct WorldBox {
     /// Width, height and depth in metres, each greater than 0 and at most 10,000 (and at
     /// least four times the largest fish's body radius).
     pub size: [f32; 3],
+    /// The tank's shape inside that box: the box itself, or the round tank labs film
+    /// fish in (a `cylinder` of radius `size[0] / 2` and depth `size[1]`, standing on the
+    /// floor; `size[0]` and `size[2]` must then be equal).
+    #[serde(default, skip_serializing_if = "TankShape::is_box")]
+    pub shape: TankShape,
+}
+
+/// The shape of the water inside the world box.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TankShape {
+    /// The whole box.
+    #[default]
+    Box,
+    /// A vertical cylinder inscribed in the box: round walls, a flat floor and surface.
+    Cylinder,
+}
+
+impl TankShape {
+    /// Whether this is the default, the box.
+    #[must_use]
+    pub fn is_box(&self) -> bool {
+        *self == Self::Box
+    }
 }
 
 /// A procedural heightfield: smooth sandy dunes, the same for the same seed.

@@ -1,4 +1,5 @@
-//! The tank: the world box, a terrain heightfield and spherical obstacles. The geometry
+//! The tank: the world box (or the round tank inside it), a terrain heightfield and
+//! spherical obstacles. The geometry
 //! every other layer queries (perception's grid bounds, avoidance, the integrator's
 //! water constraint), so it sits at the bottom and imports nothing of the runtime.
 
@@ -7,7 +8,7 @@ mod terrain;
 pub use terrain::Heightfield;
 
 use glam::Vec3;
-use shoal_schema::SceneFile;
+use shoal_schema::{SceneFile, TankShape};
 
 /// A spherical obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +30,9 @@ pub struct Tank {
     pub terrain: Option<Heightfield>,
     /// Rocks.
     pub rocks: Vec<Rock>,
+    /// The radius of a round tank (a vertical cylinder about the box's centre line,
+    /// inscribed in the box), or `None` for the box itself.
+    pub round: Option<f32>,
 }
 
 impl Tank {
@@ -40,6 +44,7 @@ impl Tank {
             max: Vec3::new(size.x / 2.0, size.y, size.z / 2.0),
             terrain: None,
             rocks: Vec::new(),
+            round: None,
         }
     }
 
@@ -47,6 +52,9 @@ impl Tank {
     #[must_use]
     pub fn from_scene(scene: &SceneFile) -> Self {
         let mut tank = Self::open(Vec3::from(scene.world.size));
+        if scene.world.shape == TankShape::Cylinder {
+            tank.round = Some(scene.world.size[0] / 2.0);
+        }
         tank.terrain = scene
             .terrain
             .as_ref()
@@ -91,6 +99,16 @@ impl Tank {
             } else if q[axis] > hi[axis] {
                 q[axis] = hi[axis];
                 normal[axis] -= 1.0;
+            }
+        }
+        if let Some(round) = self.round {
+            let reach = (round - radius).max(0.0);
+            let out = Vec3::new(q.x, 0.0, q.z);
+            if out.length_squared() > reach * reach {
+                let n = out.normalize_or_zero();
+                q.x = n.x * reach;
+                q.z = n.z * reach;
+                normal -= n;
             }
         }
         let floor = self.floor(q.x, q.z) + radius;

@@ -164,16 +164,32 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             ),
         );
     }
+    let cylinder = scene.world.shape == crate::TankShape::Cylinder;
+    if cylinder && (size[0] - size[2]).abs() > f32::EPSILON * size[0].abs() {
+        error(
+            "out-of-range",
+            KeyPath::parse("world.size"),
+            format!(
+                "a cylinder tank is round: `world.size[0]` ({}) and `world.size[2]` ({}) are its diameter and must be equal",
+                size[0], size[2]
+            ),
+        );
+    }
     let half = [size[0] / 2.0, size[2] / 2.0];
     for (i, o) in scene.obstacles.iter().enumerate() {
         let c = o.center;
-        let inside =
-            c[0].abs() <= half[0] && c[2].abs() <= half[1] && (0.0..=size[1]).contains(&c[1]);
+        let inside = c[0].abs() <= half[0]
+            && c[2].abs() <= half[1]
+            && (0.0..=size[1]).contains(&c[1])
+            && (!cylinder || c[0].hypot(c[2]) <= half[0]);
         if !inside {
             error(
                 "outside-world",
                 KeyPath::parse("obstacles").index(i).key("center"),
-                format!("obstacle {i} is centred at {c:?}, outside the world box"),
+                format!(
+                    "obstacle {i} is centred at {c:?}, outside the {}",
+                    if cylinder { "round tank" } else { "world box" }
+                ),
             );
         }
     }

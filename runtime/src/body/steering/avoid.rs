@@ -54,6 +54,11 @@ pub fn avoid_tank(
     let clear_hi = (tank.max - agent.pos).min(tank.max - ahead);
     if walls && clear_lo.min(clear_hi).min_element() < margin {
         for axis in 0..3 {
+            // A round tank's side walls are its cylinder, below; its floor and surface
+            // are the box's.
+            if tank.round.is_some() && axis != 1 {
+                continue;
+            }
             for (wall, inward) in [(tank.min[axis], 1.0_f32), (tank.max[axis], -1.0)] {
                 // Distance inside the wall of the current and the predicted position.
                 let now = (agent.pos[axis] - wall) * inward;
@@ -67,6 +72,9 @@ pub fn avoid_tank(
                 }
             }
         }
+    }
+    if walls && let Some(round) = tank.round {
+        push += avoid_round_wall(agent.pos, ahead, round, margin);
     }
     if terrain && tank.terrain.is_some() {
         let clearance = (ahead.y - tank.floor(ahead.x, ahead.z))
@@ -101,6 +109,19 @@ pub fn avoid_tank(
     push * agent.max_force
 }
 
+/// The push off a round tank's wall of radius `round` for a fish at `pos` that will be
+/// at `ahead`: inward, growing as the nearer of the two comes within `margin`.
+fn avoid_round_wall(pos: Vec3, ahead: Vec3, round: f32, margin: f32) -> Vec3 {
+    let flat = |p: Vec3| Vec3::new(p.x, 0.0, p.z);
+    let (now, then) = (round - flat(pos).length(), round - flat(ahead).length());
+    let (closest, at) = if then < now { (then, ahead) } else { (now, pos) };
+    if closest >= margin {
+        return Vec3::ZERO;
+    }
+    let urgency = ((margin - closest) / margin).clamp(0.0, 2.0);
+    -flat(at).normalize_or_zero() * urgency
+}
+
 /// Keeps personal space: `crowding` = Σ (p − pⱼ)/d · overlap over fish about to touch.
 #[must_use]
 pub fn avoid_fish(agent: &Agent, crowding: Vec3) -> Vec3 {
@@ -127,6 +148,20 @@ mod tests {
     use super::super::test_agent;
     use super::*;
     use crate::tank::{Rock, Tank};
+
+    #[test]
+    fn heading_for_a_round_wall_pushes_back_towards_the_centre() {
+        let mut tank = Tank::open(Vec3::new(10.0, 10.0, 10.0));
+        tank.round = Some(5.0);
+        let mut a = test_agent();
+        // Near the round wall on the diagonal, where the box's walls are far away.
+        a.pos = Vec3::new(3.3, 5.0, 3.3);
+        a.heading = Vec3::new(1.0, 0.0, 1.0).normalize();
+        let f = avoid_tank(&a, &tank, 0.2, 5.0, Surfaces::ALL);
+        assert!(f.x < 0.0 && f.z < 0.0, "{f}");
+        a.pos = Vec3::new(0.0, 5.0, 0.0);
+        assert_eq!(avoid_tank(&a, &tank, 0.2, 5.0, Surfaces::ALL), Vec3::ZERO);
+    }
 
     #[test]
     fn heading_for_a_wall_pushes_back() {

@@ -1,0 +1,161 @@
+//! Data and model side by side: each statistic's median and quartiles, and two
+//! distances between the distributions — the Kolmogorov–Smirnov statistic (the largest
+//! gap between the two cumulative distributions) and the Wasserstein-1 distance (the
+//! area between them: how far, in the statistic's own unit, one sample must move to
+//! become the other).
+
+use statrs::statistics::{Data, OrderStatistics as _, Statistics as _};
+
+use crate::{Statistic, Stats};
+
+/// A sample's centre and spread.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// How many values.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Median.
+    pub median: f64,
+    /// First quartile.
+    pub q1: f64,
+    /// Third quartile.
+    pub q3: f64,
+}
+
+impl Summary {
+    /// The summary of `values` (all zero when there are none, so no table holds a NaN).
+    #[must_use]
+    pub fn of(values: &[f64]) -> Self {
+        if values.is_empty() {
+            return Self { n: 0, mean: 0.0, median: 0.0, q1: 0.0, q3: 0.0 };
+        }
+        let mut data = Data::new(values.to_vec());
+        Self {
+            n: values.len(),
+            mean: values.mean(),
+            median: data.median(),
+            q1: data.lower_quartile(),
+            q3: data.upper_quartile(),
+        }
+    }
+
+    /// The interquartile range.
+    #[must_use]
+    pub fn iqr(&self) -> f64 {
+        self.q3 - self.q1
+    }
+}
+
+fn sorted(values: &[f64]) -> Vec<f64> {
+    let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// Walks both empirical distribution functions over the union of the samples, calling
+/// `visit(x, next_x, F(x), G(x))` at each step: both distances below are read off it.
+#[expect(clippy::cast_precision_loss, reason = "sample sizes")]
+fn walk(first: &[f64], second: &[f64], mut visit: impl FnMut(f64, f64, f64, f64)) {
+    let (first, second) = (sorted(first), sorted(second));
+    if first.is_empty() || second.is_empty() {
+        return;
+    }
+    let (n_first, n_second) = (first.len() as f64, second.len() as f64);
+    // How many of each sample are at or below the current value.
+    let (mut below_first, mut below_second) = (0, 0);
+    let smallest_next = |bf: usize, bs: usize| match (first.get(bf), second.get(bs)) {
+        (Some(&p), Some(&q)) => Some(p.min(q)),
+        (Some(&p), None) => Some(p),
+        (None, Some(&q)) => Some(q),
+        (None, None) => None,
+    };
+    while let Some(value) = smallest_next(below_first, below_second) {
+        while first.get(below_first).is_some_and(|v| *v <= value) {
+            below_first += 1;
+        }
+        while second.get(below_second).is_some_and(|v| *v <= value) {
+            below_second += 1;
+        }
+        let next = smallest_next(below_first, below_second).unwrap_or(value);
+        visit(value, next, below_first as f64 / n_first, below_second as f64 / n_second);
+    }
+}
+
+/// The two-sample Kolmogorov–Smirnov statistic sup |F(x) − G(x)|, in [0, 1] (0 when a
+/// sample is empty).
+#[must_use]
+pub fn ks_distance(first: &[f64], second: &[f64]) -> f64 {
+    let mut largest: f64 = 0.0;
+    walk(first, second, |_, _, f, g| largest = largest.max((f - g).abs()));
+    largest
+}
+
+/// The Wasserstein-1 distance ∫ |F(x) − G(x)| dx between two samples, in their unit (0
+/// when a sample is empty).
+#[must_use]
+pub fn wasserstein_distance(first: &[f64], second: &[f64]) -> f64 {
+    let mut area = 0.0;
+    walk(first, second, |value, next, f, g| area += (f - g).abs() * (next - value));
+    area
+}
+
+/// One statistic, data against model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Which.
+    pub statistic: Statistic,
+    /// The data's.
+    pub data: Summary,
+    /// The model's.
+    pub model: Summary,
+    /// Kolmogorov–Smirnov statistic.
+    pub ks: f64,
+    /// Wasserstein-1 distance, in the statistic's unit.
+    pub wasserstein: f64,
+}
+
+/// Every statistic, data against model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// One row per statistic, in [`Statistic::ALL`]'s order (those picked).
+    pub rows: Vec<Row>,
+}
+
+impl Comparison {
+    /// The `statistics` of `data` and `model` compared.
+    #[must_use]
+    pub fn of(data: &Stats, model: &Stats, statistics: &[Statistic]) -> Self {
+        let rows = statistics
+            .iter()
+            .map(|&statistic| {
+                let (seen, made) = (statistic.samples(data), statistic.samples(model));
+                Row {
+                    statistic,
+                    data: Summary::of(&seen),
+                    model: Summary::of(&made),
+                    ks: ks_distance(&seen, &made),
+                    wasserstein: wasserstein_distance(&seen, &made),
+                }
+            })
+            .collect();
+        Self { rows }
+    }
+
+    /// One number for a fit to make small: the sum over the statistics of each
+    /// Wasserstein-1 distance divided by the data's interquartile range (so statistics
+    /// in different units weigh alike), plus 1 for each the model has no values of.
+    #[must_use]
+    pub fn distance(&self) -> f64 {
+        self.rows
+            .iter()
+            .map(|r| {
+                if r.model.n == 0 {
+                    1.0
+                } else {
+                    r.wasserstein / r.data.iqr().abs().max(1e-6)
+                }
+            })
+            .sum()
+    }
+}
