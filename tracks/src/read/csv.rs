@@ -33,17 +33,14 @@ impl<'a> Table<'a> {
                 "the file is empty: tracks need a header (`frame,id,x,y`) and rows",
             ));
         }
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_reader(bytes);
+        // Untrimmed, so a field's column can be counted from the line's start.
+        let mut reader = csv::ReaderBuilder::new().from_reader(bytes);
         let record = reader
             .headers()
             .map_err(|e| csv_error(path, &e))?
             .clone();
-        let header = record.iter().map(str::to_ascii_lowercase).collect();
-        let places = (0..record.len())
-            .map(|i| (1, record.range(i).map_or(1, |r| r.start as u64 + 1)))
-            .collect();
+        let header = record.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
+        let places = (0..record.len()).map(|i| (1, column_of(&record, i))).collect();
         Ok(Self {
             path,
             header,
@@ -72,6 +69,15 @@ impl<'a> Table<'a> {
             )
         })
     }
+}
+
+/// The column, from 1, where field `index` of `record` starts: the record keeps its
+/// fields without their commas, so each field before it adds one (exact for unquoted
+/// fields, as trackers write them).
+fn column_of(record: &csv::StringRecord, index: usize) -> u64 {
+    record
+        .range(index)
+        .map_or(1, |r| (r.start + index) as u64 + 1)
 }
 
 fn csv_error(path: &Path, e: &csv::Error) -> TracksError {
@@ -121,10 +127,9 @@ fn cell<'r>(
     key: &'r str,
     line: u64,
 ) -> Cell<'r> {
-    let col = record.range(column.index).map_or(1, |r| r.start as u64 + 1);
     Cell {
-        text: record.get(column.index).unwrap_or_default(),
-        place: (line, col),
+        text: record.get(column.index).unwrap_or_default().trim(),
+        place: (line, column_of(record, column.index)),
         key,
     }
 }
