@@ -35,6 +35,11 @@ enum Command {
     /// Vary species or scene keys over ranges, run every combination, tabulate the group
     /// measures (and draw a heatmap); `shoal sweep merge` joins shards.
     Sweep(cmd::sweep::Args),
+    /// Read tracked fish (or a run's trajectories): their statistics, and data against a
+    /// model.
+    Tracks(cmd::tracks::Args),
+    /// Fit a species' keys to tracked fish; write the fitted species and a report.
+    Fit(cmd::fit::Args),
     /// Measure throughput at growing crowd sizes (use a release build).
     Bench(cmd::bench::Args),
     /// A language server for species and scene files, over stdio (for any editor's LSP
@@ -50,6 +55,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd::simulate::run(&args),
         Command::Bench(args) => cmd::bench::run(&args),
         Command::Sweep(args) => cmd::sweep::run(&args),
+        Command::Tracks(args) => cmd::tracks::run(&args),
+        Command::Fit(args) => cmd::fit::run(&args),
         Command::Lsp => shoal_lsp::run_stdio()
             .map(|()| ExitCode::SUCCESS)
             .map_err(anyhow::Error::from),

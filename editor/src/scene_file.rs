@@ -18,25 +18,7 @@ fn populations(doc: &mut toml_edit::DocumentMut) -> Result<&mut toml_edit::Array
         .ok_or_else(|| "`population` is not a list of tables".to_owned())
 }
 
-/// `to` written relative to the folder `from` (both as given: the scene's folder and a
-/// species file beside it), with `/` between parts, as scene files write paths.
-#[must_use]
-pub fn relative(from: &Path, to: &Path) -> String {
-    let (from, to) = (
-        std::fs::canonicalize(from).unwrap_or_else(|_| from.to_owned()),
-        std::fs::canonicalize(to).unwrap_or_else(|_| to.to_owned()),
-    );
-    let a: Vec<_> = from.components().collect();
-    let b: Vec<_> = to.components().collect();
-    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
-    let mut parts: Vec<String> = vec!["..".to_owned(); a.len() - common];
-    parts.extend(
-        b[common..]
-            .iter()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
-    );
-    parts.join("/")
-}
+pub use shoal_schema::relative_path as relative;
 
 /// Edits the scene file at `path` with its format kept, and loads it again. The file is
 /// put back as it was when the scene does not load with the edit.

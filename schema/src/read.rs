@@ -65,3 +65,24 @@ pub(crate) fn not_utf8(path: &Path, bytes: &[u8], bad: usize) -> FileReport {
 pub(crate) fn canonical(path: &Path) -> PathBuf {
     std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())
 }
+
+/// `to` written relative to the folder `from` (both as given: a scene's folder and a
+/// species file beside it), with `/` between parts, as scene and species files write
+/// paths.
+#[must_use]
+pub fn relative_path(from: &Path, to: &Path) -> String {
+    let (from, to) = (
+        std::fs::canonicalize(from).unwrap_or_else(|_| from.to_owned()),
+        std::fs::canonicalize(to).unwrap_or_else(|_| to.to_owned()),
+    );
+    let a: Vec<_> = from.components().collect();
+    let b: Vec<_> = to.components().collect();
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut parts: Vec<String> = vec!["..".to_owned(); a.len() - common];
+    parts.extend(
+        b[common..]
+            .iter()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned()),
+    );
+    parts.join("/")
+}

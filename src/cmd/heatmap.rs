@@ -20,7 +20,7 @@ const SIZE: (u32, u32) = (900, 700);
 pub fn draw(csv: &Path, metric: &str, png: &Path) -> Result<()> {
     let (keys, cells) = read(csv, metric)?;
     let svg = svg(&keys, metric, &cells)?;
-    let bytes = rasterise(&svg)?;
+    let bytes = rasterise(&svg, SIZE)?;
     super::output::write(png, &bytes)
 }
 
@@ -164,15 +164,15 @@ fn plot_error(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::anyhow!("could not draw the heatmap: {e}")
 }
 
-/// The SVG as PNG bytes, text in the bundled Ubuntu font.
-fn rasterise(svg: &str) -> Result<Vec<u8>> {
+/// The SVG as PNG bytes of `size` pixels, text in the bundled Ubuntu font.
+pub(super) fn rasterise(svg: &str, size: (u32, u32)) -> Result<Vec<u8>> {
     let mut options = resvg::usvg::Options::default();
     let fonts = options.fontdb_mut();
     fonts.load_font_data(epaint_default_fonts::UBUNTU_LIGHT.to_vec());
     fonts.set_sans_serif_family("Ubuntu");
     "Ubuntu".clone_into(&mut options.font_family);
     let tree = resvg::usvg::Tree::from_str(svg, &options).map_err(plot_error)?;
-    let mut pixmap = resvg::tiny_skia::Pixmap::new(SIZE.0, SIZE.1)
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.0, size.1)
         .context("could not make the picture's pixels")?;
     resvg::render(
         &tree,

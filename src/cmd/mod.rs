@@ -5,6 +5,7 @@ pub mod assets;
 pub mod bench;
 #[cfg(feature = "editor")]
 pub mod edit;
+pub mod fit;
 mod heatmap;
 pub mod output;
 #[cfg(feature = "render")]
@@ -12,6 +13,8 @@ pub mod render;
 pub mod schema;
 pub mod simulate;
 pub mod sweep;
+pub mod tracks;
+mod tracks_plot;
 pub mod validate;
 
 use std::path::PathBuf;

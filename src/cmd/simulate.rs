@@ -120,15 +120,39 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                 .with_context(|| format!("could not write `{}`", target.display()))?;
             super::output::commit(file, &target)?;
         }
+        super::output::write(
+            &out.join("trajectories.toml"),
+            trajectories_sidecar(&world, dt, args.every).as_bytes(),
+        )?;
         let mut json = serde_json::to_vec_pretty(&summary.1)?;
         json.push(b'\n');
         super::output::write(&out.join("summary.json"), &json)?;
         eprintln!(
-            "wrote {}/{{metrics.csv,trajectories.csv,summary.json}}",
+            "wrote {}/{{metrics.csv,trajectories.csv,trajectories.toml,summary.json}}",
             out.display()
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The description `shoal tracks` reads beside `trajectories.csv`: its frame rate, its
+/// unit, and each species' body length (twice its body radius, as drawn).
+fn trajectories_sidecar(world: &World, dt: f32, every: u64) -> String {
+    use std::fmt::Write as _;
+    #[expect(clippy::cast_precision_loss, reason = "a step count")]
+    let frame_rate = 1.0 / (f64::from(dt) * every.max(1) as f64);
+    let mut text = format!(
+        "# How `shoal tracks` reads trajectories.csv: written by `shoal simulate`.\nframe_rate = {frame_rate}\nunit = \"m\"\n\n[body_length]\n"
+    );
+    for s in world.species() {
+        let _ = writeln!(
+            text,
+            "{} = {}",
+            s.name(),
+            2.0 * f64::from(s.file.body.radius)
+        );
+    }
+    text
 }
 
 /// The time spent anywhere inside each state: a leaf's own, a parent's the sum of its

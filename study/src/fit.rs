@@ -125,7 +125,10 @@ impl Fit {
             if !(b.low.is_finite() && b.high.is_finite() && b.low < b.high) {
                 return Err(FitError::Range {
                     key: b.key.clone(),
-                    why: format!("the range {}:{} must go from a lower to a higher number", b.low, b.high),
+                    why: format!(
+                        "the range {}:{} must go from a lower to a higher number",
+                        b.low, b.high
+                    ),
                 });
             }
         }
@@ -142,7 +145,10 @@ impl Fit {
         self.vary
             .iter()
             .zip(values)
-            .map(|(b, &value)| Setting { key: b.key.clone(), value })
+            .map(|(b, &value)| Setting {
+                key: b.key.clone(),
+                value,
+            })
             .collect()
     }
 
@@ -156,12 +162,19 @@ impl Fit {
         let runs: Vec<Stats> = (0..self.seeds.max(1))
             .into_par_iter()
             .map(|k| {
-                let tracks = film(&scene, scene.file.seed.wrapping_add(k), species, self.filming)?;
+                let tracks = film(
+                    &scene,
+                    scene.file.seed.wrapping_add(k),
+                    species,
+                    self.filming,
+                )?;
                 Ok(Stats::of(&tracks, &self.options))
             })
             .collect::<Result<_, FitError>>()?;
         let mut pooled = runs.into_iter();
-        let mut stats = pooled.next().unwrap_or_else(|| unreachable_stats(&self.options));
+        let mut stats = pooled
+            .next()
+            .unwrap_or_else(|| unreachable_stats(&self.options));
         for more in pooled {
             stats.pool(more);
         }
@@ -212,7 +225,11 @@ impl Fit {
             .into_par_iter()
             .map(|values| {
                 let distance = self.distance(scene, data, &values)?;
-                let trial = Trial { stage: Stage::Grid, values, distance };
+                let trial = Trial {
+                    stage: Stage::Grid,
+                    values,
+                    distance,
+                };
                 progress(&trial);
                 Ok(trial)
             })
@@ -224,7 +241,9 @@ impl Fit {
             .ok_or_else(|| FitError::Optimiser("the grid is empty".into()))?;
         let trials = Mutex::new(grid);
         let local = self.local_search(scene, data, &best, &trials, progress)?;
-        let mut trials = trials.into_inner().map_err(|e| FitError::Optimiser(e.to_string()))?;
+        let mut trials = trials
+            .into_inner()
+            .map_err(|e| FitError::Optimiser(e.to_string()))?;
         let winner = trials
             .iter()
             .filter(|t| t.distance.is_finite())
@@ -267,7 +286,13 @@ impl Fit {
             vertex[k] += if vertex[k] + step <= 1.0 { step } else { -step };
             simplex.push(vertex);
         }
-        let objective = Objective { fit: self, scene, data, trials, progress };
+        let objective = Objective {
+            fit: self,
+            scene,
+            data,
+            trials,
+            progress,
+        };
         let solver = NelderMead::new(simplex)
             .with_sd_tolerance(1e-4)
             .map_err(|e| FitError::Optimiser(e.to_string()))?;
@@ -330,7 +355,11 @@ impl CostFunction for Objective<'_> {
     fn cost(&self, unit: &Self::Param) -> Result<f64, argmin::core::Error> {
         let (values, outside) = self.fit.values_at(unit);
         let distance = self.fit.distance(self.scene, self.data, &values)?;
-        let trial = Trial { stage: Stage::Local, values, distance };
+        let trial = Trial {
+            stage: Stage::Local,
+            values,
+            distance,
+        };
         (self.progress)(&trial);
         if let Ok(mut trials) = self.trials.lock() {
             trials.push(trial);

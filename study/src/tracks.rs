@@ -76,7 +76,11 @@ impl Filming {
 
     /// The steps between frames that come nearest `frame_rate` at step `dt`.
     #[must_use]
-    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "a small positive count")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "a small positive count"
+    )]
     pub fn every_for(frame_rate: f64, dt: f32) -> u64 {
         (1.0 / (frame_rate * f64::from(dt))).round().max(1.0) as u64
     }

@@ -28,7 +28,13 @@ impl Summary {
     #[must_use]
     pub fn of(values: &[f64]) -> Self {
         if values.is_empty() {
-            return Self { n: 0, mean: 0.0, median: 0.0, q1: 0.0, q3: 0.0 };
+            return Self {
+                n: 0,
+                mean: 0.0,
+                median: 0.0,
+                q1: 0.0,
+                q3: 0.0,
+            };
         }
         let mut data = Data::new(values.to_vec());
         Self {
@@ -78,7 +84,12 @@ fn walk(first: &[f64], second: &[f64], mut visit: impl FnMut(f64, f64, f64, f64)
             below_second += 1;
         }
         let next = smallest_next(below_first, below_second).unwrap_or(value);
-        visit(value, next, below_first as f64 / n_first, below_second as f64 / n_second);
+        visit(
+            value,
+            next,
+            below_first as f64 / n_first,
+            below_second as f64 / n_second,
+        );
     }
 }
 
@@ -87,7 +98,9 @@ fn walk(first: &[f64], second: &[f64], mut visit: impl FnMut(f64, f64, f64, f64)
 #[must_use]
 pub fn ks_distance(first: &[f64], second: &[f64]) -> f64 {
     let mut largest: f64 = 0.0;
-    walk(first, second, |_, _, f, g| largest = largest.max((f - g).abs()));
+    walk(first, second, |_, _, f, g| {
+        largest = largest.max((f - g).abs());
+    });
     largest
 }
 
@@ -96,7 +109,9 @@ pub fn ks_distance(first: &[f64], second: &[f64]) -> f64 {
 #[must_use]
 pub fn wasserstein_distance(first: &[f64], second: &[f64]) -> f64 {
     let mut area = 0.0;
-    walk(first, second, |value, next, f, g| area += (f - g).abs() * (next - value));
+    walk(first, second, |value, next, f, g| {
+        area += (f - g).abs() * (next - value);
+    });
     area
 }
 

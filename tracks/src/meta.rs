@@ -175,7 +175,9 @@ impl Meta {
                     path,
                     at(span),
                     "frame_rate",
-                    format!("the frame rate is {f}, but it must be greater than 0 frames per second"),
+                    format!(
+                        "the frame rate is {f}, but it must be greater than 0 frames per second"
+                    ),
                 ));
             }
             self.frame_rate = Some(agree(self.frame_rate, (f, origin(span)), "frame_rate")?);

@@ -15,7 +15,7 @@ pub enum Space {
 
 /// The most fish × frames one set of tracks may hold (800 MB of positions), so a wrong
 /// column read as a frame number is an error, not an exhausted memory.
-pub const MAX_CELLS: usize = 100_000_000;
+pub(crate) const MAX_CELLS: usize = 100_000_000;
 
 /// The positions of a group of fish over consecutive frames, in body lengths, in Shoal's
 /// axes: `x` and `z` span the horizontal plane (a file's `x` and `y`), `y` points up (a
@@ -38,7 +38,7 @@ impl Tracks {
     ///
     /// # Errors
     /// No fish, a frame rate that is not positive, a position count that is not a whole
-    /// number of frames, or more than [`MAX_CELLS`] positions.
+    /// number of frames, or more than 100,000,000 positions.
     pub fn new(
         frame_rate: f64,
         first_frame: i64,

@@ -18,12 +18,14 @@ pub fn write_csv(tracks: &Tracks, path: &Path) -> Result<(), TracksError> {
         move |source| TracksError::Io { path, source }
     };
     let volume = tracks.space() == Space::Volume;
-    let mut out = csv::Writer::from_path(path).map_err(|e| TracksError::file(path, e.to_string()))?;
+    let mut out =
+        csv::Writer::from_path(path).map_err(|e| TracksError::file(path, e.to_string()))?;
     let mut header = vec!["frame", "id", "x_bl", "y_bl"];
     if volume {
         header.push("z_bl");
     }
-    out.write_record(&header).map_err(|e| TracksError::file(path, e.to_string()))?;
+    out.write_record(&header)
+        .map_err(|e| TracksError::file(path, e.to_string()))?;
     for frame in 0..tracks.frames() {
         let number = (tracks.first_frame() + i64::try_from(frame).unwrap_or(i64::MAX)).to_string();
         for (fish, id) in tracks.ids().iter().enumerate() {
@@ -40,7 +42,8 @@ pub fn write_csv(tracks: &Tracks, path: &Path) -> Result<(), TracksError> {
             );
             let mut row = vec![number.clone(), id.clone()];
             row.extend(cells);
-            out.write_record(&row).map_err(|e| TracksError::file(path, e.to_string()))?;
+            out.write_record(&row)
+                .map_err(|e| TracksError::file(path, e.to_string()))?;
         }
     }
     out.flush().map_err(io(path))?;
@@ -49,7 +52,8 @@ pub fn write_csv(tracks: &Tracks, path: &Path) -> Result<(), TracksError> {
     writeln!(
         file,
         "# The description of {}: written by Shoal.\nframe_rate = {}\nunit = \"bl\"",
-        path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+        path.file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
         tracks.frame_rate()
     )
     .map_err(io(&sidecar))?;

@@ -12,7 +12,9 @@ fn file(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 fn error(path: &Path, meta: Meta) -> String {
-    read(path, meta, None).expect_err("must be refused").to_string()
+    read(path, meta, None)
+        .expect_err("must be refused")
+        .to_string()
 }
 
 fn given(fps: f64) -> Meta {
@@ -31,22 +33,46 @@ fn a_missing_column_is_named() {
 fn a_frame_rate_of_zero_is_refused_where_it_is_written() {
     let dir = tempfile::tempdir().expect("dir");
     let path = file(dir.path(), "school.csv", "frame,id,x,y\n0,a,1,2\n");
-    file(dir.path(), "school.toml", "unit = \"cm\"\nbody_length = 3.0\nframe_rate = 0\n");
+    file(
+        dir.path(),
+        "school.toml",
+        "unit = \"cm\"\nbody_length = 3.0\nframe_rate = 0\n",
+    );
     let e = error(&path, Meta::default());
-    assert!(e.contains("school.toml:3:14: `frame_rate`: the frame rate is 0"), "{e}");
-    let e = Meta::given(Some(0.0), None, None).expect_err("refused").to_string();
-    assert!(e.contains("--frame-rate: 0 is not a positive number"), "{e}");
+    assert!(
+        e.contains("school.toml:3:14: `frame_rate`: the frame rate is 0"),
+        "{e}"
+    );
+    let e = Meta::given(Some(0.0), None, None)
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("--frame-rate: 0 is not a positive number"),
+        "{e}"
+    );
 }
 
 #[test]
 fn mixed_units_are_refused_at_the_column() {
     let dir = tempfile::tempdir().expect("dir");
     let path = file(dir.path(), "mixed.csv", "frame,id,x_cm,y_mm\n0,a,1,2\n");
-    let e = error(&path, Meta::given(Some(30.0), None, Some(3.0)).expect("meta"));
-    assert!(e.contains("mixed.csv:1:15: `y_mm`: mixed units: `x_cm` is in cm, `y_mm` in mm"), "{e}");
+    let e = error(
+        &path,
+        Meta::given(Some(30.0), None, Some(3.0)).expect("meta"),
+    );
+    assert!(
+        e.contains("mixed.csv:1:15: `y_mm`: mixed units: `x_cm` is in cm, `y_mm` in mm"),
+        "{e}"
+    );
     let path = file(dir.path(), "cm.csv", "frame,id,x_cm,y_cm\n0,a,1,2\n");
-    let e = error(&path, Meta::given(Some(30.0), Some(Unit::Millimetre), Some(3.0)).expect("meta"));
-    assert!(e.contains("cm.csv:1:10: `x_cm`: mixed units: the column is in cm, but `--unit` says mm"), "{e}");
+    let e = error(
+        &path,
+        Meta::given(Some(30.0), Some(Unit::Millimetre), Some(3.0)).expect("meta"),
+    );
+    assert!(
+        e.contains("cm.csv:1:10: `x_cm`: mixed units: the column is in cm, but `--unit` says mm"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -57,18 +83,33 @@ fn an_empty_file_says_so() {
     assert!(e.contains("empty.csv: the file is empty"), "{e}");
     let path = file(dir.path(), "header_only.csv", "frame,id,x,y\n");
     let e = error(&path, given(30.0));
-    assert!(e.contains("header_only.csv: there are no rows of positions"), "{e}");
+    assert!(
+        e.contains("header_only.csv: there are no rows of positions"),
+        "{e}"
+    );
 }
 
 #[test]
 fn a_bad_number_is_located_by_line_column_and_key() {
     let dir = tempfile::tempdir().expect("dir");
-    let path = file(dir.path(), "typo.csv", "frame,id,x,y\n0,a,1,2\n1,a,1.5,two\n");
+    let path = file(
+        dir.path(),
+        "typo.csv",
+        "frame,id,x,y\n0,a,1,2\n1,a,1.5,two\n",
+    );
     let e = error(&path, given(30.0));
-    assert!(e.contains("typo.csv:3:9: `y`: `two` is not a number"), "{e}");
+    assert!(
+        e.contains("typo.csv:3:9: `y`: `two` is not a number"),
+        "{e}"
+    );
     let path = file(dir.path(), "twice.csv", "frame,id,x,y\n0,a,1,2\n0,a,1,2\n");
     let e = error(&path, given(30.0));
-    assert!(e.contains("twice.csv:3:3: `id`: fish `a` has a second row at frame 0 (the first is on line 2)"), "{e}");
+    assert!(
+        e.contains(
+            "twice.csv:3:3: `id`: fish `a` has a second row at frame 0 (the first is on line 2)"
+        ),
+        "{e}"
+    );
 }
 
 #[test]
@@ -76,17 +117,33 @@ fn what_the_file_does_not_say_must_be_given() {
     let dir = tempfile::tempdir().expect("dir");
     let path = file(dir.path(), "bare.csv", "frame,id,x,y\n0,a,1,2\n");
     let e = error(&path, Meta::default());
-    assert!(e.contains("bare.csv: the coordinates' unit is not given"), "{e}");
-    let e = error(&path, Meta::given(None, Some(Unit::Centimetre), Some(3.0)).expect("meta"));
+    assert!(
+        e.contains("bare.csv: the coordinates' unit is not given"),
+        "{e}"
+    );
+    let e = error(
+        &path,
+        Meta::given(None, Some(Unit::Centimetre), Some(3.0)).expect("meta"),
+    );
     assert!(e.contains("bare.csv: the frame rate is not given"), "{e}");
-    let e = error(&path, Meta::given(Some(30.0), Some(Unit::Centimetre), None).expect("meta"));
-    assert!(e.contains("bare.csv: the fish's body length is not given"), "{e}");
+    let e = error(
+        &path,
+        Meta::given(Some(30.0), Some(Unit::Centimetre), None).expect("meta"),
+    );
+    assert!(
+        e.contains("bare.csv: the fish's body length is not given"),
+        "{e}"
+    );
 }
 
 #[test]
 fn gaps_stay_gaps_and_units_become_body_lengths() {
     let dir = tempfile::tempdir().expect("dir");
-    let path = file(dir.path(), "gappy.csv", "frame,id,x,y\n0,a,3,6\n0,b,0,0\n2,a,,\n3,a,nan,1\n");
+    let path = file(
+        dir.path(),
+        "gappy.csv",
+        "frame,id,x,y\n0,a,3,6\n0,b,0,0\n2,a,,\n3,a,nan,1\n",
+    );
     let tracks = read(&path, given(30.0), None).expect("tracks");
     assert_eq!((tracks.frames(), tracks.fish()), (4, 2));
     // 3 cm and 6 cm at a body length of 3 cm; the file's y is Shoal's z.
@@ -106,7 +163,13 @@ fn trex_npz_exports_are_read_one_fish_per_file() {
         let mut npz = npyz::npz::NpzWriter::create(&path).expect("npz");
         let options = npyz::zip::write::FileOptions::default();
         let mut put = |name: &str, values: &[f64]| {
-            let mut w = npz.array::<f64>(name, options).expect("array").default_dtype().shape(&[values.len() as u64]).begin_nd().expect("begin");
+            let mut w = npz
+                .array::<f64>(name, options)
+                .expect("array")
+                .default_dtype()
+                .shape(&[values.len() as u64])
+                .begin_nd()
+                .expect("begin");
             w.extend(values.iter().copied()).expect("write");
             w.finish().expect("finish");
         };
@@ -115,9 +178,18 @@ fn trex_npz_exports_are_read_one_fish_per_file() {
         put("Y", &[0.0, 0.0, 0.0]);
         put("frame_rate", &[25.0]);
     }
-    let tracks = read(dir.path(), Meta::given(None, None, Some(3.0)).expect("meta"), None).expect("tracks");
+    let tracks = read(
+        dir.path(),
+        Meta::given(None, None, Some(3.0)).expect("meta"),
+        None,
+    )
+    .expect("tracks");
     assert_eq!(tracks.ids(), ["school_fish0", "school_fish1"]);
     assert!((tracks.frame_rate() - 25.0).abs() < 1e-12);
-    assert_eq!(tracks.at(1, 1), Some(glam::DVec3::new(3.0, 0.0, 0.0)), "centimetres over a 3 cm body");
+    assert_eq!(
+        tracks.at(1, 1),
+        Some(glam::DVec3::new(3.0, 0.0, 0.0)),
+        "centimetres over a 3 cm body"
+    );
     assert_eq!(tracks.at(2, 0), None, "TRex's inf is a gap");
 }

@@ -35,12 +35,14 @@ impl<'a> Table<'a> {
         }
         // Untrimmed, so a field's column can be counted from the line's start.
         let mut reader = csv::ReaderBuilder::new().from_reader(bytes);
-        let record = reader
-            .headers()
-            .map_err(|e| csv_error(path, &e))?
-            .clone();
-        let header = record.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
-        let places = (0..record.len()).map(|i| (1, column_of(&record, i))).collect();
+        let record = reader.headers().map_err(|e| csv_error(path, &e))?.clone();
+        let header = record
+            .iter()
+            .map(|h| h.trim().to_ascii_lowercase())
+            .collect();
+        let places = (0..record.len())
+            .map(|i| (1, column_of(&record, i)))
+            .collect();
         Ok(Self {
             path,
             header,
@@ -50,10 +52,13 @@ impl<'a> Table<'a> {
     }
 
     fn find(&self, name: &str) -> Option<Column> {
-        self.header.iter().position(|h| h == name).map(|index| Column {
-            index,
-            place: self.places[index],
-        })
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .map(|index| Column {
+                index,
+                place: self.places[index],
+            })
     }
 
     fn require(&self, name: &str, layout: &str) -> Result<Column, TracksError> {
@@ -108,7 +113,10 @@ impl Cell<'_> {
     }
 
     /// A whole number (written `12` or `12.0`).
-    #[expect(clippy::cast_possible_truncation, reason = "checked whole and in range")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        reason = "checked whole and in range"
+    )]
     fn whole(&self, path: &Path) -> Result<i64, TracksError> {
         let t = self.text;
         if let Ok(v) = t.parse::<i64>() {
@@ -121,12 +129,7 @@ impl Cell<'_> {
     }
 }
 
-fn cell<'r>(
-    record: &'r csv::StringRecord,
-    column: Column,
-    key: &'r str,
-    line: u64,
-) -> Cell<'r> {
+fn cell<'r>(record: &'r csv::StringRecord, column: Column, key: &'r str, line: u64) -> Cell<'r> {
     Cell {
         text: record.get(column.index).unwrap_or_default().trim(),
         place: (line, column_of(record, column.index)),
@@ -160,7 +163,14 @@ fn coordinate_column(
         };
         let suffix = rest.trim_matches(|c: char| "_[]() ".contains(c));
         if rest.is_empty() {
-            return Ok(Some((Column { index, place: table.places[index] }, name.clone(), None)));
+            return Ok(Some((
+                Column {
+                    index,
+                    place: table.places[index],
+                },
+                name.clone(),
+                None,
+            )));
         }
         if rest.starts_with(['_', '[', '(', ' ']) {
             let unit = Unit::parse(suffix).ok_or_else(|| {
@@ -171,7 +181,14 @@ fn coordinate_column(
                     format!("`{suffix}` is not a unit; write one of {}", Unit::names()),
                 )
             })?;
-            return Ok(Some((Column { index, place: table.places[index] }, name.clone(), Some(unit))));
+            return Ok(Some((
+                Column {
+                    index,
+                    place: table.places[index],
+                },
+                name.clone(),
+                Some(unit),
+            )));
         }
     }
     Ok(None)
@@ -212,7 +229,12 @@ fn coordinate_unit(
 }
 
 /// Metres (or the file's unit) per body length.
-fn body_length_of(path: &Path, meta: &Meta, unit: Unit, species: Option<&str>) -> Result<f64, TracksError> {
+fn body_length_of(
+    path: &Path,
+    meta: &Meta,
+    unit: Unit,
+    species: Option<&str>,
+) -> Result<f64, TracksError> {
     if unit == Unit::BodyLength {
         return Ok(1.0);
     }
@@ -239,18 +261,28 @@ fn read_long(mut table: Table<'_>, meta: &Meta) -> Result<Tracks, TracksError> {
                 table.path,
                 (1, 1),
                 axis,
-                format!("no `{axis}` column: {layout} needs it (the header has: {})", table.header.join(", ")),
+                format!(
+                    "no `{axis}` column: {layout} needs it (the header has: {})",
+                    table.header.join(", ")
+                ),
             )
         })?;
         columns.push(column);
     }
     let depth = coordinate_column(&table, "z")?;
-    let space = if depth.is_some() { Space::Volume } else { Space::Plane };
+    let space = if depth.is_some() {
+        Space::Volume
+    } else {
+        Space::Plane
+    };
     columns.extend(depth);
     let unit = coordinate_unit(&table, &columns, meta)?;
     let scale = 1.0 / body_length_of(table.path, meta, unit, None)?;
     let frame_rate = meta.frame_rate().ok_or_else(|| {
-        TracksError::file(table.path, "the frame rate is not given: give `--frame-rate` or `frame_rate` in the sidecar TOML")
+        TracksError::file(
+            table.path,
+            "the frame rate is not given: give `--frame-rate` or `frame_rate` in the sidecar TOML",
+        )
     })?;
 
     let path = table.path;
@@ -259,7 +291,11 @@ fn read_long(mut table: Table<'_>, meta: &Meta) -> Result<Tracks, TracksError> {
     let mut rows = Vec::new();
     let mut seen = HashMap::new();
     let mut record = csv::StringRecord::new();
-    while table.reader.read_record(&mut record).map_err(|e| csv_error(path, &e))? {
+    while table
+        .reader
+        .read_record(&mut record)
+        .map_err(|e| csv_error(path, &e))?
+    {
         let line = record.position().map_or(0, csv::Position::line);
         let f = cell(&record, frame, "frame", line).whole(path)?;
         let name = cell(&record, id, "id", line);
@@ -272,7 +308,13 @@ fn read_long(mut table: Table<'_>, meta: &Meta) -> Result<Tracks, TracksError> {
             names.push(name.text.to_owned());
         }
         if let Some(first) = seen.insert((f, k), line) {
-            return Err(name.error(path, format!("fish `{}` has a second row at frame {f} (the first is on line {first})", name.text)));
+            return Err(name.error(
+                path,
+                format!(
+                    "fish `{}` has a second row at frame {f} (the first is on line {first})",
+                    name.text
+                ),
+            ));
         }
         let mut v = [0.0; 3];
         for (axis, (column, key, _)) in columns.iter().enumerate() {
@@ -285,7 +327,11 @@ fn read_long(mut table: Table<'_>, meta: &Meta) -> Result<Tracks, TracksError> {
     Tracks::new(frame_rate, first, names, space, positions)
 }
 
-fn read_shoal(mut table: Table<'_>, meta: &Meta, species: Option<&str>) -> Result<Tracks, TracksError> {
+fn read_shoal(
+    mut table: Table<'_>,
+    meta: &Meta,
+    species: Option<&str>,
+) -> Result<Tracks, TracksError> {
     let layout = "Shoal's trajectories.csv";
     let step = table.require("step", layout)?;
     let time = table.require("time", layout)?;
@@ -303,7 +349,11 @@ fn read_shoal(mut table: Table<'_>, meta: &Meta, species: Option<&str>) -> Resul
     let mut ids: HashMap<String, usize> = HashMap::new();
     let mut names = Vec::new();
     let mut times: Vec<(i64, f64)> = Vec::new();
-    while table.reader.read_record(&mut record).map_err(|e| csv_error(path, &e))? {
+    while table
+        .reader
+        .read_record(&mut record)
+        .map_err(|e| csv_error(path, &e))?
+    {
         let line = record.position().map_or(0, csv::Position::line);
         let s = cell(&record, kind, "species", line).text;
         if !all_species.iter().any(|k| k == s) {
@@ -331,18 +381,35 @@ fn read_shoal(mut table: Table<'_>, meta: &Meta, species: Option<&str>) -> Resul
     }
     let chosen = match species {
         Some(s) if !all_species.iter().any(|k| k == s) => {
-            return Err(TracksError::file(path, format!("no fish of species `{s}` (the file has: {})", all_species.join(", "))));
+            return Err(TracksError::file(
+                path,
+                format!(
+                    "no fish of species `{s}` (the file has: {})",
+                    all_species.join(", ")
+                ),
+            ));
         }
         Some(s) => s.to_owned(),
         None if all_species.len() > 1 => {
-            return Err(TracksError::file(path, format!("the run has several species ({}): pick one with `--species`", all_species.join(", "))));
+            return Err(TracksError::file(
+                path,
+                format!(
+                    "the run has several species ({}): pick one with `--species`",
+                    all_species.join(", ")
+                ),
+            ));
         }
         None => all_species.first().cloned().unwrap_or_default(),
     };
     let unit = meta.unit().unwrap_or(Unit::Metre);
     let scale = 1.0 / body_length_of(path, meta, unit, Some(&chosen))?;
     // Rows come every `every` steps: frames are steps divided by that stride.
-    let stride = times.windows(2).map(|w| w[1].0 - w[0].0).filter(|d| *d > 0).min().unwrap_or(1);
+    let stride = times
+        .windows(2)
+        .map(|w| w[1].0 - w[0].0)
+        .filter(|d| *d > 0)
+        .min()
+        .unwrap_or(1);
     let frame_rate = match meta.frame_rate() {
         Some(f) => f,
         None => shoal_frame_rate(path, &times, stride)?,
@@ -363,7 +430,10 @@ fn shoal_frame_rate(path: &Path, times: &[(i64, f64)], stride: i64) -> Result<f6
     };
     let seconds = b.1 - a.1;
     if b.0 <= a.0 || seconds.is_nan() || seconds <= 0.0 {
-        return Err(TracksError::file(path, "the run has a single time: give `--frame-rate`"));
+        return Err(TracksError::file(
+            path,
+            "the run has a single time: give `--frame-rate`",
+        ));
     }
     Ok((b.0 - a.0) as f64 / stride as f64 / seconds)
 }

@@ -1,4 +1,4 @@
-//! Reading tracks: by the file's kind, into one [`Tracks`](crate::Tracks).
+//! Reading tracks: by the file's kind, into one `Tracks`.
 
 mod csv;
 mod npz;
@@ -20,7 +20,10 @@ pub fn read(path: &Path, meta: Meta, species: Option<&str>) -> Result<Tracks, Tr
     if path.is_dir() {
         return npz::read_folder(path, &meta);
     }
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("npz")) {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("npz"))
+    {
         return npz::read_files(&[path.to_owned()], &meta);
     }
     let bytes = std::fs::read(path).map_err(|source| TracksError::Io {

@@ -38,7 +38,9 @@ fn numbers(
     path: &Path,
     name: &str,
 ) -> Result<Option<Vec<f64>>, TracksError> {
-    let bad = |e: std::io::Error| TracksError::at(path, (1, 1), name, format!("could not read the array: {e}"));
+    let bad = |e: std::io::Error| {
+        TracksError::at(path, (1, 1), name, format!("could not read the array: {e}"))
+    };
     macro_rules! attempt {
         ($($t:ty),*) => {$(
             if let Some(array) = archive.by_name(name).map_err(bad)? {
@@ -67,12 +69,16 @@ pub(super) fn read_files(files: &[PathBuf], meta: &Meta) -> Result<Tracks, Track
     let mut ids = Vec::new();
     let mut frame_rate = meta.frame_rate();
     for (k, path) in files.iter().enumerate() {
-        let mut archive = NpzArchive::open(path).map_err(|e| {
-            TracksError::file(path, format!("not an `.npz` archive: {e}"))
-        })?;
+        let mut archive = NpzArchive::open(path)
+            .map_err(|e| TracksError::file(path, format!("not an `.npz` archive: {e}")))?;
         let need = |archive: &mut NpzArchive<_>, name: &str| {
             numbers(archive, path, name)?.ok_or_else(|| {
-                TracksError::at(path, (1, 1), name, format!("no `{name}` array: TRex's exports hold `frame`, `X` and `Y`"))
+                TracksError::at(
+                    path,
+                    (1, 1),
+                    name,
+                    format!("no `{name}` array: TRex's exports hold `frame`, `X` and `Y`"),
+                )
             })
         };
         let frames = need(&mut archive, "frame")?;
@@ -85,10 +91,21 @@ pub(super) fn read_files(files: &[PathBuf], meta: &Meta) -> Result<Tracks, Track
             None => need(&mut archive, "Y#wcentroid")?,
         };
         if xs.len() != frames.len() || ys.len() != frames.len() {
-            return Err(TracksError::at(path, (1, 1), "X", format!("`frame` has {} values, `X` {} and `Y` {}: they must be as long", frames.len(), xs.len(), ys.len())));
+            return Err(TracksError::at(
+                path,
+                (1, 1),
+                "X",
+                format!(
+                    "`frame` has {} values, `X` {} and `Y` {}: they must be as long",
+                    frames.len(),
+                    xs.len(),
+                    ys.len()
+                ),
+            ));
         }
         if frame_rate.is_none()
-            && let Some(rate) = numbers(&mut archive, path, "frame_rate")?.and_then(|r| r.first().copied())
+            && let Some(rate) =
+                numbers(&mut archive, path, "frame_rate")?.and_then(|r| r.first().copied())
             && rate.is_finite()
             && rate > 0.0
         {
@@ -104,12 +121,20 @@ pub(super) fn read_files(files: &[PathBuf], meta: &Meta) -> Result<Tracks, Track
             };
         for ((f, x), y) in frames.iter().zip(&xs).zip(&ys) {
             if f.fract() != 0.0 || !f.is_finite() {
-                return Err(TracksError::at(path, (1, 1), "frame", format!("{f} is not a frame number")));
+                return Err(TracksError::at(
+                    path,
+                    (1, 1),
+                    "frame",
+                    format!("{f} is not a frame number"),
+                ));
             }
             #[expect(clippy::cast_possible_truncation, reason = "a whole frame number")]
             rows.push((*f as i64, k, DVec3::new(*x, 0.0, *y) * scale));
         }
-        ids.push(path.file_stem().map_or_else(|| k.to_string(), |s| s.to_string_lossy().into_owned()));
+        ids.push(
+            path.file_stem()
+                .map_or_else(|| k.to_string(), |s| s.to_string_lossy().into_owned()),
+        );
     }
     let frame_rate = frame_rate.ok_or_else(|| {
         TracksError::file(&files[0], "the frame rate is not given: the file has no `frame_rate`; give `--frame-rate` or `frame_rate` in the sidecar TOML")

@@ -27,7 +27,11 @@ pub struct ForceMap {
 impl ForceMap {
     /// An empty map.
     #[must_use]
-    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "a small cell count")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "a small cell count"
+    )]
     pub fn new(reach: f64, cell: f64) -> Self {
         let cells = ((2.0 * reach / cell).ceil().max(1.0) as usize).min(400);
         Self {
@@ -58,7 +62,11 @@ impl ForceMap {
     }
 
     /// The cell of a neighbour `front` ahead and `side` to the left.
-    #[expect(clippy::cast_possible_truncation, clippy::cast_sign_loss, reason = "inside the map")]
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "inside the map"
+    )]
     fn index(&self, front: f64, side: f64) -> Option<usize> {
         let at = |v: f64| {
             let k = ((v + self.reach) / self.cell).floor();

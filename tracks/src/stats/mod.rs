@@ -167,7 +167,9 @@ impl Stats {
                 .filter_map(|i| Some((motion.position(frame, i)?, motion.velocity(frame, i)?)))
                 .collect();
             stats.speed.extend(moving.iter().map(|(_, v)| v.length()));
-            stats.turning.extend((0..window.fish()).filter_map(|i| motion.turning(frame, i)));
+            stats
+                .turning
+                .extend((0..window.fish()).filter_map(|i| motion.turning(frame, i)));
             if let Some((polarisation, rotation)) = order(&moving) {
                 stats.order.push(Moment {
                     time: window.time(frame),
@@ -215,7 +217,12 @@ fn order(moving: &[(DVec3, DVec3)]) -> Option<(f64, f64)> {
     let n = moving.len() as f64;
     let centroid = moving.iter().map(|(p, _)| *p).sum::<DVec3>() / n;
     let heading = |v: &DVec3| v.normalize_or_zero();
-    let polarisation = moving.iter().map(|(_, v)| heading(v)).sum::<DVec3>().length() / n;
+    let polarisation = moving
+        .iter()
+        .map(|(_, v)| heading(v))
+        .sum::<DVec3>()
+        .length()
+        / n;
     let rotation = moving
         .iter()
         .map(|(p, v)| (*p - centroid).normalize_or_zero().cross(heading(v)))

@@ -39,7 +39,11 @@ impl<'a> Motion<'a> {
     /// Position, projected as asked.
     pub fn position(&self, frame: usize, fish: usize) -> Option<DVec3> {
         let p = self.tracks.at(frame, fish)?;
-        Some(if self.flat { DVec3::new(p.x, 0.0, p.z) } else { p })
+        Some(if self.flat {
+            DVec3::new(p.x, 0.0, p.z)
+        } else {
+            p
+        })
     }
 
     /// v(t) = (p(t+1) − p(t)) · fps.

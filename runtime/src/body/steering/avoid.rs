@@ -114,7 +114,11 @@ pub fn avoid_tank(
 fn avoid_round_wall(pos: Vec3, ahead: Vec3, round: f32, margin: f32) -> Vec3 {
     let flat = |p: Vec3| Vec3::new(p.x, 0.0, p.z);
     let (now, then) = (round - flat(pos).length(), round - flat(ahead).length());
-    let (closest, at) = if then < now { (then, ahead) } else { (now, pos) };
+    let (closest, at) = if then < now {
+        (then, ahead)
+    } else {
+        (now, pos)
+    };
     if closest >= margin {
         return Vec3::ZERO;
     }

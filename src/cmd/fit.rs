@@ -1,0 +1,292 @@
+//! `shoal fit SCENE --tracks DATA --vary KEY=LOW:HIGH ...`: the values of a species'
+//! keys whose runs best match tracked fish, by the statistics of `shoal tracks`. A grid
+//! over the ranges first (in parallel), then Nelder–Mead from the best grid point; every
+//! run deterministic by seed, several seeds per candidate. Writes a species file that
+//! `extends` the original with only the fitted keys, and a report.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use shoal_study::{Bounds, Filming, Fit, Fitted, Stage};
+use shoal_tracks::{Statistic, Stats};
+
+use super::tracks::{DATA_COLOUR, MODEL_COLOUR, ReadArgs, comparison_csv, comparison_table};
+
+/// Arguments of `shoal fit`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The scene the species swims in (best the tank the fish were filmed in).
+    scene: PathBuf,
+    /// The tracked fish.
+    #[arg(long)]
+    tracks: PathBuf,
+    /// A key and the range to search: `SPECIES.dotted.key=LOW:HIGH`. Repeat for more.
+    #[arg(long = "vary", value_parser = parse_bounds, required = true)]
+    vary: Vec<Bounds>,
+    /// The species fitted (default: the scene's first).
+    #[arg(long = "fit-species")]
+    fit_species: Option<String>,
+    /// Grid values per key.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(2..=50))]
+    grid: u64,
+    /// Seeds per candidate.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+    seeds: u64,
+    /// Steps each run swims before it is filmed.
+    #[arg(long, default_value_t = 300)]
+    settle: u64,
+    /// Frames filmed per run (default: as many as the data has).
+    #[arg(long)]
+    frames: Option<usize>,
+    /// Evaluations of the local search, at most.
+    #[arg(long, default_value_t = 40)]
+    iterations: u64,
+    /// Leave polarisation and rotation out of the distance (for bistable models, whose
+    /// order depends on the seed more than on the keys).
+    #[arg(long)]
+    no_order: bool,
+    #[command(flatten)]
+    read: ReadArgs,
+    /// Folder for the fitted species, `fit.csv`, `compare.csv`, `compare.png` and
+    /// `report.md`.
+    #[arg(long, default_value = "fit")]
+    out: PathBuf,
+}
+
+fn parse_bounds(text: &str) -> Result<Bounds, String> {
+    let (key, range) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}`: write KEY=LOW:HIGH"))?;
+    let (low, high) = range
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+        .ok_or_else(|| format!("`{text}`: the range is LOW:HIGH, two numbers"))?;
+    if !(low.is_finite() && high.is_finite() && low < high) {
+        return Err(format!("`{text}`: LOW must be below HIGH"));
+    }
+    Ok(Bounds {
+        key: key.trim().to_owned(),
+        low,
+        high,
+    })
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// An invalid scene or tracks, a key the species refuses, or an output that cannot be
+/// written.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    let scene = super::simulate::load(&args.scene)?;
+    let data_tracks = args.read.read(&args.tracks)?;
+    let options = args.read.options();
+    let data = Stats::of(&data_tracks, &options);
+    let species = args
+        .fit_species
+        .clone()
+        .or_else(|| scene.species.first().map(|s| s.name().to_owned()))
+        .context("the scene has no species")?;
+    for b in &args.vary {
+        if !b.key.starts_with(&format!("{species}.")) {
+            bail!(
+                "`{}`: `shoal fit` fits keys of `{species}`; write `{species}.dotted.key`",
+                b.key
+            );
+        }
+    }
+    let fit = Fit {
+        vary: args.vary.clone(),
+        grid: usize::try_from(args.grid).unwrap_or(5),
+        seeds: args.seeds,
+        filming: Filming {
+            settle: args.settle,
+            every: Filming::every_for(data_tracks.frame_rate(), scene.file.dt),
+            frames: args.frames.unwrap_or(data_tracks.frames()).max(3),
+        },
+        species,
+        options,
+        iterations: args.iterations,
+        statistics: Statistic::ALL
+            .into_iter()
+            .filter(|s| {
+                !args.no_order || !matches!(s, Statistic::Polarisation | Statistic::Rotation)
+            })
+            .collect(),
+    };
+    fit.check(&scene)?;
+    let grid_runs = fit.grid_points().len() as u64;
+    let bar = super::progress_bar(
+        grid_runs + args.iterations,
+        "{spinner} fitting [{bar:40}] {pos}/{len} candidates ({elapsed}, eta {eta}) {msg}",
+    );
+    let best = std::sync::Mutex::new(f64::INFINITY);
+    let fitted = fit.run(&scene, &data, &|trial| {
+        bar.inc(1);
+        if let Ok(mut best) = best.lock()
+            && trial.distance < *best
+        {
+            *best = trial.distance;
+            bar.set_message(format!("best {:.4}", trial.distance));
+        }
+    })?;
+    bar.finish_and_clear();
+    print!("{}", report_text(&fit, &fitted));
+    write_outputs(args, &scene, &fit, &fitted, &data)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The fitted values and data against model, for people.
+fn report_text(fit: &Fit, fitted: &Fitted) -> String {
+    let mut text = format!(
+        "fitted after {} candidates ({} on the grid), distance {:.4}:\n",
+        fitted.trials.len(),
+        fitted
+            .trials
+            .iter()
+            .filter(|t| t.stage == Stage::Grid)
+            .count(),
+        fitted.distance
+    );
+    for (b, v) in fit.vary.iter().zip(&fitted.values) {
+        let _ = writeln!(
+            text,
+            "  {} = {v:.4}   (searched {}:{})",
+            b.key, b.low, b.high
+        );
+    }
+    text.push('\n');
+    text.push_str(&comparison_table(&fitted.comparison));
+    text
+}
+
+/// The fitted species, `fit.csv`, `compare.csv`, `compare.png` and `report.md`.
+fn write_outputs(
+    args: &Args,
+    scene: &shoal_schema::Scene,
+    fit: &Fit,
+    fitted: &Fitted,
+    data: &Stats,
+) -> Result<()> {
+    let out = &args.out;
+    let species = scene
+        .species
+        .iter()
+        .find(|s| s.name() == fit.species)
+        .context("the fitted species is not in the scene")?;
+    std::fs::create_dir_all(out).with_context(|| format!("could not make `{}`", out.display()))?;
+    let variant = fitted_species(species, fit, fitted, out, &args.tracks);
+    let variant_path = out.join(format!("{}_fitted.toml", fit.species));
+    super::output::write(&variant_path, variant.as_bytes())?;
+    let mut trials = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["candidate".to_owned(), "stage".to_owned()];
+    header.extend(fit.vary.iter().map(|b| b.key.clone()));
+    header.push("distance".into());
+    trials.write_record(&header)?;
+    for (k, t) in fitted.trials.iter().enumerate() {
+        let mut row = vec![
+            k.to_string(),
+            if t.stage == Stage::Grid {
+                "grid"
+            } else {
+                "local"
+            }
+            .to_owned(),
+        ];
+        row.extend(t.values.iter().map(ToString::to_string));
+        row.push(t.distance.to_string());
+        trials.write_record(&row)?;
+    }
+    super::output::write(
+        &out.join("fit.csv"),
+        &trials.into_inner().context("could not write the table")?,
+    )?;
+    super::output::write(
+        &out.join("compare.csv"),
+        comparison_csv(&fitted.comparison)?.as_bytes(),
+    )?;
+    let title = format!(
+        "{} against the fitted {}",
+        args.tracks.display(),
+        fit.species
+    );
+    super::tracks_plot::draw(
+        &[
+            ("data", data, DATA_COLOUR),
+            ("fitted model", &fitted.model, MODEL_COLOUR),
+        ],
+        &title,
+        &out.join("compare.png"),
+    )?;
+    let report = format!(
+        "# Fit of `{}` to `{}`\n\n```text\n{}```\n\n![data against the fitted model](compare.png)\n\nEvery candidate is in `fit.csv`; the fitted species is `{}`.\n",
+        fit.species,
+        args.tracks.display(),
+        report_text(fit, fitted),
+        variant_path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
+    );
+    super::output::write(&out.join("report.md"), report.as_bytes())?;
+    eprintln!(
+        "wrote {}/{{{}_fitted.toml,fit.csv,compare.csv,compare.png,report.md}}",
+        out.display(),
+        fit.species
+    );
+    Ok(())
+}
+
+/// A species file that extends `species` with only the fitted keys.
+fn fitted_species(
+    species: &shoal_schema::Species,
+    fit: &Fit,
+    fitted: &Fitted,
+    out: &Path,
+    tracks: &Path,
+) -> String {
+    let mut doc = toml_edit::DocumentMut::new();
+    doc["extends"] = toml_edit::value(shoal_schema::relative_path(out, &species.path));
+    doc["name"] = toml_edit::value(format!("{}_fitted", fit.species));
+    doc["description"] = toml_edit::value(format!(
+        "{} with the values `shoal fit` found for {}.",
+        species.name(),
+        tracks.display()
+    ));
+    for (b, v) in fit.vary.iter().zip(&fitted.values) {
+        let parts: Vec<&str> = b.key.split('.').skip(1).collect();
+        let Some((last, tables)) = parts.split_last() else {
+            continue;
+        };
+        let mut item = doc.as_item_mut();
+        for (depth, t) in tables.iter().enumerate() {
+            if item.get(t).is_none() {
+                // `[behaviours.school]`, not an inline table: only the innermost shows.
+                let mut table = toml_edit::Table::new();
+                table.set_implicit(depth + 1 < tables.len());
+                item[*t] = toml_edit::Item::Table(table);
+            }
+            item = &mut item[*t];
+        }
+        // Rounded to what a person would write; the fit's resolution is coarser.
+        item[*last] = toml_edit::value((v * 1e4).round() / 1e4);
+    }
+    // The same JSON Schema as the original's, for editors, from the new folder.
+    let schema = std::fs::read_to_string(&species.path)
+        .ok()
+        .and_then(|text| {
+            text.lines()
+                .next()
+                .and_then(|l| l.strip_prefix("#:schema "))
+                .map(str::to_owned)
+        })
+        .and_then(|rel| Some(species.path.parent()?.join(rel.trim())))
+        .map(|schema| format!("#:schema {}\n", shoal_schema::relative_path(out, &schema)))
+        .unwrap_or_default();
+    format!(
+        "{schema}# Fitted by `shoal fit` to {} ({} candidates, distance {:.4}).\n{doc}",
+        tracks.display(),
+        fitted.trials.len(),
+        fitted.distance
+    )
+}

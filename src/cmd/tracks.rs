@@ -1,0 +1,311 @@
+//! `shoal tracks stats FILE` and `shoal tracks compare DATA SIM`: the statistics of
+//! tracked fish (or of a Shoal run's `trajectories.csv`), and data against a model.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use plotters::style::RGBColor;
+use shoal_tracks::{Comparison, Meta, Options, Space, Statistic, Stats, Summary, Tracks, Unit};
+
+/// Blue for data, orange for a model (Okabe–Ito, readable by colour-blind eyes).
+pub const DATA_COLOUR: RGBColor = RGBColor(0, 114, 178);
+/// The model's colour.
+pub const MODEL_COLOUR: RGBColor = RGBColor(230, 159, 0);
+
+/// Arguments of `shoal tracks`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// Print (and with --out write as CSV and PNG) the statistics of one set of tracks.
+    Stats {
+        /// A long CSV (`frame,id,x,y[,z]`), Shoal's `trajectories.csv`, a TRex `.npz` or
+        /// a folder of them.
+        file: PathBuf,
+        #[command(flatten)]
+        read: ReadArgs,
+        /// Folder for `stats.csv`, `order.csv`, `force_map.csv` and `stats.png`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Data and model side by side, per statistic: medians, quartiles, and the
+    /// Kolmogorov–Smirnov and Wasserstein-1 distances.
+    Compare {
+        /// The tracked fish.
+        data: PathBuf,
+        /// The model's tracks (a `shoal simulate --out` folder's `trajectories.csv`).
+        sim: PathBuf,
+        #[command(flatten)]
+        read: ReadArgs,
+        /// Folder for `compare.csv` and `compare.png`.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// How to read tracks and take their statistics (shared with `shoal fit`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReadArgs {
+    /// Frames per second (or `frame_rate` in the sidecar `NAME.toml`).
+    #[arg(long)]
+    frame_rate: Option<f64>,
+    /// Unit of the coordinates: m, cm, mm or bl (or `unit` in the sidecar).
+    #[arg(long, value_parser = parse_unit)]
+    unit: Option<Unit>,
+    /// Body length in that unit (or `body_length` in the sidecar).
+    #[arg(long)]
+    body_length: Option<f64>,
+    /// The species to take from a Shoal run with several.
+    #[arg(long)]
+    species: Option<String>,
+    /// Start of the window, seconds from the first frame.
+    #[arg(long)]
+    from: Option<f64>,
+    /// End of the window, seconds from the first frame.
+    #[arg(long)]
+    to: Option<f64>,
+    /// Take the statistics in 3D (default: the horizontal plane, as tanks are filmed).
+    #[arg(long = "3d")]
+    volume: bool,
+}
+
+fn parse_unit(text: &str) -> Result<Unit, String> {
+    Unit::parse(text)
+        .ok_or_else(|| format!("`{text}` is not a unit; write one of {}", Unit::names()))
+}
+
+impl ReadArgs {
+    /// The statistics' options.
+    pub fn options(&self) -> Options {
+        Options {
+            from: self.from,
+            to: self.to,
+            space: if self.volume {
+                Space::Volume
+            } else {
+                Space::Plane
+            },
+            ..Options::default()
+        }
+    }
+
+    /// Reads `path` as these arguments say.
+    pub fn read(&self, path: &Path) -> Result<Tracks> {
+        let meta = Meta::given(self.frame_rate, self.unit, self.body_length)?;
+        let tracks = shoal_tracks::read::read(path, meta, self.species.as_deref())?;
+        if self.volume && tracks.space() == Space::Plane {
+            anyhow::bail!(
+                "{}: the tracks are flat (no z column): drop `--3d`",
+                path.display()
+            );
+        }
+        eprintln!(
+            "{}: {} fish, {} frames at {:.3} fps ({:.1} s), {:.1}% of detections missing",
+            path.display(),
+            tracks.fish(),
+            tracks.frames(),
+            tracks.frame_rate(),
+            tracks.time(tracks.frames().saturating_sub(1)),
+            tracks.missing_share() * 100.0
+        );
+        Ok(tracks)
+    }
+}
+
+/// Runs the command.
+///
+/// # Errors
+/// Tracks that cannot be read, or an output that cannot be written.
+pub fn run(args: &Args) -> Result<ExitCode> {
+    match &args.command {
+        Command::Stats { file, read, out } => {
+            let stats = Stats::of(&read.read(file)?, &read.options());
+            print!("{}", table(&stats));
+            if let Some(out) = out {
+                write_stats(&stats, out)?;
+                let title = format!("{}", file.display());
+                super::tracks_plot::draw(
+                    &[("data", &stats, DATA_COLOUR)],
+                    &title,
+                    &out.join("stats.png"),
+                )?;
+                eprintln!(
+                    "wrote {}/{{stats.csv,order.csv,force_map.csv,stats.png}}",
+                    out.display()
+                );
+            }
+        }
+        Command::Compare {
+            data,
+            sim,
+            read,
+            out,
+        } => {
+            let options = read.options();
+            let seen = Stats::of(&read.read(data)?, &options);
+            let made = Stats::of(&read.read(sim)?, &options);
+            let comparison = Comparison::of(&seen, &made, &Statistic::ALL);
+            print!("{}", comparison_table(&comparison));
+            if let Some(out) = out {
+                super::output::write(
+                    &out.join("compare.csv"),
+                    comparison_csv(&comparison)?.as_bytes(),
+                )?;
+                let title = format!(
+                    "{} (data) against {} (model)",
+                    data.display(),
+                    sim.display()
+                );
+                super::tracks_plot::draw(
+                    &[("data", &seen, DATA_COLOUR), ("model", &made, MODEL_COLOUR)],
+                    &title,
+                    &out.join("compare.png"),
+                )?;
+                eprintln!("wrote {}/{{compare.csv,compare.png}}", out.display());
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The statistics as a table for people.
+fn table(stats: &Stats) -> String {
+    let mut text = format!(
+        "{:<18} {:>8} {:>10} {:>10} {:>10} {:>10}\n",
+        "statistic", "n", "mean", "q1", "median", "q3"
+    );
+    for s in Statistic::ALL {
+        let m = Summary::of(&s.samples(stats));
+        let _ = writeln!(
+            text,
+            "{:<18} {:>8} {:>10.4} {:>10.4} {:>10.4} {:>10.4}  {}",
+            s.name(),
+            m.n,
+            m.mean,
+            m.q1,
+            m.median,
+            m.q3,
+            s.unit()
+        );
+    }
+    text
+}
+
+/// Data against model, for people.
+pub fn comparison_table(comparison: &Comparison) -> String {
+    let mut text = format!(
+        "{:<18} {:>28} {:>28} {:>7} {:>10}\n",
+        "statistic", "data median [q1, q3]", "model median [q1, q3]", "KS", "W1"
+    );
+    for r in &comparison.rows {
+        let cell = |m: &Summary| format!("{:.3} [{:.3}, {:.3}]", m.median, m.q1, m.q3);
+        let _ = writeln!(
+            text,
+            "{:<18} {:>28} {:>28} {:>7.3} {:>10.4}  {}",
+            r.statistic.name(),
+            cell(&r.data),
+            cell(&r.model),
+            r.ks,
+            r.wasserstein,
+            r.statistic.unit()
+        );
+    }
+    let _ = writeln!(
+        text,
+        "distance (sum of W1 / data IQR): {:.4}",
+        comparison.distance()
+    );
+    text
+}
+
+/// Data against model as CSV.
+pub fn comparison_csv(comparison: &Comparison) -> Result<String> {
+    let mut out = csv::Writer::from_writer(Vec::new());
+    out.write_record([
+        "statistic",
+        "unit",
+        "data_n",
+        "data_median",
+        "data_q1",
+        "data_q3",
+        "model_n",
+        "model_median",
+        "model_q1",
+        "model_q3",
+        "ks",
+        "wasserstein",
+    ])?;
+    for r in &comparison.rows {
+        let mut row = vec![r.statistic.name().to_owned(), r.statistic.unit().to_owned()];
+        for m in [&r.data, &r.model] {
+            row.extend([
+                m.n.to_string(),
+                m.median.to_string(),
+                m.q1.to_string(),
+                m.q3.to_string(),
+            ]);
+        }
+        row.extend([r.ks.to_string(), r.wasserstein.to_string()]);
+        out.write_record(&row)?;
+    }
+    Ok(String::from_utf8(
+        out.into_inner().context("could not write the table")?,
+    )?)
+}
+
+/// `stats.csv` (summaries), `order.csv` (P and M over time), `force_map.csv`.
+fn write_stats(stats: &Stats, out: &Path) -> Result<()> {
+    let mut summary = csv::Writer::from_writer(Vec::new());
+    summary.write_record(["statistic", "unit", "n", "mean", "q1", "median", "q3"])?;
+    for s in Statistic::ALL {
+        let m = Summary::of(&s.samples(stats));
+        summary.write_record([
+            s.name().to_owned(),
+            s.unit().to_owned(),
+            m.n.to_string(),
+            m.mean.to_string(),
+            m.q1.to_string(),
+            m.median.to_string(),
+            m.q3.to_string(),
+        ])?;
+    }
+    let mut order = csv::Writer::from_writer(Vec::new());
+    order.write_record(["time", "polarisation", "rotation"])?;
+    for m in &stats.order {
+        order.write_record([
+            m.time.to_string(),
+            m.polarisation.to_string(),
+            m.rotation.to_string(),
+        ])?;
+    }
+    let mut map = csv::Writer::from_writer(Vec::new());
+    map.write_record(["front", "side", "count", "turning", "speeding"])?;
+    for k in 0..stats.map.count.len() {
+        // Cells no neighbour entered have no mean: they are left out, never NaN.
+        if let Some((turning, speeding)) = stats.map.mean(k) {
+            let (front, side) = stats.map.centre(k);
+            map.write_record([
+                front.to_string(),
+                side.to_string(),
+                stats.map.count[k].to_string(),
+                turning.to_string(),
+                speeding.to_string(),
+            ])?;
+        }
+    }
+    for (name, writer) in [
+        ("stats.csv", summary),
+        ("order.csv", order),
+        ("force_map.csv", map),
+    ] {
+        let bytes = writer.into_inner().context("could not write the table")?;
+        super::output::write(&out.join(name), &bytes)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,248 @@
+//! A Shoal run written by `shoal simulate --out` and read back by `shoal tracks` gives
+//! the statistics computed from the run directly; tracks with a tenth of their
+//! detections missing give nearly the same ones, and never a NaN; `shoal tracks` and
+//! `shoal fit` write what they say.
+
+mod common;
+
+use shoal_study::{Filming, film};
+use shoal_tracks::{Meta, Options, Space, Statistic, Stats, Summary};
+
+const SCENE: &str = "species/schooling/scenes/mill.toml";
+
+fn direct(frames: usize) -> Stats {
+    let scene = common::scene(SCENE);
+    // `simulate` writes a row after each step: the first frame is after step 1.
+    let filming = Filming {
+        settle: 1,
+        every: 1,
+        frames,
+    };
+    let tracks = film(&scene, scene.file.seed, 0, filming).expect("film");
+    Stats::of(
+        &tracks,
+        &Options {
+            space: Space::Volume,
+            ..Options::default()
+        },
+    )
+}
+
+fn close(a: f64, b: f64, tolerance: f64) -> bool {
+    (a - b).abs() <= tolerance * a.abs().max(b.abs()).max(1e-3)
+}
+
+#[test]
+fn a_simulated_run_read_back_gives_the_statistics_of_the_run() {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path().to_str().expect("utf-8");
+    let (code, _, err) = common::shoal(
+        std::path::Path::new(common::ROOT),
+        &[
+            "simulate", SCENE, "--steps", "200", "--every", "1", "--out", dir,
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let read =
+        shoal_tracks::read::read(&out.path().join("trajectories.csv"), Meta::default(), None)
+            .expect("the run's own sidecar describes it");
+    assert!(
+        (read.frame_rate() - 10.0).abs() < 1e-3,
+        "{}",
+        read.frame_rate()
+    );
+    let options = Options {
+        space: Space::Volume,
+        ..Options::default()
+    };
+    let (from_file, from_run) = (Stats::of(&read, &options), direct(200));
+    for s in Statistic::ALL {
+        let (a, b) = (
+            Summary::of(&s.samples(&from_file)),
+            Summary::of(&s.samples(&from_run)),
+        );
+        assert_eq!(a.n, b.n, "{}", s.name());
+        // The file rounds positions to 0.1 mm.
+        for (x, y) in [(a.median, b.median), (a.q1, b.q1), (a.q3, b.q3)] {
+            assert!(close(x, y, 1e-2), "{}: file {a:?}, run {b:?}", s.name());
+        }
+    }
+}
+
+#[test]
+fn a_tenth_of_detections_missing_changes_little_and_makes_no_nan() {
+    let scene = common::scene(SCENE);
+    let tracks = film(
+        &scene,
+        scene.file.seed,
+        0,
+        Filming {
+            settle: 100,
+            every: 1,
+            frames: 300,
+        },
+    )
+    .expect("film");
+    // A fixed scatter of lost detections, 10 % of them.
+    let gappy = tracks.without(|fish, frame| (fish * 7919 + frame * 104_729) % 10 == 0);
+    assert!(
+        (gappy.missing_share() - 0.1).abs() < 0.01,
+        "{}",
+        gappy.missing_share()
+    );
+    let options = Options {
+        space: Space::Volume,
+        ..Options::default()
+    };
+    let (full, holed) = (Stats::of(&tracks, &options), Stats::of(&gappy, &options));
+    for s in Statistic::ALL {
+        let samples = s.samples(&holed);
+        assert!(
+            !samples.is_empty() && samples.iter().all(|v| v.is_finite()),
+            "{}: a NaN",
+            s.name()
+        );
+        let (a, b) = (Summary::of(&s.samples(&full)), Summary::of(&samples));
+        // Within 10 %: P of a disordered swarm counted over nine fish in ten is a little
+        // higher (its finite-size floor rises), the one statistic near that edge.
+        assert!(
+            close(a.median, b.median, 0.1),
+            "{}: full {a:?}, with gaps {b:?}",
+            s.name()
+        );
+    }
+}
+
+#[test]
+fn tracks_stats_and_compare_write_their_tables_and_pictures() {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path();
+    let root = std::path::Path::new(common::ROOT);
+    let sim = dir.join("sim");
+    let (code, _, err) = common::shoal(
+        root,
+        &[
+            "simulate",
+            SCENE,
+            "--steps",
+            "120",
+            "--every",
+            "1",
+            "--out",
+            sim.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let traj = sim.join("trajectories.csv");
+    let stats_out = dir.join("stats");
+    let (code, text, err) = common::shoal(
+        root,
+        &[
+            "tracks",
+            "stats",
+            traj.to_str().expect("utf-8"),
+            "--3d",
+            "--out",
+            stats_out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        text.contains("nn_distance") && text.contains("turning_rate"),
+        "{text}"
+    );
+    for name in ["stats.csv", "order.csv", "force_map.csv", "stats.png"] {
+        let bytes = std::fs::read(stats_out.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            !bytes.is_empty() && !String::from_utf8_lossy(&bytes).contains("NaN"),
+            "{name}"
+        );
+    }
+    let cmp_out = dir.join("compare");
+    let (code, text, err) = common::shoal(
+        root,
+        &[
+            "tracks",
+            "compare",
+            traj.to_str().expect("utf-8"),
+            traj.to_str().expect("utf-8"),
+            "--out",
+            cmp_out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        text.contains("distance (sum of W1 / data IQR): 0.0000"),
+        "the same file is at distance 0: {text}"
+    );
+    assert!(cmp_out.join("compare.png").is_file() && cmp_out.join("compare.csv").is_file());
+}
+
+#[test]
+fn a_fit_writes_a_species_that_extends_the_original_and_validates() {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path();
+    let root = std::path::Path::new(common::ROOT);
+    let sim = dir.join("sim");
+    let (code, _, err) = common::shoal(
+        root,
+        &[
+            "simulate",
+            SCENE,
+            "--steps",
+            "60",
+            "--every",
+            "1",
+            "--out",
+            sim.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let fit_out = root.join("target/tmp/fit-test");
+    let _ = std::fs::remove_dir_all(&fit_out);
+    let (code, text, err) = common::shoal(
+        root,
+        &[
+            "fit",
+            SCENE,
+            "--tracks",
+            sim.join("trajectories.csv").to_str().expect("utf-8"),
+            "--3d",
+            "--vary",
+            "couzin_mill.behaviours.school.orientation=0.5:3",
+            "--grid",
+            "2",
+            "--seeds",
+            "1",
+            "--settle",
+            "1",
+            "--iterations",
+            "3",
+            "--out",
+            fit_out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        text.contains("couzin_mill.behaviours.school.orientation = "),
+        "{text}"
+    );
+    let fitted = fit_out.join("couzin_mill_fitted.toml");
+    let variant = std::fs::read_to_string(&fitted).expect("the fitted species");
+    assert!(
+        variant.contains("extends = ")
+            && variant.contains("[behaviours.school]")
+            && variant.contains("orientation = "),
+        "{variant}"
+    );
+    assert!(
+        !variant.contains("attraction"),
+        "only the fitted keys: {variant}"
+    );
+    let (code, _, err) = common::shoal(root, &["validate", fitted.to_str().expect("utf-8")]);
+    assert_eq!(code, Some(0), "the fitted species validates: {err}");
+    for name in ["fit.csv", "compare.csv", "compare.png", "report.md"] {
+        assert!(fit_out.join(name).is_file(), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&fit_out);
+}
