@@ -172,7 +172,7 @@ fn tracks_stats_and_compare_write_their_tables_and_pictures() {
     );
     assert_eq!(code, Some(0), "{err}");
     assert!(
-        text.contains("distance (sum of W1 / data IQR): 0.0000"),
+        text.contains("distance (sum of W1 / data spread): 0.0000"),
         "the same file is at distance 0: {text}"
     );
     assert!(cmp_out.join("compare.png").is_file() && cmp_out.join("compare.csv").is_file());

@@ -40,9 +40,12 @@ pub struct Args {
     /// Frames filmed per run (default: as many as the data has).
     #[arg(long)]
     frames: Option<usize>,
-    /// Evaluations of the local search, at most.
-    #[arg(long, default_value_t = 40)]
+    /// Iterations of each local search, at most.
+    #[arg(long, default_value_t = 25)]
     iterations: u64,
+    /// Local searches, each from one of the best grid points.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=20))]
+    starts: u64,
     /// Leave polarisation and rotation out of the distance (for bistable models, whose
     /// order depends on the seed more than on the keys).
     #[arg(long)]
@@ -108,6 +111,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         species,
         options,
         iterations: args.iterations,
+        starts: usize::try_from(args.starts).unwrap_or(3),
         statistics: Statistic::ALL
             .into_iter()
             .filter(|s| {
@@ -118,7 +122,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     fit.check(&scene)?;
     let grid_runs = fit.grid_points().len() as u64;
     let bar = super::progress_bar(
-        grid_runs + args.iterations,
+        grid_runs + args.iterations * args.starts * 2,
         "{spinner} fitting [{bar:40}] {pos}/{len} candidates ({elapsed}, eta {eta}) {msg}",
     );
     let best = std::sync::Mutex::new(f64::INFINITY);

@@ -5,9 +5,11 @@
 //! two candidates differ only by their values):
 //! 1. a grid: `grid` values across each key's range, every combination run in
 //!    parallel, as a sweep would;
-//! 2. Nelder–Mead (from the `argmin` crate) started at the best grid point, its simplex
-//!    a half grid step across, searching the ranges scaled to [0, 1] (a point outside is
-//!    moved back to the edge and charged for the distance).
+//! 2. Nelder–Mead (from the `argmin` crate) started at each of the `starts` best grid
+//!    points, its simplex a half grid step across, searching the ranges scaled to
+//!    [0, 1] (a point outside is moved back to the edge and charged for the distance).
+//!    Several starts, because a school's statistics have valleys: between a mill and a
+//!    polarised school the best grid point can sit in the wrong one.
 //!
 //! A candidate's distance is [`Comparison::distance`] between the data's statistics and
 //! those of its runs pooled over the seeds.
@@ -109,8 +111,10 @@ pub struct Fit {
     pub species: String,
     /// How the statistics are taken.
     pub options: Options,
-    /// Evaluations the local search may spend at most.
+    /// Iterations each local search may spend at most.
     pub iterations: u64,
+    /// Local searches, from that many of the best grid points.
+    pub starts: usize,
     /// The statistics compared.
     pub statistics: Vec<Statistic>,
 }
@@ -234,13 +238,26 @@ impl Fit {
                 Ok(trial)
             })
             .collect::<Result<_, FitError>>()?;
-        let best = grid
-            .iter()
-            .min_by(|a, b| a.distance.total_cmp(&b.distance))
+        let mut ranked: Vec<&Trial> = grid.iter().filter(|t| t.distance.is_finite()).collect();
+        ranked.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+        let starts: Vec<Trial> = ranked
+            .into_iter()
+            .take(self.starts.max(1))
             .cloned()
-            .ok_or_else(|| FitError::Optimiser("the grid is empty".into()))?;
+            .collect();
+        let Some(best) = starts.first().cloned() else {
+            return Err(FitError::Optimiser(
+                "no grid point could be measured".into(),
+            ));
+        };
         let trials = Mutex::new(grid);
-        let local = self.local_search(scene, data, &best, &trials, progress)?;
+        let mut local = best;
+        for start in &starts {
+            let found = self.local_search(scene, data, start, &trials, progress)?;
+            if found.distance < local.distance {
+                local = found;
+            }
+        }
         let mut trials = trials
             .into_inner()
             .map_err(|e| FitError::Optimiser(e.to_string()))?;

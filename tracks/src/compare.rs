@@ -6,7 +6,7 @@
 
 use statrs::statistics::{Data, OrderStatistics as _, Statistics as _};
 
-use crate::{Statistic, Stats};
+use crate::{ForceMap, Statistic, Stats};
 
 /// A sample's centre and spread.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,6 +135,42 @@ pub struct Row {
 pub struct Comparison {
     /// One row per statistic, in [`Statistic::ALL`]'s order (those picked).
     pub rows: Vec<Row>,
+    /// How far apart the force maps are ([`map_distance`]).
+    pub map: f64,
+}
+
+/// The fewest neighbours a force-map cell needs in both maps for its mean turning to
+/// be compared.
+const MAP_CELL_MIN: u64 = 10;
+
+/// The distance between two force maps with the same grid: the total variation
+/// distance between where neighbours sit (½ Σ |pₖ − qₖ| over the cells' shares), plus
+/// the difference of the focal fish's mean turning in the cells both visit often,
+/// Σ wₖ |tₖ − uₖ| / Σ wₖ |tₖ| with wₖ the smaller count. 0 for maps of other grids.
+#[must_use]
+#[expect(clippy::cast_precision_loss, reason = "counts")]
+pub fn map_distance(data: &ForceMap, model: &ForceMap) -> f64 {
+    if data.cells != model.cells {
+        return 0.0;
+    }
+    let (n_data, n_model) = (
+        data.count.iter().sum::<u64>().max(1) as f64,
+        model.count.iter().sum::<u64>().max(1) as f64,
+    );
+    let mut spread = 0.0;
+    let (mut gap, mut scale) = (0.0, 0.0);
+    for k in 0..data.count.len() {
+        let (seen, made) = (data.count[k], model.count[k]);
+        spread += (seen as f64 / n_data - made as f64 / n_model).abs() / 2.0;
+        if seen.min(made) >= MAP_CELL_MIN
+            && let (Some((t_data, _)), Some((t_model, _))) = (data.mean(k), model.mean(k))
+        {
+            let weight = seen.min(made) as f64;
+            gap += weight * (t_data - t_model).abs();
+            scale += weight * t_data.abs();
+        }
+    }
+    spread + if scale > 0.0 { gap / scale } else { 0.0 }
 }
 
 impl Comparison {
@@ -154,23 +190,31 @@ impl Comparison {
                 }
             })
             .collect();
-        Self { rows }
+        Self {
+            rows,
+            map: map_distance(&data.map, &model.map),
+        }
     }
 
     /// One number for a fit to make small: the sum over the statistics of each
-    /// Wasserstein-1 distance divided by the data's interquartile range (so statistics
-    /// in different units weigh alike), plus 1 for each the model has no values of.
+    /// Wasserstein-1 distance divided by the data's spread (its interquartile range, or
+    /// a tenth of its median where the data hardly varies, as a constant swimming speed
+    /// does), plus 1 for each the model has no values of. The force maps' distance is
+    /// reported beside it but not added: a cell's mean turning is the noisiest
+    /// statistic, and a fit would chase its noise.
     #[must_use]
     pub fn distance(&self) -> f64 {
-        self.rows
+        let rows: f64 = self
+            .rows
             .iter()
             .map(|r| {
                 if r.model.n == 0 {
                     1.0
                 } else {
-                    r.wasserstein / r.data.iqr().abs().max(1e-6)
+                    r.wasserstein / r.data.iqr().abs().max(0.1 * r.data.median.abs()).max(1e-6)
                 }
             })
-            .sum()
+            .sum();
+        rows
     }
 }

@@ -21,7 +21,7 @@ pub mod stats;
 mod tracks;
 mod write;
 
-pub use compare::{Comparison, Summary, ks_distance, wasserstein_distance};
+pub use compare::{Comparison, Summary, ks_distance, map_distance, wasserstein_distance};
 pub use error::TracksError;
 pub use meta::{BodyLength, Meta, Unit};
 pub use stats::{ForceMap, Moment, Options, Statistic, Stats};
