@@ -3,7 +3,9 @@
 Validate species files, load a scene and change its keys by the dotted names
 ``shoal sweep`` uses, step a world and read it as NumPy arrays, run ``simulate`` and
 ``sweep`` into pandas DataFrames with the same columns and values as the command line's
-CSV files, and spread a sweep over a Dask cluster you already have.
+CSV files, spread a sweep over a Dask cluster you already have, and read tracked fish
+(idtracker.ai's ``trajectories.npy``, TRex, CSV) into the statistics ``shoal tracks``
+computes.
 """
 
 from __future__ import annotations
@@ -13,14 +15,17 @@ from typing import Any, Iterable, Mapping, Sequence
 
 import pandas as pd
 
-from shoal._native import Finding, Scene, World, SweepPlan, load_scene, simulate_csv
+from shoal._native import Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_csv
 from shoal._native import validate as _validate
 
 __all__ = [
     "Finding",
     "Scene",
+    "Tracks",
     "World",
     "load_scene",
+    "read_idtracker",
+    "track_stats",
     "simulate",
     "sweep",
     "validate",
@@ -131,3 +136,57 @@ def sweep(
     text = io.StringIO()
     pd.DataFrame(rows, columns=plan.header).to_csv(text, index=False)
     return pd.read_csv(io.StringIO(text.getvalue()))
+
+
+def read_idtracker(
+    path: str, frame_rate: float | None = None, body_length: float | None = None
+) -> Tracks:
+    """The tracks in idtracker.ai's ``trajectories.npy`` (a pickled dictionary).
+
+    Its ``trajectories`` are ``(frames, fish, 2)`` pixels with NaN where a fish was not
+    found, kept as gaps; ``frames_per_second`` and ``body_length`` (pixels) come from the
+    file unless given. Write the result with ``Tracks.write_csv`` to use it with
+    ``shoal tracks`` and ``shoal fit``.
+    """
+    import numpy as np
+
+    data = np.load(path, allow_pickle=True)
+    if data.shape != () or not isinstance(data.item(), dict):
+        raise ValueError(f"{path}: not idtracker.ai's trajectories (a pickled dictionary)")
+    found = data.item()
+    if "trajectories" not in found:
+        raise ValueError(f"{path}: no `trajectories` in the file (its keys: {', '.join(map(str, found))})")
+    positions = np.asarray(found["trajectories"], dtype=np.float64)
+    if positions.ndim != 3:
+        raise ValueError(f"{path}: `trajectories` has shape {positions.shape}, not (frames, fish, 2)")
+    rate = frame_rate if frame_rate is not None else found.get("frames_per_second")
+    length = body_length if body_length is not None else found.get("body_length")
+    if rate is None:
+        raise ValueError(f"{path}: no `frames_per_second` in the file: give frame_rate=")
+    if length is None:
+        raise ValueError(f"{path}: no `body_length` in the file: give body_length= (pixels)")
+    return Tracks(positions, float(rate), float(length))
+
+
+def track_stats(
+    tracks: Tracks, start: float | None = None, end: float | None = None, three_d: bool = False
+) -> dict[str, pd.DataFrame]:
+    """The statistics of ``tracks`` as DataFrames, as ``shoal tracks stats`` writes them.
+
+    ``samples``: one row per value (``statistic``, ``value``), in body lengths and
+    seconds; ``order``: polarisation and rotation over time; ``summary``: each
+    statistic's count, mean and quartiles.
+    """
+    raw = tracks.stats(start=start, end=end, three_d=three_d)
+    order = pd.DataFrame(
+        {"time": raw["time"], "polarisation": raw["polarisation"], "rotation": raw["rotation"]}
+    )
+    names = [k for k in raw if k != "time"]
+    samples = pd.concat(
+        [pd.DataFrame({"statistic": name, "value": raw[name]}) for name in names],
+        ignore_index=True,
+    )
+    summary = samples.groupby("statistic", sort=False)["value"].describe()[
+        ["count", "mean", "25%", "50%", "75%"]
+    ]
+    return {"samples": samples, "order": order, "summary": summary}

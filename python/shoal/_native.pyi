@@ -73,3 +73,34 @@ def load_scene(path: str | PathLike[str]) -> Scene: ...
 def simulate_csv(
     scene: Scene, steps: int, every: int = 10, seed: int | None = None
 ) -> tuple[str, str]: ...
+
+class Tracks:
+    """Tracked fish: positions per frame per fish in body lengths, NaN for a gap."""
+
+    def __init__(
+        self,
+        positions: npt.NDArray[np.float64],
+        frame_rate: float,
+        body_length: float = 1.0,
+        first_frame: int = 0,
+    ) -> None: ...
+    @staticmethod
+    def read(
+        path: str | PathLike[str],
+        frame_rate: float | None = None,
+        unit: str | None = None,
+        body_length: float | None = None,
+        species: str | None = None,
+    ) -> Tracks: ...
+    @property
+    def frames(self) -> int: ...
+    @property
+    def fish(self) -> int: ...
+    @property
+    def frame_rate(self) -> float: ...
+    @property
+    def missing_share(self) -> float: ...
+    def write_csv(self, path: str | PathLike[str]) -> None: ...
+    def stats(
+        self, start: float | None = None, end: float | None = None, three_d: bool = False
+    ) -> dict[str, npt.NDArray[np.float64]]: ...

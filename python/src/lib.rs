@@ -1,7 +1,10 @@
 //! The native half of the `shoal` Python package: validation findings, scenes edited by
-//! dotted keys, worlds stepped with the GIL released and read as `NumPy` arrays, and the
-//! rows `shoal simulate` and `shoal sweep` write. The Python half (`shoal/__init__.py`)
-//! turns rows into pandas `DataFrame`s and spreads sweeps over Dask.
+//! dotted keys, worlds stepped with the GIL released and read as `NumPy` arrays, the
+//! rows `shoal simulate` and `shoal sweep` write, and tracked fish with their statistics
+//! (`tracks.rs`). The Python half (`shoal/__init__.py`) turns rows into pandas
+//! `DataFrame`s and spreads sweeps over Dask.
+
+mod tracks;
 
 use std::path::PathBuf;
 
@@ -483,5 +486,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scene>()?;
     m.add_class::<World>()?;
     m.add_class::<SweepPlan>()?;
+    m.add_class::<tracks::Tracks>()?;
     Ok(())
 }

@@ -19,9 +19,9 @@ use super::tracks::{DATA_COLOUR, MODEL_COLOUR, ReadArgs, comparison_csv, compari
 pub struct Args {
     /// The scene the species swims in (best the tank the fish were filmed in).
     scene: PathBuf,
-    /// The tracked fish.
-    #[arg(long)]
-    tracks: PathBuf,
+    /// The tracked fish; several files are trials of one experiment (pooled).
+    #[arg(long, required = true, num_args = 1..)]
+    tracks: Vec<PathBuf>,
     /// A key and the range to search: `SPECIES.dotted.key=LOW:HIGH`. Repeat for more.
     #[arg(long = "vary", value_parser = parse_bounds, required = true)]
     vary: Vec<Bounds>,
@@ -83,9 +83,9 @@ fn parse_bounds(text: &str) -> Result<Bounds, String> {
 /// written.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let scene = super::simulate::load(&args.scene)?;
-    let data_tracks = args.read.read(&args.tracks)?;
     let options = args.read.options();
-    let data = Stats::of(&data_tracks, &options);
+    let (data, trial_frames) = args.read.trials(&args.tracks)?;
+    let frame_rate = args.read.read(&args.tracks[0])?.frame_rate();
     let species = args
         .fit_species
         .clone()
@@ -105,11 +105,16 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         seeds: args.seeds,
         filming: Filming {
             settle: args.settle,
-            every: Filming::every_for(data_tracks.frame_rate(), scene.file.dt),
-            frames: args.frames.unwrap_or(data_tracks.frames()).max(3),
+            every: Filming::every_for(frame_rate, scene.file.dt),
+            frames: args.frames.unwrap_or(trial_frames).max(3),
         },
         species,
-        options,
+        // The window is the data's: the model's runs are filmed for as long as it asks.
+        options: shoal_tracks::Options {
+            from: None,
+            to: None,
+            ..options
+        },
         iterations: args.iterations,
         starts: usize::try_from(args.starts).unwrap_or(3),
         statistics: Statistic::ALL
@@ -180,7 +185,7 @@ fn write_outputs(
         .find(|s| s.name() == fit.species)
         .context("the fitted species is not in the scene")?;
     std::fs::create_dir_all(out).with_context(|| format!("could not make `{}`", out.display()))?;
-    let variant = fitted_species(species, fit, fitted, out, &args.tracks);
+    let variant = fitted_species(species, fit, fitted, out, &tracks_named(&args.tracks));
     let variant_path = out.join(format!("{}_fitted.toml", fit.species));
     super::output::write(&variant_path, variant.as_bytes())?;
     let mut trials = csv::Writer::from_writer(Vec::new());
@@ -212,7 +217,7 @@ fn write_outputs(
     )?;
     let title = format!(
         "{} against the fitted {}",
-        args.tracks.display(),
+        tracks_named(&args.tracks),
         fit.species
     );
     super::tracks_plot::draw(
@@ -226,7 +231,7 @@ fn write_outputs(
     let report = format!(
         "# Fit of `{}` to `{}`\n\n```text\n{}```\n\n![data against the fitted model](compare.png)\n\nEvery candidate is in `fit.csv`; the fitted species is `{}`.\n",
         fit.species,
-        args.tracks.display(),
+        tracks_named(&args.tracks),
         report_text(fit, fitted),
         variant_path
             .file_name()
@@ -247,7 +252,7 @@ fn fitted_species(
     fit: &Fit,
     fitted: &Fitted,
     out: &Path,
-    tracks: &Path,
+    tracks: &str,
 ) -> String {
     let mut doc = toml_edit::DocumentMut::new();
     doc["extends"] = toml_edit::value(shoal_schema::relative_path(out, &species.path));
@@ -255,7 +260,7 @@ fn fitted_species(
     doc["description"] = toml_edit::value(format!(
         "{} with the values `shoal fit` found for {}.",
         species.name(),
-        tracks.display()
+        tracks
     ));
     for (b, v) in fit.vary.iter().zip(&fitted.values) {
         let parts: Vec<&str> = b.key.split('.').skip(1).collect();
@@ -289,8 +294,17 @@ fn fitted_species(
         .unwrap_or_default();
     format!(
         "{schema}# Fitted by `shoal fit` to {} ({} candidates, distance {:.4}).\n{doc}",
-        tracks.display(),
+        tracks,
         fitted.trials.len(),
         fitted.distance
     )
+}
+
+/// The data's files, for titles and reports.
+fn tracks_named(tracks: &[PathBuf]) -> String {
+    match tracks {
+        [one] => one.display().to_string(),
+        [first, ..] => format!("{} and {} more trials", first.display(), tracks.len() - 1),
+        [] => String::new(),
+    }
 }

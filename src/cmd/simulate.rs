@@ -139,18 +139,15 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 /// unit, and each species' body length (twice its body radius, as drawn).
 fn trajectories_sidecar(world: &World, dt: f32, every: u64) -> String {
     use std::fmt::Write as _;
+    // An f32 as the decimal it was written as (0.1, not 0.10000000149).
+    let decimal = |v: f32| v.to_string().parse::<f64>().unwrap_or(f64::from(v));
     #[expect(clippy::cast_precision_loss, reason = "a step count")]
-    let frame_rate = 1.0 / (f64::from(dt) * every.max(1) as f64);
+    let frame_rate = 1.0 / (decimal(dt) * every.max(1) as f64);
     let mut text = format!(
         "# How `shoal tracks` reads trajectories.csv: written by `shoal simulate`.\nframe_rate = {frame_rate}\nunit = \"m\"\n\n[body_length]\n"
     );
     for s in world.species() {
-        let _ = writeln!(
-            text,
-            "{} = {}",
-            s.name(),
-            2.0 * f64::from(s.file.body.radius)
-        );
+        let _ = writeln!(text, "{} = {}", s.name(), 2.0 * decimal(s.file.body.radius));
     }
     text
 }

@@ -23,11 +23,13 @@ pub struct Args {
 
 #[derive(Debug, clap::Subcommand)]
 enum Command {
-    /// Print (and with --out write as CSV and PNG) the statistics of one set of tracks.
+    /// Print (and with --out write as CSV and PNG) the statistics of tracks: several
+    /// files are trials of one experiment, pooled.
     Stats {
-        /// A long CSV (`frame,id,x,y[,z]`), Shoal's `trajectories.csv`, a TRex `.npz` or
-        /// a folder of them.
-        file: PathBuf,
+        /// Long CSVs (`frame,id,x,y[,z]`), Shoal's `trajectories.csv`, TRex `.npz` files
+        /// or folders of them.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
         #[command(flatten)]
         read: ReadArgs,
         /// Folder for `stats.csv`, `order.csv`, `force_map.csv` and `stats.png`.
@@ -95,6 +97,27 @@ impl ReadArgs {
         }
     }
 
+    /// The statistics of the trials in `paths`, pooled, and the frames of the first
+    /// one's window.
+    pub fn trials(&self, paths: &[PathBuf]) -> Result<(Stats, usize)> {
+        let options = self.options();
+        let mut pooled: Option<Stats> = None;
+        let mut frames = 0;
+        for path in paths {
+            let tracks = self.read(path)?;
+            if pooled.is_none() {
+                frames = tracks.window(self.from, self.to).frames();
+            }
+            let stats = Stats::of(&tracks, &options);
+            match &mut pooled {
+                Some(all) => all.pool(stats),
+                None => pooled = Some(stats),
+            }
+        }
+        let stats = pooled.context("no tracks given")?;
+        Ok((stats, frames))
+    }
+
     /// Reads `path` as these arguments say.
     pub fn read(&self, path: &Path) -> Result<Tracks> {
         let meta = Meta::given(self.frame_rate, self.unit, self.body_length)?;
@@ -124,12 +147,16 @@ impl ReadArgs {
 /// Tracks that cannot be read, or an output that cannot be written.
 pub fn run(args: &Args) -> Result<ExitCode> {
     match &args.command {
-        Command::Stats { file, read, out } => {
-            let stats = Stats::of(&read.read(file)?, &read.options());
+        Command::Stats { files, read, out } => {
+            let (stats, _) = read.trials(files)?;
             print!("{}", table(&stats));
             if let Some(out) = out {
                 write_stats(&stats, out)?;
-                let title = format!("{}", file.display());
+                let title = files
+                    .iter()
+                    .map(|f| f.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ");
                 super::tracks_plot::draw(
                     &[("data", &stats, DATA_COLOUR)],
                     &title,
@@ -218,7 +245,12 @@ pub fn comparison_table(comparison: &Comparison) -> String {
     }
     let _ = writeln!(
         text,
-        "distance (sum of W1 / data IQR): {:.4}",
+        "force maps: {:.4} (where neighbours sit, and how the focal fish turns)",
+        comparison.map
+    );
+    let _ = writeln!(
+        text,
+        "distance (sum of W1 / data spread): {:.4}",
         comparison.distance()
     );
     text

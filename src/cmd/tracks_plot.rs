@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use shoal_tracks::{Statistic, Stats};
 
 /// Pixels of a panel.
-const SIZE: (u32, u32) = (1200, 760);
+const SIZE: (u32, u32) = (1600, 760);
 /// Bars of a histogram.
 const BINS: usize = 30;
 
@@ -17,18 +17,26 @@ fn plot_error(e: impl std::fmt::Display) -> anyhow::Error {
     anyhow::anyhow!("could not draw the statistics: {e}")
 }
 
-/// The range both samples span, a little wider, never empty.
+/// The range the samples span but for their rarest half percent each side (a few
+/// bounces off a wall would squeeze the rest into one bar), never empty.
+#[expect(
+    clippy::cast_precision_loss,
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "an index into the sorted samples"
+)]
 fn span(samples: &[&[f64]]) -> (f64, f64) {
-    let all = samples
+    let mut all: Vec<f64> = samples
         .iter()
         .flat_map(|s| s.iter().copied())
-        .filter(|v| v.is_finite());
-    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
-    if !lo.is_finite() {
+        .filter(|v| v.is_finite())
+        .collect();
+    if all.is_empty() {
         return (0.0, 1.0);
     }
+    all.sort_by(f64::total_cmp);
+    let at = |q: f64| all[((all.len() - 1) as f64 * q).round() as usize];
+    let (lo, hi) = (at(0.005), at(0.995));
     let pad = ((hi - lo) * 0.02).max(1e-6);
     (lo - pad, hi + pad)
 }
@@ -60,7 +68,7 @@ pub fn draw(sets: &[(&str, &Stats, RGBColor)], title: &str, png: &Path) -> Resul
         let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, ("sans-serif", 26)).map_err(plot_error)?;
-        let panels = root.split_evenly((2, 3));
+        let panels = root.split_evenly((2, 4));
         for (statistic, area) in Statistic::ALL.iter().zip(panels.iter()) {
             let samples: Vec<Vec<f64>> =
                 sets.iter().map(|(_, s, _)| statistic.samples(s)).collect();
@@ -117,8 +125,100 @@ pub fn draw(sets: &[(&str, &Stats, RGBColor)], title: &str, png: &Path) -> Resul
                     .map_err(plot_error)?;
             }
         }
+        if let Some((name, stats, _)) = sets.first() {
+            draw_map(
+                &panels[6],
+                &stats.map,
+                &format!("where neighbours sit ({name})"),
+                MapLayer::Density,
+            )?;
+            draw_map(
+                &panels[7],
+                &stats.map,
+                &format!("turning by neighbour ({name})"),
+                MapLayer::Turning,
+            )?;
+        }
         root.present().map_err(plot_error)?;
     }
     let bytes = super::heatmap::rasterise(&svg, SIZE)?;
     super::output::write(png, &bytes)
+}
+
+/// Which of a force map's layers a chart shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum MapLayer {
+    /// How often a neighbour sat in each cell.
+    Density,
+    /// The focal fish's mean turning acceleration (left positive) there.
+    Turning,
+}
+
+/// A force map as a heatmap around the focal fish (at the centre, heading up): side
+/// across, front up.
+fn draw_map<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    map: &shoal_tracks::ForceMap,
+    caption: &str,
+    layer: MapLayer,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let reach = map.reach;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(30)
+        .y_label_area_size(40)
+        .build_cartesian_2d(-reach..reach, -reach..reach)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("side (BL, left +)")
+        .y_desc("front (BL)")
+        .disable_mesh()
+        .draw()
+        .map_err(plot_error)?;
+    #[expect(clippy::cast_precision_loss, reason = "counts")]
+    let values: Vec<Option<f64>> = (0..map.count.len())
+        .map(|k| match layer {
+            MapLayer::Density => (map.count[k] > 0).then(|| map.count[k] as f64),
+            MapLayer::Turning => map.mean(k).map(|(turning, _)| turning),
+        })
+        .collect();
+    let top = values
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |a, v| a.max(v.abs()))
+        .max(1e-9);
+    let half = map.cell / 2.0;
+    let cells = values.iter().enumerate().filter_map(|(k, v)| {
+        let v = (*v)?;
+        let (front, side) = map.centre(k);
+        let colour = match layer {
+            MapLayer::Density => ViridisRGB::get_color(v / top),
+            // Blue for turning right, red for turning left, white for none.
+            MapLayer::Turning => {
+                let t = (v / top).clamp(-1.0, 1.0);
+                #[expect(
+                    clippy::cast_possible_truncation,
+                    clippy::cast_sign_loss,
+                    reason = "0..=255"
+                )]
+                let fade = |x: f64| (255.0 * (1.0 - x.abs())) as u8;
+                if t >= 0.0 {
+                    RGBColor(255, fade(t), fade(t))
+                } else {
+                    RGBColor(fade(t), fade(t), 255)
+                }
+            }
+        };
+        Some(Rectangle::new(
+            [(side - half, front - half), (side + half, front + half)],
+            colour.filled(),
+        ))
+    });
+    chart.draw_series(cells).map_err(plot_error)?;
+    Ok(())
 }

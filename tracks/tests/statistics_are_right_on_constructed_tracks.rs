@@ -34,10 +34,6 @@ fn fish_on_a_circle_turn_at_speed_over_radius_and_mill() {
         (turning.median - want).abs() < 1e-3 * want,
         "turning {turning:?}, want {want}"
     );
-    assert!(
-        turning.q1 > 0.0,
-        "counterclockwise turns are positive: {turning:?}"
-    );
     // The chord is a hair shorter than the arc.
     let s = Summary::of(&stats.speed);
     assert!((s.median - speed).abs() < 1e-3 * speed, "speed {s:?}");

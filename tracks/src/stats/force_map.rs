@@ -1,6 +1,7 @@
 //! Force maps (Katz et al. 2011; Herbert-Read et al. 2011): around a focal fish, in its
 //! own frame (ahead, to its left), how often a neighbour sits in each cell, and the focal
-//! fish's mean turning and speeding-up acceleration when one does.
+//! fish's mean turning and speeding-up acceleration when one does; symmetrised left for
+//! right.
 
 use glam::DVec3;
 
@@ -44,7 +45,9 @@ impl ForceMap {
         }
     }
 
-    /// Adds the neighbours in `here` (the focal fish among them, skipped) of `focal`.
+    /// Adds the neighbours in `here` (the focal fish among them, skipped) of `focal`,
+    /// each also mirrored left for right (its side and the turning negated), as Katz et
+    /// al. do: a group milling one way and its mirror image give one map.
     pub(crate) fn add(&mut self, focal: &Focal, here: &[DVec3]) {
         for q in here {
             let r = DVec3::new(q.x - focal.position.x, 0.0, q.z - focal.position.z);
@@ -53,10 +56,12 @@ impl ForceMap {
             }
             let front = r.dot(focal.heading);
             let side = plane_cross(focal.heading, r);
-            if let Some(k) = self.index(front, side) {
-                self.count[k] += 1;
-                self.turning[k] += focal.turning;
-                self.speeding[k] += focal.speeding;
+            for (side, turning) in [(side, focal.turning), (-side, -focal.turning)] {
+                if let Some(k) = self.index(front, side) {
+                    self.count[k] += 1;
+                    self.turning[k] += turning;
+                    self.speeding[k] += focal.speeding;
+                }
             }
         }
     }

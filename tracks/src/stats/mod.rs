@@ -3,7 +3,7 @@
 //!
 //! - speed |vᵢ(t)|, with vᵢ(t) = (pᵢ(t+1) − pᵢ(t)) · fps, in body lengths per second;
 //! - turning rate, the angle from vᵢ(t) to vᵢ(t+1) times fps, in radians per second
-//!   (signed in the plane: positive is counterclockwise);
+//!   (either way: a mill's mirror image turns alike);
 //! - nearest-neighbour distance and distance to the group's centroid, in body lengths;
 //! - polarisation P(t) = |Σ v̂ᵢ| / n and rotation M(t) = |Σ r̂ᵢ × v̂ᵢ| / n (r̂ᵢ the unit
 //!   vector from the centroid), as in Couzin et al. (2002);

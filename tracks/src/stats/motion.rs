@@ -55,14 +55,15 @@ impl<'a> Motion<'a> {
         Some((b - a) * self.tracks.frame_rate())
     }
 
-    /// The angle from v(t) to v(t+1) times fps: signed in the plane, unsigned in 3D.
+    /// The angle from v(t) to v(t+1) times fps, either way: a school circling one way
+    /// round a tank and its mirror image turn alike.
     pub fn turning(&self, frame: usize, fish: usize) -> Option<f64> {
         let (a, b) = (self.velocity(frame, fish)?, self.velocity(frame + 1, fish)?);
         if a.length() < 1e-9 || b.length() < 1e-9 {
             return None;
         }
         let angle = if self.flat {
-            plane_cross(a, b).atan2(a.dot(b))
+            plane_cross(a, b).atan2(a.dot(b)).abs()
         } else {
             a.angle_between(b)
         };
