@@ -84,8 +84,7 @@ fn parse_bounds(text: &str) -> Result<Bounds, String> {
 pub fn run(args: &Args) -> Result<ExitCode> {
     let scene = super::simulate::load(&args.scene)?;
     let options = args.read.options();
-    let (data, trial_frames) = args.read.trials(&args.tracks)?;
-    let frame_rate = args.read.read(&args.tracks[0])?.frame_rate();
+    let (data, frame_rate, trial_frames) = args.read.trials(&args.tracks)?;
     let species = args
         .fit_species
         .clone()

@@ -97,15 +97,16 @@ impl ReadArgs {
         }
     }
 
-    /// The statistics of the trials in `paths`, pooled, and the frames of the first
-    /// one's window.
-    pub fn trials(&self, paths: &[PathBuf]) -> Result<(Stats, usize)> {
+    /// The statistics of the trials in `paths`, pooled, and the first one's frame rate
+    /// and frames in the window.
+    pub fn trials(&self, paths: &[PathBuf]) -> Result<(Stats, f64, usize)> {
         let options = self.options();
         let mut pooled: Option<Stats> = None;
-        let mut frames = 0;
+        let (mut frame_rate, mut frames) = (0.0, 0);
         for path in paths {
             let tracks = self.read(path)?;
             if pooled.is_none() {
+                frame_rate = tracks.frame_rate();
                 frames = tracks.window(self.from, self.to).frames();
             }
             let stats = Stats::of(&tracks, &options);
@@ -115,7 +116,7 @@ impl ReadArgs {
             }
         }
         let stats = pooled.context("no tracks given")?;
-        Ok((stats, frames))
+        Ok((stats, frame_rate, frames))
     }
 
     /// Reads `path` as these arguments say.
@@ -148,7 +149,7 @@ impl ReadArgs {
 pub fn run(args: &Args) -> Result<ExitCode> {
     match &args.command {
         Command::Stats { files, read, out } => {
-            let (stats, _) = read.trials(files)?;
+            let (stats, _, _) = read.trials(files)?;
             print!("{}", table(&stats));
             if let Some(out) = out {
                 write_stats(&stats, out)?;
