@@ -11,17 +11,19 @@ computes.
 from __future__ import annotations
 
 import io
+import math
 from typing import Any, Iterable, Mapping, Sequence
 
 import pandas as pd
 
-from shoal._native import Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_csv
+from shoal._native import FitPlan, Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_csv
 from shoal._native import validate as _validate
 
 __all__ = [
     "Finding",
     "Scene",
     "Tracks",
+    "fit",
     "World",
     "load_scene",
     "read_idtracker",
@@ -190,3 +192,84 @@ def track_stats(
         ["count", "mean", "25%", "50%", "75%"]
     ]
     return {"samples": samples, "order": order, "summary": summary}
+
+
+def _fit_task(scene_path: str, settings: list, data: dict, vary: list, options: dict, point: list) -> float:
+    """One grid point of a fit on a worker: the scene loaded and edited there, the plan
+    made again from plain arguments, one distance back."""
+    scene = load_scene(scene_path)
+    for key, value in settings:
+        scene.set(key, value)
+    return FitPlan(scene, data, vary, **options).distance(point)
+
+
+def fit(
+    scene: Scene,
+    tracks: Tracks | Sequence[Tracks],
+    vary: Mapping[str, tuple[float, float]],
+    *,
+    species: str | None = None,
+    grid: int = 5,
+    seeds: int = 3,
+    settle: int = 300,
+    frames: int | None = None,
+    start: float | None = None,
+    end: float | None = None,
+    three_d: bool = False,
+    iterations: int = 25,
+    starts: int = 3,
+    client: Any = None,
+) -> dict[str, Any]:
+    """Fits ``vary`` (``{key: (low, high)}``) of a species of ``scene`` to tracked fish, as
+    ``shoal fit`` does.
+
+    ``tracks`` are trials of one experiment (pooled), their statistics taken from
+    ``start`` to ``end`` seconds. The grid's points are measured in parallel here, or
+    each as a task on ``client`` (a ``dask.distributed.Client``) where one is given; the
+    local stage (Nelder–Mead from the best ``starts`` grid points) runs here. Returns the
+    best ``values`` (by key), their ``distance`` and every candidate in ``trials`` (a
+    DataFrame: ``stage``, the keys, ``distance``).
+    """
+    import numpy as np
+
+    if isinstance(tracks, Tracks):
+        tracks = [tracks]
+    if not tracks:
+        raise ValueError("fit: no tracks given")
+    stats = [t.stats(start=start, end=end, three_d=three_d) for t in tracks]
+    data = {name: np.concatenate([s[name] for s in stats]) for name in stats[0]}
+    rate = tracks[0].frame_rate
+    if frames is None:
+        first = math.ceil((start or 0.0) * rate)
+        last = tracks[0].frames if end is None else min(tracks[0].frames, math.floor(end * rate) + 1)
+        frames = max(last - first, 3)
+    keys = list(vary)
+    bounds = [(key, float(vary[key][0]), float(vary[key][1])) for key in keys]
+    options = dict(
+        frame_rate=rate, species=species, grid=grid, seeds=seeds, settle=settle,
+        frames=frames, iterations=iterations, starts=starts, three_d=three_d,
+    )
+    plan = FitPlan(scene, data, bounds, **options)
+    points = plan.grid_points()
+    if client is None:
+        bar = _progress(len(points), "fit grid")
+        distances = []
+        for point in points:
+            distances.append(plan.distance(point))
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+    else:
+        shared = client.scatter(data, broadcast=True)
+        futures = [
+            client.submit(_fit_task, str(scene.path), scene.settings, shared, bounds, options, p, pure=False)
+            for p in points
+        ]
+        distances = client.gather(futures)
+    result = plan.refine(list(zip(points, distances)))
+    trials = pd.DataFrame(
+        [[stage, *values, distance] for stage, values, distance in result["trials"]],
+        columns=["stage", *keys, "distance"],
+    )
+    return {"values": dict(zip(keys, result["values"])), "distance": result["distance"], "trials": trials}

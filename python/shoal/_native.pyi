@@ -104,3 +104,25 @@ class Tracks:
     def stats(
         self, start: float | None = None, end: float | None = None, three_d: bool = False
     ) -> dict[str, npt.NDArray[np.float64]]: ...
+
+class FitPlan:
+    """A fit of a scene's species to the statistics of tracks."""
+
+    def __init__(
+        self,
+        scene: Scene,
+        data: dict[str, npt.NDArray[np.float64]],
+        vary: list[tuple[str, float, float]],
+        frame_rate: float,
+        species: str | None = None,
+        grid: int = 5,
+        seeds: int = 3,
+        settle: int = 300,
+        frames: int = 150,
+        iterations: int = 25,
+        starts: int = 3,
+        three_d: bool = False,
+    ) -> None: ...
+    def grid_points(self) -> list[list[float]]: ...
+    def distance(self, values: list[float]) -> float: ...
+    def refine(self, grid: list[tuple[list[float], float]]) -> dict[str, object]: ...

@@ -4,6 +4,7 @@
 //! (`tracks.rs`). The Python half (`shoal/__init__.py`) turns rows into pandas
 //! `DataFrame`s and spreads sweeps over Dask.
 
+mod fit;
 mod tracks;
 
 use std::path::PathBuf;
@@ -487,5 +488,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<World>()?;
     m.add_class::<SweepPlan>()?;
     m.add_class::<tracks::Tracks>()?;
+    m.add_class::<fit::FitPlan>()?;
     Ok(())
 }

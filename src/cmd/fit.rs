@@ -12,7 +12,9 @@ use anyhow::{Context, Result, bail};
 use shoal_study::{Bounds, Filming, Fit, Fitted, Stage};
 use shoal_tracks::{Statistic, Stats};
 
-use super::tracks::{DATA_COLOUR, MODEL_COLOUR, ReadArgs, comparison_csv, comparison_table};
+use super::tracks::{
+    DATA_COLOUR, MODEL_COLOUR, ReadArgs, comparison_csv, comparison_table, tracks_named,
+};
 
 /// Arguments of `shoal fit`.
 #[derive(Debug, clap::Args)]
@@ -297,13 +299,4 @@ fn fitted_species(
         fitted.trials.len(),
         fitted.distance
     )
-}
-
-/// The data's files, for titles and reports.
-fn tracks_named(tracks: &[PathBuf]) -> String {
-    match tracks {
-        [one] => one.display().to_string(),
-        [first, ..] => format!("{} and {} more trials", first.display(), tracks.len() - 1),
-        [] => String::new(),
-    }
 }

@@ -153,11 +153,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             print!("{}", table(&stats));
             if let Some(out) = out {
                 write_stats(&stats, out)?;
-                let title = files
-                    .iter()
-                    .map(|f| f.display().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ");
+                let title = tracks_named(files);
                 super::tracks_plot::draw(
                     &[("data", &stats, DATA_COLOUR)],
                     &title,
@@ -341,4 +337,13 @@ fn write_stats(stats: &Stats, out: &Path) -> Result<()> {
         super::output::write(&out.join(name), &bytes)?;
     }
     Ok(())
+}
+
+/// Tracks files for titles and reports: the first, and how many more trials.
+pub fn tracks_named(tracks: &[PathBuf]) -> String {
+    match tracks {
+        [one] => one.display().to_string(),
+        [first, ..] => format!("{} and {} more trials", first.display(), tracks.len() - 1),
+        [] => String::new(),
+    }
 }

@@ -223,9 +223,22 @@ impl Fit {
         data: &Stats,
         progress: &(dyn Fn(&Trial) + Sync),
     ) -> Result<Fitted, FitError> {
+        let grid = self.grid(scene, data, progress)?;
+        self.refine(scene, data, grid, progress)
+    }
+
+    /// The grid stage: every grid point measured, in parallel.
+    ///
+    /// # Errors
+    /// As [`Fit::run`].
+    pub fn grid(
+        &self,
+        scene: &Scene,
+        data: &Stats,
+        progress: &(dyn Fn(&Trial) + Sync),
+    ) -> Result<Vec<Trial>, FitError> {
         self.check(scene)?;
-        let grid: Vec<Trial> = self
-            .grid_points()
+        self.grid_points()
             .into_par_iter()
             .map(|values| {
                 let distance = self.distance(scene, data, &values)?;
@@ -237,7 +250,22 @@ impl Fit {
                 progress(&trial);
                 Ok(trial)
             })
-            .collect::<Result<_, FitError>>()?;
+            .collect()
+    }
+
+    /// The local stage, from the best `starts` of `grid` (measured here or elsewhere,
+    /// on a Dask cluster say), and the winner's statistics.
+    ///
+    /// # Errors
+    /// As [`Fit::run`], or no grid point with a distance.
+    pub fn refine(
+        &self,
+        scene: &Scene,
+        data: &Stats,
+        grid: Vec<Trial>,
+        progress: &(dyn Fn(&Trial) + Sync),
+    ) -> Result<Fitted, FitError> {
+        self.check(scene)?;
         let mut ranked: Vec<&Trial> = grid.iter().filter(|t| t.distance.is_finite()).collect();
         ranked.sort_by(|a, b| a.distance.total_cmp(&b.distance));
         let starts: Vec<Trial> = ranked
