@@ -28,6 +28,26 @@ fn direct(frames: usize) -> Stats {
     )
 }
 
+/// Runs `shoal simulate` on the scene for `steps` steps, a row every step, into `out`.
+fn simulate_into(out: &std::path::Path, steps: u32) -> std::path::PathBuf {
+    let steps = steps.to_string();
+    let (code, _, err) = common::shoal(
+        std::path::Path::new(common::ROOT),
+        &[
+            "simulate",
+            SCENE,
+            "--steps",
+            &steps,
+            "--every",
+            "1",
+            "--out",
+            out.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    out.to_owned()
+}
+
 fn close(a: f64, b: f64, tolerance: f64) -> bool {
     (a - b).abs() <= tolerance * a.abs().max(b.abs()).max(1e-3)
 }
@@ -35,17 +55,9 @@ fn close(a: f64, b: f64, tolerance: f64) -> bool {
 #[test]
 fn a_simulated_run_read_back_gives_the_statistics_of_the_run() {
     let out = tempfile::tempdir().expect("dir");
-    let dir = out.path().to_str().expect("utf-8");
-    let (code, _, err) = common::shoal(
-        std::path::Path::new(common::ROOT),
-        &[
-            "simulate", SCENE, "--steps", "200", "--every", "1", "--out", dir,
-        ],
-    );
-    assert_eq!(code, Some(0), "{err}");
-    let read =
-        shoal_tracks::read::read(&out.path().join("trajectories.csv"), Meta::default(), None)
-            .expect("the run's own sidecar describes it");
+    let sim = simulate_into(out.path(), 200);
+    let read = shoal_tracks::read::read(&sim.join("trajectories.csv"), Meta::default(), None)
+        .expect("the run's own sidecar describes it");
     assert!(
         (read.frame_rate() - 10.0).abs() < 1e-3,
         "{}",
@@ -118,21 +130,7 @@ fn tracks_stats_and_compare_write_their_tables_and_pictures() {
     let out = tempfile::tempdir().expect("dir");
     let dir = out.path();
     let root = std::path::Path::new(common::ROOT);
-    let sim = dir.join("sim");
-    let (code, _, err) = common::shoal(
-        root,
-        &[
-            "simulate",
-            SCENE,
-            "--steps",
-            "120",
-            "--every",
-            "1",
-            "--out",
-            sim.to_str().expect("utf-8"),
-        ],
-    );
-    assert_eq!(code, Some(0), "{err}");
+    let sim = simulate_into(&dir.join("sim"), 120);
     let traj = sim.join("trajectories.csv");
     let stats_out = dir.join("stats");
     let (code, text, err) = common::shoal(
@@ -183,21 +181,7 @@ fn a_fit_writes_a_species_that_extends_the_original_and_validates() {
     let out = tempfile::tempdir().expect("dir");
     let dir = out.path();
     let root = std::path::Path::new(common::ROOT);
-    let sim = dir.join("sim");
-    let (code, _, err) = common::shoal(
-        root,
-        &[
-            "simulate",
-            SCENE,
-            "--steps",
-            "60",
-            "--every",
-            "1",
-            "--out",
-            sim.to_str().expect("utf-8"),
-        ],
-    );
-    assert_eq!(code, Some(0), "{err}");
+    let sim = simulate_into(&dir.join("sim"), 60);
     let fit_out = root.join("target/tmp/fit-test");
     let _ = std::fs::remove_dir_all(&fit_out);
     let (code, text, err) = common::shoal(

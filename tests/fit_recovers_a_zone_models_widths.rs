@@ -76,11 +76,7 @@ fn recover(orientation: f64, attraction: f64) {
             )
         })
         .collect();
-    let mut runs = runs.into_iter();
-    let mut data = runs.next().expect("a run");
-    for more in runs {
-        data.pool(more);
-    }
+    let data = Stats::pooled(runs).expect("a run");
     let fitted = plan.run(&scene, &data, &|_| {}).expect("fit");
     eprintln!(
         "true ({orientation}, {attraction}): fitted {:?}, distance {:.4} after {} candidates",

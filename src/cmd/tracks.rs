@@ -101,21 +101,17 @@ impl ReadArgs {
     /// and frames in the window.
     pub fn trials(&self, paths: &[PathBuf]) -> Result<(Stats, f64, usize)> {
         let options = self.options();
-        let mut pooled: Option<Stats> = None;
         let (mut frame_rate, mut frames) = (0.0, 0);
-        for path in paths {
+        let mut each = Vec::with_capacity(paths.len());
+        for (k, path) in paths.iter().enumerate() {
             let tracks = self.read(path)?;
-            if pooled.is_none() {
+            if k == 0 {
                 frame_rate = tracks.frame_rate();
                 frames = tracks.window(self.from, self.to).frames();
             }
-            let stats = Stats::of(&tracks, &options);
-            match &mut pooled {
-                Some(all) => all.pool(stats),
-                None => pooled = Some(stats),
-            }
+            each.push(Stats::of(&tracks, &options));
         }
-        let stats = pooled.context("no tracks given")?;
+        let stats = Stats::pooled(each).context("no tracks given")?;
         Ok((stats, frame_rate, frames))
     }
 

@@ -175,14 +175,7 @@ impl Fit {
                 Ok(Stats::of(&tracks, &self.options))
             })
             .collect::<Result<_, FitError>>()?;
-        let mut pooled = runs.into_iter();
-        let mut stats = pooled
-            .next()
-            .unwrap_or_else(|| unreachable_stats(&self.options));
-        for more in pooled {
-            stats.pool(more);
-        }
-        Ok(stats)
+        Stats::pooled(runs).ok_or_else(|| FitError::Optimiser("a candidate ran no seeds".into()))
     }
 
     /// The distance to `data` of the runs with the keys at `values`.
@@ -369,18 +362,6 @@ impl Fit {
             })
             .collect();
         (values, outside)
-    }
-}
-
-/// Never used: a fit runs at least one seed. Empty statistics keep the types total.
-fn unreachable_stats(options: &Options) -> Stats {
-    Stats {
-        speed: Vec::new(),
-        turning: Vec::new(),
-        nearest_neighbour: Vec::new(),
-        centroid_distance: Vec::new(),
-        order: Vec::new(),
-        map: shoal_tracks::ForceMap::new(options.map_reach, options.map_cell),
     }
 }
 

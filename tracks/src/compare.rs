@@ -93,26 +93,28 @@ fn walk(first: &[f64], second: &[f64], mut visit: impl FnMut(f64, f64, f64, f64)
     }
 }
 
+/// Both distances from one walk (the samples sorted once): KS, then Wasserstein-1.
+fn distances(first: &[f64], second: &[f64]) -> (f64, f64) {
+    let (mut largest, mut area): (f64, f64) = (0.0, 0.0);
+    walk(first, second, |value, next, f, g| {
+        largest = largest.max((f - g).abs());
+        area += (f - g).abs() * (next - value);
+    });
+    (largest, area)
+}
+
 /// The two-sample Kolmogorov–Smirnov statistic sup |F(x) − G(x)|, in [0, 1] (0 when a
 /// sample is empty).
 #[must_use]
 pub fn ks_distance(first: &[f64], second: &[f64]) -> f64 {
-    let mut largest: f64 = 0.0;
-    walk(first, second, |_, _, f, g| {
-        largest = largest.max((f - g).abs());
-    });
-    largest
+    distances(first, second).0
 }
 
 /// The Wasserstein-1 distance ∫ |F(x) − G(x)| dx between two samples, in their unit (0
 /// when a sample is empty).
 #[must_use]
 pub fn wasserstein_distance(first: &[f64], second: &[f64]) -> f64 {
-    let mut area = 0.0;
-    walk(first, second, |value, next, f, g| {
-        area += (f - g).abs() * (next - value);
-    });
-    area
+    distances(first, second).1
 }
 
 /// One statistic, data against model.
@@ -181,12 +183,13 @@ impl Comparison {
             .iter()
             .map(|&statistic| {
                 let (seen, made) = (statistic.samples(data), statistic.samples(model));
+                let (ks, wasserstein) = distances(&seen, &made);
                 Row {
                     statistic,
                     data: Summary::of(&seen),
                     model: Summary::of(&made),
-                    ks: ks_distance(&seen, &made),
-                    wasserstein: wasserstein_distance(&seen, &made),
+                    ks,
+                    wasserstein,
                 }
             })
             .collect();

@@ -233,6 +233,15 @@ fn order(moving: &[(DVec3, DVec3)]) -> Option<(f64, f64)> {
 }
 
 impl Stats {
+    /// The samples of `runs` pooled into one (the runs of several seeds, or the trials
+    /// of one experiment), or `None` when there are none.
+    pub fn pooled(runs: impl IntoIterator<Item = Self>) -> Option<Self> {
+        runs.into_iter().reduce(|mut all, more| {
+            all.pool(more);
+            all
+        })
+    }
+
     /// Adds `other`'s samples to these (the runs of several seeds pooled into one
     /// sample); the force maps must have the same grid.
     pub fn pool(&mut self, other: Self) {
