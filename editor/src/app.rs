@@ -11,7 +11,7 @@ use shoal_schema::validate::species::is_snake;
 use crate::breakpoints::{self, Breakpoint};
 use crate::command::Command;
 use crate::debugger::breakpoints_panel::BreakpointsPanel;
-use crate::debugger::{history, plot, why_panel};
+use crate::debugger::{history, individual, plot, why_panel};
 use crate::document::{SpeciesDoc, write_atomic};
 use crate::edit::Edit;
 use crate::graph::{GraphInfo, GraphView};

@@ -19,6 +19,14 @@ pub fn fish_stream(seed: u64, index: usize) -> Xoshiro128PlusPlus {
     Xoshiro128PlusPlus::seed_from_u64(mix(seed ^ mix(index as u64)))
 }
 
+/// The stream a fish's own drawn values (its size, its speed: the species' distributions)
+/// come from, apart from its behaviour's stream so that adding variation to a species
+/// leaves each fish's wandering as it was.
+#[must_use]
+pub fn individual_stream(seed: u64, index: usize) -> Xoshiro128PlusPlus {
+    Xoshiro128PlusPlus::seed_from_u64(mix(seed ^ 0x1D1D_1D1D_1D1D_1D1D ^ mix(index as u64)))
+}
+
 /// The random stream of the food of a world seeded `seed`, apart from every fish's.
 #[must_use]
 pub fn food_stream(seed: u64) -> Xoshiro128PlusPlus {

@@ -30,6 +30,11 @@ pub const CODES: &[CodeInfo] = &[
         "Write one verb per action: `{ set = \"fear\", value = 0 }`, `{ add = ..., value = ... }`, `{ emit = ..., range = ... }` or `{ restart = ... }`.",
     ),
     code(
+        "bad-distribution",
+        "A number is written as a table that is not a distribution, or at a key that cannot vary between individuals.",
+        "Write `{ mean = M, sd = S }`, `{ min = A, max = B }` or `{ median = M, log_sd = S }` at a number under body, perception, motivations, behaviours or states.",
+    ),
+    code(
         "bad-initial",
         "A state's `initial` names a state that is not its child.",
         "Set `parent` in the child's table, or name one of the state's children.",
@@ -88,6 +93,11 @@ pub const CODES: &[CodeInfo] = &[
         "guard-too-large",
         "A guard, with its named guards written out, is over 4,096 operations or nests more than 32 deep.",
         "Split it into fewer, simpler named guards.",
+    ),
+    code(
+        "history-on-leaf",
+        "A state without children sets `history = true`, which only a parent can use.",
+        "Remove `history`, or set it on the parent whose child should be resumed.",
     ),
     code(
         "invalid-parent",
@@ -178,6 +188,11 @@ pub const CODES: &[CodeInfo] = &[
         "too-deep",
         "States nest more than three levels deep.",
         "Flatten the machine: a leaf and at most two ancestors.",
+    ),
+    code(
+        "too-many-histories",
+        "More than four parent states set `history = true` (each is a slot in every fish's record).",
+        "Keep `history` on the parents whose resumption matters.",
     ),
     code(
         "type",

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use crate::expr::Program;
 use crate::species::{SpeciesFile, SwimParams};
+use crate::variation::Varying;
 
 /// A validated species, ready for the runtime.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,6 +21,9 @@ pub struct Species {
     pub swim: SwimParams,
     /// The state machine with names resolved.
     pub machine: Machine,
+    /// The keys written as distributions, drawn for each fish (the file holds their
+    /// central values).
+    pub variation: Vec<Varying>,
 }
 
 /// The mind in the form the runtime interprets: the state machine, its events, and the
@@ -54,6 +58,9 @@ pub struct CompiledState {
     pub entry: usize,
     /// How many ancestors it has (0 at the top level).
     pub depth: usize,
+    /// For a parent with `history = true`: its place among the species' history
+    /// parents (where a fish keeps the child it left), else `None`.
+    pub history: Option<usize>,
     /// Multiples of the body's cruise speed, top speed and force, its ancestors' included.
     pub movement: Movement,
     /// Done on entering it.

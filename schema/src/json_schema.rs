@@ -29,9 +29,68 @@ pub fn species_schema() -> &'static Json {
     static SCHEMA: OnceLock<Json> = OnceLock::new();
     SCHEMA.get_or_init(|| {
         let mut schema = shipped::<SpeciesFile>();
+        numbers_may_vary(&mut schema);
         required_unless_extends(&mut schema);
         schema
     })
+}
+
+/// Lets every number of the species schema be written as a distribution too (what may
+/// vary where is the loader's to say, with a located error).
+fn numbers_may_vary(schema: &mut Json) {
+    fn go(node: &mut Json) {
+        match node {
+            Json::Object(map) => {
+                let number = match map.get("type") {
+                    Some(Json::String(t)) => t == "number",
+                    Some(Json::Array(ts)) => ts.iter().any(|t| t == "number"),
+                    _ => false,
+                };
+                if number {
+                    let description = map.remove("description");
+                    let plain = Json::Object(std::mem::take(map));
+                    map.insert(
+                        "anyOf".into(),
+                        serde_json::json!([plain, { "$ref": "#/definitions/Distribution" }]),
+                    );
+                    if let Some(d) = description {
+                        map.insert("description".into(), d);
+                    }
+                } else {
+                    map.values_mut().for_each(go);
+                }
+            }
+            Json::Array(items) => items.iter_mut().for_each(go),
+            _ => {}
+        }
+    }
+    go(schema);
+    let strict = |keys: [&str; 2]| {
+        serde_json::json!({
+            "type": "object",
+            "properties": { keys[0]: { "type": "number" }, keys[1]: { "type": "number", "minimum": 0 } },
+            "required": keys,
+            "additionalProperties": false,
+        })
+    };
+    if let Some(Json::Object(defs)) = schema.get_mut("definitions") {
+        defs.insert(
+            "Distribution".into(),
+            serde_json::json!({
+                "description": "A number drawn for each fish: { mean, sd } (normal), { min, max } (uniform) or { median, log_sd } (log-normal).",
+                "oneOf": [
+                    strict(["mean", "sd"]),
+                    {
+                        "type": "object",
+                        "properties": { "min": { "type": "number" }, "max": { "type": "number" } },
+                        "required": ["min", "max"],
+                        "additionalProperties": false,
+                    },
+                    strict(["median", "log_sd"]),
+                ],
+            }),
+        );
+    }
 }
 
 /// A species that `extends` another holds only what differs, so no key is required of

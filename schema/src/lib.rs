@@ -63,6 +63,7 @@ mod scene;
 pub mod source;
 pub mod species;
 pub mod validate;
+mod variation;
 mod write;
 
 pub use color::Color;
@@ -74,7 +75,9 @@ pub use json_schema::{FileKind, key_schema, scene_schema, species_schema};
 pub use load::{LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_species};
 pub use read::{MAX_FILE_BYTES, read_capped, relative_path};
 pub use scene::{
-    Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, TankShape, Terrain, WorldBox,
+    Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, StartHeading, TankShape,
+    Terrain, WorldBox,
 };
 pub use species::{SpeciesFile, SwimParams};
+pub use variation::{Bounds, Distribution, VARYING_TABLES, Varying};
 pub use write::{permissions_for, write_atomic};

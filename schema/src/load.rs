@@ -20,6 +20,7 @@ use crate::source::{KeyPath, SourceDoc};
 use crate::species::SpeciesFile;
 use crate::validate::assets::{self, path_diagnostic};
 use crate::validate::{keys, scene as scene_checks, species as species_checks};
+use crate::variation::{self, Varying};
 
 /// A failure to load a file; the [`FileReport`] inside says what and where.
 #[derive(Debug, thiserror::Error)]
@@ -174,8 +175,26 @@ fn parse_species_in(
     chain: &mut Vec<PathBuf>,
 ) -> (FileReport, Option<Species>) {
     let mut report = FileReport::new(path, Arc::from(text));
+    // Distributions are read out first, their central values left in their place.
+    let mut varying = Vec::new();
+    let doc = parse_doc(text, &mut report);
+    let extracted = doc
+        .as_ref()
+        .map(|doc| variation::extract(doc, text, species_walk_schema()));
+    let (doc, text) = match extracted {
+        Some(e) if !e.varying.is_empty() || !e.diagnostics.is_empty() => {
+            report.diagnostics.extend(e.diagnostics);
+            varying = e.varying;
+            (
+                SourceDoc::parse(&e.text).ok(),
+                std::borrow::Cow::Owned(e.text),
+            )
+        }
+        _ => (doc, std::borrow::Cow::Borrowed(text)),
+    };
+    let text = text.as_ref();
     // The text is parsed once; a file that extends another is typed after the merge.
-    let parsed = parse_doc(text, &mut report).and_then(|doc| {
+    let parsed = doc.and_then(|doc| {
         let extends = doc
             .root()
             .table()
@@ -218,9 +237,22 @@ fn parse_species_in(
         _ => check_model(path, &file, &doc, &mut report),
     };
     report.sort();
+    if let Some(inherited) = &inherited {
+        // The parent's varying keys that this file writes as plain numbers vary no more.
+        let own = &varying;
+        let kept = inherited
+            .parent
+            .variation
+            .iter()
+            .filter(|v| !doc.locate(&v.key).exact && !own.iter().any(|o| o.key == v.key));
+        let mut all: Vec<Varying> = kept.cloned().collect();
+        all.append(&mut varying);
+        varying = all;
+    }
     let species = machine
         .filter(|_| !report.has_errors())
         .map(|machine| Species {
+            variation: varying,
             swim: file.swim.resolve(),
             file,
             path: path.to_owned(),

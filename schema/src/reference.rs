@@ -19,9 +19,32 @@ pub fn markdown() -> String {
     let scene = crate::validate::keys::normalise(crate::json_schema::scene_model_schema());
     section(&mut out, "Species file", &species);
     section(&mut out, "Scene file", &scene);
+    individuals(&mut out);
     events(&mut out);
     codes(&mut out);
     out
+}
+
+/// How a number is written as a distribution, one draw per fish.
+fn individuals(out: &mut String) {
+    let _ = write!(
+        out,
+        "## Individuals\n\n\
+         Any number under {} may be written as a distribution instead, drawn once for \
+         each fish when it spawns (from the scene's seed and the fish's index, so the same \
+         seed gives the same individuals on any thread count) and clamped into the key's \
+         range. The species as a whole, as validated and as other tools read it, is the \
+         typical fish: the distribution's central value stands at the key.\n\n\
+         | written | drawn from | central value |\n|---|---|---|\n\
+         | `{{ mean = 1.2, sd = 0.15 }}` | normal | the mean |\n\
+         | `{{ min = 0.8, max = 1.2 }}` | uniform | the midpoint |\n\
+         | `{{ median = 0.05, log_sd = 0.2 }}` | log-normal (its logarithm is normal), for sizes | the median |\n\n",
+        crate::variation::VARYING_TABLES
+            .iter()
+            .map(|t| format!("`{t}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
 }
 
 /// The built-in events, from their enum.

@@ -209,6 +209,40 @@ pub struct Population {
     /// ball (for experiments that start a group together in open water).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub start: Option<StartBall>,
+    /// Which way the fish head at the start: a random way (nearly level) when absent,
+    /// else as an experiment sets them off: aligned, at random in three dimensions, or
+    /// milling round the start ball's vertical axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<StartHeading>,
+}
+
+/// How the fish of one population head at the start, at their species' cruise speed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum StartHeading {
+    /// Every fish heads along `direction`, each turned from it by a random angle of up
+    /// to `spread` degrees: a polarised school (Couzin's parallel group).
+    Aligned {
+        /// The direction, in world axes (y up); need not be of unit length.
+        direction: [f32; 3],
+        /// The largest angle, in degrees, by which a fish is turned from `direction`.
+        #[serde(default)]
+        #[schemars(range(min = 0.0, max = 180.0))]
+        spread: f32,
+    },
+    /// Each fish heads a random way in three dimensions: an unordered swarm.
+    Random,
+    /// Every fish swims level round the vertical axis through the start ball's centre
+    /// (the tank's centre without a ball), turned by up to `spread` degrees: a torus.
+    Mill {
+        /// Clockwise seen from above, instead of anticlockwise.
+        #[serde(default)]
+        clockwise: bool,
+        /// The largest angle, in degrees, by which a fish is turned from the tangent.
+        #[serde(default)]
+        #[schemars(range(min = 0.0, max = 180.0))]
+        spread: f32,
+    },
 }
 
 /// A ball the fish of one population start in.

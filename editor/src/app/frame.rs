@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use super::{Command, EditorApp, GraphInfo, SpeciesList, Split};
 use super::{conflict, diagnostics, drawable, fit_text_fields, forms};
-use super::{graph_panel, history, plot, preview_panel, recovery, toolbar, why_panel};
+use super::{graph_panel, history, individual, plot, preview_panel, recovery, toolbar, why_panel};
 
 impl EditorApp {
     /// Draws one frame of the editor into `ui`; `wgpu` is eframe's render state, when it
@@ -149,6 +149,7 @@ impl EditorApp {
         ui.separator();
         // The debugger: why the selected fish did what it did, its history, breakpoints.
         if self.preview.selected.is_some() {
+            individual::show(ui, &self.preview);
             why_panel::show(ui, &self.preview);
             history::show(ui, &mut self.preview);
         }

@@ -3,6 +3,7 @@
 
 pub mod breakpoints_panel;
 pub mod history;
+pub mod individual;
 pub mod plot;
 pub mod why_panel;
 

@@ -6,7 +6,7 @@
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
 
-use shoal_schema::species::MAX_STATE_DEPTH;
+use shoal_schema::species::{MAX_HISTORY_STATES, MAX_STATE_DEPTH};
 
 use crate::mind::motivation::MAX_MOTIVATIONS;
 
@@ -34,6 +34,9 @@ pub struct Fish {
     pub seen: u8,
     /// Visible kin last step: how schooled it is, for hunters' target choice.
     pub crowd: u16,
+    /// The plan it runs: its species' own (the same index) for a typical fish, its own
+    /// for one whose values were drawn from the species' distributions.
+    pub plan: u32,
     /// Position.
     pub pos: Vec3,
     /// Velocity.
@@ -47,6 +50,9 @@ pub struct Fish {
     /// Seconds in each active ancestor of the active state, by the ancestor's depth
     /// (index 0 is the outermost), for `time_in(NAME)`.
     pub clocks: [f32; MAX_STATE_DEPTH - 1],
+    /// Per history parent of its species (`history = true`, by its slot): the child that
+    /// was active when the fish last left it, or `NO_STATE` before it ever has.
+    pub history: [u16; MAX_HISTORY_STATES],
     /// The events the fish receives this step, as scene-wide bits: what it emitted
     /// or suffered in the last step and what others emitted to it.
     pub inbox: u32,
@@ -184,6 +190,13 @@ impl FishStore {
     #[must_use]
     pub fn species(&self, id: usize) -> usize {
         usize::from(self.get(id).species)
+    }
+
+    /// The plan fish `id` runs (its species' index unless it was drawn as an
+    /// individual).
+    #[must_use]
+    pub fn plan(&self, id: usize) -> usize {
+        self.get(id).plan as usize
     }
 
     /// Active state of fish `id`.

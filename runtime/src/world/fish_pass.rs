@@ -6,8 +6,8 @@
 use glam::Vec3;
 use shoal_schema::expr::GuardInputs;
 
-use shoal_schema::CompiledAction;
 use shoal_schema::species::MAX_STATE_DEPTH;
+use shoal_schema::{CompiledAction, Machine};
 
 use super::NO_FISH;
 use super::fish::{Fish, Outcome};
@@ -116,7 +116,7 @@ impl Pass<'_> {
         probe: &mut Option<Probe>,
     ) -> (f32, Vec3) {
         let species = usize::from(u.species);
-        let plan = &self.plans[species];
+        let plan = &self.plans[u.plan as usize];
         let (speed, heading) = speed_heading(u.vel);
         *outcome = Outcome {
             from: u.state,
@@ -140,7 +140,7 @@ impl Pass<'_> {
         (speed, heading): (f32, Vec3),
         outcome: &mut Outcome,
     ) -> Vec3 {
-        let plan = &self.plans[usize::from(u.species)];
+        let plan = &self.plans[u.plan as usize];
         let body = &plan.species.file.body;
         let state = usize::from(u.state);
         let moves = &plan.moves[state];
@@ -209,11 +209,11 @@ impl Pass<'_> {
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
             let limits = std::array::from_fn(|k| {
                 let f = &group[pick(k)];
-                self.plans[usize::from(f.species)].moves[usize::from(f.state)].limits
+                self.plans[f.plan as usize].moves[usize::from(f.state)].limits
             });
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
-                let plan = &self.plans[usize::from(u.species)];
+                let plan = &self.plans[u.plan as usize];
                 let body = &plan.species.file.body;
                 let moved = match body.max_turn_rate {
                     None => moved,
@@ -272,6 +272,11 @@ impl Pass<'_> {
         let events = (plan.listens != 0).then_some((&plan.waits[..], inbox));
         if let Some((to, t)) = fire(machine, &plan.guards, events, exits, &inputs) {
             let from = usize::from(u.state);
+            let to = if plan.histories {
+                landing(u, machine, t)
+            } else {
+                to
+            };
             #[expect(
                 clippy::cast_possible_truncation,
                 reason = "state and transition counts are small"
@@ -540,7 +545,13 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) -> u32 
     };
     let mut emitted = 0;
     for &s in &exited {
-        emitted |= act(u, plan, &machine.states[usize::from(s)].on_exit);
+        let state = &machine.states[usize::from(s)];
+        if let Some(h) = state.history {
+            // The chain runs innermost first: the child left is the one before it.
+            let at = left.iter().position(|&c| c == s).unwrap_or(0);
+            u.history[h] = left[at.saturating_sub(1)];
+        }
+        emitted |= act(u, plan, &state.on_exit);
     }
     emitted |= act(u, plan, &machine.transitions[t].actions);
     for &s in fresh.iter().rev() {
@@ -551,6 +562,29 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) -> u32 
         emitted |= act(u, plan, &state.on_enter);
     }
     emitted
+}
+
+/// The leaf transition `t` lands fish `u` on: down from its target, each parent with a
+/// history resumes the child the fish last left it from, every other parent (and one
+/// never left) enters its initial child.
+fn landing(u: &Fish, machine: &Machine, t: usize) -> usize {
+    let mut s = machine.transitions[t].target;
+    // Each pass goes one level down, so this ends within the depth limit.
+    for _ in 0..MAX_STATE_DEPTH {
+        let state = &machine.states[s];
+        if state.entry == s {
+            break;
+        }
+        s = match state.history.map(|h| u.history[h]) {
+            Some(child) if child != NO_STATE => usize::from(child),
+            // The initial child: the entry's ancestor just below `s`.
+            _ => machine
+                .chain(state.entry)
+                .find(|&c| machine.states[c].parent == Some(s))
+                .unwrap_or(state.entry),
+        };
+    }
+    s
 }
 
 /// Does `actions` to fish `u`; returns the events they emit.

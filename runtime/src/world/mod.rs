@@ -5,9 +5,11 @@ mod events;
 mod fish;
 mod fish_pass;
 pub mod food;
+pub mod individual;
 mod kinds;
 pub mod plan;
 mod probe;
+mod start;
 mod step;
 
 pub use events::Event;
@@ -16,7 +18,7 @@ pub use probe::Probe;
 
 use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
-use shoal_schema::species::MAX_STATE_DEPTH;
+use shoal_schema::species::{MAX_HISTORY_STATES, MAX_STATE_DEPTH};
 use shoal_schema::{Scene, Species};
 
 use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
@@ -26,7 +28,7 @@ use crate::random::{self, random_direction, unit};
 use crate::tank::Tank;
 use food::Pantry;
 use kinds::Kinds;
-use plan::{EventTable, PlanError, SpeciesPlan, TagTable};
+use plan::{EventTable, NO_STATE, PlanError, SpeciesPlan, TagTable};
 use step::Tally;
 
 /// Why a world could not be built.
@@ -80,7 +82,13 @@ pub struct World {
     pub tank: Tank,
     /// Every fish.
     pub fish: FishStore,
+    /// The species' plans, in population order, then one per fish drawn as an
+    /// individual (its own values of the species' distributions).
     plans: Vec<SpeciesPlan>,
+    /// How many of `plans` are the species'.
+    species_count: usize,
+    /// The scene's tags and events, for compiling individuals' plans with the same bits.
+    tables: (TagTable, EventTable),
     /// Per observer species and neighbour kind: slots filled, touch distance.
     kinds: Kinds,
     respawn: Vec<Respawn>,
@@ -146,11 +154,19 @@ impl World {
         world.respawn = respawn;
         world.pantry = Pantry::new(&scene.file.food, &world.tank, seed);
         for (s, p) in scene.file.population.iter().enumerate() {
+            let axis = p
+                .start
+                .map_or((world.tank.min + world.tank.max) * 0.5, |b| {
+                    Vec3::from(b.center)
+                });
             for _ in 0..p.count {
-                match p.start {
+                let fish = match p.start {
                     None => world.spawn_random(s),
                     Some(ball) => world.spawn_in_ball(s, Vec3::from(ball.center), ball.radius),
                 };
+                if let Some(heading) = p.heading {
+                    world.head(fish, heading, axis);
+                }
             }
         }
         Ok(world)
@@ -168,6 +184,7 @@ impl World {
             .collect::<Result<Vec<_>, _>>()?;
         let n = plans.len();
         let kinds = Kinds::new(&plans);
+        let tables = (tags, events.clone());
         // Cells half again the shortest view: a view's cube then spans two or three
         // cells a side, few rows, and the range test (a lane at a time) is cheap enough
         // that fewer, fuller rows beat more, emptier ones (measured: 1.0× the range was
@@ -202,6 +219,8 @@ impl World {
                 n
             ],
             plans,
+            species_count: n,
+            tables,
             kinds,
             grid: Grid::default(),
             cell,
@@ -266,6 +285,20 @@ impl World {
         self.push_fish(species, pos, vel, rng)
     }
 
+    /// Turns fish `fish` as `heading` says, at its species' cruise speed (about the
+    /// vertical axis through `axis` for a mill), drawing from the fish's own stream.
+    pub fn head(&mut self, fish: usize, heading: shoal_schema::StartHeading, axis: Vec3) {
+        let speed = self.plans[self.fish.plan(fish)]
+            .species
+            .file
+            .body
+            .cruise_speed
+            .max(0.1);
+        let f = self.fish.get_mut_in_place(fish);
+        f.vel = start::start_velocity(heading, f.pos, axis, speed, &mut f.rng);
+        f.wander = f.vel.normalize_or(Vec3::X);
+    }
+
     /// Adds a fish at `pos` moving at `vel`; returns its index.
     pub fn spawn(&mut self, species: usize, pos: Vec3, vel: Vec3) -> usize {
         let index = self.fish.len();
@@ -281,7 +314,7 @@ impl World {
         rng: Xoshiro128PlusPlus,
     ) -> usize {
         let index = self.fish.len();
-        let plan = &self.plans[species];
+        let plan = self.individual(species, index);
         #[expect(
             clippy::cast_possible_truncation,
             reason = "species, state and fish counts are small"
@@ -289,16 +322,18 @@ impl World {
         self.fish.push(Fish {
             id: index as u32,
             species: species as u16,
-            state: plan.species.machine.initial as u16,
+            state: self.plans[plan].species.machine.initial as u16,
             alive: true,
             seen: 0,
             crowd: 0,
+            plan: plan as u32,
             pos,
             vel,
             up: Vec3::Y,
             wander: vel.try_normalize().unwrap_or(Vec3::X),
             time_in_state: 0.0,
             clocks: [0.0; MAX_STATE_DEPTH - 1],
+            history: [NO_STATE; MAX_HISTORY_STATES],
             inbox: 0,
             phase: 0.0,
             respawn_in: 0.0,
@@ -310,10 +345,53 @@ impl World {
         index
     }
 
+    /// The plan fish `index` of `species` runs: the species' own, or, when the species
+    /// has distributions, one compiled from the fish's own draws.
+    fn individual(&mut self, species: usize, index: usize) -> usize {
+        let typical = &self.plans[species].species;
+        if typical.variation.is_empty() {
+            return species;
+        }
+        let values = individual::draw(typical, self.seed, index);
+        // Draws are clamped into their keys' ranges, so neither step fails on a file
+        // the loader accepted; were one to, the fish is the typical one.
+        let Ok(one) = typical.individual(&values) else {
+            return species;
+        };
+        let (mut tags, mut events) = self.tables.clone();
+        match SpeciesPlan::new(&one, &mut tags, &mut events) {
+            Ok(plan) => {
+                self.plans.push(plan);
+                self.plans.len() - 1
+            }
+            Err(_) => species,
+        }
+    }
+
+    /// The species a fish is, with its own drawn values in place of the distributions
+    /// (the species itself for a species without any).
+    #[must_use]
+    pub fn individual_species(&self, fish: usize) -> &Species {
+        &self.plans[self.fish.plan(fish)].species
+    }
+
+    /// A fish's own values of its species' varying keys, as `(key, value)`, in the
+    /// order the species declares them; empty for a species without distributions.
+    #[must_use]
+    pub fn drawn(&self, fish: usize) -> Vec<(String, f64)> {
+        let species = &self.plans[self.fish.species(fish)].species;
+        let values = individual::draw(species, self.seed, self.fish.get(fish).id as usize);
+        species
+            .variation
+            .iter()
+            .zip(values)
+            .map(|(v, x)| (v.key.to_string(), x))
+            .collect()
+    }
+
     /// Puts a fish's motivations back to their declared initial values.
     fn reset_motivations(&mut self, i: usize) {
-        let s = self.fish.species(i);
-        let plan = &self.plans[s];
+        let plan = &self.plans[self.fish.plan(i)];
         let f = self.fish.get_mut_in_place(i);
         for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
             *stock = model.initial_stock();
@@ -330,7 +408,7 @@ impl World {
         name: &str,
         value: f32,
     ) -> Result<(), WorldError> {
-        let plan = &self.plans[self.fish.species(fish)];
+        let plan = &self.plans[self.fish.plan(fish)];
         let m = plan
             .species
             .file
@@ -350,7 +428,7 @@ impl World {
     /// # Errors
     /// No species of that name.
     pub fn species_index(&self, name: &str) -> Result<usize, WorldError> {
-        self.plans
+        self.plans[..self.species_count]
             .iter()
             .position(|p| p.species.name() == name)
             .ok_or_else(|| WorldError::UnknownSpecies(name.to_owned()))
@@ -359,7 +437,7 @@ impl World {
     /// The species, in population order.
     #[must_use]
     pub fn species(&self) -> impl ExactSizeIterator<Item = &Species> {
-        self.plans.iter().map(|p| &p.species)
+        self.plans[..self.species_count].iter().map(|p| &p.species)
     }
 
     /// The compiled plan of a species.
@@ -381,18 +459,27 @@ impl World {
             .iter()
             .map(|s| s.name.clone())
             .collect();
-        let mut all: Vec<Species> = self.plans.iter().map(|p| p.species.clone()).collect();
+        let mut all: Vec<Species> = self.species().cloned().collect();
         all[index] = species.clone();
         let rebuilt = Self::empty(self.tank.clone(), &all, self.seed)?;
         self.plans = rebuilt.plans;
         self.kinds = rebuilt.kinds;
         self.event_names = rebuilt.event_names;
         self.cell = rebuilt.cell;
+        self.tables = rebuilt.tables;
         self.stats.state_time[index] = vec![0.0; species.machine.states.len()];
         for i in 0..self.fish.len() {
+            // Every individual is compiled again against the new tables; each draws
+            // what it drew before, unless its species' distributions changed.
+            let plan = self.individual(self.fish.species(i), i);
+            #[expect(clippy::cast_possible_truncation, reason = "plan counts fit in u32")]
+            {
+                self.fish.get_mut_in_place(i).plan = plan as u32;
+            }
             if self.fish.species(i) != index {
                 continue;
             }
+            self.fish.get_mut_in_place(i).history = [NO_STATE; MAX_HISTORY_STATES];
             let name = &old_states[self.fish.state(i).min(old_states.len() - 1)];
             // A state that became a parent is entered by its initial leaf.
             let state = species
@@ -468,7 +555,7 @@ impl World {
     #[must_use]
     pub fn time_in(&self, fish: usize, state: usize) -> f32 {
         let f = self.fish.get(fish);
-        let machine = &self.plans[usize::from(f.species)].species.machine;
+        let machine = &self.plans[f.plan as usize].species.machine;
         let leaf = usize::from(f.state);
         if state == leaf {
             f.time_in_state
@@ -505,14 +592,14 @@ impl World {
     /// Name of a fish's active state.
     #[must_use]
     pub fn state_name(&self, fish: usize) -> &str {
-        let plan = &self.plans[self.fish.species(fish)];
+        let plan = &self.plans[self.fish.plan(fish)];
         &plan.species.machine.states[self.fish.state(fish)].name
     }
 
     /// Value of a fish's motivation by index (0 past its species' motivations).
     #[must_use]
     pub fn motivation(&self, fish: usize, m: usize) -> f32 {
-        let plan = &self.plans[self.fish.species(fish)];
+        let plan = &self.plans[self.fish.plan(fish)];
         let stock = self.fish.get(fish).motivation_stock.get(m).copied();
         plan.motivations
             .get(m)
@@ -523,7 +610,7 @@ impl World {
     /// Value of a fish's motivation by name, if its species has it.
     #[must_use]
     pub fn motivation_named(&self, fish: usize, name: &str) -> Option<f32> {
-        let plan = &self.plans[self.fish.species(fish)];
+        let plan = &self.plans[self.fish.plan(fish)];
         plan.species
             .file
             .motivations
@@ -534,7 +621,7 @@ impl World {
     /// The backbone joint angles of a fish this step (docs/model.md, "Swimming").
     pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
         let f = self.fish.get(fish);
-        let plan = &self.plans[usize::from(f.species)];
+        let plan = &self.plans[f.plan as usize];
         crate::body::swim::joint_angles(&plan.swim, f.phase, angles);
     }
 

@@ -117,6 +117,9 @@ pub struct SpeciesPlan {
     pub chains: Vec<[u16; MAX_STATE_DEPTH]>,
     /// Whether any state is nested (so fish keep their ancestors' clocks).
     pub nested: bool,
+    /// Whether any parent keeps a history (so a transition into a parent may resume a
+    /// child rather than land on its compiled entry).
+    pub histories: bool,
     /// Per transition: the scene-wide event bit it waits for, 0 for none.
     pub waits: Vec<u32>,
     /// Per event of the species' machine: its scene-wide bit.
@@ -313,6 +316,7 @@ impl SpeciesPlan {
             moves: state_moves(species),
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
+            histories: machine.states.iter().any(|s| s.history.is_some()),
             listens: waits.iter().fold(0, |m, w| m | w),
             emits: emits(machine, &event_bits),
             waits,

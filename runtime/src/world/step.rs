@@ -5,11 +5,11 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use shoal_schema::species::MAX_STATE_DEPTH;
+use shoal_schema::species::{MAX_HISTORY_STATES, MAX_STATE_DEPTH};
 
 use super::fish::{Fish, NO_TRANSITION, Outcome};
 use super::fish_pass::{Pass, appearance};
-use super::plan::{ATE, CAUGHT, KIN_EATEN};
+use super::plan::{ATE, CAUGHT, KIN_EATEN, NO_STATE};
 use super::probe::Probe;
 use super::{Event, NO_FISH, World};
 use crate::mind::motivation::Motive;
@@ -163,10 +163,10 @@ impl World {
     /// a step, to its new place, with the cell it is in now for the next step's sort;
     /// each job tallies what its fish did.
     fn move_fish(&mut self, dt: f32) {
-        let plans = &self.plans;
+        let (plans, species_count) = (&self.plans, self.species_count);
         self.state_base.clear();
         let mut states = 0;
-        for p in plans {
+        for p in &plans[..species_count] {
             self.state_base.push(states);
             states += p.species.machine.states.len();
         }
@@ -200,7 +200,7 @@ impl World {
             .zip(self.tallies.par_iter_mut())
             .enumerate()
             .for_each(|(job, ((fish, cells), tally))| {
-                tally.reset(states, plans.len());
+                tally.reset(states, species_count);
                 let mut senses = Senses::default();
                 let mut forces = [Vec3::ZERO; CHUNK];
                 // What each fish did this step: the job's, not the fish's to keep.
@@ -321,7 +321,7 @@ impl World {
             let Some(value) = self.pantry.eat(item as usize) else {
                 continue;
             };
-            let plan = &self.plans[self.fish.species(i)];
+            let plan = &self.plans[self.fish.plan(i)];
             let f = self.fish.get_mut_in_place(i);
             for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
                 *stock = model.eaten(*stock, value);
@@ -370,12 +370,12 @@ impl World {
     }
 
     fn eat(&mut self, predator: usize, prey: usize) {
-        let prey_species = self.fish.species(prey);
+        let (prey_species, prey_plan) = (self.fish.species(prey), self.fish.plan(prey));
         if self.plans[prey_species].listens & KIN_EATEN != 0 {
-            let range = self.plans[prey_species].species.file.perception.range;
+            let range = self.plans[prey_plan].species.file.perception.range;
             self.broadcast(self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
         }
-        let value = self.plans[prey_species].species.file.body.food_value;
+        let value = self.plans[prey_plan].species.file.body.food_value;
         let delay = self.respawn[prey_species].delay;
         {
             let p = self.fish.get_mut_in_place(prey);
@@ -383,12 +383,12 @@ impl World {
             p.respawn_in = delay;
         }
         self.fish.set_cell(prey, NOT_INDEXED);
-        let species = self.fish.species(predator);
+        let (species, predator_plan) = (self.fish.species(predator), self.fish.plan(predator));
         let f = self.fish.get_mut_in_place(predator);
         for (stock, model) in f
             .motivation_stock
             .iter_mut()
-            .zip(&self.plans[species].motivations)
+            .zip(&self.plans[predator_plan].motivations)
         {
             *stock = model.eaten(*stock, value);
         }
@@ -406,9 +406,8 @@ impl World {
     }
 
     fn respawn_at(&mut self, i: usize) {
-        let s = self.fish.species(i);
         let mut rng = self.fish.get(i).rng.clone();
-        let plan = &self.plans[s];
+        let plan = &self.plans[self.fish.plan(i)];
         let radius = plan.species.file.body.radius;
         let pos = self.random_spot(&mut rng, radius);
         let heading = random_direction(&mut rng);
@@ -426,6 +425,7 @@ impl World {
         f.state = initial;
         f.time_in_state = 0.0;
         f.clocks = [0.0; MAX_STATE_DEPTH - 1];
+        f.history = [NO_STATE; MAX_HISTORY_STATES];
         f.inbox = 0;
         f.target = NO_FISH;
         f.seen = 0;

@@ -14,6 +14,10 @@ pub const ANY_STATE: &str = "any";
 /// clock in every fish's record, which every step reads).
 pub const MAX_STATE_DEPTH: usize = 3;
 
+/// How many parent states may keep a history (`history = true`): each is a slot in every
+/// fish's record.
+pub const MAX_HISTORY_STATES: usize = 4;
+
 /// One state of the species' state machine, under `[states.NAME]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema, Default)]
 pub struct State {
@@ -31,6 +35,11 @@ pub struct State {
     /// parent lands on its initial child, recursively).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<String>,
+    /// For a parent state: whether re-entering it resumes the child that was active when
+    /// the fish last left it (a shallow history state), instead of its `initial` child.
+    /// A fish that has never been inside it enters `initial`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub history: bool,
     /// Cruise speed in this state, as a multiple of `body.cruise_speed` (times the
     /// parent's): 0.2 to lurk.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -11,7 +11,9 @@ pub use behaviour::{
     Seek, Wander,
 };
 pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
-pub use mind::{ANY_STATE, Action, BuiltinEvent, MAX_STATE_DEPTH, State, Transition};
+pub use mind::{
+    ANY_STATE, Action, BuiltinEvent, MAX_HISTORY_STATES, MAX_STATE_DEPTH, State, Transition,
+};
 pub use motivation::{DecayTopup, Level, Motivation, MotivationModel, Proximity};
 pub use perception::Perception;
 

@@ -210,6 +210,20 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             ),
         );
     }
+    for (i, p) in scene.population.iter().enumerate() {
+        if let Some(crate::StartHeading::Aligned { direction, .. }) = p.heading
+            && direction.iter().map(|d| d * d).sum::<f32>() <= 0.0
+        {
+            error(
+                "out-of-range",
+                KeyPath::parse("population")
+                    .index(i)
+                    .key("heading")
+                    .key("direction"),
+                "an aligned start needs a direction: `[0, 0, 0]` points nowhere".into(),
+            );
+        }
+    }
     let mut seen = HashSet::new();
     for (i, p) in scene.population.iter().enumerate() {
         if !seen.insert(p.species.as_str()) {

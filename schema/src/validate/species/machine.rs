@@ -10,7 +10,9 @@ use crate::compiled::{CompiledAction, CompiledState, CompiledTransition, Machine
 use crate::diagnostic::Diagnostic;
 use crate::expr::{Program, suggest};
 use crate::source::KeyPath;
-use crate::species::{ANY_STATE, Action, BuiltinEvent, MAX_STATE_DEPTH, Motivation, State};
+use crate::species::{
+    ANY_STATE, Action, BuiltinEvent, MAX_HISTORY_STATES, MAX_STATE_DEPTH, Motivation, State,
+};
 
 /// The nesting of the states: parents, depths and the leaf each state is entered by.
 struct Nesting {
@@ -63,7 +65,8 @@ impl Checker<'_> {
         let initial = self.find_state(&file.initial_state, &path("initial_state"));
         let nesting = self.nesting();
         let mut events = Vec::new();
-        let states = self.states(&nesting, &mut events);
+        let mut states = self.states(&nesting, &mut events);
+        self.histories(&mut states);
         let (transitions, edges) = self.transitions(names, &nesting, &mut events);
         let initial = nesting.entry[initial?];
         let machine = Machine {
@@ -214,6 +217,36 @@ impl Checker<'_> {
             .collect()
     }
 
+    /// Gives each parent with `history = true` its slot in the fish record; `history`
+    /// on a leaf is a warning, more parents than slots an error.
+    fn histories(&mut self, states: &mut [CompiledState]) {
+        let file = self.file;
+        let mut slots = 0;
+        for (i, (name, state)) in file.states.iter().enumerate() {
+            if !state.history {
+                continue;
+            }
+            let at = path("states").key(name).key("history");
+            if states[i].entry == i && state.initial.is_none() {
+                self.warn(
+                    "history-on-leaf",
+                    &at,
+                    format!("state `{name}` has no children, so it has no child to resume"),
+                )
+                .help = Some("set `history = true` on the parent instead".into());
+            } else if slots == MAX_HISTORY_STATES {
+                self.error(
+                    "too-many-histories",
+                    &at,
+                    format!("`{name}` is parent number {} with `history`; at most {MAX_HISTORY_STATES} may keep one", slots + 1),
+                );
+            } else {
+                states[i].history = Some(slots);
+                slots += 1;
+            }
+        }
+    }
+
     /// Every state compiled: leaves with their ancestors' blends, movement and actions.
     fn states(&mut self, nesting: &Nesting, events: &mut Vec<String>) -> Vec<CompiledState> {
         let file = self.file;
@@ -266,6 +299,7 @@ impl Checker<'_> {
                 parent: nesting.parent[i],
                 entry: nesting.entry[i],
                 depth: nesting.depth[i],
+                history: None,
                 movement,
                 on_enter,
                 on_exit,
