@@ -7,6 +7,7 @@ pub mod bench;
 pub mod edit;
 pub mod fit;
 mod heatmap;
+mod hysteresis;
 pub mod output;
 #[cfg(feature = "render")]
 pub mod render;

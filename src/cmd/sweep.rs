@@ -3,7 +3,9 @@
 //! runs `--replicates` times with its own seed, all in parallel, and each run's group
 //! measures, averaged over the last part of the run, become one row of `sweep.csv`.
 //! `--plot METRIC` draws that metric over the first two varied keys as a heatmap.
-//! `--shard K/N` runs a deterministic share of the runs, for spreading a large sweep over
+//! `--continue` runs one key's values up and back down, each run starting from the
+//! world the last one left (collective memory), and `--plot` then draws the hysteresis
+//! loop. `--shard K/N` runs a deterministic share of the runs, for spreading a large sweep over
 //! machines; `shoal sweep merge` joins the shards' files.
 
 use std::path::{Path, PathBuf};
@@ -11,7 +13,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 use rayon::prelude::*;
-use shoal_study::{Run, Sweep};
+use shoal_schema::Scene;
+use shoal_study::{Continuation, Run, Sweep};
 
 /// Arguments of `shoal sweep`.
 #[derive(Debug, clap::Args)]
@@ -38,6 +41,12 @@ pub struct Args {
     /// Measure every this many steps of that share.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
+    /// Run the one varied key's values in order up and then back down, each run
+    /// starting from the world the previous run left rather than afresh (each replicate
+    /// a chain of its own); `--plot` then draws the metric against the key, the two
+    /// branches in two colours: `hysteresis.png`.
+    #[arg(long = "continue", conflicts_with = "shard")]
+    continuation: bool,
     /// Run only share K of N (`--shard 2/8`): the runs whose index is K−1 modulo N.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(u64, u64)>,
@@ -45,7 +54,8 @@ pub struct Args {
     #[arg(long, default_value = "sweep")]
     out: PathBuf,
     /// Draw this column of `sweep.csv` (e.g. `couzin_mill_rotation`), averaged over
-    /// replicates, as a heatmap over the first two varied keys: `heatmap.png`.
+    /// replicates, as a heatmap over the first two varied keys: `heatmap.png`; with
+    /// `--continue`, against the key, up and down: `hysteresis.png`.
     #[arg(long)]
     plot: Option<String>,
 }
@@ -123,6 +133,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }
         None => {}
     }
+    if args.continuation && args.vary.len() != 1 {
+        bail!("`--continue` runs one key up and down: give exactly one --vary");
+    }
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
     let sweep = Sweep {
@@ -140,6 +153,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let scenes = sweep
         .scenes(&scene)
         .map_err(|e| anyhow::anyhow!("--vary {e}"))?;
+    if args.continuation {
+        return continued(args, &scene, sweep, &scenes);
+    }
     let runs: Vec<Run> = sweep
         .runs()
         .into_iter()
@@ -168,22 +184,63 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         })
         .collect();
     bar.finish_and_clear();
+    let rows = rows.into_iter().collect::<Result<Vec<_>>>()?;
+    let target = write_csv(&args.out, &sweep.header(&scene), &rows)?;
+    if let Some(metric) = &args.plot {
+        let png = args.out.join("heatmap.png");
+        super::heatmap::draw(&target, metric, &png)?;
+        eprintln!("wrote {}", png.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes `sweep.csv` into `out`; returns its path.
+fn write_csv(out: &Path, header: &[String], rows: &[Vec<String>]) -> Result<PathBuf> {
     let mut csv = csv::Writer::from_writer(Vec::new());
-    csv.write_record(sweep.header(&scene))?;
+    csv.write_record(header)?;
     for row in rows {
-        csv.write_record(row?)?;
+        csv.write_record(row)?;
     }
     let bytes = csv
         .into_inner()
         .map_err(|e| anyhow::anyhow!("{}", e.error()))?;
-    let target = args.out.join("sweep.csv");
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("could not create `{}`", args.out.display()))?;
+    let target = out.join("sweep.csv");
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("could not create `{}`", out.display()))?;
     super::output::write(&target, &bytes)?;
     eprintln!("wrote {}", target.display());
+    Ok(target)
+}
+
+/// `--continue`: each replicate's chain up and back down the key, chains in parallel.
+fn continued(args: &Args, scene: &Scene, sweep: Sweep, scenes: &[Scene]) -> Result<ExitCode> {
+    let header = sweep.header(scene);
+    let continuation = Continuation::new(sweep)?;
+    let per_chain = continuation.runs_per_chain();
+    eprintln!(
+        "continuation of `{}`: {} value(s) up and back down, {} chain(s), {} steps a run",
+        args.vary[0].key,
+        scenes.len(),
+        args.replicates,
+        args.steps
+    );
+    let bar = super::progress_bar(
+        per_chain as u64 * args.replicates,
+        "{spinner} continuing [{bar:40}] {pos}/{len} runs ({eta})",
+    );
+    let chains: Vec<Result<Vec<Vec<String>>, _>> = (0..args.replicates)
+        .into_par_iter()
+        .map(|r| continuation.chain(scenes, r, || bar.inc(1)))
+        .collect();
+    bar.finish_and_clear();
+    let mut rows = Vec::new();
+    for chain in chains {
+        rows.extend(chain.context("could not run a chain")?);
+    }
+    let target = write_csv(&args.out, &header, &rows)?;
     if let Some(metric) = &args.plot {
-        let png = args.out.join("heatmap.png");
-        super::heatmap::draw(&target, metric, &png)?;
+        let png = args.out.join("hysteresis.png");
+        super::hysteresis::draw(&target, metric, per_chain, &png)?;
         eprintln!("wrote {}", png.display());
     }
     Ok(ExitCode::SUCCESS)

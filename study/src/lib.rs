@@ -1,15 +1,18 @@
 //! Studies of Shoal scenes, shared by `shoal simulate`/`shoal sweep`/`shoal fit` and the
 //! Python package so that both write the same rows: keys set by their dotted names
 //! ([`keys`]), the measures and trajectories of a run ([`record`]), sweeps over
-//! combinations of keys ([`sweep`]), runs filmed as tracks ([`tracks`]) and species
+//! combinations of keys ([`sweep`]) and continued up and down one key
+//! ([`continuation`]), runs filmed as tracks ([`tracks`]) and species
 //! fitted to tracked fish ([`fit`]).
 
+pub mod continuation;
 pub mod fit;
 pub mod keys;
 pub mod record;
 pub mod sweep;
 pub mod tracks;
 
+pub use continuation::{Branch, Continuation, ContinuationError};
 pub use fit::{Bounds, Fit, FitError, Fitted, Stage, Trial};
 pub use keys::{KeyError, Setting, configured, parse_values};
 pub use record::{METRICS, Recorder, group_stats, metric_values};

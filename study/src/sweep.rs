@@ -152,6 +152,13 @@ impl Sweep {
     fn measure(&self, scene: &Scene, seed: u64) -> Result<Vec<f64>, shoal_runtime::WorldError> {
         let mut world = World::from_scene_with_seed(scene, seed)?;
         world.record_events = false;
+        Ok(self.measure_world(&mut world, scene.file.dt))
+    }
+
+    /// Steps `world` through one run of `dt` steps and returns its measures, averaged
+    /// over the run's last share, per species in [`METRICS`] order.
+    #[must_use]
+    pub fn measure_world(&self, world: &mut World, dt: f32) -> Vec<f64> {
         #[expect(
             clippy::cast_precision_loss,
             clippy::cast_possible_truncation,
@@ -163,21 +170,20 @@ impl Sweep {
         let mut sums = vec![0.0_f64; species * METRICS.len()];
         let mut samples = 0.0;
         for step in 1..=self.steps {
-            world.step(scene.file.dt);
+            world.step(dt);
             if step > from && (step - from).is_multiple_of(self.every.max(1)) {
                 samples += 1.0;
                 for s in 0..species {
-                    let row = metric_values(&group_stats(&world, s));
+                    let row = metric_values(&group_stats(world, s));
                     for (k, v) in row.iter().enumerate() {
                         sums[s * row.len() + k] += v;
                     }
                 }
             }
         }
-        Ok(sums
-            .into_iter()
+        sums.into_iter()
             .map(|v| v / f64::max(samples, 1.0))
-            .collect())
+            .collect()
     }
 }
 
