@@ -6,7 +6,7 @@ use lsp_types::{
     CompletionItem, CompletionItemKind, Documentation, InsertTextFormat, MarkupContent, MarkupKind,
 };
 use serde_json::Value as Json;
-use shoal_schema::expr::FUNCTIONS;
+use shoal_schema::expr::{Argument, FUNCTIONS};
 use shoal_schema::source::KeyPath;
 use shoal_schema::species::{ANY_STATE, BuiltinEvent, FOOD_TAG, KIN_TAG};
 use shoal_schema::{FileKind, key_schema};
@@ -255,13 +255,18 @@ fn tags(document: &Document) -> Vec<CompletionItem> {
 fn guard(document: &Document, written: &str) -> Vec<CompletionItem> {
     let (_, function) = guard_word(written);
     if let Some(f) = function {
-        return match FUNCTIONS.iter().find(|(name, _)| *name == f) {
-            Some((_, true)) => document
+        return match shoal_schema::expr::argument_of(f) {
+            Some(Argument::State) => document
                 .known_names(NameKind::State)
                 .into_iter()
                 .map(|n| item(n, CompletionItemKind::CLASS, Some("state".into())))
                 .collect(),
-            Some((_, false)) => tags(document),
+            Some(Argument::Event) => document
+                .known_names(NameKind::Event)
+                .into_iter()
+                .map(|n| item(n, CompletionItemKind::EVENT, Some("event".into())))
+                .collect(),
+            Some(Argument::Tag) => tags(document),
             None => Vec::new(),
         };
     }

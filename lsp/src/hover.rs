@@ -28,6 +28,9 @@ pub fn function_doc(name: &str) -> Option<&'static str> {
         }
         "in" => "in(STATE): 1 while the state (or one of its children) is active",
         "time_in" => "time_in(STATE): seconds since the state was entered",
+        "heard" => {
+            "heard(EVENT): the distance, in metres, to where the event last came from (infinity if never)"
+        }
         _ => return None,
     })
 }

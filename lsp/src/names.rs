@@ -420,6 +420,17 @@ impl NameIndex {
                 self.add_string_use(doc, n, NameKind::Event);
             }
         }
+        // A `source` behaviour's event.
+        if let Some((_, behaviours)) = root.child(&Seg::Key("behaviours".into())) {
+            for (_, behaviour) in behaviours.entries() {
+                let kind = behaviour.child(&Seg::Key("kind".into()));
+                if kind.and_then(|(_, k)| k.value()).and_then(|v| v.as_str()) == Some("source")
+                    && let Some((_, n)) = behaviour.child(&Seg::Key("event".into()))
+                {
+                    self.add_string_use(doc, n, NameKind::Event);
+                }
+            }
+        }
     }
 
     fn action_and_weight_uses(&mut self, doc: &SourceDoc) {
@@ -515,14 +526,11 @@ impl NameIndex {
                 tag,
                 tag_span,
             } => {
-                let reads_state = shoal_schema::expr::FUNCTIONS
-                    .iter()
-                    .any(|(f, state)| f == function && *state);
                 self.uses.push(Use {
-                    kind: if reads_state {
-                        NameKind::State
-                    } else {
-                        NameKind::Tag
+                    kind: match shoal_schema::expr::argument_of(function) {
+                        Some(shoal_schema::expr::Argument::State) => NameKind::State,
+                        Some(shoal_schema::expr::Argument::Event) => NameKind::Event,
+                        _ => NameKind::Tag,
                     },
                     name: tag.clone(),
                     span: base + tag_span.start..base + tag_span.end,

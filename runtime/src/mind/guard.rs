@@ -18,6 +18,7 @@ enum Operand {
     Speed,
     InState(u16),
     TimeIn(u16),
+    Heard(u16),
 }
 
 impl Operand {
@@ -31,6 +32,7 @@ impl Operand {
             Op::Speed => Self::Speed,
             Op::InState(i) => Self::InState(i),
             Op::TimeIn(i) => Self::TimeIn(i),
+            Op::Heard(i) => Self::Heard(i),
             _ => return None,
         })
     }
@@ -46,6 +48,7 @@ impl Operand {
             Self::Speed => inputs.speed(),
             Self::InState(i) => f32::from(u8::from(inputs.in_state(usize::from(i)))),
             Self::TimeIn(i) => inputs.time_in(usize::from(i)),
+            Self::Heard(i) => inputs.heard(usize::from(i)),
         }
     }
 }

@@ -71,6 +71,38 @@ pub struct Fish {
     pub rng: Xoshiro128PlusPlus,
 }
 
+/// Where a fish last heard the events it heeds from: the nearest fish that emitted one to
+/// it (or the place a kin was caught), in the last step it heard any. Kept beside the
+/// fish records, by id, and only for scenes whose species heed an event's origin.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Heard {
+    /// Where the event came from.
+    pub from: Vec3,
+    /// The events heard from there in that step, as scene-wide bits (0: none yet).
+    pub events: u32,
+    /// The step they were heard in.
+    pub step: u64,
+}
+
+impl Heard {
+    /// Takes event `bit` from `from` heard by a fish at `at` in step `step`: the first of a
+    /// step replaces what was kept, a nearer origin in the same step wins.
+    pub(crate) fn hear(&mut self, from: Vec3, at: Vec3, bit: u32, step: u64) {
+        if self.events == 0 || self.step != step {
+            *self = Self {
+                from,
+                events: bit,
+                step,
+            };
+        } else {
+            if from.distance_squared(at) < self.from.distance_squared(at) {
+                self.from = from;
+            }
+            self.events |= bit;
+        }
+    }
+}
+
 /// What one step did to a fish, gathered by its job after the parallel pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Outcome {

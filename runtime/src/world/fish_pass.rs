@@ -10,7 +10,7 @@ use shoal_schema::species::MAX_STATE_DEPTH;
 use shoal_schema::{CompiledAction, Machine};
 
 use super::NO_FISH;
-use super::fish::{Fish, Outcome};
+use super::fish::{Fish, Heard, Outcome};
 use super::food::{FOOD_RADIUS, FoodItem};
 use super::kinds::Kinds;
 use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan, in_chain, time_in_chain};
@@ -40,6 +40,8 @@ pub(crate) struct Pass<'a> {
     pub probe: u32,
     /// The step being taken (the world's step count after it).
     pub step: u64,
+    /// Where each fish (by id) last heard the events it heeds from.
+    pub heard: &'a [Heard],
 }
 
 /// What the guards read of one fish.
@@ -52,6 +54,11 @@ struct Inputs<'a> {
     chain: &'a [u16; MAX_STATE_DEPTH],
     /// Its ancestors' clocks, by depth.
     clocks: &'a [f32; MAX_STATE_DEPTH - 1],
+    /// Where it is, and where it last heard its heeded events from.
+    pos: Vec3,
+    heard: Option<Heard>,
+    /// Its species' events' scene-wide bits.
+    event_bits: &'a [u32],
 }
 
 /// Guard inputs for motivation models that read none (every model but `level`).
@@ -102,6 +109,13 @@ impl GuardInputs for Inputs<'_> {
     #[inline(never)]
     fn time_in(&self, state: usize) -> f32 {
         time_in_chain(*self.chain, *self.clocks, self.time_in_state, state)
+    }
+    #[inline(never)]
+    fn heard(&self, event: usize) -> f32 {
+        match self.heard {
+            Some(h) if h.events & self.event_bits[event] != 0 => self.pos.distance(h.from),
+            _ => f32::INFINITY,
+        }
     }
 }
 
@@ -167,10 +181,13 @@ impl Pass<'_> {
             wander: &mut u.wander,
             rng: &mut u.rng,
             dt: self.dt,
+            heard: self.heard_by(u.id).map(|h| (h.from, h.events)),
+            event: 0,
         };
         let mut force = Vec3::ZERO;
         for &(b, weight) in &plan.species.machine.states[state].behaviours {
             let bp = &plan.behaviours[b];
+            ctx.event = bp.event;
             force += weight * steering::force(&bp.behaviour, &mut ctx, bp.slots);
         }
         if plan.hunting_states[state] {
@@ -182,6 +199,14 @@ impl Pass<'_> {
         let avoid = steering::avoid_tank(&agent, self.tank, radius, range, Surfaces::ALL)
             + steering::avoid_fish(&agent, senses.touching);
         force + file.avoidance.weight * avoid
+    }
+
+    /// Where fish `id` last heard its heeded events from, if it has.
+    fn heard_by(&self, id: u32) -> Option<Heard> {
+        self.heard
+            .get(id as usize)
+            .copied()
+            .filter(|h| h.events != 0)
     }
 
     /// The target, if a hunting fish has reached it this step (or [`NO_FISH`]).
@@ -263,6 +288,9 @@ impl Pass<'_> {
             speed,
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
+            pos: u.pos,
+            heard: self.heard_by(u.id),
+            event_bits: &plan.event_bits,
         };
         if u.id == self.probe {
             *probe = Some(self.probe_of(u, plan, &inputs, inbox));
@@ -376,6 +404,9 @@ impl Pass<'_> {
             speed,
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
+            pos: u.pos,
+            heard: self.heard_by(u.id),
+            event_bits: &plan.event_bits,
         };
         for ((value, stock), model) in values
             .iter_mut()

@@ -13,7 +13,7 @@ mod start;
 mod step;
 
 pub use events::Event;
-pub use fish::{Fish, FishStore, NO_FISH};
+pub use fish::{Fish, FishStore, Heard, NO_FISH};
 pub use probe::Probe;
 
 use glam::Vec3;
@@ -118,6 +118,9 @@ pub struct World {
     event_names: Vec<String>,
     /// Fish that may respawn this step.
     dead: Vec<u32>,
+    /// Per fish id, where it last heard the events it heeds from (empty until one
+    /// does).
+    heard: Vec<Heard>,
     events: Vec<Event>,
     /// Whether to record events (off for benchmarks of huge crowds).
     pub record_events: bool,
@@ -236,6 +239,7 @@ impl World {
             probed: None,
             event_names: events.into_names(),
             dead: Vec::new(),
+            heard: Vec::new(),
             events: Vec::new(),
             record_events: true,
             stats,

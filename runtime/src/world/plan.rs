@@ -65,6 +65,8 @@ pub struct BehaviourPlan {
     pub behaviour: Behaviour,
     /// Slots of the tags it acts on (school mates, prey, threats, mob targets).
     pub slots: u8,
+    /// The scene-wide bit of the event it heeds (a `source`'s), else 0.
+    pub event: u32,
 }
 
 /// One species as the runtime runs it.
@@ -124,8 +126,11 @@ pub struct SpeciesPlan {
     pub waits: Vec<u32>,
     /// Per event of the species' machine: its scene-wide bit.
     pub event_bits: Vec<u32>,
-    /// The events it listens for, as bits.
+    /// The events it listens for, as bits: those it waits for and those it heeds.
     pub listens: u32,
+    /// The events whose origin it keeps (for `source` behaviours and `heard(event)`), as
+    /// bits.
+    pub heeds: u32,
     /// The events it emits, as `(bit, farthest range)`.
     pub emits: Vec<(u32, f32)>,
     /// Whether any state or transition has actions.
@@ -270,7 +275,12 @@ impl SpeciesPlan {
         check_limits(species)?;
         let sees = &file.perception.sees;
         let kin_slot = sees.iter().position(|t| t == KIN_TAG);
-        let behaviours = behaviour_plans(species, kin_slot);
+        let mut behaviours = behaviour_plans(species, kin_slot);
+        for b in &mut behaviours {
+            if let Behaviour::Source(s) = &b.behaviour {
+                b.event = events.bit(&s.event)?;
+            }
+        }
         let machine: &Machine = &species.machine;
         let needs: Vec<Needs> = behaviours
             .iter()
@@ -307,6 +317,8 @@ impl SpeciesPlan {
             .iter()
             .map(|t| t.on.map_or(0, |e| event_bits[e]))
             .collect();
+        let heeds =
+            behaviours.iter().fold(0, |m, b| m | b.event) | heard_in_guards(machine, &event_bits);
         let foraging_states = machine
             .states
             .iter()
@@ -317,7 +329,8 @@ impl SpeciesPlan {
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
             histories: machine.states.iter().any(|s| s.history.is_some()),
-            listens: waits.iter().fold(0, |m, w| m | w),
+            listens: waits.iter().fold(heeds, |m, w| m | w),
+            heeds,
             emits: emits(machine, &event_bits),
             waits,
             event_bits,
@@ -491,9 +504,23 @@ fn behaviour_plans(species: &Species, kin_slot: Option<usize>) -> Vec<BehaviourP
             BehaviourPlan {
                 behaviour: b.clone(),
                 slots,
+                event: 0,
             }
         })
         .collect()
+}
+
+/// The bits of the events whose origin a guard or a `level` rate reads (`heard(event)`).
+fn heard_in_guards(machine: &Machine, event_bits: &[u32]) -> u32 {
+    let programs = machine
+        .transitions
+        .iter()
+        .map(|t| &t.guard)
+        .chain(machine.rates.iter().flatten());
+    programs.flat_map(|p| &p.ops).fold(0, |m, op| match op {
+        shoal_schema::expr::Op::Heard(e) => m | event_bits[usize::from(*e)],
+        _ => m,
+    })
 }
 
 /// Whether any guard asks for `nearest(tag)`.

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use shoal_schema::species::{MAX_HISTORY_STATES, MAX_STATE_DEPTH};
 
-use super::fish::{Fish, NO_TRANSITION, Outcome};
+use super::fish::{Fish, Heard, NO_TRANSITION, Outcome};
 use super::fish_pass::{Pass, appearance};
 use super::plan::{ATE, CAUGHT, KIN_EATEN, NO_STATE};
 use super::probe::Probe;
@@ -187,6 +187,7 @@ impl World {
             dt,
             probe: self.probe,
             step: self.steps + 1,
+            heard: &self.heard,
         };
         let (state_base, record) = (&self.state_base, self.record_events);
         let (old, old_index) = (&store.fish, grid.old_index());
@@ -359,12 +360,20 @@ impl World {
     /// index has them) that listens for it, of species `only` when given.
     fn broadcast(&mut self, pos: Vec3, range: f32, bit: u32, only: Option<usize>) {
         let (grid, fish, plans) = (&self.grid, &mut self.fish, &self.plans);
+        let (heard, step) = (&mut self.heard, self.steps);
         let ids = grid.ids();
         grid.for_each_in_range(pos, range, Vec3::X, |near| {
             let id = ids[near.slot] as usize;
             let species = fish.species(id);
             if plans[species].listens & bit != 0 && only.is_none_or(|s| s == species) {
-                fish.get_mut_in_place(id).inbox |= bit;
+                let f = fish.get_mut_in_place(id);
+                f.inbox |= bit;
+                if plans[species].heeds & bit != 0 {
+                    if heard.len() <= id {
+                        heard.resize(id + 1, Heard::default());
+                    }
+                    heard[id].hear(pos, f.pos, bit, step);
+                }
             }
         });
     }
@@ -427,6 +436,9 @@ impl World {
         f.clocks = [0.0; MAX_STATE_DEPTH - 1];
         f.history = [NO_STATE; MAX_HISTORY_STATES];
         f.inbox = 0;
+        if let Some(h) = self.heard.get_mut(i) {
+            *h = Heard::default();
+        }
         f.target = NO_FISH;
         f.seen = 0;
         self.reset_motivations(i);

@@ -40,15 +40,42 @@ pub trait Resolver {
     fn states(&self) -> Vec<String> {
         Vec::new()
     }
+    /// Index of an event of the species by name, for `heard(event)`.
+    fn event(&self, name: &str) -> Option<u16> {
+        let _ = name;
+        None
+    }
+    /// Every event a guard may name, for suggestions.
+    fn events(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
-/// The functions of the guard language: `(name, reads a state rather than a tag)`.
-pub const FUNCTIONS: [(&str, bool); 4] = [
-    ("visible", false),
-    ("nearest", false),
-    ("in", true),
-    ("time_in", true),
+/// What a guard function's argument names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Argument {
+    /// A tag of `perception.sees`.
+    Tag,
+    /// A state.
+    State,
+    /// An event of the species (one it waits for, emits or heeds).
+    Event,
+}
+
+/// The functions of the guard language, with what each one's argument names.
+pub const FUNCTIONS: [(&str, Argument); 5] = [
+    ("visible", Argument::Tag),
+    ("nearest", Argument::Tag),
+    ("in", Argument::State),
+    ("time_in", Argument::State),
+    ("heard", Argument::Event),
 ];
+
+/// What function `name`'s argument names, if it is a function.
+#[must_use]
+pub fn argument_of(name: &str) -> Option<Argument> {
+    FUNCTIONS.iter().find(|(f, _)| *f == name).map(|(_, a)| *a)
+}
 
 /// The closest of `candidates` to `word`, if one is close enough to be a likely typo.
 #[must_use]
@@ -151,42 +178,59 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
                 "nearest" => Op::Nearest,
                 "in" => Op::InState,
                 "time_in" => Op::TimeIn,
+                "heard" => Op::Heard,
                 _ => {
                     return Err(CompileError {
                         message: format!("unknown function `{function}`"),
                         span: expr.span.clone(),
                         help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
                             Some(
-                                "functions: visible(tag), nearest(tag), in(state), time_in(state)"
+                                "functions: visible(tag), nearest(tag), in(state), time_in(state), heard(event)"
                                     .into(),
                             )
                         }),
                     });
                 }
             };
-            let reads_state = FUNCTIONS.iter().any(|&(f, s)| f == function && s);
-            let found = if reads_state {
-                r.state(tag)
-            } else {
-                r.tag(tag)
+            let argument = argument_of(function).unwrap_or(Argument::Tag);
+            let found = match argument {
+                Argument::Tag => r.tag(tag),
+                Argument::State => r.state(tag),
+                Argument::Event => r.event(tag),
             };
             let Some(index) = found else {
-                return Err(if reads_state {
-                    let states = r.states();
-                    CompileError {
-                        message: format!("unknown state `{tag}` in `{function}({tag})`"),
-                        span: tag_span.clone(),
-                        help: suggest(tag, states.iter().map(String::as_str))
-                            .or_else(|| Some(format!("states: {}", states.join(", ")))),
+                let (message, known, help) = match argument {
+                    Argument::Tag => (
+                        format!("unknown tag `{tag}`: `perception.sees` does not list it"),
+                        r.tags(),
+                        format!("add \"{tag}\" to `perception.sees`"),
+                    ),
+                    Argument::State => {
+                        let states = r.states();
+                        let help = format!("states: {}", states.join(", "));
+                        (
+                            format!("unknown state `{tag}` in `{function}({tag})`"),
+                            states,
+                            help,
+                        )
                     }
-                } else {
-                    let tags = r.tags();
-                    CompileError {
-                        message: format!("unknown tag `{tag}`: `perception.sees` does not list it"),
-                        span: tag_span.clone(),
-                        help: suggest(tag, tags.iter().map(String::as_str))
-                            .or_else(|| Some(format!("add \"{tag}\" to `perception.sees`"))),
+                    Argument::Event => {
+                        let events = r.events();
+                        let help = format!(
+                            "the species' events: {} (an event it waits for with `on`, emits, or heeds with a `source` behaviour)",
+                            events.join(", ")
+                        );
+                        (
+                            format!("unknown event `{tag}` in `{function}({tag})`"),
+                            events,
+                            help,
+                        )
                     }
+                };
+                return Err(CompileError {
+                    message,
+                    span: tag_span.clone(),
+                    help: suggest(tag, known.iter().map(String::as_str)).or(Some(help)),
                 });
             };
             leaf(out, make(index))
@@ -235,7 +279,8 @@ fn stack_depth(program: &Program) -> usize {
             | Op::TimeInState
             | Op::Speed
             | Op::InState(_)
-            | Op::TimeIn(_) => depth += 1,
+            | Op::TimeIn(_)
+            | Op::Heard(_) => depth += 1,
             Op::Neg | Op::Not => {}
             _ => depth = depth.saturating_sub(1),
         }

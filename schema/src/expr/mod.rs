@@ -21,6 +21,6 @@ mod parser;
 mod program;
 
 pub use ast::{BinOp, Expr, ExprKind};
-pub use compile::{CompileError, FUNCTIONS, Resolver, compile, suggest};
+pub use compile::{Argument, CompileError, FUNCTIONS, Resolver, argument_of, compile, suggest};
 pub use parser::{ParseError, parse};
 pub use program::{GuardInputs, OPS_LIMIT, Op, Program, STACK_LIMIT};

@@ -27,6 +27,9 @@ pub enum Op {
     InState(u16),
     /// Push seconds since the state at this index was entered, 0 if it is not active.
     TimeIn(u16),
+    /// Push the distance to where the event at this index of the species' events last
+    /// came from (the nearest fish that emitted it), infinity if it never has.
+    Heard(u16),
     /// Negate the top.
     Neg,
     /// Logical not of the top.
@@ -79,6 +82,12 @@ pub trait GuardInputs {
         let _ = state;
         0.0
     }
+    /// Distance to where event `event` (an index into the species' events) last came
+    /// from; infinity when it never has.
+    fn heard(&self, event: usize) -> f32 {
+        let _ = event;
+        f32::INFINITY
+    }
 }
 
 /// A compiled guard expression.
@@ -108,6 +117,7 @@ impl Program {
                 Op::Speed => inputs.speed(),
                 Op::InState(i) => truth(inputs.in_state(usize::from(i))),
                 Op::TimeIn(i) => inputs.time_in(usize::from(i)),
+                Op::Heard(i) => inputs.heard(usize::from(i)),
                 Op::Neg => {
                     stack[top - 1] = -stack[top - 1];
                     continue;

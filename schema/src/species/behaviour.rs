@@ -48,6 +48,22 @@ pub enum Behaviour {
     /// contact, topping up `decay_topup` motivations by its value. Needs `food` in
     /// `perception.sees`.
     Forage(Forage),
+    /// Steer away from where an event last came from (the nearest fish that emitted it
+    /// to this one: flee from the alarm's origin), or towards it.
+    Source(Source),
+}
+
+/// Parameters of `source`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct Source {
+    /// The event whose origin the fish heeds: one emitted with an `emit` action (or the
+    /// built-in `kin_eaten`, which comes from where the kin was caught). The fish hears
+    /// it from any fish within the emitter's range, whether or not a transition waits
+    /// for it, and remembers where the nearest emitter was when it last heard it.
+    pub event: String,
+    /// Away from the origin at full speed (`true`), or towards it at cruise speed.
+    #[serde(default = "yes")]
+    pub away: bool,
 }
 
 /// Parameters of `forage`.
@@ -270,7 +286,8 @@ impl Behaviour {
             | Self::Seek(_)
             | Self::Arrive(_)
             | Self::Avoid(_)
-            | Self::Forage(_) => None,
+            | Self::Forage(_)
+            | Self::Source(_) => None,
         }
     }
 

@@ -8,7 +8,7 @@ mod perception;
 
 pub use behaviour::{
     Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Forage, Hunt, Mob, School, SchoolModel,
-    Seek, Wander,
+    Seek, Source, Wander,
 };
 pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
 pub use mind::{
@@ -108,6 +108,35 @@ impl Default for Avoidance {
 }
 
 impl SpeciesFile {
+    /// The events the species names, each once, in the order its machine numbers them:
+    /// each state's emits (`on_enter`, then `on_exit`), then each transition's event and
+    /// emits, then the events its `source` behaviours heed.
+    #[must_use]
+    pub fn event_names(&self) -> Vec<String> {
+        let emits = |actions: &[Action]| -> Vec<String> {
+            actions.iter().filter_map(|a| a.emit.clone()).collect()
+        };
+        let states = self
+            .states
+            .values()
+            .flat_map(|s| [emits(&s.on_enter), emits(&s.on_exit)].concat());
+        let transitions = self
+            .transitions
+            .iter()
+            .flat_map(|t| t.on.iter().cloned().chain(emits(&t.actions)));
+        let heeded = self.behaviours.values().filter_map(|b| match b {
+            Behaviour::Source(s) => Some(s.event.clone()),
+            _ => None,
+        });
+        let mut names: Vec<String> = Vec::new();
+        for name in states.chain(transitions).chain(heeded) {
+            if !names.contains(&name) {
+                names.push(name);
+            }
+        }
+        names
+    }
+
     /// The name shown to people.
     #[must_use]
     pub fn display_name(&self) -> &str {

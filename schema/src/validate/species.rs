@@ -431,6 +431,18 @@ impl Resolver for Names<'_> {
     fn states(&self) -> Vec<String> {
         self.file.states.keys().cloned().collect()
     }
+
+    fn event(&self, name: &str) -> Option<u16> {
+        self.file
+            .event_names()
+            .iter()
+            .position(|e| e == name)
+            .and_then(|i| u16::try_from(i).ok())
+    }
+
+    fn events(&self) -> Vec<String> {
+        self.file.event_names()
+    }
 }
 
 /// `text` cut to about `max` characters with `…` when longer, so a long guard is not

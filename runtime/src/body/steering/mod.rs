@@ -15,6 +15,7 @@ mod hunt;
 mod mob;
 mod school;
 mod seek;
+mod source;
 mod wander;
 
 pub use avoid::{PERSONAL_SPACE, Surfaces, avoid_fish, avoid_tank};
@@ -23,6 +24,7 @@ pub use hunt::pursue;
 pub use mob::mob;
 pub use school::school;
 pub use seek::{arrive, seek};
+pub use source::from_source;
 pub use wander::wander;
 
 use glam::Vec3;
@@ -98,6 +100,11 @@ pub struct Context<'a> {
     pub rng: &'a mut Xoshiro128PlusPlus,
     /// The step in seconds.
     pub dt: f32,
+    /// Where the emitted events it heeds last came from, and which they were (scene-wide
+    /// bits), when it has heard any.
+    pub heard: Option<(Vec3, u32)>,
+    /// The scene-wide bit of the event the behaviour being asked reads (a `source`'s).
+    pub event: u32,
 }
 
 impl Context<'_> {
@@ -142,7 +149,7 @@ macro_rules! behaviours {
 }
 
 behaviours!(
-    Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid, Forage
+    Wander, School, Hunt, Flee, Evade, Mob, Seek, Arrive, Avoid, Forage, Source
 );
 
 /// The moving body a steering force acts on.

@@ -64,7 +64,9 @@ impl Checker<'_> {
         }
         let initial = self.find_state(&file.initial_state, &path("initial_state"));
         let nesting = self.nesting();
-        let mut events = Vec::new();
+        // Numbered as the file names them, so guards (`heard(event)`) resolve alike.
+        let mut events = file.event_names();
+        self.heeded_events();
         let mut states = self.states(&nesting, &mut events);
         self.histories(&mut states);
         let (transitions, edges) = self.transitions(names, &nesting, &mut events);
@@ -461,6 +463,32 @@ impl Checker<'_> {
             return false;
         }
         true
+    }
+
+    /// Each `source` behaviour's event: a name, and one that has an origin (of the
+    /// built-in events only `kin_eaten` comes from a place).
+    fn heeded_events(&mut self) {
+        let file = self.file;
+        for (name, b) in &file.behaviours {
+            let crate::species::Behaviour::Source(source) = b else {
+                continue;
+            };
+            let at = path("behaviours").key(name).key("event");
+            if !self.event_name(&source.event, &at, false) {
+                continue;
+            }
+            match BuiltinEvent::named(&source.event) {
+                Some(BuiltinEvent::KinEaten) | None => {}
+                Some(_) => {
+                    self.error(
+                        "reserved-name",
+                        &at,
+                        format!("the built-in event `{}` comes from no other fish, so it has no origin to heed", source.event),
+                    )
+                    .help = Some("heed an event that fish emit, or `kin_eaten`".into());
+                }
+            }
+        }
     }
 
     /// Compiles every transition, and returns with them the `(from, target)` pairs of
