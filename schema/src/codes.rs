@@ -216,7 +216,7 @@ pub const CODES: &[CodeInfo] = &[
     ),
     code(
         "unknown-name",
-        "A guard names a motivation, guard or built-in that does not exist.",
+        "A guard names a motivation, guard, built-in or event that does not exist.",
         "Declare it, or fix the name.",
     ),
     code(

@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use shoal_runtime::World;
 use shoal_schema::Loader;
 use shoal_study::record::TRAJECTORY_COLUMNS;
-use shoal_study::{Recorder, group_stats};
+use shoal_study::{Evasion, Recorder, group_stats};
 
 /// Arguments of `shoal simulate`.
 #[derive(Debug, clap::Args)]
@@ -60,6 +60,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
     let recorder = Recorder::new(&world);
     let names = recorder.names().to_vec();
+    let mut evasion = Evasion::new(&world);
 
     let mut metrics_csv = None;
     let mut traj_csv = None;
@@ -69,8 +70,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         let staged = super::output::stage(out, "metrics.csv")?;
         let metrics_path = staged.target;
         let mut m = csv::Writer::from_writer(staged.file);
-        m.write_record(recorder.metrics_header())
-            .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
+        m.write_record(
+            recorder
+                .metrics_header()
+                .into_iter()
+                .chain(evasion.columns(&names)),
+        )
+        .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         metrics_csv = Some((m, metrics_path));
         let staged = super::output::stage(out, "trajectories.csv")?;
         let traj_path = staged.target;
@@ -94,9 +100,15 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     );
     for step in 1..=args.steps {
         world.step(dt);
+        evasion.observe(&world);
         if let Some((m, metrics_path)) = metrics_csv.as_mut() {
-            m.write_record(recorder.metrics_row(&world, step))
-                .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
+            m.write_record(
+                recorder
+                    .metrics_row(&world, step)
+                    .into_iter()
+                    .chain(evasion.row(&world)),
+            )
+            .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         }
         if let Some((t, traj_path)) = traj_csv.as_mut()
             && step % args.every.max(1) == 0
@@ -109,7 +121,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let summary = summary(&world, &names);
+    let summary = summary(&world, &names, &evasion);
     print!("{}", summary.0);
     if let Some(out) = &args.out {
         // The run is complete: only now does any output replace the previous run's.
@@ -169,7 +181,7 @@ fn time_inside(states: &[shoal_schema::CompiledState], own: &[f64]) -> Vec<f64> 
 }
 
 /// The human summary and its JSON twin.
-fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
+fn summary(world: &World, names: &[String], evasion: &Evasion) -> (String, serde_json::Value) {
     use std::fmt::Write as _;
     let mut text = String::new();
     let mut json = Vec::new();
@@ -207,7 +219,29 @@ fn summary(world: &World, names: &[String]) -> (String, serde_json::Value) {
             shares.insert(st.name.clone(), serde_json::json!(share));
         }
         let _ = writeln!(text, "{line}");
+        let attacks = evasion.summary(s);
+        if let Some(e) = attacks {
+            let _ = writeln!(
+                text,
+                "               attacks {}: expansion {:+.2} m/s, fountain {:.0}%, split {} (regrouped {}, after {:.1} s), catches {:.2} per attack",
+                e.attacks,
+                e.expansion_rate,
+                e.fountain * 100.0,
+                e.split,
+                e.regrouped,
+                e.regroup_time,
+                e.catches_per_attack
+            );
+        }
+        let evasion_json = attacks.map(|e| {
+            serde_json::json!({
+                "attacks": e.attacks, "expansion_rate": e.expansion_rate, "fountain": e.fountain,
+                "split": e.split, "regrouped": e.regrouped, "regroup_time": e.regroup_time,
+                "catches_per_attack": e.catches_per_attack,
+            })
+        });
         json.push(serde_json::json!({
+            "evasion": evasion_json,
             "species": names[s], "alive": g.alive, "ate": stats.kills[s], "eaten": stats.eaten[s],
             "polarisation": g.polarisation, "rotation": g.rotation, "groups": g.groups,
             "largest_group": g.largest, "largest_polarisation": g.largest_polarisation,

@@ -6,6 +6,7 @@
 //! fitted to tracked fish ([`fit`]).
 
 pub mod continuation;
+pub mod evasion;
 pub mod fit;
 pub mod keys;
 pub mod record;
@@ -13,6 +14,7 @@ pub mod sweep;
 pub mod tracks;
 
 pub use continuation::{Branch, Continuation, ContinuationError};
+pub use evasion::{Attack, Evasion, EvasionSummary};
 pub use fit::{Bounds, Fit, FitError, Fitted, Stage, Trial};
 pub use keys::{KeyError, Setting, configured, parse_values};
 pub use record::{METRICS, Recorder, group_stats, metric_values};
