@@ -1,5 +1,5 @@
 //! Collective memory (Couzin et al. 2002, Fig. 3): with the paper's values (N = 100,
-//! r_r = 1, α = 270°, θ = 40°/s, s = 3, σ = 0.05, Δr_a = 14), the orientation width run
+//! `r_r` = 1, α = 270°, θ = 40°/s, s = 3, σ = 0.05, `Δr_a` = 14), the orientation width run
 //! up from a torus and back down from a parallel group, each run starting from the world
 //! the last one left, ends in different states at the same width: the school remembers.
 

@@ -34,13 +34,13 @@ fn speed_against_place(seed: u64) -> f64 {
         .map(|i| world.fish.vel(i).normalize_or_zero())
         .sum::<Vec3>()
         .normalize_or_zero();
-    let speed: Vec<f64> = (0..n)
+    let speeds: Vec<f64> = (0..n)
         .map(|i| f64::from(world.individual_species(i).file.body.cruise_speed))
         .collect();
     let ahead: Vec<f64> = (0..n)
         .map(|i| f64::from((world.fish.pos(i) - centroid).dot(heading)))
         .collect();
-    correlation(&speed, &ahead)
+    correlation(&speeds, &ahead)
 }
 
 #[test]

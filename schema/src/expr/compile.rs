@@ -172,69 +172,7 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
             function,
             tag,
             tag_span,
-        } => {
-            let make: fn(u16) -> Op = match function.as_str() {
-                "visible" => Op::Visible,
-                "nearest" => Op::Nearest,
-                "in" => Op::InState,
-                "time_in" => Op::TimeIn,
-                "heard" => Op::Heard,
-                _ => {
-                    return Err(CompileError {
-                        message: format!("unknown function `{function}`"),
-                        span: expr.span.clone(),
-                        help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
-                            Some(
-                                "functions: visible(tag), nearest(tag), in(state), time_in(state), heard(event)"
-                                    .into(),
-                            )
-                        }),
-                    });
-                }
-            };
-            let argument = argument_of(function).unwrap_or(Argument::Tag);
-            let found = match argument {
-                Argument::Tag => r.tag(tag),
-                Argument::State => r.state(tag),
-                Argument::Event => r.event(tag),
-            };
-            let Some(index) = found else {
-                let (message, known, help) = match argument {
-                    Argument::Tag => (
-                        format!("unknown tag `{tag}`: `perception.sees` does not list it"),
-                        r.tags(),
-                        format!("add \"{tag}\" to `perception.sees`"),
-                    ),
-                    Argument::State => {
-                        let states = r.states();
-                        let help = format!("states: {}", states.join(", "));
-                        (
-                            format!("unknown state `{tag}` in `{function}({tag})`"),
-                            states,
-                            help,
-                        )
-                    }
-                    Argument::Event => {
-                        let events = r.events();
-                        let help = format!(
-                            "the species' events: {} (an event it waits for with `on`, emits, or heeds with a `source` behaviour)",
-                            events.join(", ")
-                        );
-                        (
-                            format!("unknown event `{tag}` in `{function}({tag})`"),
-                            events,
-                            help,
-                        )
-                    }
-                };
-                return Err(CompileError {
-                    message,
-                    span: tag_span.clone(),
-                    help: suggest(tag, known.iter().map(String::as_str)).or(Some(help)),
-                });
-            };
-            leaf(out, make(index))
-        }
+        } => emit_call(expr, function, tag, tag_span, r, out),
         ExprKind::Neg(inner) => {
             let d = emit(inner, r, out)?;
             out.ops.push(Op::Neg);
@@ -265,6 +203,79 @@ fn emit(expr: &Expr, r: &dyn Resolver, out: &mut Program) -> Result<usize, Compi
             Ok(dl.max(dr + 1))
         }
     }
+}
+
+/// Emits a call `function(tag)`: its argument resolved as the function's kind of name.
+fn emit_call(
+    expr: &Expr,
+    function: &str,
+    tag: &str,
+    tag_span: &std::ops::Range<usize>,
+    r: &dyn Resolver,
+    out: &mut Program,
+) -> Result<usize, CompileError> {
+    let make: fn(u16) -> Op = match function {
+        "visible" => Op::Visible,
+        "nearest" => Op::Nearest,
+        "in" => Op::InState,
+        "time_in" => Op::TimeIn,
+        "heard" => Op::Heard,
+        _ => {
+            return Err(CompileError {
+                message: format!("unknown function `{function}`"),
+                span: expr.span.clone(),
+                help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
+                    Some(
+                        "functions: visible(tag), nearest(tag), in(state), time_in(state), heard(event)"
+                            .into(),
+                    )
+                }),
+            });
+        }
+    };
+    let argument = argument_of(function).unwrap_or(Argument::Tag);
+    let found = match argument {
+        Argument::Tag => r.tag(tag),
+        Argument::State => r.state(tag),
+        Argument::Event => r.event(tag),
+    };
+    let Some(index) = found else {
+        let (message, known, help) = match argument {
+            Argument::Tag => (
+                format!("unknown tag `{tag}`: `perception.sees` does not list it"),
+                r.tags(),
+                format!("add \"{tag}\" to `perception.sees`"),
+            ),
+            Argument::State => {
+                let states = r.states();
+                let help = format!("states: {}", states.join(", "));
+                (
+                    format!("unknown state `{tag}` in `{function}({tag})`"),
+                    states,
+                    help,
+                )
+            }
+            Argument::Event => {
+                let events = r.events();
+                let help = format!(
+                    "the species' events: {} (an event it waits for with `on`, emits, or heeds with a `source` behaviour)",
+                    events.join(", ")
+                );
+                (
+                    format!("unknown event `{tag}` in `{function}({tag})`"),
+                    events,
+                    help,
+                )
+            }
+        };
+        return Err(CompileError {
+            message,
+            span: tag_span.clone(),
+            help: suggest(tag, known.iter().map(String::as_str)).or(Some(help)),
+        });
+    };
+    out.ops.push(make(index));
+    Ok(1)
 }
 
 /// The stack depth a finished program needs.

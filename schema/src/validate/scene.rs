@@ -131,6 +131,30 @@ pub(crate) fn unheard_events(species: &[Species], doc: &SourceDoc, report: &mut 
     }
 }
 
+/// Each population's start heading: an aligned start needs a direction.
+fn headings(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for (i, p) in scene.population.iter().enumerate() {
+        if let Some(crate::StartHeading::Aligned { direction, .. }) = p.heading
+            && direction.iter().map(|d| d * d).sum::<f32>() <= 0.0
+        {
+            let at = KeyPath::parse("population")
+                .index(i)
+                .key("heading")
+                .key("direction");
+            out.push(
+                Diagnostic::error(
+                    "out-of-range",
+                    at.to_string(),
+                    "an aligned start needs a direction: `[0, 0, 0]` points nowhere",
+                )
+                .at(doc.value_span(&at)),
+            );
+        }
+    }
+    out
+}
+
 /// Runs the scene's own checks.
 #[must_use]
 pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
@@ -210,20 +234,6 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             ),
         );
     }
-    for (i, p) in scene.population.iter().enumerate() {
-        if let Some(crate::StartHeading::Aligned { direction, .. }) = p.heading
-            && direction.iter().map(|d| d * d).sum::<f32>() <= 0.0
-        {
-            error(
-                "out-of-range",
-                KeyPath::parse("population")
-                    .index(i)
-                    .key("heading")
-                    .key("direction"),
-                "an aligned start needs a direction: `[0, 0, 0]` points nowhere".into(),
-            );
-        }
-    }
     let mut seen = HashSet::new();
     for (i, p) in scene.population.iter().enumerate() {
         if !seen.insert(p.species.as_str()) {
@@ -237,5 +247,6 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             );
         }
     }
+    out.extend(headings(scene, doc));
     out
 }

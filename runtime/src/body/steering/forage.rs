@@ -60,6 +60,8 @@ mod tests {
                 wander: &mut wander,
                 rng: &mut rng,
                 dt: 0.1,
+                heard: None,
+                event: 0,
             };
             Forage {
                 slowing_radius: 0.5,
