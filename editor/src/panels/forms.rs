@@ -119,6 +119,51 @@ fn numbers(doc: &DocumentMut, path: &[&str]) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// The numbers of the table at `path` that each fish draws for itself, as `(dotted key,
+/// distribution)`, from the species as last validated (its own and those it inherits).
+fn drawn_numbers(file: &SpeciesDoc, path: &[&str]) -> Vec<(String, String)> {
+    let prefix = path.join(".");
+    file.species
+        .iter()
+        .flat_map(|s| &s.variation)
+        .filter_map(|v| {
+            let key = v.key.to_string();
+            let (parent, _) = key.rsplit_once('.')?;
+            (parent == prefix).then(|| (key, v.distribution.to_toml()))
+        })
+        .collect()
+}
+
+/// The number fields and the numbers drawn per fish of the table at `path`.
+fn number_rows(
+    ui: &mut egui::Ui,
+    doc: &DocumentMut,
+    file: &SpeciesDoc,
+    path: &[&str],
+    edits: &mut Vec<Edit>,
+) {
+    let drawn = drawn_numbers(file, path);
+    for (key, v) in numbers(doc, path) {
+        if !drawn.iter().any(|(k, _)| *k == key) {
+            number_row(ui, file, &key, v, edits);
+        }
+    }
+    for (key, text) in &drawn {
+        distribution_row(ui, file, key, text);
+    }
+}
+
+/// A number drawn per fish: its distribution, as written (edited in the file).
+fn distribution_row(ui: &mut egui::Ui, file: &SpeciesDoc, key: &str, text: &str) {
+    let label = key.rsplit('.').next().unwrap_or(key);
+    ui.horizontal(|ui| {
+        row_label(ui, label, file, key);
+        ui.monospace(format!("~ {text}")).on_hover_text(
+            "drawn for each fish when it spawns; pick a fish in the preview to see its own value",
+        );
+    });
+}
+
 /// String-list fields of one table (`sees`, `fears`, `eats`…), as `(dotted key, items)`.
 fn lists(doc: &DocumentMut, path: &[&str]) -> Vec<(String, String)> {
     let Some(table) = table_at(doc, path) else {
@@ -384,9 +429,7 @@ pub fn species_form(
             .default_open(section == "body")
             .open(revealing(ui, section))
             .show(ui, |ui| {
-                for (key, v) in numbers(doc, &[section]) {
-                    number_row(ui, file, &key, v, edits);
-                }
+                number_rows(ui, doc, file, &[section], edits);
                 for (key, items) in lists(doc, &[section]) {
                     list_row(ui, file, &key, items, edits);
                 }
@@ -411,9 +454,7 @@ pub fn species_form(
                         .unwrap_or("?")
                         .to_owned();
                     ui.label(RichText::new(format!("{name} ({kind})")).strong());
-                    for (key, v) in numbers(doc, &[group, &name]) {
-                        number_row(ui, file, &key, v, edits);
-                    }
+                    number_rows(ui, doc, file, &[group, &name], edits);
                     for (key, items) in lists(doc, &[group, &name]) {
                         list_row(ui, file, &key, items, edits);
                     }

@@ -10,7 +10,13 @@ pub fn scratch() -> tempfile::TempDir {
     let dir = tempfile::tempdir().expect("a temporary folder");
     let root = dir.path();
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    for sub in ["species", "species/scenes", "assets"] {
+    for sub in [
+        "species",
+        "species/scenes",
+        "species/schooling",
+        "species/schooling/scenes",
+        "assets",
+    ] {
         std::fs::create_dir_all(root.join(sub)).expect("scratch dir");
         for entry in std::fs::read_dir(repo.join(sub)).expect("repo dir") {
             let path = entry.expect("entry").path();
