@@ -315,6 +315,7 @@ impl Behaviour {
         table.insert("targets".into(), toml::Value::Array(Vec::new()));
         let middle = vec![0.0.into(), 2.0.into(), 0.0.into()];
         table.insert("point".into(), toml::Value::Array(middle));
+        table.insert("event".into(), "alarm".into());
         Self::deserialize(toml::Value::Table(table))
             .expect("every kind's required keys are given above (tested)")
     }
