@@ -34,9 +34,6 @@ pub struct Fish {
     pub seen: u8,
     /// Visible kin last step: how schooled it is, for hunters' target choice.
     pub crowd: u16,
-    /// The plan it runs: its species' own (the same index) for a typical fish, its own
-    /// for one whose values were drawn from the species' distributions.
-    pub plan: u32,
     /// Position.
     pub pos: Vec3,
     /// Velocity.
@@ -51,8 +48,9 @@ pub struct Fish {
     /// (index 0 is the outermost), for `time_in(NAME)`.
     pub clocks: [f32; MAX_STATE_DEPTH - 1],
     /// Per history parent of its species (`history = true`, by its slot): the child that
-    /// was active when the fish last left it, or `NO_STATE` before it ever has.
-    pub history: [u16; MAX_HISTORY_STATES],
+    /// was active when the fish last left it, as its place among the parent's children
+    /// plus one (0 before the fish ever has): a byte each keeps the record small.
+    pub history: [u8; MAX_HISTORY_STATES],
     /// The events the fish receives this step, as scene-wide bits: what it emitted
     /// or suffered in the last step and what others emitted to it.
     pub inbox: u32,
@@ -222,13 +220,6 @@ impl FishStore {
     #[must_use]
     pub fn species(&self, id: usize) -> usize {
         usize::from(self.get(id).species)
-    }
-
-    /// The plan fish `id` runs (its species' index unless it was drawn as an
-    /// individual).
-    #[must_use]
-    pub fn plan(&self, id: usize) -> usize {
-        self.get(id).plan as usize
     }
 
     /// Active state of fish `id`.

@@ -6,8 +6,8 @@
 use glam::Vec3;
 use shoal_schema::expr::GuardInputs;
 
+use shoal_schema::CompiledAction;
 use shoal_schema::species::MAX_STATE_DEPTH;
-use shoal_schema::{CompiledAction, Machine};
 
 use super::NO_FISH;
 use super::fish::{Fish, Heard, Outcome};
@@ -42,6 +42,8 @@ pub(crate) struct Pass<'a> {
     pub step: u64,
     /// Where each fish (by id) last heard the events it heeds from.
     pub heard: &'a [Heard],
+    /// Per fish id, the plan of a fish drawn as an individual (see `World`).
+    pub individual: &'a [u32],
 }
 
 /// What the guards read of one fish.
@@ -56,7 +58,7 @@ struct Inputs<'a> {
     clocks: &'a [f32; MAX_STATE_DEPTH - 1],
     /// Where it is, and where it last heard its heeded events from.
     pos: Vec3,
-    heard: Option<Heard>,
+    heard: Option<&'a Heard>,
     /// Its species' events' scene-wide bits.
     event_bits: &'a [u32],
 }
@@ -119,7 +121,7 @@ impl GuardInputs for Inputs<'_> {
     }
 }
 
-impl Pass<'_> {
+impl<'a> Pass<'a> {
     /// Perceives and thinks for the fish `u` (alive and indexed), leaving what it
     /// sensed in `senses` for [`Pass::steer`]; returns its speed and heading.
     pub fn sense(
@@ -130,7 +132,7 @@ impl Pass<'_> {
         probe: &mut Option<Probe>,
     ) -> (f32, Vec3) {
         let species = usize::from(u.species);
-        let plan = &self.plans[u.plan as usize];
+        let plan = self.plan_of(u);
         let (speed, heading) = speed_heading(u.vel);
         *outcome = Outcome {
             from: u.state,
@@ -154,7 +156,7 @@ impl Pass<'_> {
         (speed, heading): (f32, Vec3),
         outcome: &mut Outcome,
     ) -> Vec3 {
-        let plan = &self.plans[u.plan as usize];
+        let plan = self.plan_of(u);
         let body = &plan.species.file.body;
         let state = usize::from(u.state);
         let moves = &plan.moves[state];
@@ -181,7 +183,7 @@ impl Pass<'_> {
             wander: &mut u.wander,
             rng: &mut u.rng,
             dt: self.dt,
-            heard: self.heard_by(u.id).map(|h| (h.from, h.events)),
+            heard: self.heard_by(u.id, plan).map(|h| (h.from, h.events)),
             event: 0,
         };
         let mut force = Vec3::ZERO;
@@ -201,12 +203,20 @@ impl Pass<'_> {
         force + file.avoidance.weight * avoid
     }
 
-    /// Where fish `id` last heard its heeded events from, if it has.
-    fn heard_by(&self, id: u32) -> Option<Heard> {
-        self.heard
-            .get(id as usize)
-            .copied()
-            .filter(|h| h.events != 0)
+    /// The plan fish `f` runs: its own, drawn as an individual, or its species'.
+    #[inline]
+    fn plan_of(&self, f: &Fish) -> &SpeciesPlan {
+        &self.plans[super::plan_of(self.individual, f.id as usize, usize::from(f.species))]
+    }
+
+    /// Where fish `id` (running `plan`) last heard its heeded events from, if it heeds
+    /// any and has.
+    #[inline]
+    fn heard_by(&self, id: u32, plan: &SpeciesPlan) -> Option<&'a Heard> {
+        if plan.heeds == 0 {
+            return None;
+        }
+        self.heard.get(id as usize).filter(|h| h.events != 0)
     }
 
     /// The target, if a hunting fish has reached it this step (or [`NO_FISH`]).
@@ -234,11 +244,11 @@ impl Pass<'_> {
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
             let limits = std::array::from_fn(|k| {
                 let f = &group[pick(k)];
-                self.plans[f.plan as usize].moves[usize::from(f.state)].limits
+                self.plan_of(f).moves[usize::from(f.state)].limits
             });
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
-                let plan = &self.plans[u.plan as usize];
+                let plan = self.plan_of(u);
                 let body = &plan.species.file.body;
                 let moved = match body.max_turn_rate {
                     None => moved,
@@ -289,7 +299,7 @@ impl Pass<'_> {
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
             pos: u.pos,
-            heard: self.heard_by(u.id),
+            heard: self.heard_by(u.id, plan),
             event_bits: &plan.event_bits,
         };
         if u.id == self.probe {
@@ -301,7 +311,7 @@ impl Pass<'_> {
         if let Some((to, t)) = fire(machine, &plan.guards, events, exits, &inputs) {
             let from = usize::from(u.state);
             let to = if plan.histories {
-                landing(u, machine, t)
+                landing(u, plan, t)
             } else {
                 to
             };
@@ -405,7 +415,7 @@ impl Pass<'_> {
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
             pos: u.pos,
-            heard: self.heard_by(u.id),
+            heard: self.heard_by(u.id, plan),
             event_bits: &plan.event_bits,
         };
         for ((value, stock), model) in values
@@ -580,7 +590,11 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) -> u32 
         if let Some(h) = state.history {
             // The chain runs innermost first: the child left is the one before it.
             let at = left.iter().position(|&c| c == s).unwrap_or(0);
-            u.history[h] = left[at.saturating_sub(1)];
+            let child = left[at.saturating_sub(1)];
+            let place = plan.children[usize::from(s)]
+                .iter()
+                .position(|&c| c == child);
+            u.history[h] = place.and_then(|p| u8::try_from(p + 1).ok()).unwrap_or(0);
         }
         emitted |= act(u, plan, &state.on_exit);
     }
@@ -598,7 +612,8 @@ fn change_state(u: &mut Fish, plan: &SpeciesPlan, from: usize, t: usize) -> u32 
 /// The leaf transition `t` lands fish `u` on: down from its target, each parent with a
 /// history resumes the child the fish last left it from, every other parent (and one
 /// never left) enters its initial child.
-fn landing(u: &Fish, machine: &Machine, t: usize) -> usize {
+fn landing(u: &Fish, plan: &SpeciesPlan, t: usize) -> usize {
+    let machine = &plan.species.machine;
     let mut s = machine.transitions[t].target;
     // Each pass goes one level down, so this ends within the depth limit.
     for _ in 0..MAX_STATE_DEPTH {
@@ -606,8 +621,12 @@ fn landing(u: &Fish, machine: &Machine, t: usize) -> usize {
         if state.entry == s {
             break;
         }
-        s = match state.history.map(|h| u.history[h]) {
-            Some(child) if child != NO_STATE => usize::from(child),
+        let resumed = state
+            .history
+            .and_then(|h| usize::from(u.history[h]).checked_sub(1))
+            .and_then(|place| plan.children[s].get(place));
+        s = match resumed {
+            Some(&child) => usize::from(child),
             // The initial child: the entry's ancestor just below `s`.
             _ => machine
                 .chain(state.entry)

@@ -28,7 +28,7 @@ use crate::random::{self, random_direction, unit};
 use crate::tank::Tank;
 use food::Pantry;
 use kinds::Kinds;
-use plan::{EventTable, NO_STATE, PlanError, SpeciesPlan, TagTable};
+use plan::{EventTable, PlanError, SpeciesPlan, TagTable};
 use step::Tally;
 
 /// Why a world could not be built.
@@ -72,6 +72,18 @@ pub struct Stats {
     pub transitions: Vec<u64>,
 }
 
+/// In [`World`]'s per-fish plans: the fish runs its species' plan.
+const TYPICAL: u32 = u32::MAX;
+
+/// The plan fish `id` of `species` runs, given the world's per-fish `individual` plans.
+#[inline]
+pub(crate) fn plan_of(individual: &[u32], id: usize, species: usize) -> usize {
+    match individual.get(id) {
+        Some(&p) if p != TYPICAL => p as usize,
+        _ => species,
+    }
+}
+
 /// The most cells the neighbour grid may have (a `u32` each in the counting sort).
 pub const MAX_GRID_CELLS: f32 = 4_194_304.0;
 
@@ -87,6 +99,9 @@ pub struct World {
     plans: Vec<SpeciesPlan>,
     /// How many of `plans` are the species'.
     species_count: usize,
+    /// Per fish id, the plan of a fish drawn as an individual, or [`TYPICAL`] (the
+    /// fish runs its species' plan); empty while no fish varies.
+    individual: Vec<u32>,
     /// The scene's tags and events, for compiling individuals' plans with the same bits.
     tables: (TagTable, EventTable),
     /// Per observer species and neighbour kind: slots filled, touch distance.
@@ -223,6 +238,7 @@ impl World {
             ],
             plans,
             species_count: n,
+            individual: Vec::new(),
             tables,
             kinds,
             grid: Grid::default(),
@@ -292,7 +308,7 @@ impl World {
     /// Turns fish `fish` as `heading` says, at its species' cruise speed (about the
     /// vertical axis through `axis` for a mill), drawing from the fish's own stream.
     pub fn head(&mut self, fish: usize, heading: shoal_schema::StartHeading, axis: Vec3) {
-        let speed = self.plans[self.fish.plan(fish)]
+        let speed = self.plans[self.plan_index(fish)]
             .species
             .file
             .body
@@ -319,6 +335,7 @@ impl World {
     ) -> usize {
         let index = self.fish.len();
         let plan = self.individual(species, index);
+        self.set_plan(index, species, plan);
         #[expect(
             clippy::cast_possible_truncation,
             reason = "species, state and fish counts are small"
@@ -330,14 +347,13 @@ impl World {
             alive: true,
             seen: 0,
             crowd: 0,
-            plan: plan as u32,
             pos,
             vel,
             up: Vec3::Y,
             wander: vel.try_normalize().unwrap_or(Vec3::X),
             time_in_state: 0.0,
             clocks: [0.0; MAX_STATE_DEPTH - 1],
-            history: [NO_STATE; MAX_HISTORY_STATES],
+            history: [0; MAX_HISTORY_STATES],
             inbox: 0,
             phase: 0.0,
             respawn_in: 0.0,
@@ -372,11 +388,33 @@ impl World {
         }
     }
 
+    /// Records that fish `id` of `species` runs `plan`.
+    fn set_plan(&mut self, id: usize, species: usize, plan: usize) {
+        if plan != species {
+            if self.individual.len() <= id {
+                self.individual.resize(id + 1, TYPICAL);
+            }
+            #[expect(clippy::cast_possible_truncation, reason = "plan counts fit in u32")]
+            {
+                self.individual[id] = plan as u32;
+            }
+        } else if let Some(p) = self.individual.get_mut(id) {
+            *p = TYPICAL;
+        }
+    }
+
+    /// The plan fish `id` runs: its own when it was drawn as an individual, else its
+    /// species'.
+    #[must_use]
+    fn plan_index(&self, id: usize) -> usize {
+        plan_of(&self.individual, id, self.fish.species(id))
+    }
+
     /// The species a fish is, with its own drawn values in place of the distributions
     /// (the species itself for a species without any).
     #[must_use]
     pub fn individual_species(&self, fish: usize) -> &Species {
-        &self.plans[self.fish.plan(fish)].species
+        &self.plans[self.plan_index(fish)].species
     }
 
     /// A fish's own values of its species' varying keys, as `(key, value)`, in the
@@ -395,7 +433,7 @@ impl World {
 
     /// Puts a fish's motivations back to their declared initial values.
     fn reset_motivations(&mut self, i: usize) {
-        let plan = &self.plans[self.fish.plan(i)];
+        let plan = &self.plans[self.plan_index(i)];
         let f = self.fish.get_mut_in_place(i);
         for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
             *stock = model.initial_stock();
@@ -412,7 +450,7 @@ impl World {
         name: &str,
         value: f32,
     ) -> Result<(), WorldError> {
-        let plan = &self.plans[self.fish.plan(fish)];
+        let plan = &self.plans[self.plan_index(fish)];
         let m = plan
             .species
             .file
@@ -475,15 +513,13 @@ impl World {
         for i in 0..self.fish.len() {
             // Every individual is compiled again against the new tables; each draws
             // what it drew before, unless its species' distributions changed.
-            let plan = self.individual(self.fish.species(i), i);
-            #[expect(clippy::cast_possible_truncation, reason = "plan counts fit in u32")]
-            {
-                self.fish.get_mut_in_place(i).plan = plan as u32;
-            }
+            let species_of = self.fish.species(i);
+            let plan = self.individual(species_of, i);
+            self.set_plan(i, species_of, plan);
             if self.fish.species(i) != index {
                 continue;
             }
-            self.fish.get_mut_in_place(i).history = [NO_STATE; MAX_HISTORY_STATES];
+            self.fish.get_mut_in_place(i).history = [0; MAX_HISTORY_STATES];
             let name = &old_states[self.fish.state(i).min(old_states.len() - 1)];
             // A state that became a parent is entered by its initial leaf.
             let state = species
@@ -559,7 +595,9 @@ impl World {
     #[must_use]
     pub fn time_in(&self, fish: usize, state: usize) -> f32 {
         let f = self.fish.get(fish);
-        let machine = &self.plans[f.plan as usize].species.machine;
+        let machine = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))]
+            .species
+            .machine;
         let leaf = usize::from(f.state);
         if state == leaf {
             f.time_in_state
@@ -596,14 +634,14 @@ impl World {
     /// Name of a fish's active state.
     #[must_use]
     pub fn state_name(&self, fish: usize) -> &str {
-        let plan = &self.plans[self.fish.plan(fish)];
+        let plan = &self.plans[self.plan_index(fish)];
         &plan.species.machine.states[self.fish.state(fish)].name
     }
 
     /// Value of a fish's motivation by index (0 past its species' motivations).
     #[must_use]
     pub fn motivation(&self, fish: usize, m: usize) -> f32 {
-        let plan = &self.plans[self.fish.plan(fish)];
+        let plan = &self.plans[self.plan_index(fish)];
         let stock = self.fish.get(fish).motivation_stock.get(m).copied();
         plan.motivations
             .get(m)
@@ -614,7 +652,7 @@ impl World {
     /// Value of a fish's motivation by name, if its species has it.
     #[must_use]
     pub fn motivation_named(&self, fish: usize, name: &str) -> Option<f32> {
-        let plan = &self.plans[self.fish.plan(fish)];
+        let plan = &self.plans[self.plan_index(fish)];
         plan.species
             .file
             .motivations
@@ -625,7 +663,7 @@ impl World {
     /// The backbone joint angles of a fish this step (docs/model.md, "Swimming").
     pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
         let f = self.fish.get(fish);
-        let plan = &self.plans[f.plan as usize];
+        let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
         crate::body::swim::joint_angles(&plan.swim, f.phase, angles);
     }
 

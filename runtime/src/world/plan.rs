@@ -122,6 +122,8 @@ pub struct SpeciesPlan {
     /// Whether any parent keeps a history (so a transition into a parent may resume a
     /// child rather than land on its compiled entry).
     pub histories: bool,
+    /// Per state, its children in file order (what a fish's history counts in).
+    pub children: Vec<Vec<u16>>,
     /// Per transition: the scene-wide event bit it waits for, 0 for none.
     pub waits: Vec<u32>,
     /// Per event of the species' machine: its scene-wide bit.
@@ -329,6 +331,7 @@ impl SpeciesPlan {
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
             histories: machine.states.iter().any(|s| s.history.is_some()),
+            children: children(machine),
             listens: waits.iter().fold(heeds, |m, w| m | w),
             heeds,
             emits: emits(machine, &event_bits),
@@ -508,6 +511,17 @@ fn behaviour_plans(species: &Species, kin_slot: Option<usize>) -> Vec<BehaviourP
             }
         })
         .collect()
+}
+
+/// Per state, its children in file order.
+fn children(machine: &Machine) -> Vec<Vec<u16>> {
+    let mut out = vec![Vec::new(); machine.states.len()];
+    for (i, s) in machine.states.iter().enumerate() {
+        if let (Some(p), Ok(i)) = (s.parent, u16::try_from(i)) {
+            out[p].push(i);
+        }
+    }
+    out
 }
 
 /// The bits of the events whose origin a guard or a `level` rate reads (`heard(event)`).

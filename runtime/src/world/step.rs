@@ -9,7 +9,7 @@ use shoal_schema::species::{MAX_HISTORY_STATES, MAX_STATE_DEPTH};
 
 use super::fish::{Fish, Heard, NO_TRANSITION, Outcome};
 use super::fish_pass::{Pass, appearance};
-use super::plan::{ATE, CAUGHT, KIN_EATEN, NO_STATE};
+use super::plan::{ATE, CAUGHT, KIN_EATEN};
 use super::probe::Probe;
 use super::{Event, NO_FISH, World};
 use crate::mind::motivation::Motive;
@@ -188,6 +188,7 @@ impl World {
             probe: self.probe,
             step: self.steps + 1,
             heard: &self.heard,
+            individual: &self.individual,
         };
         let (state_base, record) = (&self.state_base, self.record_events);
         let (old, old_index) = (&store.fish, grid.old_index());
@@ -322,7 +323,7 @@ impl World {
             let Some(value) = self.pantry.eat(item as usize) else {
                 continue;
             };
-            let plan = &self.plans[self.fish.plan(i)];
+            let plan = &self.plans[self.plan_index(i)];
             let f = self.fish.get_mut_in_place(i);
             for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
                 *stock = model.eaten(*stock, value);
@@ -379,7 +380,7 @@ impl World {
     }
 
     fn eat(&mut self, predator: usize, prey: usize) {
-        let (prey_species, prey_plan) = (self.fish.species(prey), self.fish.plan(prey));
+        let (prey_species, prey_plan) = (self.fish.species(prey), self.plan_index(prey));
         if self.plans[prey_species].listens & KIN_EATEN != 0 {
             let range = self.plans[prey_plan].species.file.perception.range;
             self.broadcast(self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
@@ -392,7 +393,7 @@ impl World {
             p.respawn_in = delay;
         }
         self.fish.set_cell(prey, NOT_INDEXED);
-        let (species, predator_plan) = (self.fish.species(predator), self.fish.plan(predator));
+        let (species, predator_plan) = (self.fish.species(predator), self.plan_index(predator));
         let f = self.fish.get_mut_in_place(predator);
         for (stock, model) in f
             .motivation_stock
@@ -416,7 +417,7 @@ impl World {
 
     fn respawn_at(&mut self, i: usize) {
         let mut rng = self.fish.get(i).rng.clone();
-        let plan = &self.plans[self.fish.plan(i)];
+        let plan = &self.plans[self.plan_index(i)];
         let radius = plan.species.file.body.radius;
         let pos = self.random_spot(&mut rng, radius);
         let heading = random_direction(&mut rng);
@@ -434,7 +435,7 @@ impl World {
         f.state = initial;
         f.time_in_state = 0.0;
         f.clocks = [0.0; MAX_STATE_DEPTH - 1];
-        f.history = [NO_STATE; MAX_HISTORY_STATES];
+        f.history = [0; MAX_HISTORY_STATES];
         f.inbox = 0;
         if let Some(h) = self.heard.get_mut(i) {
             *h = Heard::default();
