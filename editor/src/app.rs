@@ -173,7 +173,7 @@ impl EditorApp {
             self.graph = GraphView::default();
             let fish = self
                 .preview
-                .species_index(stem)
+                .species_index(&self.docs[i].species_name())
                 .and_then(|s| self.preview.world.members(s).first().copied());
             self.preview.select(fish);
         }

@@ -112,6 +112,15 @@ impl SpeciesDoc {
         Ok(doc)
     }
 
+    /// The species' name as the preview knows it: the `name` of its last valid version,
+    /// else the file's stem (a file whose name differs from its species' is found too).
+    #[must_use]
+    pub fn species_name(&self) -> String {
+        self.species
+            .as_ref()
+            .map_or_else(|| self.stem(), |s| s.name().to_owned())
+    }
+
     /// The species' machine name from the file name.
     #[must_use]
     pub fn stem(&self) -> String {

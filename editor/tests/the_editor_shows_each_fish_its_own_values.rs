@@ -1,5 +1,6 @@
 //! Individuals in the editor: the species form shows a number written as a distribution
 //! as its distribution, and the selected fish's panel shows what that fish drew.
+//! Species are found by name, not by file name.
 
 use egui_kittest::kittest::Queryable;
 
@@ -15,6 +16,9 @@ fn the_form_shows_the_distribution_and_the_selected_fish_its_own_value() {
     h.state_mut().preview.playing = false;
     h.state_mut().select_species("varied");
     h.run_steps(2);
+    // A species whose file is named otherwise (`varied.toml`, `couzin_varied`) is
+    // still found in the preview: its state counts all its fish.
+    h.get_by_label("60 fish");
     // The form: the speed as its distribution, not as a number field.
     h.get_by_label("~ { mean = 3, sd = 0.4 }");
     h.get_by_label("~ { median = 0.2, log_sd = 0.15 }");

@@ -130,7 +130,7 @@ impl EditorApp {
         ui: &mut egui::Ui,
         wgpu: Option<&egui_wgpu::RenderState>,
     ) -> Vec<Command> {
-        let shown = self.preview.species_index(&self.doc().stem());
+        let shown = self.preview.species_index(&self.doc().species_name());
         preview_panel::show(ui, &mut self.preview, wgpu, shown);
         if self.preview.selected.is_some() {
             plot::show(ui, &self.preview);
@@ -259,9 +259,8 @@ impl EditorApp {
     pub(super) fn graph_info(&self) -> GraphInfo {
         let doc = self.doc();
         let mut info = GraphInfo::default();
-        let stem = doc.stem();
         let world = &self.preview.world;
-        if let Some(s) = self.preview.species_index(&stem) {
+        if let Some(s) = self.preview.species_index(&doc.species_name()) {
             for i in world.members(s) {
                 *info
                     .counts

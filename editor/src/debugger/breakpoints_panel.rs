@@ -42,7 +42,7 @@ impl BreakpointsPanel {
         let species = doc.stem();
         // While the file has errors, the breakpoints stay on the version the preview runs.
         let running = preview
-            .species_index(&species)
+            .species_index(&doc.species_name())
             .map(|i| preview.species[i].machine.clone());
         let machine = doc
             .species
