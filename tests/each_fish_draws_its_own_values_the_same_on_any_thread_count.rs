@@ -155,3 +155,38 @@ fn only_a_fish_s_own_numbers_may_vary() {
     assert_eq!(d.key, "look.shape.height");
     assert!(d.message.contains("same for every fish"), "{}", d.message);
 }
+
+#[test]
+fn a_guard_reads_the_fish_s_own_size() {
+    let path = common::repo("species/schooling/sized.toml");
+    let text = r#"
+extends = "varied.toml"
+name = "sized"
+require_exits = false
+
+[states.big]
+behaviours = { school = 1.0 }
+
+[[transitions]]
+from = "school"
+to = "big"
+when = "size > 0.4"
+"#;
+    let (report, species) = shoal_schema::parse_species(&path, text);
+    let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
+    let mut scene = crowd(200);
+    scene.species[0] = species;
+    let mut world = World::from_scene(&scene).expect("world");
+    world.step(scene.file.dt);
+    let (mut big, mut small) = (0, 0);
+    for i in 0..world.fish_count() {
+        let length = 2.0 * world.individual_species(i).file.body.radius;
+        let is_big = world.state_name(i) == "big";
+        assert_eq!(is_big, length > 0.4, "fish {i}, {length} m long");
+        if is_big { big += 1 } else { small += 1 }
+    }
+    assert!(
+        big > 50 && small > 50,
+        "sizes straddle the median: {big} big, {small} small"
+    );
+}

@@ -185,6 +185,18 @@ impl GuardInputs for FishInputs<'_> {
     fn speed(&self) -> f32 {
         self.world.fish.vel(self.fish).length()
     }
+    fn size(&self) -> f32 {
+        2.0 * self.world.individual_species(self.fish).file.body.radius
+    }
+    fn heard(&self, event: usize) -> f32 {
+        let plan = self.world.plan(self.world.fish.species(self.fish));
+        match (self.world.heard(self.fish), plan.event_bits.get(event)) {
+            (Some(h), Some(&bit)) if h.events & bit != 0 => {
+                self.world.fish.pos(self.fish).distance(h.from)
+            }
+            _ => f32::INFINITY,
+        }
+    }
     fn in_state(&self, state: usize) -> bool {
         let s = self.world.fish.species(self.fish);
         let machine = &self.world.plan(s).species.machine;

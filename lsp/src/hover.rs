@@ -16,6 +16,10 @@ pub const BUILTIN_NAMES: &[(&str, &str)] = &[
         "seconds since the fish entered its current state",
     ),
     ("speed", "the fish's speed, in metres per second"),
+    (
+        "size",
+        "the fish's body length, in metres (its own, when its radius is drawn per fish)",
+    ),
 ];
 
 /// What a guard function does.

@@ -507,7 +507,10 @@ impl NameIndex {
     fn expr_uses(&mut self, expr: &Expr, base: usize) {
         match &expr.kind {
             ExprKind::Name(name)
-                if !matches!(name.as_str(), "true" | "false" | "time_in_state" | "speed") =>
+                if !matches!(
+                    name.as_str(),
+                    "true" | "false" | "time_in_state" | "speed" | "size"
+                ) =>
             {
                 let kind = if self.declared(NameKind::Guard, name) {
                     NameKind::Guard

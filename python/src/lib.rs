@@ -356,13 +356,18 @@ fn simulate_csv(
     let dt = scene.loaded.file.dt;
     py.detach(|| {
         let recorder = Recorder::new(&world);
+        // The attacks on each prey species, followed as `shoal simulate` follows them.
+        let mut evasion = shoal_study::Evasion::new(&world);
         let mut metrics = csv::Writer::from_writer(Vec::new());
         let mut trajectories = csv::Writer::from_writer(Vec::new());
-        metrics.write_record(recorder.metrics_header())?;
+        let columns = evasion.columns(recorder.names());
+        metrics.write_record(recorder.metrics_header().into_iter().chain(columns))?;
         trajectories.write_record(shoal_study::record::TRAJECTORY_COLUMNS)?;
         for step in 1..=steps {
             world.step(dt);
-            metrics.write_record(recorder.metrics_row(&world, step))?;
+            evasion.observe(&world);
+            let row = recorder.metrics_row(&world, step);
+            metrics.write_record(row.into_iter().chain(evasion.row(&world)))?;
             if step % every == 0 {
                 for row in recorder.trajectory_rows(&world, step) {
                     trajectories.write_record(row)?;

@@ -56,6 +56,8 @@ struct Inputs<'a> {
     chain: &'a [u16; MAX_STATE_DEPTH],
     /// Its ancestors' clocks, by depth.
     clocks: &'a [f32; MAX_STATE_DEPTH - 1],
+    /// Its body length (twice its radius).
+    size: f32,
     /// Where it is, and where it last heard its heeded events from.
     pos: Vec3,
     heard: Option<&'a Heard>,
@@ -101,6 +103,9 @@ impl GuardInputs for Inputs<'_> {
     }
     fn speed(&self) -> f32 {
         self.speed
+    }
+    fn size(&self) -> f32 {
+        self.size
     }
     // The two state questions are rare in guards: out of line, so the common reads
     // (a motivation, a count) stay small enough to inline into every comparison.
@@ -298,6 +303,7 @@ impl<'a> Pass<'a> {
             speed,
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
+            size: 2.0 * plan.species.file.body.radius,
             pos: u.pos,
             heard: self.heard_by(u.id, plan),
             event_bits: &plan.event_bits,
@@ -374,6 +380,14 @@ impl<'a> Pass<'a> {
             time_in_state: inputs.time_in_state,
             clocks: *inputs.clocks,
             speed: inputs.speed,
+            size: inputs.size,
+            heard: std::array::from_fn(|e| {
+                if e < plan.event_bits.len() {
+                    inputs.heard(e)
+                } else {
+                    f32::INFINITY
+                }
+            }),
             inbox,
         }
     }
@@ -414,6 +428,7 @@ impl<'a> Pass<'a> {
             speed,
             chain: &plan.chains[usize::from(u.state)],
             clocks: &u.clocks,
+            size: 2.0 * plan.species.file.body.radius,
             pos: u.pos,
             heard: self.heard_by(u.id, plan),
             event_bits: &plan.event_bits,

@@ -417,6 +417,12 @@ impl World {
         &self.plans[self.plan_index(fish)].species
     }
 
+    /// Where fish `fish` last heard the events its species heeds from, if it has.
+    #[must_use]
+    pub fn heard(&self, fish: usize) -> Option<Heard> {
+        self.heard.get(fish).copied().filter(|h| h.events != 0)
+    }
+
     /// A fish's own values of its species' varying keys, as `(key, value)`, in the
     /// order the species declares them; empty for a species without distributions.
     #[must_use]

@@ -32,6 +32,11 @@ pub struct Probe {
     pub clocks: [f32; MAX_STATE_DEPTH - 1],
     /// Its speed.
     pub speed: f32,
+    /// Its body length.
+    pub size: f32,
+    /// Per event of its species: the distance to where it last came from (infinity when
+    /// it never has, or the species does not heed it).
+    pub heard: [f32; 32],
     /// The events it had received.
     pub inbox: u32,
 }
@@ -51,6 +56,12 @@ impl GuardInputs for Probe {
     }
     fn speed(&self) -> f32 {
         self.speed
+    }
+    fn size(&self) -> f32 {
+        self.size
+    }
+    fn heard(&self, event: usize) -> f32 {
+        self.heard.get(event).copied().unwrap_or(f32::INFINITY)
     }
     fn in_state(&self, state: usize) -> bool {
         in_chain(self.chain, state)

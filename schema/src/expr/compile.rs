@@ -119,6 +119,7 @@ fn emit_name(
     match name {
         "time_in_state" => leaf(out, Op::TimeInState),
         "speed" => leaf(out, Op::Speed),
+        "size" => leaf(out, Op::Size),
         _ => {
             if let Some(i) = r.motivation(name) {
                 return leaf(out, Op::Motivation(i));
@@ -289,6 +290,7 @@ fn stack_depth(program: &Program) -> usize {
             | Op::Nearest(_)
             | Op::TimeInState
             | Op::Speed
+            | Op::Size
             | Op::InState(_)
             | Op::TimeIn(_)
             | Op::Heard(_) => depth += 1,

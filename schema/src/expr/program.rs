@@ -23,6 +23,9 @@ pub enum Op {
     TimeInState,
     /// Push the fish's speed in metres per second.
     Speed,
+    /// Push the fish's body length in metres (twice its `body.radius`: its own, for a
+    /// fish drawn from a distribution).
+    Size,
     /// Push 1 if the state at this index is active (the leaf or one of its ancestors).
     InState(u16),
     /// Push seconds since the state at this index was entered, 0 if it is not active.
@@ -72,6 +75,10 @@ pub trait GuardInputs {
     fn time_in_state(&self) -> f32;
     /// Current speed.
     fn speed(&self) -> f32;
+    /// The fish's body length in metres.
+    fn size(&self) -> f32 {
+        0.0
+    }
     /// Whether state `state` is active: the fish's state or one of its ancestors.
     fn in_state(&self, state: usize) -> bool {
         let _ = state;
@@ -115,6 +122,7 @@ impl Program {
                 Op::Nearest(i) => inputs.nearest(usize::from(i)),
                 Op::TimeInState => inputs.time_in_state(),
                 Op::Speed => inputs.speed(),
+                Op::Size => inputs.size(),
                 Op::InState(i) => truth(inputs.in_state(usize::from(i))),
                 Op::TimeIn(i) => inputs.time_in(usize::from(i)),
                 Op::Heard(i) => inputs.heard(usize::from(i)),

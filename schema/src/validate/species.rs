@@ -13,10 +13,10 @@ use crate::source::{KeyPath, SourceDoc};
 use crate::species::{Behaviour, FOOD_TAG, KIN_TAG, SpeciesFile};
 
 /// Names the guard language defines itself; a motivation or guard may not take them.
-const BUILTIN_NAMES: [&str; 4] = ["time_in_state", "speed", "true", "false"];
+const BUILTIN_NAMES: [&str; 5] = ["time_in_state", "speed", "size", "true", "false"];
 
 /// The built-in names, for suggestions.
-const BUILTIN_VALUES: [&str; 2] = ["time_in_state", "speed"];
+const BUILTIN_VALUES: [&str; 3] = ["time_in_state", "speed", "size"];
 
 /// Runs every semantic check; returns the findings and, when there is no error, the machine.
 pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Machine>) {
