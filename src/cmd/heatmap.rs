@@ -24,10 +24,12 @@ pub fn draw(csv: &Path, metric: &str, png: &Path) -> Result<()> {
     super::output::write(png, &bytes)
 }
 
-/// The two keys' names and, per (x, y), the metric's mean over replicates.
-type Cells = BTreeMap<(u64, u64), (f64, f64, f64)>;
-
-fn read(csv: &Path, metric: &str) -> Result<([String; 2], Cells)> {
+/// A sweep's CSV opened, with its header and the place of column `metric` (a located
+/// error naming the columns there are when it has none).
+pub(super) fn open_sweep(
+    csv: &Path,
+    metric: &str,
+) -> Result<(csv::Reader<std::fs::File>, csv::StringRecord, usize)> {
     let mut reader = csv::Reader::from_path(csv)
         .with_context(|| format!("could not read `{}`", csv.display()))?;
     let header = reader.headers()?.clone();
@@ -38,6 +40,21 @@ fn read(csv: &Path, metric: &str) -> Result<([String; 2], Cells)> {
             metrics.join(", ")
         )
     })?;
+    Ok((reader, header, column))
+}
+
+/// The number in column `i` of a row of the sweep in `csv`.
+pub(super) fn number(row: &csv::StringRecord, i: usize, csv: &Path) -> Result<f64> {
+    row.get(i)
+        .and_then(|v| v.parse::<f64>().ok())
+        .with_context(|| format!("`{}`: a row without a number in column {i}", csv.display()))
+}
+
+/// The two keys' names and, per (x, y), the metric's mean over replicates.
+type Cells = BTreeMap<(u64, u64), (f64, f64, f64)>;
+
+fn read(csv: &Path, metric: &str) -> Result<([String; 2], Cells)> {
+    let (mut reader, header, column) = open_sweep(csv, metric)?;
     // Columns: run, replicate, seed, then the varied keys, then the metrics.
     let keys = [header.get(3), header.get(4)];
     let ([Some(x), Some(y)], true) = (keys, column > 4) else {
@@ -46,13 +63,7 @@ fn read(csv: &Path, metric: &str) -> Result<([String; 2], Cells)> {
     let mut sums: BTreeMap<(u64, u64), (f64, f64, f64, f64)> = BTreeMap::new();
     for row in reader.records() {
         let row = row?;
-        let get = |i: usize| -> Result<f64> {
-            row.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .with_context(|| {
-                    format!("`{}`: a row without a number in column {i}", csv.display())
-                })
-        };
+        let get = |i: usize| number(&row, i, csv);
         let (vx, vy, m) = (get(3)?, get(4)?, get(column)?);
         let cell = sums
             .entry((vx.to_bits(), vy.to_bits()))

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::prelude::*;
 use shoal_study::Branch;
 
@@ -33,27 +33,12 @@ pub fn draw(csv: &Path, metric: &str, runs_per_chain: usize, png: &Path) -> Resu
 }
 
 fn read(csv: &Path, metric: &str, runs_per_chain: usize) -> Result<(String, Branches)> {
-    let mut reader = csv::Reader::from_path(csv)
-        .with_context(|| format!("could not read `{}`", csv.display()))?;
-    let header = reader.headers()?.clone();
-    let column = header.iter().position(|h| h == metric).with_context(|| {
-        let metrics: Vec<&str> = header.iter().skip(4).collect();
-        format!(
-            "`--plot {metric}`: no such column in the sweep (columns: {})",
-            metrics.join(", ")
-        )
-    })?;
+    let (mut reader, header, column) = super::heatmap::open_sweep(csv, metric)?;
     let key = header.get(3).unwrap_or("value").to_owned();
     let mut branches = Branches::new();
     for row in reader.records() {
         let row = row?;
-        let get = |i: usize| -> Result<f64> {
-            row.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .with_context(|| {
-                    format!("`{}`: a row without a number in column {i}", csv.display())
-                })
-        };
+        let get = |i: usize| super::heatmap::number(&row, i, csv);
         #[expect(
             clippy::cast_possible_truncation,
             clippy::cast_sign_loss,

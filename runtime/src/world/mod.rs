@@ -428,7 +428,7 @@ impl World {
     #[must_use]
     pub fn drawn(&self, fish: usize) -> Vec<(String, f64)> {
         let species = &self.plans[self.fish.species(fish)].species;
-        let values = individual::draw(species, self.seed, self.fish.get(fish).id as usize);
+        let values = individual::draw(species, self.seed, fish);
         species
             .variation
             .iter()
