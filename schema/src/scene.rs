@@ -96,6 +96,23 @@ pub struct Feeding {
     pub stale_after: f32,
 }
 
+impl Feeding {
+    /// A feeding of `count` pellets the host drops itself (no schedule), in a disc of half
+    /// a metre about `center` (x, z), with the defaults a file's feeding has.
+    #[must_use]
+    pub fn by_host(center: [f32; 2], count: u32) -> Self {
+        Self {
+            at: Vec::new(),
+            center,
+            radius: 0.5,
+            count,
+            value: default_food_value(),
+            sink: default_sink(),
+            stale_after: default_stale(),
+        }
+    }
+}
+
 fn default_food_value() -> f32 {
     0.2
 }

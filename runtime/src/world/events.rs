@@ -31,6 +31,20 @@ pub enum Event {
         /// The eaten.
         prey: u32,
     },
+    /// A fish ate an item of food.
+    AteFood {
+        /// The fish.
+        fish: u32,
+        /// Where the item was.
+        at: [f32; 3],
+    },
+    /// A fish emitted events (its actions' `emit`), heard next step by those in range.
+    Emitted {
+        /// The fish.
+        fish: u32,
+        /// The events, as bits of [`crate::World::event_names`] (bit `i` is name `i`).
+        events: u32,
+    },
     /// An eaten fish came back.
     Respawned {
         /// The fish.

@@ -127,6 +127,14 @@ impl Outcome {
         eat_food: NO_FISH,
         emitted: 0,
     };
+
+    /// Nothing happened to fish `f` (a host-moved body's step).
+    pub(crate) fn unchanged(f: &Fish) -> Self {
+        Self {
+            from: f.state,
+            ..Self::NONE
+        }
+    }
 }
 
 /// Every fish, in storage order, and where each id is.

@@ -208,6 +208,12 @@ impl<'a> Pass<'a> {
         force + file.avoidance.weight * avoid
     }
 
+    /// Whether fish `f` is a body the host moves.
+    #[inline]
+    pub fn driven(&self, f: &Fish) -> bool {
+        self.plan_of(f).driven
+    }
+
     /// The plan fish `f` runs: its own, drawn as an individual, or its species'.
     #[inline]
     fn plan_of(&self, f: &Fish) -> &SpeciesPlan {
@@ -254,6 +260,10 @@ impl<'a> Pass<'a> {
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for (u, &moved) in group.iter_mut().zip(&moved) {
                 let plan = self.plan_of(u);
+                if plan.driven {
+                    u.inbox = 0;
+                    continue;
+                }
                 let body = &plan.species.file.body;
                 let moved = match body.max_turn_rate {
                     None => moved,
@@ -520,8 +530,8 @@ impl<'a> Pass<'a> {
     ) {
         let range = plan.species.file.perception.range;
         let bias = plan.straggler_bias;
-        let (cos_fov, spacing, eats) = (plan.cos_half_fov, plan.spacing, plan.eats_slots);
-        let masks = self.kinds.masks(species);
+        let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
+        let (masks, prey) = (self.kinds.masks(species), self.kinds.prey(species));
         let touches = self.kinds.touch(species);
         let grid = self.index.grid;
         let (data, ids) = (grid.payloads(), grid.ids());
@@ -557,8 +567,8 @@ impl<'a> Pass<'a> {
             };
             senses.see(&n, mask, &me);
             also(senses, &n, mask);
-            // The species' test first: the same for every neighbour, so it predicts.
-            if mask & eats != 0 {
+            // Of a kind's fish, all or none are prey: the test predicts.
+            if prey[kind] != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });

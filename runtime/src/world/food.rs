@@ -122,18 +122,30 @@ impl Pantry {
             let Food::Drop(d) = source else { continue };
             while d.at.get(self.dropped[i]).is_some_and(|&at| at <= time) {
                 self.dropped[i] += 1;
-                drop_pellets(&mut self.items, &mut self.rng, tank, d, i);
+                let surface = tank.max.y - 2.0 * FOOD_RADIUS;
+                drop_pellets(&mut self.items, &mut self.rng, tank, (d, surface), i);
             }
         }
     }
+
+    /// Drops `count` pellets about `at` now, as the host asks (a game's feeding): they
+    /// sink and go stale as a file's feeding does.
+    pub fn drop_at(&mut self, tank: &Tank, at: Vec3, count: u32) {
+        let feeding = Feeding::by_host([at.x, at.z], count);
+        let source = self.sources.len();
+        drop_pellets(&mut self.items, &mut self.rng, tank, (&feeding, at.y), source);
+        self.sources.push(Food::Drop(feeding));
+        self.dropped.push(1);
+    }
 }
 
-/// One feeding: `d.count` pellets at random in its disc, just under the surface.
+/// One feeding: `d.count` pellets at random in its disc, at height `y` (just under the
+/// surface for a file's feeding).
 fn drop_pellets(
     items: &mut Vec<FoodItem>,
     rng: &mut Xoshiro128PlusPlus,
     tank: &Tank,
-    d: &Feeding,
+    (d, y): (&Feeding, f32),
     source: usize,
 ) {
     for _ in 0..d.count {
@@ -141,7 +153,7 @@ fn drop_pellets(
         let r = d.radius * unit(rng).sqrt();
         let at = Vec3::new(
             d.center[0] + r * angle.cos(),
-            tank.max.y - 2.0 * FOOD_RADIUS,
+            y,
             d.center[1] + r * angle.sin(),
         );
         let (pos, _) = tank.constrain(at, FOOD_RADIUS);

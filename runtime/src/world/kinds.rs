@@ -16,6 +16,9 @@ pub struct Kinds {
     masks: Vec<u8>,
     /// `touch[a * count + k]`: the distance under which they feel each other.
     touch: Vec<f32>,
+    /// `prey[a * count + k]`: the slots of species `a` in which a fish of kind `k` is
+    /// prey it may catch (none for a host-moved body that is not `edible`).
+    prey: Vec<u8>,
 }
 
 impl Kinds {
@@ -25,11 +28,15 @@ impl Kinds {
         let count = plans.len() * 2;
         let mut masks = vec![0; plans.len() * count];
         let mut touch = vec![0.0; plans.len() * count];
+        let mut prey = vec![0; plans.len() * count];
         for (a, pa) in plans.iter().enumerate() {
             for k in 0..count {
                 let b = k / 2;
                 let pb = &plans[b];
                 masks[a * count + k] = pa.slots_for(a, pb, b);
+                if pb.species.file.body.catchable() {
+                    prey[a * count + k] = masks[a * count + k] & pa.eats_slots;
+                }
                 touch[a * count + k] =
                     pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
             }
@@ -38,6 +45,7 @@ impl Kinds {
             count,
             masks,
             touch,
+            prey,
         }
     }
 
@@ -52,6 +60,12 @@ impl Kinds {
     #[must_use]
     pub fn masks(&self, a: usize) -> &[u8] {
         &self.masks[a * self.count..(a + 1) * self.count]
+    }
+
+    /// The row of prey slots of observer species `a`, indexed by kind.
+    #[must_use]
+    pub fn prey(&self, a: usize) -> &[u8] {
+        &self.prey[a * self.count..(a + 1) * self.count]
     }
 
     /// The row of touch distances of observer species `a`, indexed by kind.

@@ -23,7 +23,7 @@ use shoal_schema::{Scene, Species};
 
 use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
 use crate::perception::Appearance;
-use crate::perception::grid::Grid;
+use crate::perception::grid::{Grid, NOT_INDEXED};
 use crate::random::{self, random_direction, unit};
 use crate::tank::Tank;
 use food::Pantry;
@@ -40,6 +40,14 @@ pub enum WorldError {
     /// No such species in this world.
     #[error("no species `{0}` in this world")]
     UnknownSpecies(String),
+    /// The fish is not a body the host moves.
+    #[error("fish {fish} is a `{species}`, which swims by itself: only a species with `body.motion = \"host\"` can be driven")]
+    NotDriven {
+        /// The fish.
+        fish: usize,
+        /// Its species.
+        species: String,
+    },
     /// No such motivation in the fish's species.
     #[error("species `{species}` has no motivation `{motivation}`")]
     UnknownMotivation {
@@ -469,6 +477,75 @@ impl World {
         let stock = plan.motivations[m].stock_for(value);
         self.fish.get_mut_in_place(fish).motivation_stock[m] = stock;
         Ok(())
+    }
+
+    /// Whether fish `fish` is a body the host moves (its species' `body.motion = "host"`).
+    #[must_use]
+    pub fn is_driven(&self, fish: usize) -> bool {
+        self.plans[self.plan_index(fish)].driven
+    }
+
+    /// Puts the host-moved body `fish` at `pos` (kept in the water) moving at `vel`, for
+    /// the next step: the others see it there, and the step leaves it there. A caught
+    /// body stays out of the water until the host calls [`World::revive`].
+    ///
+    /// # Errors
+    /// [`WorldError::NotDriven`]: the fish swims by itself.
+    pub fn drive(&mut self, fish: usize, pos: Vec3, vel: Vec3) -> Result<(), WorldError> {
+        let plan = &self.plans[self.plan_index(fish)];
+        if !plan.driven {
+            return Err(WorldError::NotDriven {
+                fish,
+                species: plan.species.name().to_owned(),
+            });
+        }
+        let (pos, _) = self.tank.constrain(pos, plan.species.file.body.radius);
+        let vel = if vel.is_finite() { vel } else { Vec3::ZERO };
+        let alive = self.fish.alive(fish);
+        let f = self.fish.get_mut_in_place(fish);
+        (f.pos, f.vel, f.up) = (pos, vel, Vec3::Y);
+        if alive {
+            let cell = self.cell_now(pos);
+            self.fish.set_cell(fish, cell);
+        }
+        Ok(())
+    }
+
+    /// Takes fish `fish` out of the water for good (a body the host no longer moves, a
+    /// fish the game removed): it is not indexed, seen or respawned again.
+    pub fn retire(&mut self, fish: usize) {
+        let f = self.fish.get_mut_in_place(fish);
+        f.alive = false;
+        f.respawn_in = f32::INFINITY;
+        self.fish.set_cell(fish, NOT_INDEXED);
+    }
+
+    /// Puts a retired or caught host-moved body back in the water where it is.
+    ///
+    /// # Errors
+    /// [`WorldError::NotDriven`]: the fish swims by itself (it respawns by its rules).
+    pub fn revive(&mut self, fish: usize) -> Result<(), WorldError> {
+        let (pos, vel) = (self.fish.pos(fish), self.fish.vel(fish));
+        self.drive(fish, pos, vel)?;
+        let f = self.fish.get_mut_in_place(fish);
+        f.alive = true;
+        f.respawn_in = 0.0;
+        let cell = self.cell_now(pos);
+        self.fish.set_cell(fish, cell);
+        Ok(())
+    }
+
+    /// The grid cell of `pos` between steps (before the first, the grid has no bounds
+    /// yet).
+    fn cell_now(&mut self, pos: Vec3) -> u32 {
+        self.grid.set_bounds(self.tank.min, self.tank.max, self.cell);
+        self.grid.cell_of(pos)
+    }
+
+    /// Drops `count` food pellets about `at` now; they sink and go stale as a scene's
+    /// feeding does, and fish that sense `food` find them.
+    pub fn drop_food(&mut self, at: Vec3, count: u32) {
+        self.pantry.drop_at(&self.tank, at, count);
     }
 
     /// Index of a species by name.

@@ -143,6 +143,9 @@ pub struct SpeciesPlan {
     pub food_slot: Option<usize>,
     /// Per state: does it forage (eat food on contact)?
     pub foraging_states: Vec<bool>,
+    /// Whether the host moves it (`body.motion = "host"`): it neither thinks nor is
+    /// integrated; [`crate::World::drive`] sets where it is.
+    pub driven: bool,
 }
 
 /// "No state": the padding of a state's chain of ancestors.
@@ -341,6 +344,7 @@ impl SpeciesPlan {
             levels: machine.rates.iter().any(Option::is_some),
             food_slot: sees.iter().position(|t| t == FOOD_TAG),
             foraging_states,
+            driven: file.body.motion == shoal_schema::species::Motion::Host,
             tag_bits: file.tags.iter().fold(0, |m, t| m | tags.bit(t)),
             slot_bits: sees
                 .iter()

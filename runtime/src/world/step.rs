@@ -94,6 +94,8 @@ fn event_fish(e: &Event) -> u32 {
     match *e {
         Event::StateChanged { fish, .. }
         | Event::Sighted { fish, .. }
+        | Event::AteFood { fish, .. }
+        | Event::Emitted { fish, .. }
         | Event::Respawned { fish } => fish,
         Event::Ate { predator, .. } => predator,
     }
@@ -214,6 +216,11 @@ impl World {
                     .enumerate()
                 {
                     f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
+                    if pass.driven(f) {
+                        // Where the host put it: it only shows itself to the others.
+                        *o = Outcome::unchanged(f);
+                        continue;
+                    }
                     let motion = pass.sense(f, &mut senses, o, &mut tally.probe);
                     *force = pass.steer(f, &senses, motion, o);
                 }
@@ -323,6 +330,11 @@ impl World {
             let Some(value) = self.pantry.eat(item as usize) else {
                 continue;
             };
+            if self.record_events {
+                let at = self.pantry.items[item as usize].pos.to_array();
+                #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
+                self.events.push(Event::AteFood { fish: i as u32, at });
+            }
             let plan = &self.plans[self.plan_index(i)];
             let f = self.fish.get_mut_in_place(i);
             for (stock, model) in f.motivation_stock.iter_mut().zip(&plan.motivations) {
@@ -346,6 +358,12 @@ impl World {
         self.emitters.sort_unstable();
         for k in 0..self.emitters.len() {
             let (i, bits) = self.emitters[k];
+            if self.record_events {
+                self.events.push(Event::Emitted {
+                    fish: i,
+                    events: bits,
+                });
+            }
             let from = self.fish.get(i as usize);
             let (pos, species) = (from.pos, usize::from(from.species));
             for e in 0..self.plans[species].emits.len() {

@@ -40,6 +40,37 @@ pub struct Body {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 36000.0))]
     pub max_turn_rate: Option<f32>,
+    /// What moves the body: `swim` (its behaviours steer it) or `host` (the program that
+    /// embeds Shoal sets its position and velocity every step: a game's player, a boat,
+    /// a hand in the tank, the body dragged in the editor's preview). A host-moved body
+    /// is never integrated and its states do not run, but other fish see, fear, follow
+    /// and mob it like any fish of its tags.
+    #[serde(default)]
+    pub motion: Motion,
+    /// Whether predators that eat its tags may catch it. Swimming fish always may; a
+    /// host-moved body only with `edible = true`.
+    #[serde(default)]
+    pub edible: bool,
+}
+
+/// What moves a body (`body.motion`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Motion {
+    /// Its states' behaviours steer it through the runtime's integrator.
+    #[default]
+    Swim,
+    /// The embedding program sets its position and velocity each step.
+    Host,
+}
+
+impl Body {
+    /// Whether predators may catch this body: every swimming fish, a host-moved body
+    /// only when its file says `edible = true`.
+    #[must_use]
+    pub fn catchable(&self) -> bool {
+        self.motion == Motion::Swim || self.edible
+    }
 }
 
 fn default_banking() -> f32 {

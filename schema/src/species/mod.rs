@@ -10,7 +10,7 @@ pub use behaviour::{
     Arrive, Avoid, Behaviour, BehaviourKind, Evade, Flee, Forage, Hunt, Mob, School, SchoolModel,
     Seek, Source, Wander,
 };
-pub use body::{Body, BodyShape, Look, Swim, SwimParams, SwimPreset};
+pub use body::{Body, BodyShape, Look, Motion, Swim, SwimParams, SwimPreset};
 pub use mind::{
     ANY_STATE, Action, BuiltinEvent, MAX_HISTORY_STATES, MAX_STATE_DEPTH, State, Transition,
 };
