@@ -27,9 +27,15 @@ fn diver_at(k: usize) -> (Vec3, Vec3) {
 fn drive(world: &mut World, diver: usize, steps: usize, mut each: impl FnMut(&World)) {
     for k in 0..steps {
         let (pos, vel) = diver_at(k);
-        world.drive(diver, pos, vel).expect("the diver is host-moved");
+        world
+            .drive(diver, pos, vel)
+            .expect("the diver is host-moved");
         world.step(1.0 / 60.0);
-        assert_eq!(world.fish.pos(diver), pos, "the step left the diver where it was put");
+        assert_eq!(
+            world.fish.pos(diver),
+            pos,
+            "the step left the diver where it was put"
+        );
         each(world);
     }
 }
@@ -44,7 +50,10 @@ fn tetras_flee_a_driven_diver_and_a_swimming_fish_cannot_be_driven() {
     assert!(world.drive(tetras[0], Vec3::ZERO, Vec3::ZERO).is_err());
     let mut most_fled = 0;
     drive(&mut world, diver, 9 * 60, |w| {
-        let fleeing = tetras.iter().filter(|&&i| w.state_name(i) == "flee").count();
+        let fleeing = tetras
+            .iter()
+            .filter(|&&i| w.state_name(i) == "flee")
+            .count();
         most_fled = most_fled.max(fleeing);
     });
     assert!(
@@ -80,5 +89,8 @@ fn a_shark_takes_a_driven_body_only_when_its_file_says_edible() {
     let (eaten_edible, _) = shark_beside(tasty_diver(true));
     assert!(eaten_edible, "an edible host-moved body is caught");
     let (_, again) = shark_beside(tasty_diver(false));
-    assert_eq!(path, again, "the same drive gives the same run, bit for bit");
+    assert_eq!(
+        path, again,
+        "the same drive gives the same run, bit for bit"
+    );
 }

@@ -427,13 +427,9 @@ impl Pipelines {
 }
 
 fn orientation(pos: Vec3, vel: Vec3, up: Vec3, length: f32) -> Mat4 {
-    let heading = vel.try_normalize().unwrap_or(Vec3::X);
     // The model's nose points at −x: map −x to the heading, +y to the banked up.
-    let x = -heading;
-    let y = (up - heading * up.dot(heading))
-        .try_normalize()
-        .unwrap_or_else(|| heading.any_orthonormal_vector());
-    let z = x.cross(y);
+    let axes = shoal_runtime::body::locomotion::body_axes(vel, up);
+    let (x, y, z) = (axes.x_axis, axes.y_axis, axes.z_axis);
     // Centre the unit-length body on the fish's position.
     Mat4::from_cols(
         (x * length).extend(0.0),

@@ -309,6 +309,8 @@ fn check_model(
 pub struct Loader {
     species: HashMap<PathBuf, Option<Species>>,
     reports: Vec<FileReport>,
+    /// Texts given by [`Loader::provide`], read instead of their files.
+    provided: HashMap<PathBuf, String>,
 }
 
 impl Loader {
@@ -324,6 +326,13 @@ impl Loader {
         &self.reports
     }
 
+    /// Gives the text of the file at `path`, to be used instead of reading it: a host
+    /// that reads files its own way (a game engine's asset server, which also watches
+    /// them) hands the loader what it read.
+    pub fn provide(&mut self, path: &Path, text: String) {
+        self.provided.insert(canonical(path), text);
+    }
+
     /// Reads a species or scene file: a regular file (a FIFO or device would hang or
     /// never end) of at most [`MAX_FILE_BYTES`], in UTF-8. Bytes that are not UTF-8 make
     /// an invalid file, reported at the first bad byte.
@@ -332,6 +341,9 @@ impl Loader {
             path: path.to_owned(),
             source,
         };
+        if let Some(text) = self.provided.get(&canonical(path)) {
+            return Ok(text.clone());
+        }
         let bytes = read_capped(path, MAX_FILE_BYTES).map_err(io)?;
         String::from_utf8(bytes).map_err(|e| {
             let key = canonical(path);

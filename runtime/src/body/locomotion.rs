@@ -2,10 +2,22 @@
 //! clamp the speed between the cruising minimum and the maximum, bank into turns, and
 //! keep the fish in the water.
 
-use glam::Vec3;
+use glam::{Mat3, Vec3};
 use shoal_schema::species::Body;
 
 use crate::tank::Tank;
+
+/// A fish's axes in world space, as its models are drawn: its nose points along −x (so
+/// `−x` is the heading), `+y` is its banked back, `z` completes a right-handed frame.
+#[must_use]
+pub fn body_axes(vel: Vec3, up: Vec3) -> Mat3 {
+    let heading = vel.try_normalize().unwrap_or(Vec3::X);
+    let x = -heading;
+    let y = (up - heading * up.dot(heading))
+        .try_normalize()
+        .unwrap_or_else(|| heading.any_orthonormal_vector());
+    Mat3::from_cols(x, y, x.cross(y))
+}
 
 /// The limits of one body.
 #[derive(Debug, Clone, Copy, PartialEq)]

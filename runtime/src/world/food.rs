@@ -133,7 +133,13 @@ impl Pantry {
     pub fn drop_at(&mut self, tank: &Tank, at: Vec3, count: u32) {
         let feeding = Feeding::by_host([at.x, at.z], count);
         let source = self.sources.len();
-        drop_pellets(&mut self.items, &mut self.rng, tank, (&feeding, at.y), source);
+        drop_pellets(
+            &mut self.items,
+            &mut self.rng,
+            tank,
+            (&feeding, at.y),
+            source,
+        );
         self.sources.push(Food::Drop(feeding));
         self.dropped.push(1);
     }

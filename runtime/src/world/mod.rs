@@ -41,7 +41,9 @@ pub enum WorldError {
     #[error("no species `{0}` in this world")]
     UnknownSpecies(String),
     /// The fish is not a body the host moves.
-    #[error("fish {fish} is a `{species}`, which swims by itself: only a species with `body.motion = \"host\"` can be driven")]
+    #[error(
+        "fish {fish} is a `{species}`, which swims by itself: only a species with `body.motion = \"host\"` can be driven"
+    )]
     NotDriven {
         /// The fish.
         fish: usize,
@@ -538,7 +540,8 @@ impl World {
     /// The grid cell of `pos` between steps (before the first, the grid has no bounds
     /// yet).
     fn cell_now(&mut self, pos: Vec3) -> u32 {
-        self.grid.set_bounds(self.tank.min, self.tank.max, self.cell);
+        self.grid
+            .set_bounds(self.tank.min, self.tank.max, self.cell);
         self.grid.cell_of(pos)
     }
 
