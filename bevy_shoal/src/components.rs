@@ -4,6 +4,7 @@
 use std::sync::Arc;
 
 use bevy_ecs::component::Component;
+use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
 
 /// A fish of the running world, mirrored into this entity after every step: its
 /// `Transform` (position, heading and bank), [`FishSpecies`], [`FishState`] and
@@ -38,16 +39,22 @@ pub struct FishState {
 pub struct Motivations {
     /// The motivations' names, shared by every fish of the species.
     pub names: Arc<[String]>,
-    /// Their values after the last step.
-    pub values: Vec<f32>,
+    /// Their values after the last step (inline: no allocation per fish).
+    pub(crate) values: [f32; MAX_MOTIVATIONS],
 }
 
 impl Motivations {
+    /// The values after the last step, in the order of [`Motivations::names`].
+    #[must_use]
+    pub fn values(&self) -> &[f32] {
+        &self.values[..self.names.len().min(MAX_MOTIVATIONS)]
+    }
+
     /// The value of the motivation called `name`, if the species has one.
     #[must_use]
     pub fn get(&self, name: &str) -> Option<f32> {
         let i = self.names.iter().position(|n| n == name)?;
-        self.values.get(i).copied()
+        self.values().get(i).copied()
     }
 }
 

@@ -82,6 +82,7 @@ pub(crate) fn follow_scene(
         names: Names::of(&world),
         entities: Vec::new(),
         departed: Vec::new(),
+        staged: Vec::new(),
         world,
         scene: scene.clone(),
     });

@@ -4,12 +4,16 @@
 use bevy_ecs::entity::Entity;
 use bevy_ecs::message::MessageWriter;
 use bevy_ecs::system::{Commands, Query, Res, ResMut};
+use bevy_math::{Quat, Vec3};
 use bevy_transform::components::Transform;
+use rayon::prelude::*;
 use shoal_runtime::Event;
+use shoal_runtime::body::lanes::{LANES, body_rotations};
+use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
 
 use crate::components::{Fish, FishState, Motivations};
 use crate::messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
-use crate::shoal::{Running, Shoal, to_bevy, transform_of};
+use crate::shoal::{Running, Shoal, motivation_array, to_bevy};
 
 /// Steps the world by the scene's `dt` (the fixed timestep the plugin set).
 pub(crate) fn step_world(mut shoal: ResMut<Shoal>) {
@@ -28,42 +32,103 @@ pub(crate) fn mirror_fish(
     let Some(running) = shoal.running.as_mut() else {
         return;
     };
-    spawn_and_despawn(running, &mut commands);
-    let (world, names) = (&running.world, &running.names);
+    let changed = stage(running);
+    spawn_and_despawn(running, &changed, &mut commands);
+    let (world, staged, names) = (&running.world, &running.staged, &running.names);
+    // In the entities' order; each finds its fish's staged values (small: in cache).
     for (f, mut transform, mut state, mut motivations) in &mut fish {
         let id = f.id as usize;
-        let record = world.fish.get(id);
-        if !record.alive {
+        let Some(now) = (id < world.fish.len())
+            .then(|| &staged[world.fish.slot(id)])
+            .filter(|s| s.alive)
+        else {
             continue;
-        }
-        *transform = transform_of(record);
-        if state.index != record.state {
-            let species = usize::from(record.species);
+        };
+        *transform = now.transform;
+        if state.index != now.state {
+            let species = usize::from(now.species);
             *state = FishState {
-                index: record.state,
-                name: names.states[species][usize::from(record.state)].clone(),
+                index: now.state,
+                name: names.states[species][usize::from(now.state)].clone(),
             };
         }
-        for (m, value) in motivations.values.iter_mut().enumerate() {
-            *value = world.motivation(id, m);
+        if !motivations.names.is_empty() {
+            motivations.values = now.motivations;
         }
     }
 }
 
-/// Gives each living fish that has no entity one, and takes the entity of each fish
-/// that left the water; bodies are their hosts' own entities.
-fn spawn_and_despawn(running: &mut Running, commands: &mut Commands) {
+/// What one fish's entity shows after a step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Staged {
+    transform: Transform,
+    motivations: [f32; MAX_MOTIVATIONS],
+    species: u16,
+    state: u16,
+    alive: bool,
+}
+
+/// Stages every fish's pose, state and motivations in the records' own order (the
+/// world keeps them in cell order): read in sequence, eight at a time for the
+/// rotations, on all of the world's threads. Returns the fish whose life and entity
+/// disagree (born, respawned, eaten).
+fn stage(running: &mut Running) -> Vec<usize> {
+    let (world, entities) = (&running.world, &running.entities);
+    let records = world.fish.records();
+    running.staged.resize(records.len(), Staged::default());
+    let changed: Vec<Vec<usize>> = running
+        .staged
+        .par_chunks_mut(LANES * 64)
+        .zip(records.par_chunks(LANES * 64))
+        .map(|(staged, records)| {
+            let mut changed = Vec::new();
+            for (staged, records) in staged.chunks_mut(LANES).zip(records.chunks(LANES)) {
+                let pick = |k: usize| &records[k.min(records.len() - 1)];
+                let vel = std::array::from_fn(|k| pick(k).vel);
+                let up = std::array::from_fn(|k| pick(k).up);
+                let rotations = body_rotations(&vel, &up);
+                for ((s, record), rotation) in staged.iter_mut().zip(records).zip(rotations) {
+                    let id = record.id as usize;
+                    let has = entities.get(id).is_some_and(|&e| e != Entity::PLACEHOLDER);
+                    if record.alive != has {
+                        changed.push(id);
+                    }
+                    *s = Staged {
+                        transform: Transform {
+                            translation: to_bevy(record.pos),
+                            rotation: Quat::from_array(rotation.to_array()),
+                            scale: Vec3::ONE,
+                        },
+                        motivations: motivation_array(world, record),
+                        species: record.species,
+                        state: record.state,
+                        alive: record.alive,
+                    };
+                }
+            }
+            changed
+        })
+        .collect();
+    let mut changed = changed.concat();
+    changed.sort_unstable();
+    changed
+}
+
+/// Gives each fish of `changed` that is in the water an entity, and takes the entity of
+/// each that left it; bodies are their hosts' own entities.
+fn spawn_and_despawn(running: &mut Running, changed: &[usize], commands: &mut Commands) {
     running.departed.clear();
-    let n = running.world.fish.len();
-    running.entities.resize(n, Entity::PLACEHOLDER);
-    for id in 0..n {
+    running
+        .entities
+        .resize(running.world.fish.len(), Entity::PLACEHOLDER);
+    for &id in changed {
         if running.world.is_driven(id) {
             continue;
         }
-        let (alive, entity) = (running.world.fish.alive(id), running.entities[id]);
-        if alive && entity == Entity::PLACEHOLDER {
+        let entity = running.entities[id];
+        if entity == Entity::PLACEHOLDER {
             running.entities[id] = commands.spawn(running.fish_bundle(id)).id();
-        } else if !alive && entity != Entity::PLACEHOLDER {
+        } else {
             commands.entity(entity).despawn();
             #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
             running.departed.push((id as u32, entity));

@@ -9,6 +9,7 @@ use bevy_math::{Quat, Vec3};
 use bevy_transform::components::Transform;
 use shoal_runtime::World;
 use shoal_runtime::body::locomotion::body_axes;
+use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
 use shoal_schema::Scene;
 
 use crate::assets::ShoalScene;
@@ -39,6 +40,9 @@ pub(crate) struct Running {
     /// prey of a catch) still name their entity.
     pub departed: Vec<(u32, Entity)>,
     pub names: Names,
+    /// Per record (in the world's storage order), what its entity shows after the last
+    /// step.
+    pub staged: Vec<crate::mirror::Staged>,
 }
 
 /// The names the mirrored components and messages share, per species.
@@ -151,13 +155,20 @@ impl Running {
             },
             Motivations {
                 names: motivations.clone(),
-                values: (0..motivations.len())
-                    .map(|m| self.world.motivation(id, m))
-                    .collect(),
+                values: motivation_array(&self.world, self.world.fish.get(id)),
             },
             transform_of(self.world.fish.get(id)),
         )
     }
+}
+
+/// The values of the motivations of fish `f`, padded with zeros.
+pub(crate) fn motivation_array(world: &World, f: &shoal_runtime::Fish) -> [f32; MAX_MOTIVATIONS] {
+    let mut values = [0.0; MAX_MOTIVATIONS];
+    for (v, now) in values.iter_mut().zip(world.motivation_values(f)) {
+        *v = now;
+    }
+    values
 }
 
 /// A runtime vector as Bevy's.

@@ -3,10 +3,10 @@
 //! roots and divisions of eight fish share one instruction instead of forming eight
 //! chains.
 
-use glam::Vec3;
+use glam::{Quat, Vec3};
 use wide::f32x8;
 
-use super::locomotion::Limits;
+use super::locomotion::{Limits, body_axes};
 
 /// Fish per call.
 pub const LANES: usize = 8;
@@ -61,6 +61,14 @@ impl V {
             x: self.x - o.x,
             y: self.y - o.y,
             z: self.z - o.z,
+        }
+    }
+
+    fn cross(self, o: Self) -> Self {
+        Self {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
         }
     }
 
@@ -148,6 +156,85 @@ pub fn integrate_lanes(
     })
 }
 
+/// The rotations of eight bodies, [`body_axes`] as quaternions (−x to the heading, +y
+/// to the banked up), for a host that mirrors every fish into its own scene each step.
+/// Branch-free on the lanes; a lane whose heading or up is degenerate (a body at rest,
+/// an up along the heading) takes [`body_axes`] one at a time.
+#[must_use]
+pub fn body_rotations(vel: &[Vec3; LANES], up: &[Vec3; LANES]) -> [Quat; LANES] {
+    let one = f32x8::splat(1.0);
+    let (vel_l, up_l) = (V::load(vel), V::load(up));
+    let v2 = vel_l.dot(vel_l);
+    let heading = vel_l.scale(one / v2.sqrt());
+    let across = up_l.sub(heading.scale(up_l.dot(heading)));
+    let (a2, u2) = (across.dot(across), up_l.dot(up_l));
+    // Well away from the degenerate cases, where rounding could pick another axis.
+    let tiny = f32x8::splat(1e-24);
+    let ok = v2.simd_gt(tiny)
+        & a2.simd_gt(tiny)
+        & a2.simd_gt(u2 * f32x8::splat(1e-8))
+        & (v2 + u2).is_finite();
+    let rcp_up = one / a2.sqrt();
+    let back = heading.scale(f32x8::splat(-1.0));
+    let top = across.scale(rcp_up);
+    let side = back.cross(top);
+    let q = matrix_to_quat(&[
+        [back.x, top.x, side.x],
+        [back.y, top.y, side.y],
+        [back.z, top.z, side.z],
+    ]);
+    let (qx, qy, qz, w) = (
+        q[0].to_array(),
+        q[1].to_array(),
+        q[2].to_array(),
+        q[3].to_array(),
+    );
+    let ok = ok.to_bitmask();
+    std::array::from_fn(|k| {
+        if ok & (1 << k) != 0 {
+            Quat::from_xyzw(qx[k], qy[k], qz[k], w[k])
+        } else {
+            Quat::from_mat3(&body_axes(vel[k], up[k]))
+        }
+    })
+}
+
+/// Shepperd's method on the lanes: the rotation matrix `m` (rows of columns) as a unit
+/// quaternion `[x, y, z, w]`, each lane from the largest of its trace and diagonal (so
+/// no lane divides by a small number), the four cases computed and picked per lane.
+fn matrix_to_quat(m: &[[f32x8; 3]; 3]) -> [f32x8; 4] {
+    let (one, quarter) = (f32x8::splat(1.0), f32x8::splat(0.25));
+    let [[m00, m01, m02], [m10, m11, m12], [m20, m21, m22]] = *m;
+    let trace = m00 + m11 + m22;
+    // Per case: `s = 2·sqrt(1 + ±diagonal)`, that part `s/4`, the others from `m`.
+    let case = |d: f32x8, parts: [f32x8; 3], big: usize| -> [f32x8; 4] {
+        let s = (one + d).max(f32x8::splat(1e-12)).sqrt() * f32x8::splat(2.0);
+        let inv = one / s;
+        let mut others = parts.into_iter();
+        std::array::from_fn(|k| {
+            if k == big {
+                s * quarter
+            } else {
+                others.next().map_or(one, |p| p * inv)
+            }
+        })
+    };
+    // [x, y, z, w] with the largest part at index `big`, the others in order.
+    let w_case = case(trace, [m21 - m12, m02 - m20, m10 - m01], 3);
+    let x_case = case(m00 - m11 - m22, [m01 + m10, m02 + m20, m21 - m12], 0);
+    let y_case = case(m11 - m00 - m22, [m01 + m10, m12 + m21, m02 - m20], 1);
+    let z_case = case(m22 - m00 - m11, [m02 + m20, m12 + m21, m10 - m01], 2);
+    let use_w = trace.simd_gt(f32x8::splat(0.0));
+    let use_x = !use_w & m00.simd_ge(m11) & m00.simd_ge(m22);
+    let use_y = !use_w & !use_x & m11.simd_ge(m22);
+    std::array::from_fn(|k| {
+        use_w.bitselect(
+            w_case[k],
+            use_x.bitselect(x_case[k], use_y.bitselect(y_case[k], z_case[k])),
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -193,6 +280,25 @@ mod tests {
                     [v.x, v.y, v.z, u.x, u.y, u.z, s].map(f32::to_bits)
                 };
                 prop_assert_eq!(bits(lanes[k]), bits(one), "fish {}", k);
+            }
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn eight_rotations_at_once_turn_the_body_as_its_axes_do(
+            vel in proptest::array::uniform8(vec3()),
+            up in proptest::array::uniform8(vec3()),
+        ) {
+            let rotations = body_rotations(&vel, &up);
+            for k in 0..LANES {
+                let axes = body_axes(vel[k], up[k]);
+                let q = rotations[k];
+                prop_assert!((q.length() - 1.0).abs() < 1e-4, "a unit quaternion: {q}");
+                for (axis, want) in [(Vec3::X, axes.x_axis), (Vec3::Y, axes.y_axis)] {
+                    let got = q * axis;
+                    prop_assert!(got.distance(want) < 1e-3, "{axis} to {got}, not {want}");
+                }
             }
         }
     }

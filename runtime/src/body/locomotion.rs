@@ -11,11 +11,21 @@ use crate::tank::Tank;
 /// `−x` is the heading), `+y` is its banked back, `z` completes a right-handed frame.
 #[must_use]
 pub fn body_axes(vel: Vec3, up: Vec3) -> Mat3 {
-    let heading = vel.try_normalize().unwrap_or(Vec3::X);
+    // Tiny lengths (squares below normal floats) would normalise imprecisely.
+    let heading = if vel.length_squared() > 1e-24 {
+        vel.normalize()
+    } else {
+        Vec3::X
+    };
     let x = -heading;
-    let y = (up - heading * up.dot(heading))
-        .try_normalize()
-        .unwrap_or_else(|| heading.any_orthonormal_vector());
+    let across = up - heading * up.dot(heading);
+    // An up (nearly) along the heading says nothing of the bank: any perpendicular.
+    let a2 = across.length_squared();
+    let y = if a2 > up.length_squared() * 1e-8 && a2 > 1e-24 {
+        across.normalize()
+    } else {
+        heading.any_orthonormal_vector()
+    };
     Mat3::from_cols(x, y, x.cross(y))
 }
 

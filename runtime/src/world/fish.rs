@@ -200,6 +200,19 @@ impl FishStore {
         }
     }
 
+    /// Where fish `id`'s record is in [`FishStore::records`].
+    #[must_use]
+    pub fn slot(&self, id: usize) -> usize {
+        self.slot_of[id] as usize
+    }
+
+    /// Every record, in storage order (not id order: see [`Fish::id`]), to read all fish
+    /// in sequence or in parallel.
+    #[must_use]
+    pub fn records(&self) -> &[Fish] {
+        &self.fish
+    }
+
     /// Every fish, in storage order (not id order: see [`Fish::id`]).
     #[must_use]
     pub fn iter(&self) -> impl ExactSizeIterator<Item = &Fish> {

@@ -735,6 +735,16 @@ impl World {
             .map_or(0.0, |(model, stock)| model.value(stock))
     }
 
+    /// The values of the motivations of the fish whose record is `f`, in declaration
+    /// order (for reading every fish's in one pass over [`World::fish`]).
+    pub fn motivation_values<'a>(&'a self, f: &'a Fish) -> impl Iterator<Item = f32> + 'a {
+        let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
+        plan.motivations
+            .iter()
+            .zip(&f.motivation_stock)
+            .map(|(model, &stock)| model.value(stock))
+    }
+
     /// Value of a fish's motivation by name, if its species has it.
     #[must_use]
     pub fn motivation_named(&self, fish: usize, name: &str) -> Option<f32> {
