@@ -65,6 +65,8 @@ pub struct Preview {
     yaw: f32,
     pitch: f32,
     zoom: f32,
+    /// The host-moved body being dragged, if a drag started on one.
+    dragging: Option<usize>,
 }
 
 impl std::fmt::Debug for Preview {
@@ -108,6 +110,7 @@ impl Preview {
             yaw: 0.9,
             pitch: 0.32,
             zoom: 0.5,
+            dragging: None,
         };
         preview.reset();
         preview
@@ -411,10 +414,30 @@ impl Preview {
             ui.label(format!("3D preview unavailable: {text}"))
         };
         self.mark_selected(ui, &camera, response.rect);
+        if response.drag_started()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let local = p - response.rect.min;
+            let body = self.pick(&camera, local, w, h);
+            self.dragging = body.filter(|&f| self.world.is_driven(f));
+        }
         if response.dragged() {
             let d = response.drag_delta();
-            self.yaw += d.x * 0.01;
-            self.pitch = (self.pitch + d.y * 0.01).clamp(-1.4, 1.4);
+            if let Some(body) = self.dragging {
+                let dt = ui.input(|i| i.stable_dt).max(1e-3);
+                self.drag_body(body, &camera, d, h, dt);
+            } else {
+                self.yaw += d.x * 0.01;
+                self.pitch = (self.pitch + d.y * 0.01).clamp(-1.4, 1.4);
+            }
+        }
+        if response.drag_stopped()
+            && let Some(body) = self.dragging.take()
+        {
+            // Let go: it stays where it was dropped, still.
+            let _ = self
+                .world
+                .drive(body, self.world.fish.pos(body), Vec3::ZERO);
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -426,6 +449,21 @@ impl Preview {
             let local = p - response.rect.min;
             self.select(self.pick(&camera, local, w, h));
         }
+    }
+
+    /// Moves the host-moved body `fish` by a drag of `d` pixels on a picture `h` high,
+    /// in the plane facing the camera at the body's depth, over `dt` seconds.
+    pub fn drag_body(&mut self, fish: usize, camera: &Camera, d: egui::Vec2, h: u32, dt: f32) {
+        let pos = self.world.fish.pos(fish);
+        let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
+        let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+        let up = right.cross(forward);
+        // A pixel spans this much at the body's depth along the view.
+        let depth = (pos - camera.eye).dot(forward).max(0.1);
+        #[expect(clippy::cast_precision_loss, reason = "a panel's height in pixels")]
+        let per_pixel = 2.0 * depth * (camera.fov_y * 0.5).tan() / h.max(1) as f32;
+        let delta = (right * d.x - up * d.y) * per_pixel;
+        let _ = self.world.drive(fish, pos + delta, delta / dt);
     }
 
     /// A ring around the selected fish on the picture in `rect`, and its number, so it
@@ -675,5 +713,35 @@ mod tests {
             .find(|p| fish.iter().all(|(_, f)| (*f - *p).length() > 24.0))
             .expect("open water somewhere");
         assert_eq!(preview.pick(&camera, far, w, h), None);
+    }
+
+    #[test]
+    fn dragging_the_diver_moves_it_where_the_pointer_goes_and_it_stays_there() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../species/scenes/aquarium.toml");
+        let mut preview = Preview::new(shoal_schema::load_scene(&path).expect("scene"));
+        let diver = (0..preview.world.fish_count())
+            .find(|&f| preview.world.is_driven(f))
+            .expect("the aquarium has a diver");
+        let (w, h) = (800, 480);
+        let camera = preview.camera();
+        let before = camera
+            .project(preview.world.fish.pos(diver), w, h)
+            .expect("on screen");
+        preview.drag_body(diver, &camera, egui::vec2(40.0, -25.0), h, 1.0 / 60.0);
+        let after = camera
+            .project(preview.world.fish.pos(diver), w, h)
+            .expect("on screen");
+        assert!(
+            (after.0 - before.0 - 40.0).abs() < 2.0 && (after.1 - before.1 + 25.0).abs() < 2.0,
+            "the diver followed the pointer: {before:?} to {after:?}"
+        );
+        let dropped = preview.world.fish.pos(diver);
+        preview.world.step(1.0 / 60.0);
+        assert_eq!(
+            preview.world.fish.pos(diver),
+            dropped,
+            "a step leaves the diver where it was put"
+        );
     }
 }
