@@ -3,6 +3,7 @@
 //!
 //! `cargo run --release -p bevy_shoal --example in_your_game --features render`
 
+use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::prelude::*;
 use bevy_shoal::{FishCaught, ShoalBody, ShoalCommands, ShoalPlugin};
 
@@ -17,7 +18,8 @@ fn main() {
             ShoalPlugin::new("species/scenes/aquarium.toml"),
         ))
         .add_systems(Startup, |mut commands: Commands| {
-            commands.spawn(Camera3d::default());
+            // No tonemapping: this workspace builds Bevy without its lookup tables.
+            commands.spawn((Camera3d::default(), Tonemapping::None));
             // The player: the scene's `diver` (body.motion = "host"), wherever its
             // Transform is. Tetras flee it, curious dolphins mob it.
             commands.spawn((ShoalBody::new("diver"), Transform::from_xyz(0.0, 5.0, 0.0)));
