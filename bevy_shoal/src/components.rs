@@ -87,5 +87,5 @@ pub struct DrivenFish {
     /// Its id in the runtime's world.
     pub id: u32,
     /// Its position at the last step, in world axes.
-    pub last: glam::Vec3,
+    pub last: bevy_math::Vec3,
 }

@@ -30,7 +30,8 @@ pub(crate) fn drive_bodies(
     }
     let dt = running.scene.file.dt;
     for (entity, body, transform, driven) in &mut bodies {
-        let pos = to_shoal(transform.translation);
+        let at = transform.translation;
+        let pos = to_shoal(at);
         match driven {
             Some(mut driven) => {
                 let id = driven.id as usize;
@@ -39,11 +40,11 @@ pub(crate) fn drive_bodies(
                     running.link(id, entity);
                     let _ = running.world.revive(id);
                 }
-                let vel = (pos - driven.last) / dt;
+                let vel = to_shoal(at - driven.last) / dt;
                 if let Err(e) = running.world.drive(id, pos, vel) {
                     error!("shoal: {e}");
                 }
-                driven.last = pos;
+                driven.last = at;
             }
             None => match claim(running, entity, &body.species) {
                 Ok(id) => {
@@ -51,7 +52,7 @@ pub(crate) fn drive_bodies(
                     #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
                     commands.entity(entity).insert(DrivenFish {
                         id: id as u32,
-                        last: pos,
+                        last: at,
                     });
                 }
                 Err(why) => {

@@ -261,7 +261,6 @@ impl<'a> Pass<'a> {
             for (u, &moved) in group.iter_mut().zip(&moved) {
                 let plan = self.plan_of(u);
                 if plan.driven {
-                    u.inbox = 0;
                     continue;
                 }
                 let body = &plan.species.file.body;

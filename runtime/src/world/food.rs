@@ -33,6 +33,8 @@ pub struct Pantry {
     sources: Vec<Food>,
     /// Per source, how many of its feedings have dropped.
     dropped: Vec<usize>,
+    /// The source the host's drops belong to, once it has dropped any.
+    host: Option<usize>,
     rng: Xoshiro128PlusPlus,
 }
 
@@ -64,6 +66,7 @@ impl Pantry {
             items,
             dropped: vec![0; food.len()],
             sources: food.to_vec(),
+            host: None,
             rng,
         }
     }
@@ -132,7 +135,12 @@ impl Pantry {
     /// sink and go stale as a file's feeding does.
     pub fn drop_at(&mut self, tank: &Tank, at: Vec3, count: u32) {
         let feeding = Feeding::by_host([at.x, at.z], count);
-        let source = self.sources.len();
+        // Every host drop shares one source: its pellets sink and go stale alike.
+        let source = *self.host.get_or_insert_with(|| {
+            self.sources.push(Food::Drop(feeding.clone()));
+            self.dropped.push(0);
+            self.sources.len() - 1
+        });
         drop_pellets(
             &mut self.items,
             &mut self.rng,
@@ -140,8 +148,6 @@ impl Pantry {
             (&feeding, at.y),
             source,
         );
-        self.sources.push(Food::Drop(feeding));
-        self.dropped.push(1);
     }
 }
 

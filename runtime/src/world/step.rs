@@ -217,8 +217,10 @@ impl World {
                 {
                     f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
                     if pass.driven(f) {
-                        // Where the host put it: it only shows itself to the others.
+                        // Where the host put it: it only shows itself to the others,
+                        // and what it received is dropped, as a step would take it.
                         *o = Outcome::unchanged(f);
+                        f.inbox = 0;
                         continue;
                     }
                     let motion = pass.sense(f, &mut senses, o, &mut tally.probe);
