@@ -43,9 +43,50 @@ pub fn digest(scene: &Scene, steps: u32) -> Result<u64> {
     Ok(h)
 }
 
-/// The scene scaled to about `n` fish at the same density and species mix.
+/// How a scene grows to a larger crowd at the same density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Scaling {
+    /// `area` for a tank flatter than it is wide (lower than both its width and depth),
+    /// `volume` otherwise.
+    Auto,
+    /// Width and depth grow, the height is kept: a flat tank stays as deep, and a fish
+    /// sees as many mates through its height.
+    Area,
+    /// All three sides grow alike: the tank keeps its proportions.
+    Volume,
+}
+
+/// A scene grown to a crowd size, and how it grew.
+#[derive(Debug, Clone)]
+pub struct Scaled {
+    /// The grown scene.
+    pub scene: Scene,
+    /// [`Scaling::Area`] or [`Scaling::Volume`]: what [`Scaling::Auto`] chose.
+    pub scaling: Scaling,
+    /// The factor each grown side was multiplied by.
+    pub side: f32,
+}
+
+impl Scaled {
+    /// How the tank grew, in words: "width and depth ×3.16, height kept (flatter than
+    /// wide)".
+    #[must_use]
+    pub fn how(&self) -> String {
+        let [w, h, d] = self.scene.file.world.size;
+        match self.scaling {
+            Scaling::Area => format!(
+                "width and depth ×{:.2}, height kept: {w:.0} × {h:.0} × {d:.0} m",
+                self.side
+            ),
+            _ => format!("all sides ×{:.2}: {w:.0} × {h:.0} × {d:.0} m", self.side),
+        }
+    }
+}
+
+/// The scene scaled to about `n` fish at the same density and species mix, its tank
+/// grown as `scaling` says.
 #[must_use]
-pub fn scaled(scene: &Scene, n: usize) -> Scene {
+pub fn scaled_by(scene: &Scene, n: usize, scaling: Scaling) -> Scaled {
     let mut s = scene.clone();
     let total: u32 = scene
         .file
@@ -67,12 +108,36 @@ pub fn scaled(scene: &Scene, n: usize) -> Scene {
             p.count = ((p.count as f32 * factor).round() as u32).max(1);
         }
     }
-    let side = factor.cbrt();
-    s.file.world.size = scene.file.world.size.map(|v| v * side);
+    let [width, height, depth] = scene.file.world.size;
+    let scaling = match scaling {
+        Scaling::Auto if height < width && height < depth => Scaling::Area,
+        Scaling::Auto => Scaling::Volume,
+        chosen => chosen,
+    };
+    let side = if scaling == Scaling::Area {
+        let side = factor.sqrt();
+        s.file.world.size = [width * side, height, depth * side];
+        side
+    } else {
+        let side = factor.cbrt();
+        s.file.world.size = scene.file.world.size.map(|v| v * side);
+        side
+    };
     // Rocks and dunes are positioned for the original box; keep the water open.
     s.file.obstacles.clear();
     s.file.terrain = None;
-    s
+    Scaled {
+        scene: s,
+        scaling,
+        side,
+    }
+}
+
+/// The scene scaled to about `n` fish at the same density and species mix, grown as
+/// [`Scaling::Auto`] chooses.
+#[must_use]
+pub fn scaled(scene: &Scene, n: usize) -> Scene {
+    scaled_by(scene, n, Scaling::Auto).scene
 }
 
 /// The paper's lookup: every fish tests every other fish (one step of it).

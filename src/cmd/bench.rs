@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Result;
-use shoal_bench::{digest, quadratic_lookup, rate, scaled, steps_for, time_scenes, warm_up};
+use shoal_bench::{
+    Scaling, digest, quadratic_lookup, rate, scaled_by, steps_for, time_scenes, warm_up,
+};
 use shoal_runtime::World;
 use shoal_schema::Scene;
 
@@ -17,9 +19,14 @@ use shoal_schema::Scene;
 pub struct Args {
     /// Scene whose species mix and density are scaled (default: the default scene).
     scene: Option<std::path::PathBuf>,
-    /// Crowd sizes to measure.
-    #[arg(long, value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
+    /// Crowd sizes to measure, separated by spaces or commas.
+    #[arg(long, num_args = 1.., value_delimiter = ',', default_values_t = [1_000_usize, 10_000, 100_000, 1_000_000])]
     sizes: Vec<usize>,
+    /// How the tank grows with the crowd: `auto` grows a tank flatter than it is wide
+    /// (lower than both its width and depth) in width and depth only, any other in all
+    /// three sides.
+    #[arg(long, value_enum, default_value_t = Scaling::Auto)]
+    scale: Scaling,
     /// Timed steps per size, after 20 untimed ones (a quarter of them above 100,000
     /// fish), each timed on its own: a world's figure is its median step, and a size's
     /// the median of fresh worlds (fifteen up to 10,000 fish, five up to 100,000, one
@@ -50,10 +57,18 @@ fn throughput(scene: &Scene, args: &Args) -> Result<()> {
         "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish", "MiB", "steps"
     );
     let mut per_fish = Vec::new();
-    let scenes: Vec<_> = args
+    let grown: Vec<_> = args
         .sizes
         .iter()
-        .map(|&n| (scaled(scene, n), steps_for(n, args.steps)))
+        .map(|&n| scaled_by(scene, n, args.scale))
+        .collect();
+    for (n, g) in args.sizes.iter().zip(&grown) {
+        println!("{:>10} fish: the tank's {}", n, g.how());
+    }
+    let scenes: Vec<_> = grown
+        .into_iter()
+        .zip(&args.sizes)
+        .map(|(g, &n)| (g.scene, steps_for(n, args.steps)))
         .collect();
     for ((_, (steps, _, _)), (secs, world)) in scenes.iter().zip(timed(&scenes)?) {
         let fish = world.fish_count();
@@ -107,11 +122,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
     let scene = super::simulate::load(&path)?;
     if args.digest {
+        // The digest's large world grows on all sides, as it always has, so that digests
+        // compare across versions.
         for (n, steps) in [(0, 600), (10_000, 60)] {
             let s = if n == 0 {
                 scene.clone()
             } else {
-                scaled(&scene, n)
+                scaled_by(&scene, n, Scaling::Volume).scene
             };
             println!("digest {n} {steps}: {:016x}", digest(&s, steps)?);
         }
