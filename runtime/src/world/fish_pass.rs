@@ -132,12 +132,12 @@ impl<'a> Pass<'a> {
     pub fn sense(
         &self,
         u: &mut Fish,
+        plan: &SpeciesPlan,
         senses: &mut Senses,
         outcome: &mut Outcome,
         probe: &mut Option<Probe>,
     ) -> (f32, Vec3) {
         let species = usize::from(u.species);
-        let plan = self.plan_of(u);
         let (speed, heading) = speed_heading(u.vel);
         *outcome = Outcome {
             from: u.state,
@@ -157,11 +157,11 @@ impl<'a> Pass<'a> {
     pub fn steer(
         &self,
         u: &mut Fish,
+        plan: &SpeciesPlan,
         senses: &Senses,
         (speed, heading): (f32, Vec3),
         outcome: &mut Outcome,
     ) -> Vec3 {
-        let plan = self.plan_of(u);
         let body = &plan.species.file.body;
         let state = usize::from(u.state);
         let moves = &plan.moves[state];
@@ -208,15 +208,9 @@ impl<'a> Pass<'a> {
         force + file.avoidance.weight * avoid
     }
 
-    /// Whether fish `f` is a body the host moves.
-    #[inline]
-    pub fn driven(&self, f: &Fish) -> bool {
-        self.plan_of(f).driven
-    }
-
     /// The plan fish `f` runs: its own, drawn as an individual, or its species'.
     #[inline]
-    fn plan_of(&self, f: &Fish) -> &SpeciesPlan {
+    pub fn plan_of(&self, f: &Fish) -> &'a SpeciesPlan {
         &self.plans[super::plan_of(self.individual, f.id as usize, usize::from(f.species))]
     }
 
@@ -245,21 +239,23 @@ impl<'a> Pass<'a> {
 
     /// Moves the fish on by one step under the forces [`Pass::steer`] chose, eight at a
     /// time through the integrator: integrate, keep them in the water, advance their
-    /// swim.
-    pub fn act(&self, fish: &mut [Fish], forces: &[Vec3]) {
-        for (group, forces) in fish.chunks_mut(LANES).zip(forces.chunks(LANES)) {
+    /// swim. `plans` holds each fish's plan.
+    pub fn act(&self, fish: &mut [Fish], plans: &[&SpeciesPlan], forces: &[Vec3]) {
+        for ((group, forces), plans) in fish
+            .chunks_mut(LANES)
+            .zip(forces.chunks(LANES))
+            .zip(plans.chunks(LANES))
+        {
             // A short last group repeats its first fish in the spare lanes.
             let pick = |k: usize| k.min(group.len() - 1);
             let vel = std::array::from_fn(|k| group[pick(k)].vel);
             let up = std::array::from_fn(|k| group[pick(k)].up);
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
             let limits = std::array::from_fn(|k| {
-                let f = &group[pick(k)];
-                self.plan_of(f).moves[usize::from(f.state)].limits
+                plans[pick(k)].moves[usize::from(group[pick(k)].state)].limits
             });
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
-            for (u, &moved) in group.iter_mut().zip(&moved) {
-                let plan = self.plan_of(u);
+            for ((u, &moved), plan) in group.iter_mut().zip(&moved).zip(plans) {
                 if plan.driven {
                     continue;
                 }

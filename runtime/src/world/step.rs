@@ -209,24 +209,29 @@ impl World {
                 let mut forces = [Vec3::ZERO; CHUNK];
                 // What each fish did this step: the job's, not the fish's to keep.
                 let mut outcomes = [Outcome::NONE; CHUNK];
-                for (k, ((f, force), o)) in fish
+                // Each fish's plan, looked up once for the whole of its step.
+                let mut fish_plans = [&plans[0]; CHUNK];
+                for (k, (((f, force), o), plan)) in fish
                     .iter_mut()
                     .zip(&mut forces)
                     .zip(&mut outcomes)
+                    .zip(&mut fish_plans)
                     .enumerate()
                 {
                     f.clone_from(&old[old_index[job * CHUNK + k] as usize]);
-                    if pass.driven(f) {
+                    *plan = pass.plan_of(f);
+                    if plan.driven {
                         // Where the host put it: it only shows itself to the others,
                         // and what it received is dropped, as a step would take it.
                         *o = Outcome::unchanged(f);
                         f.inbox = 0;
                         continue;
                     }
-                    let motion = pass.sense(f, &mut senses, o, &mut tally.probe);
-                    *force = pass.steer(f, &senses, motion, o);
+                    let motion = pass.sense(f, plan, &mut senses, o, &mut tally.probe);
+                    *force = pass.steer(f, plan, &senses, motion, o);
                 }
-                pass.act(fish, &forces[..fish.len()]);
+                let len = fish.len();
+                pass.act(fish, &fish_plans[..len], &forces[..len]);
                 for ((f, c), o) in fish.iter_mut().zip(cells).zip(&outcomes) {
                     *c = grid.cell_of(f.pos);
                     tally.add(f, o, state_base, record);
