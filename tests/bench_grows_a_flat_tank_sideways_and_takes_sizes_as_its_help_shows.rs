@@ -36,7 +36,8 @@ fn sizes_separated_by_spaces_or_commas_are_the_same_sizes() {
 
 #[test]
 fn a_flat_tank_keeps_its_height_and_a_tall_one_its_proportions() {
-    let mut scene = shoal_schema::load_scene(std::path::Path::new("species/scenes/default.toml")).expect("scene");
+    let mut scene = shoal_schema::load_scene(std::path::Path::new("species/scenes/default.toml"))
+        .expect("scene");
     let grown = scaled_by(&scene, 100_000, Scaling::Auto);
     assert_eq!(grown.scaling, Scaling::Area);
     let [w, h, d] = grown.scene.file.world.size;

@@ -60,24 +60,56 @@ pub fn exits(machine: &Machine) -> Vec<Vec<u16>> {
         .collect()
 }
 
-/// The transition that fires among `exits` (one state's, from [`exits`]), if any:
-/// `(target leaf, transition index)`. `guards` are the transitions' guards in the
-/// runtime's form, one per transition of `machine`; `events`, for a species that waits
-/// for any, the event bit each transition waits for (0 for none) and the fish's inbox.
+/// One way out of a state as the pass tries it: the guard beside the event it waits for
+/// and where it lands, so that trying it reads one record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exit {
+    /// The transition's guard, in the runtime's form.
+    pub guard: Guard,
+    /// The scene-wide bit of the event it waits for, 0 for none.
+    pub wait: u32,
+    /// The state it targets.
+    pub to: u16,
+    /// Its index among the machine's transitions.
+    pub transition: u16,
+}
+
+/// Per state, its ways out in priority order (the [`exits`] with their guards and
+/// targets beside them); `waits` holds each transition's event bit.
 #[must_use]
+pub fn ways_out(machine: &Machine, guards: &[Guard], waits: &[u32]) -> Vec<Box<[Exit]>> {
+    exits(machine)
+        .into_iter()
+        .map(|list| {
+            list.into_iter()
+                .map(|t| {
+                    let i = usize::from(t);
+                    Exit {
+                        guard: guards[i].clone(),
+                        wait: waits.get(i).copied().unwrap_or(0),
+                        to: u16::try_from(machine.transitions[i].to).unwrap_or(u16::MAX),
+                        transition: t,
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The transition that fires among one state's `exits` (from [`ways_out`]), if any:
+/// `(target leaf, transition index)`. A transition that waits for an event fires only
+/// with that event's bit in `inbox`.
+#[must_use]
+#[inline]
 pub(crate) fn fire(
-    machine: &Machine,
-    guards: &[Guard],
-    events: Option<(&[u32], u32)>,
-    exits: &[u16],
+    exits: &[Exit],
+    inbox: u32,
     inputs: &impl GuardInputs,
 ) -> Option<(usize, usize)> {
-    let (waits, inbox) = events.unwrap_or((&[], 0));
-    exits.iter().find_map(|&i| {
-        let i = usize::from(i);
-        let wait = waits.get(i).copied().unwrap_or(0);
-        (inbox & wait == wait && guards[i].holds(inputs)).then_some((machine.transitions[i].to, i))
-    })
+    exits
+        .iter()
+        .find(|e| inbox & e.wait == e.wait && e.guard.holds(inputs))
+        .map(|e| (usize::from(e.to), usize::from(e.transition)))
 }
 
 /// The runtime's form of every transition's guard, in transition order.
@@ -102,9 +134,10 @@ mod tests {
         state: usize,
         inputs: &impl GuardInputs,
     ) -> Option<(usize, usize)> {
-        exits(machine)
+        let waits = vec![0; machine.transitions.len()];
+        ways_out(machine, &guards(machine), &waits)
             .get(state)
-            .and_then(|exits| fire(machine, &guards(machine), None, exits, inputs))
+            .and_then(|exits| fire(exits, 0, inputs))
     }
 
     struct Fear(f32);

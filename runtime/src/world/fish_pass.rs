@@ -316,10 +316,8 @@ impl<'a> Pass<'a> {
         if u.id == self.probe {
             *probe = Some(self.probe_of(u, plan, &inputs, inbox));
         }
-        let exits = &plan.exits[usize::from(u.state)];
-        let machine = &plan.species.machine;
-        let events = (plan.listens != 0).then_some((&plan.waits[..], inbox));
-        if let Some((to, t)) = fire(machine, &plan.guards, events, exits, &inputs) {
+        let exits = &plan.ways_out[usize::from(u.state)];
+        if let Some((to, t)) = fire(exits, inbox, &inputs) {
             let from = usize::from(u.state);
             let to = if plan.histories {
                 landing(u, plan, t)

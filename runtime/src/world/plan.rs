@@ -94,6 +94,9 @@ pub struct SpeciesPlan {
     pub exits: Vec<Vec<u16>>,
     /// Every transition's guard, in the runtime's form.
     pub guards: Vec<Guard>,
+    /// Per state, its ways out as the pass tries them: [`SpeciesPlan::exits`] with each
+    /// one's guard, event and target beside it.
+    pub ways_out: Vec<Box<[machine::Exit]>>,
     /// Cosine of half the field of view (−1 for all round).
     pub cos_half_fov: f32,
     /// Largest separation spacing of its school behaviours.
@@ -329,7 +332,10 @@ impl SpeciesPlan {
             .iter()
             .map(|s| s.behaviours.iter().any(|&(b, w)| w > 0.0 && needs[b].food))
             .collect();
+        let guards = machine::guards(machine);
         Ok(Self {
+            ways_out: machine::ways_out(machine, &guards, &waits),
+            guards,
             moves: state_moves(species),
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
@@ -359,7 +365,6 @@ impl SpeciesPlan {
                 .collect(),
             hunting_states,
             exits: machine::exits(machine),
-            guards: machine::guards(machine),
             cos_half_fov: cos_half_fov(file.perception.fov),
             spacing: needs.iter().filter_map(|n| n.spacing).fold(0.0, f32::max),
             eats_slots: slots_where(|n| n.prey.is_some()),
