@@ -52,19 +52,19 @@ fn timed(scenes: &[(Scene, (u32, u32, usize))]) -> Result<Vec<(f64, World)>> {
 /// Throughput, scaling and memory of the default mix.
 fn throughput(scene: &Scene, args: &Args) -> Result<()> {
     println!("\n== Throughput: the scene's mix, full state machines, perception, avoidance ==");
-    println!(
-        "{:>10} {:>14} {:>10} {:>14} {:>11} {:>10} {:>7}",
-        "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish", "MiB", "steps"
-    );
-    let mut per_fish = Vec::new();
     let grown: Vec<_> = args
         .sizes
         .iter()
         .map(|&n| scaled_by(scene, n, args.scale))
         .collect();
     for (n, g) in args.sizes.iter().zip(&grown) {
-        println!("{:>10} fish: the tank's {}", n, g.how());
+        println!("{n:>10} fish: the tank's {}", g.how());
     }
+    println!(
+        "{:>10} {:>14} {:>10} {:>14} {:>11} {:>10} {:>7}",
+        "fish", "fish-steps/s", "steps/s", "ns/fish-step", "bytes/fish", "MiB", "steps"
+    );
+    let mut per_fish = Vec::new();
     let scenes: Vec<_> = grown
         .into_iter()
         .zip(&args.sizes)
