@@ -17,6 +17,36 @@ pub fn mask(sees: &[String], tags: &[String]) -> u8 {
         .fold(0, |m, i| m | (1 << i))
 }
 
+/// Which groups of a slot's sums something of a species reads: the scan makes those only,
+/// and leaves the others as [`SlotSense::EMPTY`] has them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Sums(u8);
+
+impl Sums {
+    /// Nothing beyond the count (and the nearest, where read).
+    pub const NONE: Self = Self(0);
+    /// Positions, velocities and crowding: what schooling reads.
+    pub const SCHOOL: Self = Self(1);
+    /// The way out: what fleeing reads.
+    pub const AWAY: Self = Self(2);
+    /// The two fear terms.
+    pub const FEAR: Self = Self(4);
+    /// Every sum.
+    pub const ALL: Self = Self(7);
+
+    /// Both sets.
+    #[must_use]
+    pub const fn with(self, other: Self) -> Self {
+        Self(self.0 | other.0)
+    }
+
+    /// Whether any of `other` is in the set.
+    #[must_use]
+    pub const fn has(self, other: Self) -> bool {
+        self.0 & other.0 != 0
+    }
+}
+
 /// Sums over the visible fish carrying one sensed tag.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlotSense {
@@ -54,28 +84,34 @@ impl SlotSense {
         inv_d_hunting: 0.0,
     };
 
-    /// Adds one neighbour in view.
+    /// Adds one neighbour in view, making the `sums` something reads.
     #[inline]
-    fn add(&mut self, n: &Neighbour, me: &Observer) {
+    fn add(&mut self, n: &Neighbour, me: &Observer, sums: Sums) {
         let inv_d = n.inv_distance;
-        let push = -n.offset * (inv_d * inv_d);
-        // Multiplied in rather than branched on: whether a mate is close, or a threat
-        // hunting, is a coin toss per neighbour, and a mispredicted branch costs more
-        // than the arithmetic.
-        let close = f32::from(u8::from(n.distance < me.spacing));
-        let hunting = f32::from(u8::from(n.hunting));
         self.count += 1;
         if me.nearest {
             let nearer = n.distance < self.nearest;
             self.nearest = if nearer { n.distance } else { self.nearest };
             self.nearest_index = if nearer { n.index } else { self.nearest_index };
         }
-        self.sum_pos += me.pos + n.offset;
-        self.sum_vel += n.velocity;
-        self.crowding += push * close;
-        self.away += push;
-        self.inv_d_hunting += inv_d * hunting;
-        self.inv_d_calm += inv_d * (1.0 - hunting);
+        // Which sums a slot makes is the same for every neighbour: these branches predict.
+        let push = -n.offset * (inv_d * inv_d);
+        if sums.has(Sums::SCHOOL) {
+            // Multiplied in rather than branched on: whether a mate is close is a coin
+            // toss per neighbour, and a mispredicted branch costs more than the arithmetic.
+            let close = f32::from(u8::from(n.distance < me.spacing));
+            self.sum_pos += me.pos + n.offset;
+            self.sum_vel += n.velocity;
+            self.crowding += push * close;
+        }
+        if sums.has(Sums::AWAY) {
+            self.away += push;
+        }
+        if sums.has(Sums::FEAR) {
+            let hunting = f32::from(u8::from(n.hunting));
+            self.inv_d_hunting += inv_d * hunting;
+            self.inv_d_calm += inv_d * (1.0 - hunting);
+        }
     }
 }
 
@@ -124,6 +160,8 @@ pub struct Observer {
     /// `nearest(tag)`); when not, the nearest is not kept, which saves a branch that goes
     /// either way from one neighbour to the next.
     pub nearest: bool,
+    /// Per slot, the sums its species reads of it.
+    pub sums: [Sums; MAX_SLOTS],
 }
 
 /// One neighbour as the pass sees it.
@@ -163,14 +201,15 @@ impl Senses {
     pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
         // Most neighbours fill one slot (kin, or a threat): no loop for them.
         if mask.is_power_of_two() {
-            self.slots[mask.trailing_zeros() as usize % MAX_SLOTS].add(n, me);
+            let s = mask.trailing_zeros() as usize % MAX_SLOTS;
+            self.slots[s].add(n, me, me.sums[s]);
             return;
         }
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.slots[s].add(n, me);
+            self.slots[s].add(n, me, me.sums[s]);
         }
     }
 
@@ -262,6 +301,7 @@ mod tests {
         pos: Vec3::ZERO,
         spacing: 1.0,
         nearest: true,
+        sums: [Sums::ALL; MAX_SLOTS],
     };
 
     fn neighbour(index: u32, offset: Vec3, hunting: bool) -> Neighbour {

@@ -532,6 +532,7 @@ impl<'a> Pass<'a> {
             pos,
             spacing,
             nearest: plan.reads_nearest,
+            sums: plan.slot_sums,
         };
         grid.for_each_in_range(pos, range, heading, |near| {
             // Not itself: the scan leaves out the fish at `pos`.

@@ -8,9 +8,9 @@ use crate::body::locomotion::Limits;
 use crate::body::steering::{self, Agent, Needs};
 use crate::mind::guard::Guard;
 use crate::mind::machine;
-use crate::mind::motivation::{MAX_MOTIVATIONS, Model};
+use crate::mind::motivation::{MAX_MOTIVATIONS, Model, Motive};
 use crate::perception::cos_half_fov;
-use crate::perception::senses::{MAX_SLOTS, mask};
+use crate::perception::senses::{MAX_SLOTS, Sums, mask};
 use crate::perception::zones::Zones;
 
 /// Why a species cannot run.
@@ -114,6 +114,8 @@ pub struct SpeciesPlan {
     pub zones: Option<(Zones, u8)>,
     /// Whether anything reads the nearest fish of a slot (evade, mob, `nearest(tag)`).
     pub reads_nearest: bool,
+    /// Per slot, the sums its behaviours and motivations read of it.
+    pub slot_sums: [Sums; MAX_SLOTS],
     /// Per state, the body as that state moves it: limits for the integrator, and the
     /// agent's cruise speed, top speed, force and gain.
     pub moves: Vec<StateMoves>,
@@ -333,7 +335,10 @@ impl SpeciesPlan {
             .map(|s| s.behaviours.iter().any(|&(b, w)| w > 0.0 && needs[b].food))
             .collect();
         let guards = machine::guards(machine);
+        let motivations = models(species);
+        let slot_sums = sums_by_slot(&behaviours, &needs, &motivations);
         Ok(Self {
+            slot_sums,
             ways_out: machine::ways_out(machine, &guards, &waits),
             guards,
             moves: state_moves(species),
@@ -357,12 +362,7 @@ impl SpeciesPlan {
                 .map(|t| if t == KIN_TAG { 0 } else { tags.bit(t) })
                 .collect(),
             kin_slot,
-            motivations: file
-                .motivations
-                .values()
-                .zip(&machine.rates)
-                .map(|(m, rate)| Model::new(m, sees, rate.as_ref()))
-                .collect(),
+            motivations,
             hunting_states,
             exits: machine::exits(machine),
             cos_half_fov: cos_half_fov(file.perception.fov),
@@ -399,6 +399,38 @@ impl SpeciesPlan {
         }
         m
     }
+}
+
+/// The species' motivation models, in declaration order.
+fn models(species: &Species) -> Vec<Model> {
+    let file = &species.file;
+    file.motivations
+        .values()
+        .zip(&species.machine.rates)
+        .map(|(m, rate)| Model::new(m, &file.perception.sees, rate.as_ref()))
+        .collect()
+}
+
+/// Per slot, the sums its behaviours (with their `needs`) and motivations read of it.
+fn sums_by_slot(
+    behaviours: &[BehaviourPlan],
+    needs: &[Needs],
+    motivations: &[Model],
+) -> [Sums; MAX_SLOTS] {
+    let reads = behaviours
+        .iter()
+        .zip(needs)
+        .map(|(b, n)| (b.slots, n.sums))
+        .chain(motivations.iter().map(Motive::reads));
+    let mut by_slot = [Sums::NONE; MAX_SLOTS];
+    for (slots, sums) in reads {
+        for (s, slot) in by_slot.iter_mut().enumerate() {
+            if slots & (1 << s) != 0 {
+                *slot = slot.with(sums);
+            }
+        }
+    }
+    by_slot
 }
 
 /// Per state, how it moves the body: the body's limits scaled by the state's movement.

@@ -5,6 +5,7 @@ use glam::Vec3;
 use shoal_schema::species::{Evade, Flee};
 
 use super::{Agent, Context, Needs, Steer};
+use crate::perception::senses::Sums;
 
 /// Flees along `away` = Σ (p − pⱼ)/d² over visible threats, at full speed.
 #[must_use]
@@ -22,6 +23,13 @@ pub fn evade(agent: &Agent, threat_pos: Vec3, threat_vel: Vec3, r: f32) -> Vec3 
 }
 
 impl Steer for Flee {
+    fn needs(&self) -> Needs {
+        Needs {
+            sums: Sums::AWAY,
+            ..Needs::NOTHING
+        }
+    }
+
     fn force(&self, ctx: &mut Context<'_>, slots: u8) -> Vec3 {
         flee(ctx.agent, ctx.senses.over(slots).away)
     }

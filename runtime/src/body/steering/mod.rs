@@ -32,7 +32,7 @@ use rand_xoshiro::Xoshiro128PlusPlus;
 use shoal_schema::species::Behaviour;
 
 use crate::perception::Index;
-use crate::perception::senses::Senses;
+use crate::perception::senses::{Senses, Sums};
 use crate::perception::zones::Zones;
 use crate::tank::Tank;
 
@@ -58,6 +58,8 @@ pub struct Needs {
     pub zones: Option<Zones>,
     /// The nearest food item in view; a state with such a behaviour eats food.
     pub food: bool,
+    /// The sums it reads of its slots.
+    pub sums: Sums,
 }
 
 impl Needs {
@@ -68,6 +70,7 @@ impl Needs {
         spacing: None,
         zones: None,
         food: false,
+        sums: Sums::NONE,
     };
 
     /// The nearest fish of the behaviour's slots.

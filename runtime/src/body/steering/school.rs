@@ -7,6 +7,7 @@ use glam::Vec3;
 use shoal_schema::species::{School, SchoolModel};
 
 use super::{Agent, Context, Needs, Steer};
+use crate::perception::senses::Sums;
 use crate::perception::zones::Zones;
 use crate::random::{random_direction, unit};
 
@@ -76,9 +77,12 @@ fn zone_force(school: &School, ctx: &mut Context<'_>) -> Vec3 {
 
 impl Steer for School {
     fn needs(&self) -> Needs {
+        let zones = self.model == SchoolModel::Zones;
         Needs {
             spacing: Some(self.spacing),
-            zones: (self.model == SchoolModel::Zones).then(|| zones_of(self)),
+            zones: zones.then(|| zones_of(self)),
+            // The zone model sums its mates zone by zone instead.
+            sums: if zones { Sums::NONE } else { Sums::SCHOOL },
             ..Needs::NOTHING
         }
     }

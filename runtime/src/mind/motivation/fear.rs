@@ -7,7 +7,7 @@ use shoal_schema::species::Proximity;
 use shoal_schema::expr::{GuardInputs, Program};
 
 use super::Motive;
-use crate::perception::senses::{Senses, mask};
+use crate::perception::senses::{Senses, Sums, mask};
 
 /// The `proximity` model's numbers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +55,10 @@ impl Motive for Fear {
 
     fn stock_for(&self, value: f32) -> f32 {
         value
+    }
+
+    fn reads(&self) -> (u8, Sums) {
+        (self.slots, Sums::FEAR)
     }
 }
 

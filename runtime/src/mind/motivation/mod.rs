@@ -18,7 +18,7 @@ pub use level::Level;
 use shoal_schema::expr::{GuardInputs, Program};
 use shoal_schema::species::Motivation;
 
-use crate::perception::senses::Senses;
+use crate::perception::senses::{Senses, Sums};
 
 /// Most motivations one species may declare (the fish record keeps a fixed array).
 pub const MAX_MOTIVATIONS: usize = 8;
@@ -35,6 +35,10 @@ pub trait Motive {
     fn value(&self, stock: f32) -> f32;
     /// The stock that gives `value` (for tools that set a motivation).
     fn stock_for(&self, value: f32) -> f32;
+    /// The slots whose sums it reads and which of them (none by default).
+    fn reads(&self) -> (u8, Sums) {
+        (0, Sums::NONE)
+    }
     /// The stock after eating food worth `food` (unchanged by default).
     fn eaten(&self, stock: f32, food: f32) -> f32 {
         let _ = food;
@@ -82,6 +86,9 @@ macro_rules! models {
             }
             fn eaten(&self, stock: f32, food: f32) -> f32 {
                 match self { $(Self::$variant(m) => m.eaten(stock, food),)* }
+            }
+            fn reads(&self) -> (u8, Sums) {
+                match self { $(Self::$variant(m) => m.reads(),)* }
             }
         }
     };
