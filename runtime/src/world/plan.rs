@@ -608,4 +608,32 @@ mod tests {
         }
         assert!(table.bit("one_too_many").is_err());
     }
+
+    /// The shipped species at `name` (relative to the species folder), parsed.
+    fn shipped(name: &str) -> Species {
+        let path =
+            std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../species")).join(name);
+        let text = std::fs::read_to_string(&path).expect("a shipped species");
+        let (report, species) = shoal_schema::parse_species(&path, &text);
+        species.unwrap_or_else(|| panic!("{}", report.render(false)))
+    }
+
+    #[test]
+    fn the_scan_sums_for_each_slot_what_reads_it() {
+        let tetra = shipped("neon_tetra.toml");
+        let (mut tags, mut events) = (TagTable::default(), EventTable::default());
+        let plan = SpeciesPlan::new(&tetra, &mut tags, &mut events).expect("plan");
+        let sees = &tetra.file.perception.sees;
+        let slot = |tag: &str| sees.iter().position(|t| t == tag).expect("sensed");
+        // Mates are schooled with and nothing else; predators are feared and fled.
+        assert_eq!(plan.slot_sums[slot("kin")], Sums::SCHOOL);
+        assert_eq!(
+            plan.slot_sums[slot("predator")],
+            Sums::FEAR.with(Sums::AWAY)
+        );
+        // A zone-model school sums its mates zone by zone, not in the slot.
+        let mill = shipped("schooling/mill.toml");
+        let plan = SpeciesPlan::new(&mill, &mut tags, &mut events).expect("plan");
+        assert_eq!(plan.slot_sums, [Sums::NONE; MAX_SLOTS]);
+    }
 }
