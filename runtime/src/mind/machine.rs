@@ -74,10 +74,10 @@ pub struct Exit {
     pub transition: u16,
 }
 
-/// Per state, its ways out in priority order (the [`exits`] with their guards and
-/// targets beside them); `waits` holds each transition's event bit.
+/// Per state, its ways out in priority order (the [`exits`] with their guards, in the
+/// runtime's form, and targets beside them); `waits` holds each transition's event bit.
 #[must_use]
-pub fn ways_out(machine: &Machine, guards: &[Guard], waits: &[u32]) -> Vec<Box<[Exit]>> {
+pub fn ways_out(machine: &Machine, waits: &[u32]) -> Vec<Box<[Exit]>> {
     exits(machine)
         .into_iter()
         .map(|list| {
@@ -85,7 +85,7 @@ pub fn ways_out(machine: &Machine, guards: &[Guard], waits: &[u32]) -> Vec<Box<[
                 .map(|t| {
                     let i = usize::from(t);
                     Exit {
-                        guard: guards[i].clone(),
+                        guard: Guard::new(&machine.transitions[i].guard),
                         wait: waits.get(i).copied().unwrap_or(0),
                         to: u16::try_from(machine.transitions[i].to).unwrap_or(u16::MAX),
                         transition: t,
@@ -112,16 +112,6 @@ pub(crate) fn fire(
         .map(|e| (usize::from(e.to), usize::from(e.transition)))
 }
 
-/// The runtime's form of every transition's guard, in transition order.
-#[must_use]
-pub fn guards(machine: &Machine) -> Vec<Guard> {
-    machine
-        .transitions
-        .iter()
-        .map(|t| Guard::new(&t.guard))
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -135,7 +125,7 @@ mod tests {
         inputs: &impl GuardInputs,
     ) -> Option<(usize, usize)> {
         let waits = vec![0; machine.transitions.len()];
-        ways_out(machine, &guards(machine), &waits)
+        ways_out(machine, &waits)
             .get(state)
             .and_then(|exits| fire(exits, 0, inputs))
     }

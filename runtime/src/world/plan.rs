@@ -6,7 +6,6 @@ use shoal_schema::{CompiledAction, Machine, Species, SwimParams};
 
 use crate::body::locomotion::Limits;
 use crate::body::steering::{self, Agent, Needs};
-use crate::mind::guard::Guard;
 use crate::mind::machine;
 use crate::mind::motivation::{MAX_MOTIVATIONS, Model, Motive};
 use crate::perception::cos_half_fov;
@@ -92,8 +91,6 @@ pub struct SpeciesPlan {
     pub hunting_states: Vec<bool>,
     /// Per state, the transitions that can leave it, in priority order.
     pub exits: Vec<Vec<u16>>,
-    /// Every transition's guard, in the runtime's form.
-    pub guards: Vec<Guard>,
     /// Per state, its ways out as the pass tries them: [`SpeciesPlan::exits`] with each
     /// one's guard, event and target beside it.
     pub ways_out: Vec<Box<[machine::Exit]>>,
@@ -129,8 +126,6 @@ pub struct SpeciesPlan {
     pub histories: bool,
     /// Per state, its children in file order (what a fish's history counts in).
     pub children: Vec<Vec<u16>>,
-    /// Per transition: the scene-wide event bit it waits for, 0 for none.
-    pub waits: Vec<u32>,
     /// Per event of the species' machine: its scene-wide bit.
     pub event_bits: Vec<u32>,
     /// The events it listens for, as bits: those it waits for and those it heeds.
@@ -334,13 +329,11 @@ impl SpeciesPlan {
             .iter()
             .map(|s| s.behaviours.iter().any(|&(b, w)| w > 0.0 && needs[b].food))
             .collect();
-        let guards = machine::guards(machine);
         let motivations = models(species);
         let slot_sums = sums_by_slot(&behaviours, &needs, &motivations);
         Ok(Self {
             slot_sums,
-            ways_out: machine::ways_out(machine, &guards, &waits),
-            guards,
+            ways_out: machine::ways_out(machine, &waits),
             moves: state_moves(species),
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
@@ -349,7 +342,6 @@ impl SpeciesPlan {
             listens: waits.iter().fold(heeds, |m, w| m | w),
             heeds,
             emits: emits(machine, &event_bits),
-            waits,
             event_bits,
             acts: acts(machine),
             levels: machine.rates.iter().any(Option::is_some),
