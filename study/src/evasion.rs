@@ -280,7 +280,7 @@ impl Evasion {
 /// Whether fish `id` is in a hunting state.
 fn is_hunting(world: &World, id: usize) -> bool {
     let plan = world.plan(world.fish.species(id));
-    plan.hunting_states[world.fish.state(id)]
+    plan.states[world.fish.state(id)].hunting
 }
 
 /// The mean distance of a group's living fish to their centroid.

@@ -74,6 +74,10 @@ pub struct Guard(Form);
 
 #[derive(Debug, Clone, PartialEq)]
 enum Form {
+    /// Inputs that must all lie within bounds (each possibly negated): `fear > 0.4`,
+    /// `fear < 0.1 and visible(kin) > 0`. Nearly every guard a designer writes is this,
+    /// and each of its comparisons is one input read and two tests, whatever the order.
+    Bounds(Vec<Bound>),
     /// Comparisons that must all hold (each possibly negated): `calm and not sees_mates`.
     /// Most guards are this; it is checked in a plain loop.
     All(Vec<Literal>),
@@ -91,7 +95,10 @@ impl Guard {
             Some(nodes) => {
                 let mut all = Vec::new();
                 if conjunction(&nodes, nodes.len() - 1, false, &mut all) {
-                    Form::All(all)
+                    match all.iter().map(|l| Bound::of(*l)).collect() {
+                        Some(bounds) => Form::Bounds(bounds),
+                        None => Form::All(all),
+                    }
                 } else {
                     Form::Tree(nodes)
                 }
@@ -105,6 +112,7 @@ impl Guard {
     #[inline]
     pub fn holds(&self, inputs: &impl GuardInputs) -> bool {
         match &self.0 {
+            Form::Bounds(all) => all.iter().all(|b| b.holds(inputs)),
             Form::All(all) => all.iter().all(|l| l.holds(inputs)),
             Form::Tree(nodes) => nodes
                 .len()
@@ -117,7 +125,7 @@ impl Guard {
     /// Whether the guard was rebuilt as comparisons (a tree or a conjunction).
     #[cfg(test)]
     fn is_tree(&self) -> bool {
-        matches!(self.0, Form::Tree(_) | Form::All(_))
+        matches!(self.0, Form::Tree(_) | Form::All(_) | Form::Bounds(_))
     }
 }
 
@@ -178,6 +186,63 @@ impl Literal {
             Test::Other(op) => compare(a, op, b),
         };
         holds != self.negated
+    }
+}
+
+/// A comparison of one input with a constant, as the closed range of values for which it
+/// holds: `x > 0.4` is `next_up(0.4) <= x <= +inf`. There is no `f32` strictly between
+/// a constant and the next one up, and NaN fails both ends as it fails every ordering, so
+/// the range gives the comparison's answer for every input.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Bound {
+    input: Operand,
+    lo: f32,
+    hi: f32,
+    negated: bool,
+}
+
+impl Bound {
+    /// `literal` as a range, if it compares an input with a constant by an ordering (but
+    /// not `x > inf` or `x < -inf`: nothing is beyond an infinity, yet `next_up(inf)` is
+    /// +inf itself).
+    fn of(literal: Literal) -> Option<Self> {
+        let Test::Order { swap, or_equal } = literal.test else {
+            return None;
+        };
+        let (input, c, above) = match (literal.a, literal.b) {
+            (Operand::Const(_), Operand::Const(_)) => return None,
+            // `c < x`, `c <= x`: x above c.
+            (Operand::Const(c), input) => (input, c, !swap),
+            // `x > c`, `x >= c`: x above c.
+            (input, Operand::Const(c)) => (input, c, swap),
+            _ => return None,
+        };
+        // Nothing is beyond an infinity in its own direction.
+        if !or_equal && c.is_infinite() && c.is_sign_positive() == above {
+            return None;
+        }
+        let (lo, hi) = match (above, or_equal) {
+            (true, true) => (c, f32::INFINITY),
+            (true, false) => (c.next_up(), f32::INFINITY),
+            (false, true) => (f32::NEG_INFINITY, c),
+            (false, false) => (f32::NEG_INFINITY, c.next_down()),
+        };
+        Some(Self {
+            input,
+            lo,
+            hi,
+            negated: literal.negated,
+        })
+    }
+
+    #[inline]
+    #[expect(
+        clippy::needless_bitwise_bool,
+        reason = "both tests are cheap: taken without a branch"
+    )]
+    fn holds(self, inputs: &impl GuardInputs) -> bool {
+        let x = self.input.value(inputs);
+        ((self.lo <= x) & (x <= self.hi)) != self.negated
     }
 }
 
@@ -362,7 +427,7 @@ mod tests {
         shoal_schema::expr::compile(&expr, &Names).unwrap_or_else(|e| panic!("{text}: {e:?}"))
     }
 
-    const GUARDS: [&str; 9] = [
+    const GUARDS: [&str; 14] = [
         "fear > 0.4",
         "fear < 0.1 and visible(kin) > 0",
         "not visible(kin) > 0 and time_in_state > 2",
@@ -372,6 +437,11 @@ mod tests {
         "visible(kin)",
         "-fear < -0.5",
         "hunger > 0.7 and (visible(prey) > 0 or time_in_state < 4)",
+        "0.5 < fear and 2 >= time_in_state",
+        "fear > 0 and hunger < 0",
+        "not speed >= 1 and not nearest(prey) < 3",
+        "nearest(prey) < 3.5 and speed >= 0",
+        "hunger > 0.1 and speed > fear",
     ];
 
     #[test]
@@ -382,8 +452,37 @@ mod tests {
             .collect();
         assert_eq!(
             trees,
-            [true, true, true, true, true, false, false, false, true]
+            [
+                true, true, true, true, true, false, false, false, true, true, true, true, true,
+                true
+            ]
         );
+    }
+
+    #[test]
+    fn comparisons_with_an_infinity_are_bounds_only_where_they_can_be() {
+        let literal = |op, c: f32| Literal {
+            a: Operand::Speed,
+            test: Test::of(op),
+            b: Operand::Const(c),
+            negated: false,
+        };
+        // Nothing is above +inf or below -inf, yet the range would let the infinity in.
+        assert_eq!(Bound::of(literal(Op::Gt, f32::INFINITY)), None);
+        assert_eq!(Bound::of(literal(Op::Lt, f32::NEG_INFINITY)), None);
+        let values = [f32::NEG_INFINITY, -1.0, 0.0, 1.0, f32::INFINITY, f32::NAN];
+        for (op, c) in [
+            (Op::Ge, f32::INFINITY),
+            (Op::Le, f32::NEG_INFINITY),
+            (Op::Lt, f32::INFINITY),
+            (Op::Gt, f32::NEG_INFINITY),
+        ] {
+            let bound = Bound::of(literal(op, c)).expect("a bound");
+            for v in values {
+                let inputs = Inputs([v, 0.0, 0.0, 0.0, 0.0, 0.0]);
+                assert_eq!(bound.holds(&inputs), compare(v, op, c), "{v} {op:?} {c}");
+            }
+        }
     }
 
     proptest! {
@@ -392,6 +491,8 @@ mod tests {
             values in proptest::array::uniform6(prop_oneof![
                 Just(0.0_f32), Just(0.1), Just(0.4), Just(0.5), Just(1.0), Just(2.0),
                 Just(3.0), Just(f32::INFINITY), Just(f32::NAN), -5.0_f32..5.0,
+                Just(-0.0), Just(f32::NEG_INFINITY), Just(0.4_f32.next_up()),
+                Just(0.1_f32.next_down()), Just(f32::from_bits(1)),
             ])
         ) {
             let inputs = Inputs(values);

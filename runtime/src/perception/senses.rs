@@ -196,15 +196,16 @@ impl Senses {
         self.target_score = None;
     }
 
+    /// Adds one neighbour in view that fills the one slot `slot`, making the `sums` of
+    /// it something reads (`me.sums[slot]`, looked up once per kind by the caller).
+    #[inline]
+    pub fn see_one(&mut self, n: &Neighbour, slot: u8, sums: Sums, me: &Observer) {
+        self.slots[usize::from(slot) % MAX_SLOTS].add(n, me, sums);
+    }
+
     /// Adds one neighbour in view that fills the slots in `mask`.
     #[inline]
     pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
-        // Most neighbours fill one slot (kin, or a threat): no loop for them.
-        if mask.is_power_of_two() {
-            let s = mask.trailing_zeros() as usize % MAX_SLOTS;
-            self.slots[s].add(n, me, me.sums[s]);
-            return;
-        }
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;

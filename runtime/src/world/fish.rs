@@ -128,6 +128,21 @@ impl Outcome {
         emitted: 0,
     };
 
+    /// Whether the fish did anything a tally records beyond its time in its state: ate,
+    /// emitted, changed state, or (when events are recorded) sighted something new.
+    #[inline]
+    #[expect(
+        clippy::needless_bitwise_bool,
+        reason = "four cheap tests taken at once: one branch, which rarely goes the other way"
+    )]
+    pub(crate) fn eventful(&self, record_events: bool) -> bool {
+        // Neither eaten is `NO_FISH`'s all ones exactly when both are.
+        ((self.eat & self.eat_food) != NO_FISH)
+            | (self.transition != NO_TRANSITION)
+            | (self.emitted != 0)
+            | (record_events & (self.sighted != 0))
+    }
+
     /// Nothing happened to fish `f` (a host-moved body's step).
     pub(crate) fn unchanged(f: &Fish) -> Self {
         Self {

@@ -12,7 +12,7 @@ use shoal_schema::species::MAX_STATE_DEPTH;
 use super::NO_FISH;
 use super::fish::{Fish, Heard, Outcome};
 use super::food::{FOOD_RADIUS, FoodItem};
-use super::kinds::Kinds;
+use super::kinds::{KindView, Kinds};
 use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan, in_chain, time_in_chain};
 use super::probe::Probe;
 use crate::body::lanes::{LANES, integrate_lanes};
@@ -46,23 +46,24 @@ pub(crate) struct Pass<'a> {
     pub individual: &'a [u32],
 }
 
-/// What the guards read of one fish.
+/// What the guards read of one fish: references to what it is and sensed, so that
+/// gathering them costs a few stores a fish, and the rare reads (its state's ancestors,
+/// its size, where it heard an event) are worked out only by a guard that asks.
 struct Inputs<'a> {
     motivation: &'a [f32; MAX_MOTIVATIONS],
     senses: &'a Senses,
-    time_in_state: f32,
+    fish: &'a Fish,
+    plan: &'a SpeciesPlan,
     speed: f32,
+    /// Where each fish (by id) last heard the events it heeds from.
+    heard: &'a [Heard],
+}
+
+impl Inputs<'_> {
     /// Its state and that state's ancestors.
-    chain: &'a [u16; MAX_STATE_DEPTH],
-    /// Its ancestors' clocks, by depth.
-    clocks: &'a [f32; MAX_STATE_DEPTH - 1],
-    /// Its body length (twice its radius).
-    size: f32,
-    /// Where it is, and where it last heard its heeded events from.
-    pos: Vec3,
-    heard: Option<&'a Heard>,
-    /// Its species' events' scene-wide bits.
-    event_bits: &'a [u32],
+    fn chain(&self) -> [u16; MAX_STATE_DEPTH] {
+        self.plan.chains[usize::from(self.fish.state)]
+    }
 }
 
 /// Guard inputs for motivation models that read none (every model but `level`).
@@ -99,31 +100,48 @@ impl GuardInputs for Inputs<'_> {
         self.senses.slots[slot].nearest
     }
     fn time_in_state(&self) -> f32 {
-        self.time_in_state
+        self.fish.time_in_state
     }
     fn speed(&self) -> f32 {
         self.speed
     }
     fn size(&self) -> f32 {
-        self.size
+        2.0 * self.plan.species.file.body.radius
     }
-    // The two state questions are rare in guards: out of line, so the common reads
-    // (a motivation, a count) stay small enough to inline into every comparison.
+    // The state questions and `heard` are rare in guards: out of line, so the common
+    // reads (a motivation, a count) stay small enough to inline into every comparison.
     #[inline(never)]
     fn in_state(&self, state: usize) -> bool {
-        in_chain(*self.chain, state)
+        in_chain(self.chain(), state)
     }
     #[inline(never)]
     fn time_in(&self, state: usize) -> f32 {
-        time_in_chain(*self.chain, *self.clocks, self.time_in_state, state)
+        time_in_chain(
+            self.chain(),
+            self.fish.clocks,
+            self.fish.time_in_state,
+            state,
+        )
     }
     #[inline(never)]
     fn heard(&self, event: usize) -> f32 {
-        match self.heard {
-            Some(h) if h.events & self.event_bits[event] != 0 => self.pos.distance(h.from),
+        match heard_by(self.heard, self.fish.id, self.plan) {
+            Some(h) if h.events & self.plan.event_bits[event] != 0 => {
+                self.fish.pos.distance(h.from)
+            }
             _ => f32::INFINITY,
         }
     }
+}
+
+/// Where fish `id` (running `plan`) last heard its heeded events from, in `heard`, if
+/// it heeds any and has.
+#[inline]
+fn heard_by<'h>(heard: &'h [Heard], id: u32, plan: &SpeciesPlan) -> Option<&'h Heard> {
+    if plan.heeds == 0 {
+        return None;
+    }
+    heard.get(id as usize).filter(|h| h.events != 0)
 }
 
 impl<'a> Pass<'a> {
@@ -163,8 +181,8 @@ impl<'a> Pass<'a> {
         outcome: &mut Outcome,
     ) -> Vec3 {
         let body = &plan.species.file.body;
-        let state = usize::from(u.state);
-        let moves = &plan.moves[state];
+        let state = &plan.states[usize::from(u.state)];
+        let moves = &state.moves;
         let agent = Agent {
             pos: u.pos,
             vel: u.vel,
@@ -188,19 +206,18 @@ impl<'a> Pass<'a> {
             wander: &mut u.wander,
             rng: &mut u.rng,
             dt: self.dt,
-            heard: self.heard_by(u.id, plan).map(|h| (h.from, h.events)),
+            heard: heard_by(self.heard, u.id, plan).map(|h| (h.from, h.events)),
             event: 0,
         };
         let mut force = Vec3::ZERO;
-        for &(b, weight) in &plan.species.machine.states[state].behaviours {
-            let bp = &plan.behaviours[b];
+        for (bp, weight) in &state.blend {
             ctx.event = bp.event;
             force += weight * steering::force(&bp.behaviour, &mut ctx, bp.slots);
         }
-        if plan.hunting_states[state] {
+        if state.hunting {
             outcome.eat = self.caught(u, plan);
         }
-        if plan.foraging_states[state] {
+        if state.foraging {
             outcome.eat_food = reached_food(u.pos, body.radius, senses);
         }
         let avoid = steering::avoid_tank(&agent, self.tank, radius, range, Surfaces::ALL)
@@ -212,16 +229,6 @@ impl<'a> Pass<'a> {
     #[inline]
     pub fn plan_of(&self, f: &Fish) -> &'a SpeciesPlan {
         &self.plans[super::plan_of(self.individual, f.id as usize, usize::from(f.species))]
-    }
-
-    /// Where fish `id` (running `plan`) last heard its heeded events from, if it heeds
-    /// any and has.
-    #[inline]
-    fn heard_by(&self, id: u32, plan: &SpeciesPlan) -> Option<&'a Heard> {
-        if plan.heeds == 0 {
-            return None;
-        }
-        self.heard.get(id as usize).filter(|h| h.events != 0)
     }
 
     /// The target, if a hunting fish has reached it this step (or [`NO_FISH`]).
@@ -252,7 +259,9 @@ impl<'a> Pass<'a> {
             let up = std::array::from_fn(|k| group[pick(k)].up);
             let force = std::array::from_fn(|k| forces[pick(k).min(forces.len() - 1)]);
             let limits = std::array::from_fn(|k| {
-                plans[pick(k)].moves[usize::from(group[pick(k)].state)].limits
+                plans[pick(k)].states[usize::from(group[pick(k)].state)]
+                    .moves
+                    .limits
             });
             let moved = integrate_lanes(&vel, &up, &force, &limits, self.dt);
             for ((u, &moved), plan) in group.iter_mut().zip(&moved).zip(plans) {
@@ -304,19 +313,15 @@ impl<'a> Pass<'a> {
         let inputs = Inputs {
             motivation: &values,
             senses,
-            time_in_state: u.time_in_state,
+            fish: u,
+            plan,
             speed,
-            chain: &plan.chains[usize::from(u.state)],
-            clocks: &u.clocks,
-            size: 2.0 * plan.species.file.body.radius,
-            pos: u.pos,
-            heard: self.heard_by(u.id, plan),
-            event_bits: &plan.event_bits,
+            heard: self.heard,
         };
         if u.id == self.probe {
             *probe = Some(self.probe_of(u, plan, &inputs, inbox));
         }
-        let exits = &plan.ways_out[usize::from(u.state)];
+        let exits = &plan.states[usize::from(u.state)].ways_out;
         if let Some((to, t)) = fire(exits, inbox, &inputs) {
             let from = usize::from(u.state);
             let to = if plan.histories {
@@ -370,7 +375,7 @@ impl<'a> Pass<'a> {
             step: self.step,
             fish: u.id,
             state: u.state,
-            chain: *inputs.chain,
+            chain: inputs.chain(),
             motivations: *inputs.motivation,
             visible: std::array::from_fn(|s| if s < slots { inputs.visible(s) } else { 0.0 }),
             nearest: std::array::from_fn(|s| {
@@ -380,10 +385,10 @@ impl<'a> Pass<'a> {
                     f32::INFINITY
                 }
             }),
-            time_in_state: inputs.time_in_state,
-            clocks: *inputs.clocks,
+            time_in_state: inputs.time_in_state(),
+            clocks: u.clocks,
             speed: inputs.speed,
-            size: inputs.size,
+            size: inputs.size(),
             heard: std::array::from_fn(|e| {
                 if e < plan.event_bits.len() {
                     inputs.heard(e)
@@ -427,22 +432,17 @@ impl<'a> Pass<'a> {
         let inputs = Inputs {
             motivation: &before,
             senses,
-            time_in_state: u.time_in_state,
+            fish: u,
+            plan,
             speed,
-            chain: &plan.chains[usize::from(u.state)],
-            clocks: &u.clocks,
-            size: 2.0 * plan.species.file.body.radius,
-            pos: u.pos,
-            heard: self.heard_by(u.id, plan),
-            event_bits: &plan.event_bits,
+            heard: self.heard,
         };
-        for ((value, stock), model) in values
-            .iter_mut()
-            .zip(&mut u.motivation_stock)
-            .zip(&plan.motivations)
-        {
+        // Stepped aside from the fish, which the inputs read.
+        let mut stocks = u.motivation_stock;
+        for ((value, stock), model) in values.iter_mut().zip(&mut stocks).zip(&plan.motivations) {
             *value = model.step(stock, senses, &inputs, self.dt);
         }
+        u.motivation_stock = stocks;
         values
     }
 
@@ -524,10 +524,11 @@ impl<'a> Pass<'a> {
         let range = plan.species.file.perception.range;
         let bias = plan.straggler_bias;
         let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
-        let (masks, prey) = (self.kinds.masks(species), self.kinds.prey(species));
-        let touches = self.kinds.touch(species);
+        let views = self.kinds.views(species);
         let grid = self.index.grid;
-        let (data, ids) = (grid.payloads(), grid.ids());
+        let data = grid.payloads();
+        // As long as the payloads, so that a slot in range of one is in range of both.
+        let ids = &grid.ids()[..data.len()];
         let me = Observer {
             pos,
             spacing,
@@ -538,16 +539,15 @@ impl<'a> Pass<'a> {
             // Not itself: the scan leaves out the fish at `pos`.
             let s = near.slot;
             let e = &data[s];
-            let kind = usize::from(e.kind);
-            let (mask, touch) = (masks[kind], touches[kind]);
+            let view = views[usize::from(e.kind)];
             let (offset, d) = (near.offset, near.distance);
-            if d < touch {
+            if d < view.touch {
                 // Felt, not seen (the lateral line): no field-of-view test.
-                senses.touching -= offset * near.inv_distance * (1.0 - d / touch);
+                senses.touching -= offset * near.inv_distance * (1.0 - d / view.touch);
             }
             // Out of view, or of no interest. Fields of view are wide (a blind spot
             // behind), so the test goes the same way for most neighbours and predicts.
-            if mask == 0 || near.ahead < cos_fov * d {
+            if view.mask == 0 || near.ahead < cos_fov * d {
                 return;
             }
             let n = Neighbour {
@@ -559,10 +559,14 @@ impl<'a> Pass<'a> {
                 hunting: Appearance::hunting(e.kind),
                 crowd: e.crowd,
             };
-            senses.see(&n, mask, &me);
-            also(senses, &n, mask);
+            if view.slot == KindView::SEVERAL {
+                senses.see(&n, view.mask, &me);
+            } else {
+                senses.see_one(&n, view.slot, view.sums, &me);
+            }
+            also(senses, &n, view.mask);
             // Of a kind's fish, all or none are prey: the test predicts.
-            if prey[kind] != 0 {
+            if view.prey != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });

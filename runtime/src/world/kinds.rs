@@ -1,76 +1,95 @@
 //! What one fish makes of another, resolved once per world: per observing species and
 //! neighbour *kind* (its species, and whether it is in a hunting state), the slots it
-//! fills and the distance at which the two touch. The neighbour scan then reads two small
-//! flat tables instead of following the species plans.
+//! fills, the sums the observer makes of them and the distance at which the two touch.
+//! The neighbour scan then reads one small record per neighbour instead of following the
+//! species plans.
 
 use super::plan::SpeciesPlan;
 use crate::body::steering::PERSONAL_SPACE;
 use crate::perception::Appearance;
+use crate::perception::senses::{MAX_SLOTS, Sums};
 
-/// Flat per-(observer species, neighbour kind) tables.
+/// What a fish of one species makes of a neighbour of one kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KindView {
+    /// The distance under which they feel each other.
+    pub touch: f32,
+    /// The observer's slots the neighbour fills.
+    pub mask: u8,
+    /// The slots in which it is prey the observer may catch (none for a host-moved body
+    /// that is not `edible`).
+    pub prey: u8,
+    /// The one slot it fills, when it fills exactly one (most do: kin, or a threat), or
+    /// [`KindView::SEVERAL`].
+    pub slot: u8,
+    /// The sums the observer reads of that one slot.
+    pub sums: Sums,
+}
+
+impl KindView {
+    /// [`KindView::slot`] of a neighbour in no slot or in more than one.
+    pub const SEVERAL: u8 = u8::MAX;
+
+    fn new(touch: f32, mask: u8, prey: u8, sums: [Sums; MAX_SLOTS]) -> Self {
+        #[expect(clippy::cast_possible_truncation, reason = "a bit of a u8")]
+        let slot = if mask.is_power_of_two() {
+            mask.trailing_zeros() as u8
+        } else {
+            Self::SEVERAL
+        };
+        Self {
+            touch,
+            mask,
+            prey,
+            slot,
+            sums: sums.get(usize::from(slot)).copied().unwrap_or(Sums::NONE),
+        }
+    }
+}
+
+/// Flat per-(observer species, neighbour kind) records.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Kinds {
     /// Number of kinds: two per species.
     count: usize,
-    /// `masks[a * count + k]`: the slots of species `a` that a fish of kind `k` fills.
-    masks: Vec<u8>,
-    /// `touch[a * count + k]`: the distance under which they feel each other.
-    touch: Vec<f32>,
-    /// `prey[a * count + k]`: the slots of species `a` in which a fish of kind `k` is
-    /// prey it may catch (none for a host-moved body that is not `edible`).
-    prey: Vec<u8>,
+    /// `views[a * count + k]`: what species `a` makes of a fish of kind `k`.
+    views: Vec<KindView>,
 }
 
 impl Kinds {
-    /// Resolves the tables for a scene's species.
+    /// Resolves the records for a scene's species.
     #[must_use]
     pub fn new(plans: &[SpeciesPlan]) -> Self {
         let count = plans.len() * 2;
-        let mut masks = vec![0; plans.len() * count];
-        let mut touch = vec![0.0; plans.len() * count];
-        let mut prey = vec![0; plans.len() * count];
+        let mut views = Vec::with_capacity(plans.len() * count);
         for (a, pa) in plans.iter().enumerate() {
             for k in 0..count {
                 let b = k / 2;
                 let pb = &plans[b];
-                masks[a * count + k] = pa.slots_for(a, pb, b);
-                if pb.species.file.body.catchable() {
-                    prey[a * count + k] = masks[a * count + k] & pa.eats_slots;
-                }
-                touch[a * count + k] =
+                let mask = pa.slots_for(a, pb, b);
+                let prey = if pb.species.file.body.catchable() {
+                    mask & pa.eats_slots
+                } else {
+                    0
+                };
+                let touch =
                     pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
+                views.push(KindView::new(touch, mask, prey, pa.slot_sums));
             }
         }
-        Self {
-            count,
-            masks,
-            touch,
-            prey,
-        }
+        Self { count, views }
     }
 
     /// The kind of a fish of `species` in `state`.
     #[must_use]
     pub fn of(plans: &[SpeciesPlan], species: u16, state: u16) -> u16 {
-        let hunting = plans[usize::from(species)].hunting_states[usize::from(state)];
+        let hunting = plans[usize::from(species)].states[usize::from(state)].hunting;
         Appearance::kind_of(species, hunting)
     }
 
-    /// The row of slot masks of observer species `a`, indexed by kind.
+    /// The row of observer species `a`, indexed by kind.
     #[must_use]
-    pub fn masks(&self, a: usize) -> &[u8] {
-        &self.masks[a * self.count..(a + 1) * self.count]
-    }
-
-    /// The row of prey slots of observer species `a`, indexed by kind.
-    #[must_use]
-    pub fn prey(&self, a: usize) -> &[u8] {
-        &self.prey[a * self.count..(a + 1) * self.count]
-    }
-
-    /// The row of touch distances of observer species `a`, indexed by kind.
-    #[must_use]
-    pub fn touch(&self, a: usize) -> &[f32] {
-        &self.touch[a * self.count..(a + 1) * self.count]
+    pub fn views(&self, a: usize) -> &[KindView] {
+        &self.views[a * self.count..(a + 1) * self.count]
     }
 }

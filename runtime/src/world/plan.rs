@@ -87,13 +87,11 @@ pub struct SpeciesPlan {
     pub motivations: Vec<Model>,
     /// Behaviours in declaration order.
     pub behaviours: Vec<BehaviourPlan>,
-    /// Per state: does it hunt (for the feeding multiplier of others' fear)?
-    pub hunting_states: Vec<bool>,
+    /// Per state, what a fish's step in it reads: how it moves, what it steers by, its
+    /// ways out, whether it hunts or forages.
+    pub states: Vec<StatePlan>,
     /// Per state, the transitions that can leave it, in priority order.
     pub exits: Vec<Vec<u16>>,
-    /// Per state, its ways out as the pass tries them: [`SpeciesPlan::exits`] with each
-    /// one's guard, event and target beside it.
-    pub ways_out: Vec<Box<[machine::Exit]>>,
     /// Cosine of half the field of view (−1 for all round).
     pub cos_half_fov: f32,
     /// Largest separation spacing of its school behaviours.
@@ -113,9 +111,6 @@ pub struct SpeciesPlan {
     pub reads_nearest: bool,
     /// Per slot, the sums its behaviours and motivations read of it.
     pub slot_sums: [Sums; MAX_SLOTS],
-    /// Per state, the body as that state moves it: limits for the integrator, and the
-    /// agent's cruise speed, top speed, force and gain.
-    pub moves: Vec<StateMoves>,
     /// Per state: the state, then its ancestors, innermost first, padded with
     /// [`NO_STATE`].
     pub chains: Vec<[u16; MAX_STATE_DEPTH]>,
@@ -141,8 +136,6 @@ pub struct SpeciesPlan {
     pub levels: bool,
     /// The slot of `food` in `perception.sees`, when it senses food.
     pub food_slot: Option<usize>,
-    /// Per state: does it forage (eat food on contact)?
-    pub foraging_states: Vec<bool>,
     /// Whether the host moves it (`body.motion = "host"`): it neither thinks nor is
     /// integrated; [`crate::World::drive`] sets where it is.
     pub driven: bool,
@@ -174,7 +167,24 @@ pub(crate) fn time_in_chain(
     }
 }
 
-/// How one state moves the body.
+/// One state as a fish's step runs it, in one record: a step reads its state once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatePlan {
+    /// The body as the state moves it.
+    pub moves: StateMoves,
+    /// Its blend: each of its behaviours with its weight, in the machine's order.
+    pub blend: Box<[(BehaviourPlan, f32)]>,
+    /// Its ways out as the pass tries them: [`SpeciesPlan::exits`] with each one's
+    /// guard, event and target beside it.
+    pub ways_out: Box<[machine::Exit]>,
+    /// Whether it hunts (for the feeding multiplier of others' fear, and catching).
+    pub hunting: bool,
+    /// Whether it forages (eats food on contact).
+    pub foraging: bool,
+}
+
+/// How one state moves the body: limits for the integrator, and the agent's cruise speed,
+/// top speed, force and gain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StateMoves {
     /// The integrator's limits.
@@ -291,15 +301,6 @@ impl SpeciesPlan {
             .iter()
             .map(|b| steering::needs(&b.behaviour))
             .collect();
-        let hunting_states = machine
-            .states
-            .iter()
-            .map(|s| {
-                s.behaviours
-                    .iter()
-                    .any(|&(b, w)| w > 0.0 && needs[b].prey.is_some())
-            })
-            .collect();
         let slots_where = |f: fn(&Needs) -> bool| {
             behaviours
                 .iter()
@@ -324,17 +325,32 @@ impl SpeciesPlan {
             .collect();
         let heeds =
             behaviours.iter().fold(0, |m, b| m | b.event) | heard_in_guards(machine, &event_bits);
-        let foraging_states = machine
-            .states
-            .iter()
-            .map(|s| s.behaviours.iter().any(|&(b, w)| w > 0.0 && needs[b].food))
+        let states = machine::ways_out(machine, &waits)
+            .into_iter()
+            .zip(state_moves(species))
+            .zip(&machine.states)
+            .map(|((ways_out, moves), s)| {
+                let steers = |f: fn(&Needs) -> bool| {
+                    s.behaviours.iter().any(|&(b, w)| w > 0.0 && f(&needs[b]))
+                };
+                StatePlan {
+                    moves,
+                    blend: s
+                        .behaviours
+                        .iter()
+                        .map(|&(b, w)| (behaviours[b].clone(), w))
+                        .collect(),
+                    ways_out,
+                    hunting: steers(|n| n.prey.is_some()),
+                    foraging: steers(|n| n.food),
+                }
+            })
             .collect();
         let motivations = models(species);
         let slot_sums = sums_by_slot(&behaviours, &needs, &motivations);
         Ok(Self {
             slot_sums,
-            ways_out: machine::ways_out(machine, &waits),
-            moves: state_moves(species),
+            states,
             chains: chains(machine),
             nested: machine.states.iter().any(|s| s.parent.is_some()),
             histories: machine.states.iter().any(|s| s.history.is_some()),
@@ -346,7 +362,6 @@ impl SpeciesPlan {
             acts: acts(machine),
             levels: machine.rates.iter().any(Option::is_some),
             food_slot: sees.iter().position(|t| t == FOOD_TAG),
-            foraging_states,
             driven: file.body.motion == shoal_schema::species::Motion::Host,
             tag_bits: file.tags.iter().fold(0, |m, t| m | tags.bit(t)),
             slot_bits: sees
@@ -355,7 +370,6 @@ impl SpeciesPlan {
                 .collect(),
             kin_slot,
             motivations,
-            hunting_states,
             exits: machine::exits(machine),
             cos_half_fov: cos_half_fov(file.perception.fov),
             spacing: needs.iter().filter_map(|n| n.spacing).fold(0.0, f32::max),

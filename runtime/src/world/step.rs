@@ -54,9 +54,18 @@ impl Tally {
         self.probe = None;
     }
 
+    /// Counts fish `f`'s step in its state, and what else `o` says it did. Most fish do
+    /// nothing else in a step: the rest is out of line, behind one test.
+    #[inline]
     fn add(&mut self, f: &Fish, o: &Outcome, state_base: &[usize], record_events: bool) {
-        let species = usize::from(f.species);
-        self.state_steps[state_base[species] + usize::from(f.state)] += 1;
+        self.state_steps[state_base[usize::from(f.species)] + usize::from(f.state)] += 1;
+        if o.eventful(record_events) {
+            self.add_events(f, o, record_events);
+        }
+    }
+
+    #[inline(never)]
+    fn add_events(&mut self, f: &Fish, o: &Outcome, record_events: bool) {
         if o.eat != NO_FISH {
             self.eaters.push((f.id, o.eat));
         }
@@ -67,7 +76,7 @@ impl Tally {
             self.emitters.push((f.id, o.emitted));
         }
         if o.transition != NO_TRANSITION {
-            self.transitions[species] += 1;
+            self.transitions[usize::from(f.species)] += 1;
             if record_events {
                 self.events.push(Event::StateChanged {
                     fish: f.id,
