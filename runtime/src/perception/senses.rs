@@ -1,6 +1,8 @@
 //! What one fish senses in one step: per sensed tag, counts, nearest, sums for schooling,
 //! threat vectors and fear terms, gathered in a single pass over its grid neighbours.
 
+use std::borrow::Cow;
+
 use glam::Vec3;
 
 use super::prey::score_prey;
@@ -229,18 +231,23 @@ impl Senses {
     /// The sums of the slots in `mask` added up, in one pass (a fish in two slots counts
     /// twice); each total is made as a sum of that field alone would make it (counts
     /// from 0, distances from −0, vectors from zero), so it is the same to the bit. The
-    /// nearest is left empty: see [`Senses::nearest`].
+    /// nearest is no sum: read it with [`Senses::nearest`].
     #[must_use]
-    pub fn over(&self, mask: u8) -> SlotSense {
+    #[inline]
+    pub fn over(&self, mask: u8) -> Cow<'_, SlotSense> {
         if mask.is_power_of_two() {
-            // One slot: its sums as they are. (Adding them to zero would change nothing:
-            // a sum that starts at +0 never becomes −0.)
-            return SlotSense {
-                nearest: f32::INFINITY,
-                nearest_index: u32::MAX,
-                ..self.slots[mask.trailing_zeros() as usize % MAX_SLOTS]
-            };
+            // One slot (nearly every behaviour's): its sums as they are, not copied.
+            // (Adding them to zero would change nothing: a sum that starts at +0 never
+            // becomes −0.)
+            return Cow::Borrowed(&self.slots[mask.trailing_zeros() as usize % MAX_SLOTS]);
         }
+        Cow::Owned(self.sum_of(mask))
+    }
+
+    /// The sums of the several slots in `mask` (out of line: few behaviours read more
+    /// than one tag).
+    #[inline(never)]
+    fn sum_of(&self, mask: u8) -> SlotSense {
         let mut sum = SlotSense {
             inv_d_calm: -0.0,
             inv_d_hunting: -0.0,

@@ -343,18 +343,10 @@ impl<'a> Pass<'a> {
             }
         }
 
-        // Target choice: keep the current prey unless another is better by switch_ratio.
-        let had_target = u.target != NO_FISH;
-        u.target = if senses.best_prey == NO_FISH {
-            NO_FISH
-        } else {
-            match senses.target_score {
-                Some(current) if current <= senses.best_score * plan.switch_ratio => u.target,
-                _ => senses.best_prey,
-            }
-        };
-        if had_target && u.target == NO_FISH {
-            u.inbox |= LOST_TARGET;
+        // A fish with no target and no prey in view (any fish of a species that hunts
+        // none) has no target to choose.
+        if u.target != NO_FISH || senses.best_prey != NO_FISH {
+            choose_target(u, plan, senses);
         }
         u.crowd = plan.kin_slot.map_or(0, |k| {
             #[expect(clippy::cast_possible_truncation, reason = "saturated")]
@@ -570,6 +562,23 @@ impl<'a> Pass<'a> {
                 senses.consider_prey(&n, bias, target);
             }
         });
+    }
+}
+
+/// The prey fish `u` hunts now: it keeps the current one unless another in view is better
+/// by the species' `switch_ratio`; losing it is an event.
+fn choose_target(u: &mut Fish, plan: &SpeciesPlan, senses: &Senses) {
+    let had_target = u.target != NO_FISH;
+    u.target = if senses.best_prey == NO_FISH {
+        NO_FISH
+    } else {
+        match senses.target_score {
+            Some(current) if current <= senses.best_score * plan.switch_ratio => u.target,
+            _ => senses.best_prey,
+        }
+    };
+    if had_target && u.target == NO_FISH {
+        u.inbox |= LOST_TARGET;
     }
 }
 
