@@ -124,7 +124,7 @@ fn overhead(scene: &Scene, args: &Args) -> Result<()> {
     }
     println!(
         "{:>10} {:>22} {:>22} {:>28}",
-        "fish", "data-driven steps/s", "hand-written steps/s", "ratio (target: ≤ 1.15×)"
+        "fish", "data-driven steps/s", "hand-written steps/s", "ratio (target: ≤ 1.10×)"
     );
     for &n in &args.overhead_sizes {
         let s = tetras_and_sharks(scene, n, args.scale);
