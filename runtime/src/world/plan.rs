@@ -85,8 +85,6 @@ pub struct SpeciesPlan {
     pub kin_slot: Option<usize>,
     /// Motivations in declaration order.
     pub motivations: Vec<Model>,
-    /// Behaviours in declaration order.
-    pub behaviours: Vec<BehaviourPlan>,
     /// Per state, what a fish's step in it reads: how it moves, what it steers by, its
     /// ways out, whether it hunts or forages.
     pub states: Vec<StatePlan>,
@@ -379,7 +377,6 @@ impl SpeciesPlan {
             straggler_bias: prey.map_or(0.0, |p| p.straggler_bias),
             switch_ratio: prey.map_or(1.0, |p| p.switch_ratio),
             swim: species.swim,
-            behaviours,
             species: species.clone(),
         })
     }
