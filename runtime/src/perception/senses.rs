@@ -86,12 +86,13 @@ impl SlotSense {
         inv_d_hunting: 0.0,
     };
 
-    /// Adds one neighbour in view, making the `sums` something reads.
+    /// Adds one neighbour in view, making the `sums` something reads, and keeping the
+    /// nearest where the species reads it (`NEAREST` and `me.nearest`).
     #[inline]
-    fn add(&mut self, n: &Neighbour, me: &Observer, sums: Sums) {
+    fn add<const NEAREST: bool>(&mut self, n: &Neighbour, me: &Observer, sums: Sums) {
         let inv_d = n.inv_distance;
         self.count += 1;
-        if me.nearest {
+        if NEAREST && me.nearest {
             let nearer = n.distance < self.nearest;
             self.nearest = if nearer { n.distance } else { self.nearest };
             self.nearest_index = if nearer { n.index } else { self.nearest_index };
@@ -106,13 +107,16 @@ impl SlotSense {
             self.sum_vel += n.velocity;
             self.crowding += push * close;
         }
-        if sums.has(Sums::AWAY) {
-            self.away += push;
-        }
-        if sums.has(Sums::FEAR) {
-            let hunting = f32::from(u8::from(n.hunting));
-            self.inv_d_hunting += inv_d * hunting;
-            self.inv_d_calm += inv_d * (1.0 - hunting);
+        // A threat's sums: one test leaves them out for a mate.
+        if sums.has(Sums::AWAY.with(Sums::FEAR)) {
+            if sums.has(Sums::AWAY) {
+                self.away += push;
+            }
+            if sums.has(Sums::FEAR) {
+                let hunting = f32::from(u8::from(n.hunting));
+                self.inv_d_hunting += inv_d * hunting;
+                self.inv_d_calm += inv_d * (1.0 - hunting);
+            }
         }
     }
 }
@@ -200,19 +204,28 @@ impl Senses {
 
     /// Adds one neighbour in view that fills the one slot `slot`, making the `sums` of
     /// it something reads (`me.sums[slot]`, looked up once per kind by the caller).
+    /// With `NEAREST` false, the nearest is not kept whatever `me.nearest` says: the scan
+    /// of a species that reads none is built without the test.
     #[inline]
-    pub fn see_one(&mut self, n: &Neighbour, slot: u8, sums: Sums, me: &Observer) {
-        self.slots[usize::from(slot) % MAX_SLOTS].add(n, me, sums);
+    pub fn see_one<const NEAREST: bool>(
+        &mut self,
+        n: &Neighbour,
+        slot: u8,
+        sums: Sums,
+        me: &Observer,
+    ) {
+        self.slots[usize::from(slot) % MAX_SLOTS].add::<NEAREST>(n, me, sums);
     }
 
-    /// Adds one neighbour in view that fills the slots in `mask`.
+    /// Adds one neighbour in view that fills the slots in `mask` (`NEAREST` as for
+    /// [`Senses::see_one`]).
     #[inline]
-    pub fn see(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
+    pub fn see<const NEAREST: bool>(&mut self, n: &Neighbour, mask: u8, me: &Observer) {
         let mut bits = mask;
         while bits != 0 {
             let s = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.slots[s].add(n, me, me.sums[s]);
+            self.slots[s].add::<NEAREST>(n, me, me.sums[s]);
         }
     }
 
@@ -293,11 +306,11 @@ impl Senses {
     /// Bitmask of the first `slots` slots with anything visible.
     #[must_use]
     pub(crate) fn seen_mask(&self, slots: usize) -> u8 {
+        // Bits set without a branch: whether a slot saw anything goes either way.
         self.slots[..slots.min(MAX_SLOTS)]
             .iter()
             .enumerate()
-            .filter(|(_, s)| s.count > 0)
-            .fold(0, |m, (i, _)| m | (1 << i))
+            .fold(0, |m, (i, s)| m | (u8::from(s.count > 0) << i))
     }
 }
 
@@ -327,8 +340,8 @@ mod tests {
     #[test]
     fn slots_accumulate_counts_nearest_and_fear_terms() {
         let mut s = Senses::default();
-        s.see(&neighbour(4, Vec3::new(2.0, 0.0, 0.0), false), 0b01, &ME);
-        s.see(&neighbour(7, Vec3::new(0.0, 0.5, 0.0), true), 0b11, &ME);
+        s.see::<true>(&neighbour(4, Vec3::new(2.0, 0.0, 0.0), false), 0b01, &ME);
+        s.see::<true>(&neighbour(7, Vec3::new(0.0, 0.5, 0.0), true), 0b11, &ME);
         assert_eq!(s.slots[0].count, 2);
         assert_eq!(s.slots[1].count, 1);
         assert_eq!(s.nearest(0b01), Some((0.5, 7)));
@@ -343,9 +356,9 @@ mod tests {
     #[test]
     fn sums_over_slots_are_the_sums_of_each_field_to_the_bit() {
         let mut s = Senses::default();
-        s.see(&neighbour(1, Vec3::new(0.3, -0.2, 0.1), false), 0b011, &ME);
-        s.see(&neighbour(2, Vec3::new(-1.5, 0.7, 2.0), true), 0b110, &ME);
-        s.see(&neighbour(3, Vec3::new(0.0, 4.0, -0.5), false), 0b100, &ME);
+        s.see::<true>(&neighbour(1, Vec3::new(0.3, -0.2, 0.1), false), 0b011, &ME);
+        s.see::<true>(&neighbour(2, Vec3::new(-1.5, 0.7, 2.0), true), 0b110, &ME);
+        s.see::<true>(&neighbour(3, Vec3::new(0.0, 4.0, -0.5), false), 0b100, &ME);
         for mask in [0b001, 0b011, 0b110, 0b111, 0] {
             let o = s.over(mask);
             let slots = || {

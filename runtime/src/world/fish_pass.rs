@@ -453,12 +453,16 @@ impl<'a> Pass<'a> {
         // but nothing of this fish reads them.
         senses.reset(plan.slot_bits.len());
         let at = (pos, species, heading, target);
-        // Two scans, so a species without the zone model pays nothing for it per neighbour.
+        // Three scans, so a species pays per neighbour only for what it reads: the zone
+        // model's, the general one and the plain one of most prey (see `Kinds::plain`).
         match plan.zones {
-            None => self.scan(at, plan, senses, |_, _, _| {}),
+            None if self.kinds.plain(species) => {
+                self.scan::<false>(at, plan, senses, |_, _, _| {});
+            }
+            None => self.scan::<true>(at, plan, senses, |_, _, _| {}),
             Some((zones, zone_slots)) => {
                 senses.zones = ZoneSense::EMPTY;
-                self.scan(at, plan, senses, move |senses, n, mask| {
+                self.scan::<true>(at, plan, senses, move |senses, n, mask| {
                     if mask & zone_slots != 0 {
                         senses.zones.add(n, &zones);
                     }
@@ -505,8 +509,10 @@ impl<'a> Pass<'a> {
 
     /// The neighbour scan of one fish at `(pos, species, heading, target)`: what it feels
     /// and sees into `senses`, and each neighbour in view, with the slots it fills, to
-    /// `also`.
-    fn scan(
+    /// `also`. Without `FULL` (a species whose scan is plain, see [`Kinds::plain`]), it
+    /// weighs no prey, keeps no nearest, reads no neighbour's id and takes every kind in
+    /// view as filling one slot.
+    fn scan<const FULL: bool>(
         &self,
         (pos, species, heading, target): (Vec3, usize, Vec3, u32),
         plan: &SpeciesPlan,
@@ -515,7 +521,7 @@ impl<'a> Pass<'a> {
     ) {
         let range = plan.species.file.perception.range;
         let bias = plan.straggler_bias;
-        let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
+        let spacing = plan.spacing;
         let views = self.kinds.views(species);
         let grid = self.index.grid;
         let data = grid.payloads();
@@ -537,13 +543,15 @@ impl<'a> Pass<'a> {
                 // Felt, not seen (the lateral line): no field-of-view test.
                 senses.touching -= offset * near.inv_distance * (1.0 - d / view.touch);
             }
-            // Out of view, or of no interest. Fields of view are wide (a blind spot
-            // behind), so the test goes the same way for most neighbours and predicts.
-            if view.mask == 0 || near.ahead < cos_fov * d {
+            // Out of view, or of no interest (whose bound is +∞: every `d` is positive).
+            // Fields of view are wide (a blind spot behind), so the test goes the same
+            // way for most neighbours and predicts.
+            if near.ahead < view.cos_fov * d {
                 return;
             }
             let n = Neighbour {
-                index: ids[s],
+                // Only the prey and nearest tests read who it is.
+                index: if FULL { ids[s] } else { NO_FISH },
                 offset,
                 distance: d,
                 inv_distance: near.inv_distance,
@@ -551,14 +559,14 @@ impl<'a> Pass<'a> {
                 hunting: Appearance::hunting(e.kind),
                 crowd: e.crowd,
             };
-            if view.slot == KindView::SEVERAL {
-                senses.see(&n, view.mask, &me);
+            if FULL && view.slot == KindView::SEVERAL {
+                senses.see::<FULL>(&n, view.mask, &me);
             } else {
-                senses.see_one(&n, view.slot, view.sums, &me);
+                senses.see_one::<FULL>(&n, view.slot, view.sums, &me);
             }
             also(senses, &n, view.mask);
             // Of a kind's fish, all or none are prey: the test predicts.
-            if view.prey != 0 {
+            if FULL && view.prey != 0 {
                 senses.consider_prey(&n, bias, target);
             }
         });

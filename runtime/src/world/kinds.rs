@@ -7,7 +7,7 @@
 use super::plan::SpeciesPlan;
 use crate::body::steering::PERSONAL_SPACE;
 use crate::perception::Appearance;
-use crate::perception::senses::{MAX_SLOTS, Sums};
+use crate::perception::senses::Sums;
 
 /// What a fish of one species makes of a neighbour of one kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,13 +24,17 @@ pub struct KindView {
     pub slot: u8,
     /// The sums the observer reads of that one slot.
     pub sums: Sums,
+    /// The observer's cosine of half its field of view, or +∞ for a kind of no interest
+    /// (no slot): the scan's one test then leaves out both those out of view and those.
+    pub cos_fov: f32,
 }
 
 impl KindView {
     /// [`KindView::slot`] of a neighbour in no slot or in more than one.
     pub const SEVERAL: u8 = u8::MAX;
 
-    fn new(touch: f32, mask: u8, prey: u8, sums: [Sums; MAX_SLOTS]) -> Self {
+    fn new(touch: f32, mask: u8, prey: u8, observer: &SpeciesPlan) -> Self {
+        let sums = observer.slot_sums;
         #[expect(clippy::cast_possible_truncation, reason = "a bit of a u8")]
         let slot = if mask.is_power_of_two() {
             mask.trailing_zeros() as u8
@@ -43,6 +47,11 @@ impl KindView {
             prey,
             slot,
             sums: sums.get(usize::from(slot)).copied().unwrap_or(Sums::NONE),
+            cos_fov: if mask == 0 {
+                f32::INFINITY
+            } else {
+                observer.cos_half_fov
+            },
         }
     }
 }
@@ -54,6 +63,9 @@ pub struct Kinds {
     count: usize,
     /// `views[a * count + k]`: what species `a` makes of a fish of kind `k`.
     views: Vec<KindView>,
+    /// Per observer species, whether its scan can do without the prey, nearest and
+    /// several-slot tests (see [`Kinds::plain`]).
+    plain: Vec<bool>,
 }
 
 impl Kinds {
@@ -74,10 +86,24 @@ impl Kinds {
                 };
                 let touch =
                     pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
-                views.push(KindView::new(touch, mask, prey, pa.slot_sums));
+                views.push(KindView::new(touch, mask, prey, pa));
             }
         }
-        Self { count, views }
+        let plain = plans
+            .iter()
+            .zip(views.chunks(count.max(1)))
+            .map(|(p, row)| {
+                p.eats_slots == 0
+                    && !p.reads_nearest
+                    && p.zones.is_none()
+                    && row.iter().all(|v| v.mask.count_ones() <= 1)
+            })
+            .collect();
+        Self {
+            count,
+            views,
+            plain,
+        }
     }
 
     /// The kind of a fish of `species` in `state`.
@@ -85,6 +111,14 @@ impl Kinds {
     pub fn of(plans: &[SpeciesPlan], species: u16, state: u16) -> u16 {
         let hunting = plans[usize::from(species)].states[usize::from(state)].hunting;
         Appearance::kind_of(species, hunting)
+    }
+
+    /// Whether observer species `a` eats none, reads no nearest fish, has no zone model
+    /// and sees every kind in at most one slot: the commonest prey species, whose scan
+    /// then leaves out the tests of all four.
+    #[must_use]
+    pub fn plain(&self, a: usize) -> bool {
+        self.plain.get(a).copied().unwrap_or(false)
     }
 
     /// The row of observer species `a`, indexed by kind.
