@@ -521,7 +521,8 @@ impl<'a> Pass<'a> {
     ) {
         let range = plan.species.file.perception.range;
         let bias = plan.straggler_bias;
-        let spacing = plan.spacing;
+        // The fish's own field of view: an individual's may differ from its species'.
+        let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
         let views = self.kinds.views(species);
         let grid = self.index.grid;
         let data = grid.payloads();
@@ -543,10 +544,10 @@ impl<'a> Pass<'a> {
                 // Felt, not seen (the lateral line): no field-of-view test.
                 senses.touching -= offset * near.inv_distance * (1.0 - d / view.touch);
             }
-            // Out of view, or of no interest (whose bound is +∞: every `d` is positive).
+            // Out of view, or of no interest (whose floor is +∞: every `d` is positive).
             // Fields of view are wide (a blind spot behind), so the test goes the same
             // way for most neighbours and predicts.
-            if near.ahead < view.cos_fov * d {
+            if near.ahead < view.cos_fov_floor.max(cos_fov) * d {
                 return;
             }
             let n = Neighbour {

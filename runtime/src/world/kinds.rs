@@ -7,7 +7,7 @@
 use super::plan::SpeciesPlan;
 use crate::body::steering::PERSONAL_SPACE;
 use crate::perception::Appearance;
-use crate::perception::senses::Sums;
+use crate::perception::senses::{MAX_SLOTS, Sums};
 
 /// What a fish of one species makes of a neighbour of one kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,17 +24,17 @@ pub struct KindView {
     pub slot: u8,
     /// The sums the observer reads of that one slot.
     pub sums: Sums,
-    /// The observer's cosine of half its field of view, or +∞ for a kind of no interest
-    /// (no slot): the scan's one test then leaves out both those out of view and those.
-    pub cos_fov: f32,
+    /// −∞ for a kind in a slot, +∞ for a kind of no interest: the least cosine of half
+    /// the field of view the scan tests with, so that one test, `ahead < max(this, the
+    /// fish's own cosine) · d`, leaves out both those out of view and those.
+    pub cos_fov_floor: f32,
 }
 
 impl KindView {
     /// [`KindView::slot`] of a neighbour in no slot or in more than one.
     pub const SEVERAL: u8 = u8::MAX;
 
-    fn new(touch: f32, mask: u8, prey: u8, observer: &SpeciesPlan) -> Self {
-        let sums = observer.slot_sums;
+    fn new(touch: f32, mask: u8, prey: u8, sums: [Sums; MAX_SLOTS]) -> Self {
         #[expect(clippy::cast_possible_truncation, reason = "a bit of a u8")]
         let slot = if mask.is_power_of_two() {
             mask.trailing_zeros() as u8
@@ -47,10 +47,10 @@ impl KindView {
             prey,
             slot,
             sums: sums.get(usize::from(slot)).copied().unwrap_or(Sums::NONE),
-            cos_fov: if mask == 0 {
+            cos_fov_floor: if mask == 0 {
                 f32::INFINITY
             } else {
-                observer.cos_half_fov
+                f32::NEG_INFINITY
             },
         }
     }
@@ -86,7 +86,7 @@ impl Kinds {
                 };
                 let touch =
                     pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
-                views.push(KindView::new(touch, mask, prey, pa));
+                views.push(KindView::new(touch, mask, prey, pa.slot_sums));
             }
         }
         let plain = plans
