@@ -13,6 +13,9 @@ pub struct Appearance {
     pub kind: u16,
     /// Visible kin last step: how schooled it is, for hunters' target choice.
     pub crowd: u16,
+    /// Its body radius: its own, where it was drawn as an individual, so that a
+    /// neighbour feels and catches it at its own size rather than its species'.
+    pub radius: f32,
 }
 
 impl Appearance {

@@ -25,18 +25,14 @@ pub struct Index<'a> {
 }
 
 impl Index<'_> {
-    /// Position, velocity and species of fish `id` at the start of the step, if it is in
-    /// the index (alive).
+    /// Position, velocity and body radius of fish `id` at the start of the step, if it
+    /// is in the index (alive).
     #[must_use]
-    pub fn fish(&self, id: u32) -> Option<(Vec3, Vec3, usize)> {
+    pub fn fish(&self, id: u32) -> Option<(Vec3, Vec3, f32)> {
         let slot = *self.slot_of.get(id as usize)? as usize;
         (slot < self.grid.indexed()).then(|| {
             let seen = &self.grid.payloads()[slot];
-            (
-                self.grid.pos(slot),
-                seen.vel,
-                Appearance::species(seen.kind),
-            )
+            (self.grid.pos(slot), seen.vel, seen.radius)
         })
     }
 }

@@ -17,7 +17,7 @@ use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan, in_chain, ti
 use super::probe::Probe;
 use crate::body::lanes::{LANES, integrate_lanes};
 use crate::body::locomotion::{limit_turn, settle_touching};
-use crate::body::steering::{self, Agent, Context, Surfaces};
+use crate::body::steering::{self, Agent, Context, PERSONAL_SPACE, Surfaces};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
 use crate::mind::motivation::{MAX_MOTIVATIONS, Motive};
@@ -233,10 +233,10 @@ impl<'a> Pass<'a> {
 
     /// The target, if a hunting fish has reached it this step (or [`NO_FISH`]).
     fn caught(&self, u: &Fish, plan: &SpeciesPlan) -> u32 {
-        let Some((tp, _, ts)) = self.index.fish(u.target) else {
+        let Some((tp, _, its_radius)) = self.index.fish(u.target) else {
             return NO_FISH;
         };
-        let reach = plan.species.file.body.radius + self.plans[ts].species.file.body.radius;
+        let reach = plan.species.file.body.radius + its_radius;
         if u.pos.distance(tp) <= reach * 1.1 {
             u.target
         } else {
@@ -519,7 +519,10 @@ impl<'a> Pass<'a> {
         senses: &mut Senses,
         mut also: impl FnMut(&mut Senses, &Neighbour, u8),
     ) {
-        let range = plan.species.file.perception.range;
+        let (range, radius) = (
+            plan.species.file.perception.range,
+            plan.species.file.body.radius,
+        );
         let bias = plan.straggler_bias;
         // The fish's own field of view: an individual's may differ from its species'.
         let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
@@ -540,9 +543,11 @@ impl<'a> Pass<'a> {
             let e = &data[s];
             let view = views[usize::from(e.kind)];
             let (offset, d) = (near.offset, near.distance);
-            if d < view.touch {
+            // Each at its own size: an individual's radius may differ from its species'.
+            let touch = radius + e.radius + PERSONAL_SPACE;
+            if d < touch {
                 // Felt, not seen (the lateral line): no field-of-view test.
-                senses.touching -= offset * near.inv_distance * (1.0 - d / view.touch);
+                senses.touching -= offset * near.inv_distance * (1.0 - d / touch);
             }
             // Out of view, or of no interest (whose floor is +∞: every `d` is positive).
             // Fields of view are wide (a blind spot behind), so the test goes the same
@@ -724,11 +729,13 @@ fn speed_heading(vel: Vec3) -> (f32, Vec3) {
     }
 }
 
-/// What the others see of one fish this step.
-pub(crate) fn appearance(plans: &[SpeciesPlan], f: &Fish) -> Appearance {
+/// What the others see of one fish this step; `individual` as [`Pass::individual`].
+pub(crate) fn appearance(plans: &[SpeciesPlan], individual: &[u32], f: &Fish) -> Appearance {
+    let plan = &plans[super::plan_of(individual, f.id as usize, usize::from(f.species))];
     Appearance {
         vel: f.vel,
         kind: Kinds::of(plans, f.species, f.state),
         crowd: f.crowd,
+        radius: plan.species.file.body.radius,
     }
 }

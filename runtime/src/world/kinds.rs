@@ -1,19 +1,16 @@
 //! What one fish makes of another, resolved once per world: per observing species and
 //! neighbour *kind* (its species, and whether it is in a hunting state), the slots it
-//! fills, the sums the observer makes of them and the distance at which the two touch.
-//! The neighbour scan then reads one small record per neighbour instead of following the
-//! species plans.
+//! fills and the sums the observer makes of them. The neighbour scan then reads one small
+//! record per neighbour instead of following the species plans. (Where two fish touch is
+//! not a kind's: each fish's radius is its own, an individual's drawn.)
 
 use super::plan::SpeciesPlan;
-use crate::body::steering::PERSONAL_SPACE;
 use crate::perception::Appearance;
 use crate::perception::senses::{MAX_SLOTS, Sums};
 
 /// What a fish of one species makes of a neighbour of one kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KindView {
-    /// The distance under which they feel each other.
-    pub touch: f32,
     /// The observer's slots the neighbour fills.
     pub mask: u8,
     /// The slots in which it is prey the observer may catch (none for a host-moved body
@@ -34,7 +31,7 @@ impl KindView {
     /// [`KindView::slot`] of a neighbour in no slot or in more than one.
     pub const SEVERAL: u8 = u8::MAX;
 
-    fn new(touch: f32, mask: u8, prey: u8, sums: [Sums; MAX_SLOTS]) -> Self {
+    fn new(mask: u8, prey: u8, sums: [Sums; MAX_SLOTS]) -> Self {
         #[expect(clippy::cast_possible_truncation, reason = "a bit of a u8")]
         let slot = if mask.is_power_of_two() {
             mask.trailing_zeros() as u8
@@ -42,7 +39,6 @@ impl KindView {
             Self::SEVERAL
         };
         Self {
-            touch,
             mask,
             prey,
             slot,
@@ -84,9 +80,7 @@ impl Kinds {
                 } else {
                     0
                 };
-                let touch =
-                    pa.species.file.body.radius + pb.species.file.body.radius + PERSONAL_SPACE;
-                views.push(KindView::new(touch, mask, prey, pa.slot_sums));
+                views.push(KindView::new(mask, prey, pa.slot_sums));
             }
         }
         let plain = plans

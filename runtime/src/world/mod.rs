@@ -114,7 +114,7 @@ pub struct World {
     individual: Vec<u32>,
     /// The scene's tags and events, for compiling individuals' plans with the same bits.
     tables: (TagTable, EventTable),
-    /// Per observer species and neighbour kind: slots filled, touch distance.
+    /// Per observer species and neighbour kind: the slots filled and the sums made.
     kinds: Kinds,
     respawn: Vec<Respawn>,
     grid: Grid<Appearance>,

@@ -136,7 +136,7 @@ impl World {
     /// Phase 1: sorts the fish by the cells the last step left them in and writes the
     /// scan's arrays (positions, appearances, ids) in the new order, then each id's slot.
     fn index_fish(&mut self) {
-        let plans = &self.plans;
+        let (plans, individual) = (&self.plans, &self.individual);
         let store = &mut self.fish;
         let grid = &mut self.grid;
         grid.set_bounds(self.tank.min, self.tank.max, self.cell);
@@ -164,7 +164,7 @@ impl World {
                 id: f.id,
                 pos: f.pos,
             },
-            |f| appearance(plans, f),
+            |f| appearance(plans, individual, f),
         );
         grid.place_ids(&mut store.slot_of);
     }
