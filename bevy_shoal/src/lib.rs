@@ -49,4 +49,4 @@ pub use commands::ShoalCommands;
 pub use components::{DrivenFish, Fish, FishSpecies, FishState, Motivations, ShoalBody};
 pub use messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
 pub use plugin::{ShoalPlugin, ShoalSystems};
-pub use shoal::{Shoal, transform_of};
+pub use shoal::{Shoal, size_of, transform_of};

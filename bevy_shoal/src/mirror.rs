@@ -13,7 +13,7 @@ use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
 
 use crate::components::{Fish, FishState, Motivations};
 use crate::messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
-use crate::shoal::{Running, Shoal, motivation_array, to_bevy};
+use crate::shoal::{Running, Shoal, motivation_array, size_of, to_bevy};
 
 /// Steps the world by the scene's `dt` (the fixed timestep the plugin set).
 pub(crate) fn step_world(mut shoal: ResMut<Shoal>) {
@@ -97,7 +97,7 @@ fn stage(running: &mut Running) -> Vec<usize> {
                         transform: Transform {
                             translation: to_bevy(record.pos),
                             rotation: Quat::from_array(rotation.to_array()),
-                            scale: Vec3::ONE,
+                            scale: Vec3::splat(size_of(world, id)),
                         },
                         motivations: motivation_array(world, record),
                         species: record.species,

@@ -157,7 +157,7 @@ impl Running {
                 names: motivations.clone(),
                 values: motivation_array(&self.world, self.world.fish.get(id)),
             },
-            transform_of(self.world.fish.get(id)),
+            transform_of(self.world.fish.get(id)).with_scale(Vec3::splat(size_of(&self.world, id))),
         )
     }
 }
@@ -181,8 +181,19 @@ pub(crate) fn to_shoal(v: Vec3) -> glam::Vec3 {
     glam::Vec3::from_array(v.to_array())
 }
 
+/// How large fish `id` is against its species' typical fish: 1, unless it drew its
+/// `body.radius` from a distribution. The plugin scales each fish's entity by it, so a
+/// model made at its species' size shows each fish at its own.
+#[must_use]
+pub fn size_of(world: &World, id: usize) -> f32 {
+    let own = world.individual_species(id).file.body.radius;
+    let typical = world.plan(world.fish.species(id)).species.file.body.radius;
+    if typical > 0.0 { own / typical } else { 1.0 }
+}
+
 /// Where a fish is and how it is turned: its centre, its local −X along its heading and
-/// +Y its banked back (the axes of the shipped glTF models).
+/// +Y its banked back (the axes of the shipped glTF models), at scale 1 (the plugin
+/// scales each entity by [`size_of`]).
 #[must_use]
 pub fn transform_of(f: &shoal_runtime::Fish) -> Transform {
     let axes = body_axes(f.vel, f.up);

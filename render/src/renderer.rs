@@ -60,7 +60,6 @@ struct Mesh {
 struct SpeciesMesh {
     mesh: Mesh,
     model: FishModel,
-    length: f32,
     vertical: bool,
 }
 
@@ -454,7 +453,7 @@ impl Renderer {
         let mut species = Vec::new();
         for s in world.species() {
             let model = FishModel::for_species(s)?;
-            species.push((model, s.file.body.radius * 2.0, s.file.look.shape.flukes));
+            species.push((model, s.file.look.shape.flukes));
         }
         caps.checked(device, "build the renderer", || {
             Self::build(device, caps, format, world, species)
@@ -466,7 +465,7 @@ impl Renderer {
         caps: &Caps,
         format: wgpu::TextureFormat,
         world: &World,
-        models: Vec<(FishModel, f32, bool)>,
+        models: Vec<(FishModel, bool)>,
     ) -> Self {
         let joints = Joints::new(device, caps.vertex_storage, 1);
         let Pipelines {
@@ -484,10 +483,9 @@ impl Renderer {
         let bind = Self::bind_group(device, &layout, &globals, &joints);
         let species = models
             .into_iter()
-            .map(|(model, length, vertical)| SpeciesMesh {
+            .map(|(model, vertical)| SpeciesMesh {
                 mesh: mesh(device, &model.vertices, &model.indices),
                 model,
-                length,
                 vertical,
             })
             .collect();
@@ -604,12 +602,14 @@ impl Renderer {
                         let [r, g, b] = c.to_linear();
                         [r, g, b, 0.55]
                     });
+                // Each at its own length: an individual may draw its radius.
+                let length = 2.0 * world.individual_species(i).file.body.radius;
                 instances.push(Instance {
                     model: orientation(
                         world.fish.pos(i),
                         world.fish.vel(i),
                         world.fish.get(i).up,
-                        sm.length,
+                        length,
                     )
                     .to_cols_array_2d(),
                     tint,
