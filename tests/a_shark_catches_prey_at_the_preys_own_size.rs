@@ -15,14 +15,14 @@ const SHARK_START: Vec3 = Vec3::new(-8.0, 6.0, 0.0);
 
 /// The diver, as prey a shark may eat, its radius drawn per fish.
 fn prey_of_varying_size() -> Species {
-    let path = common::repo("species/diver.toml");
-    let text = std::fs::read_to_string(&path).expect("the shipped diver");
-    let text = text
-        .replace("tags = [\"predator\", \"diver\"]", "tags = [\"prey\"]")
-        .replace("edible = false ", "edible = true ")
-        .replace("radius = 0.5\n", "radius = { min = 0.1, max = 1.5 }\n");
-    let (report, species) = shoal_schema::parse_species(&path, &text);
-    let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
+    let species = common::species_edited(
+        "diver",
+        &[
+            ("tags = [\"predator\", \"diver\"]", "tags = [\"prey\"]"),
+            ("edible = false ", "edible = true "),
+            ("radius = 0.5\n", "radius = { min = 0.1, max = 1.5 }\n"),
+        ],
+    );
     assert_eq!(species.variation.len(), 1, "the radius varies");
     assert!(species.file.body.edible);
     assert!(

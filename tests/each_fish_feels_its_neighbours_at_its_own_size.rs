@@ -17,11 +17,10 @@ const GAP: f32 = 0.7;
 
 /// The shipped tetra with its body radius drawn per fish.
 fn tetra_of_varying_size() -> Species {
-    let path = common::repo("species/neon_tetra.toml");
-    let text = std::fs::read_to_string(&path).expect("the shipped tetra");
-    let text = text.replace("radius = 0.15 ", "radius = { min = 0.05, max = 0.45 } ");
-    let (report, species) = shoal_schema::parse_species(&path, &text);
-    let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
+    let species = common::species_edited(
+        "neon_tetra",
+        &[("radius = 0.15 ", "radius = { min = 0.05, max = 0.45 } ")],
+    );
     assert_eq!(species.variation.len(), 1, "the radius varies");
     species
 }

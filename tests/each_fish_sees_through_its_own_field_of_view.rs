@@ -11,11 +11,10 @@ use shoal_schema::Species;
 
 /// The shipped tetra with its field of view drawn per fish.
 fn tetra_of_varying_view() -> Species {
-    let path = common::repo("species/neon_tetra.toml");
-    let text = std::fs::read_to_string(&path).expect("the shipped tetra");
-    let text = text.replace("fov = 300 ", "fov = { min = 40, max = 340 } ");
-    let (report, species) = shoal_schema::parse_species(&path, &text);
-    let species = species.unwrap_or_else(|| panic!("{}", report.render(false)));
+    let species = common::species_edited(
+        "neon_tetra",
+        &[("fov = 300 ", "fov = { min = 40, max = 340 } ")],
+    );
     assert_eq!(species.variation.len(), 1, "the field of view varies");
     species
 }

@@ -40,6 +40,25 @@ pub fn species(name: &str) -> Species {
         .unwrap_or_else(|e| panic!("{e:?}"))
 }
 
+/// A shipped species (by file stem) with each `(from, to)` of `edits` replaced in its
+/// text, parsed as if it were that file: a test's variant of it. A `from` the file does
+/// not hold fails the test, so an edit that no longer applies cannot pass unnoticed.
+pub fn species_edited(name: &str, edits: &[(&str, &str)]) -> Species {
+    let path = repo(&format!("species/{name}.toml"));
+    let mut text =
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for (from, to) in edits {
+        assert!(
+            text.contains(from),
+            "{}: no `{from}` to edit",
+            path.display()
+        );
+        text = text.replace(from, to);
+    }
+    let (report, species) = shoal_schema::parse_species(&path, &text);
+    species.unwrap_or_else(|| panic!("{}", report.render(false)))
+}
+
 /// A scene by path relative to the repository.
 pub fn scene(rel: &str) -> Scene {
     shoal_schema::load_scene(&repo(rel)).unwrap_or_else(|e| panic!("{e:?}"))

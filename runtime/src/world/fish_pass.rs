@@ -731,10 +731,11 @@ fn speed_heading(vel: Vec3) -> (f32, Vec3) {
 
 /// What the others see of one fish this step; `individual` as [`Pass::individual`].
 pub(crate) fn appearance(plans: &[SpeciesPlan], individual: &[u32], f: &Fish) -> Appearance {
+    // Its own plan: an individual's has its species' states and its own size.
     let plan = &plans[super::plan_of(individual, f.id as usize, usize::from(f.species))];
     Appearance {
         vel: f.vel,
-        kind: Kinds::of(plans, f.species, f.state),
+        kind: Appearance::kind_of(f.species, plan.states[usize::from(f.state)].hunting),
         crowd: f.crowd,
         radius: plan.species.file.body.radius,
     }

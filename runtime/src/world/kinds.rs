@@ -5,7 +5,6 @@
 //! not a kind's: each fish's radius is its own, an individual's drawn.)
 
 use super::plan::SpeciesPlan;
-use crate::perception::Appearance;
 use crate::perception::senses::{MAX_SLOTS, Sums};
 
 /// What a fish of one species makes of a neighbour of one kind.
@@ -98,13 +97,6 @@ impl Kinds {
             views,
             plain,
         }
-    }
-
-    /// The kind of a fish of `species` in `state`.
-    #[must_use]
-    pub fn of(plans: &[SpeciesPlan], species: u16, state: u16) -> u16 {
-        let hunting = plans[usize::from(species)].states[usize::from(state)].hunting;
-        Appearance::kind_of(species, hunting)
     }
 
     /// Whether observer species `a` eats none, reads no nearest fish, has no zone model
