@@ -18,8 +18,10 @@ import pandas as pd
 
 from shoal._native import FitPlan, Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_csv
 from shoal._native import validate as _validate
+from shoal._native import __version__
 
 __all__ = [
+    "__version__",
     "Finding",
     "Scene",
     "Tracks",

@@ -5,6 +5,9 @@ from os import PathLike
 import numpy as np
 import numpy.typing as npt
 
+__version__: str
+"""The workspace's version, the one the wheel and `shoal --version` carry."""
+
 class Finding:
     """A located finding of the validator."""
 

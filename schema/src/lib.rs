@@ -1,4 +1,4 @@
-//! Species and scene files for [Shoal](https://example.invalid/shoal): the serde types,
+//! Species and scene files for Shoal: the serde types,
 //! the guard expression language, and validation that reports every problem with its
 //! file, key, line and column.
 //!
