@@ -59,13 +59,18 @@ fn every_crate_takes_the_workspace_version_and_its_own_crates_at_it() {
         let rel = format!("{member}/Cargo.toml");
         let package = &manifest(&rel)["package"];
         assert_eq!(
-            package["version"].get("workspace").and_then(toml::Value::as_bool),
+            package["version"]
+                .get("workspace")
+                .and_then(toml::Value::as_bool),
             Some(true),
             "`{rel}` spells its own version instead of `version.workspace = true`"
         );
     }
     let root = manifest("Cargo.toml");
-    for (name, dep) in root["workspace"]["dependencies"].as_table().expect("a table") {
+    for (name, dep) in root["workspace"]["dependencies"]
+        .as_table()
+        .expect("a table")
+    {
         if dep.get("path").is_some() {
             assert_eq!(
                 dep.get("version").and_then(toml::Value::as_str),
@@ -83,17 +88,29 @@ fn the_changelog_opens_at_the_workspace_version() {
     let repository = workspace_fact("repository");
     let text = std::fs::read_to_string(common::repo("CHANGELOG.md")).expect("CHANGELOG.md");
     let headings: Vec<&str> = text.lines().filter(|l| l.starts_with("## [")).collect();
-    assert_eq!(headings.first(), Some(&"## [Unreleased]"), "Keep a Changelog starts with Unreleased");
-    let latest = headings.get(1).expect("a released version under Unreleased");
+    assert_eq!(
+        headings.first(),
+        Some(&"## [Unreleased]"),
+        "Keep a Changelog starts with Unreleased"
+    );
+    let latest = headings
+        .get(1)
+        .expect("a released version under Unreleased");
     assert!(
         latest.starts_with(&format!("## [{version}] - ")),
         "the CHANGELOG's latest version is `{latest}`, the workspace's {version}"
     );
-    let links: Vec<&str> = text.lines().filter(|l| l.starts_with('[') && l.contains("]: ")).collect();
+    let links: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with('[') && l.contains("]: "))
+        .collect();
     assert!(!links.is_empty(), "the CHANGELOG links its versions");
     for link in links {
         let (_, url) = link.split_once("]: ").expect("a link line");
-        assert!(url.starts_with(&repository), "`{link}` is not under {repository}");
+        assert!(
+            url.starts_with(&repository),
+            "`{link}` is not under {repository}"
+        );
     }
 }
 
@@ -102,12 +119,24 @@ fn the_readme_s_hook_lines_name_the_repository_and_version() {
     let version = workspace_fact("version");
     let repository = workspace_fact("repository");
     let readme = std::fs::read_to_string(common::repo("README.md")).expect("README.md");
-    let repos: Vec<&str> = readme.lines().filter_map(|l| l.trim().strip_prefix("- repo: ")).collect();
-    assert!(!repos.is_empty(), "the README shows a pre-commit `repo:` line");
+    let repos: Vec<&str> = readme
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("- repo: "))
+        .collect();
+    assert!(
+        !repos.is_empty(),
+        "the README shows a pre-commit `repo:` line"
+    );
     for repo in repos {
-        assert_eq!(repo, repository, "the README's pre-commit `repo:` is not the workspace's");
+        assert_eq!(
+            repo, repository,
+            "the README's pre-commit `repo:` is not the workspace's"
+        );
     }
-    for rev in readme.lines().filter_map(|l| l.trim().strip_prefix("rev: ")) {
+    for rev in readme
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("rev: "))
+    {
         assert_eq!(rev, format!("v{version}"), "the README's pre-commit `rev:`");
     }
 }
@@ -116,7 +145,12 @@ fn the_readme_s_hook_lines_name_the_repository_and_version() {
 fn every_publishable_crate_carries_its_metadata_and_both_licences() {
     let licences: Vec<(&str, Vec<u8>)> = ["LICENSE-MIT", "LICENSE-APACHE"]
         .into_iter()
-        .map(|f| (f, std::fs::read(common::repo(f)).expect("a licence file at the root")))
+        .map(|f| {
+            (
+                f,
+                std::fs::read(common::repo(f)).expect("a licence file at the root"),
+            )
+        })
         .collect();
     for member in members() {
         let rel = format!("{member}/Cargo.toml");
@@ -132,8 +166,19 @@ fn every_publishable_crate_carries_its_metadata_and_both_licences() {
         if package.get("publish").and_then(toml::Value::as_bool) == Some(false) {
             continue;
         }
-        for key in ["description", "license", "repository", "readme", "keywords", "categories", "documentation"] {
-            assert!(package.get(key).is_some(), "`{name}` ({rel}) has no `{key}`");
+        for key in [
+            "description",
+            "license",
+            "repository",
+            "readme",
+            "keywords",
+            "categories",
+            "documentation",
+        ] {
+            assert!(
+                package.get(key).is_some(),
+                "`{name}` ({rel}) has no `{key}`"
+            );
         }
         assert_eq!(
             package["documentation"].as_str(),
@@ -152,7 +197,10 @@ fn every_publishable_crate_carries_its_metadata_and_both_licences() {
             .filter_map(toml::Value::as_str)
             .collect();
         for file in ["LICENSE-MIT", "LICENSE-APACHE", readme] {
-            assert!(include.contains(&file), "`{name}`'s package leaves out {file}");
+            assert!(
+                include.contains(&file),
+                "`{name}`'s package leaves out {file}"
+            );
         }
     }
 }
@@ -161,11 +209,16 @@ fn every_publishable_crate_carries_its_metadata_and_both_licences() {
 fn the_python_package_links_the_repository() {
     let repository = workspace_fact("repository");
     let pyproject = manifest("python/pyproject.toml");
-    let urls = pyproject["project"]["urls"].as_table().expect("[project.urls]");
+    let urls = pyproject["project"]["urls"]
+        .as_table()
+        .expect("[project.urls]");
     assert!(!urls.is_empty(), "the Python package links the project");
     for (name, url) in urls {
         let url = url.as_str().expect("a URL");
-        assert!(url.starts_with(&repository), "[project.urls] {name} = {url} is not under {repository}");
+        assert!(
+            url.starts_with(&repository),
+            "[project.urls] {name} = {url} is not under {repository}"
+        );
     }
 }
 
@@ -174,20 +227,35 @@ fn the_repository_s_address_is_spelled_only_where_it_must_be() {
     let repository = workspace_fact("repository");
     // The root manifest sets it; the README, the CHANGELOG and the Python package's
     // metadata cannot read a manifest, so the tests here check what they spell.
-    let allowed = ["Cargo.toml", "README.md", "CHANGELOG.md", "python/pyproject.toml"];
+    let allowed = [
+        "Cargo.toml",
+        "README.md",
+        "CHANGELOG.md",
+        "python/pyproject.toml",
+    ];
     let root = common::repo(".");
     let mut spelled = Vec::new();
     for entry in walkdir::WalkDir::new(&root)
         .into_iter()
-        .filter_entry(|e| !matches!(e.file_name().to_str(), Some("target" | ".git" | "node_modules")))
+        .filter_entry(|e| {
+            !matches!(
+                e.file_name().to_str(),
+                Some("target" | ".git" | "node_modules")
+            )
+        })
         .filter_map(Result::ok)
         .filter(|e| e.file_type().is_file())
     {
         let rel = entry.path().strip_prefix(&root).expect("under the root");
-        let Ok(text) = std::fs::read_to_string(entry.path()) else { continue };
+        let Ok(text) = std::fs::read_to_string(entry.path()) else {
+            continue;
+        };
         if text.contains(&repository) && !allowed.iter().any(|a| Path::new(a) == rel) {
             spelled.push(rel.display().to_string());
         }
     }
-    assert!(spelled.is_empty(), "{repository} is spelled in {spelled:?}: read it from the manifest");
+    assert!(
+        spelled.is_empty(),
+        "{repository} is spelled in {spelled:?}: read it from the manifest"
+    );
 }

@@ -165,6 +165,11 @@ pub const CODES: &[CodeInfo] = &[
         "Move it inside the box, or make the box larger.",
     ),
     code(
+        "per-step-noise",
+        "A zone model's `noise` is written in radians per step, which makes the same fish another animal at another `dt`.",
+        "Write `noise_rate` in radians per √second (σ / √dt); a scene converts a per-step `noise` at its own `dt` meanwhile.",
+    ),
+    code(
         "reserved-name",
         "A name Shoal reserves (`kin`, `food`, `any`, a built-in) is used for something else.",
         "Choose another name.",

@@ -448,6 +448,7 @@ impl Loader {
             }
             scene_checks::species_fit(file, doc, &species, &mut report);
             scene_checks::unheard_events(&species, doc, &mut report);
+            scene_checks::per_step_noise(file, doc, &mut species, &mut report);
         }
         report.sort();
         let ok = !report.has_errors();

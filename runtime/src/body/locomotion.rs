@@ -137,6 +137,35 @@ pub fn settle_touching(
     ((pos, vel, up, speed), normal.is_some())
 }
 
+/// An integrated `(velocity, up, speed)` for a body that steers its heading only: it
+/// keeps the heading the step gave it, and its speed relaxes from `previous`'s towards
+/// `cruise` at `rate` per second (the share `1 − e^(−rate·dt)` of the gap each step, the
+/// same at any step), within the body's speed limits. What pushed the body turned it;
+/// none of it, nor Euler's lengthening of a velocity pushed across, changes how fast it
+/// swims.
+#[must_use]
+pub fn at_cruise(
+    previous: Vec3,
+    moved: (Vec3, Vec3, f32),
+    (cruise, rate): (f32, f32),
+    limits: &Limits,
+    dt: f32,
+) -> (Vec3, Vec3, f32) {
+    let (vel, up, integrated) = moved;
+    let speed = previous.length();
+    let speed = (speed + (cruise - speed) * (1.0 - (-rate * dt).exp()))
+        .clamp(limits.min_speed, limits.max_speed.max(limits.min_speed));
+    // The integrator's own bits where it already gives that speed (a body whose limits
+    // pin its speed, as Couzin's do).
+    if speed.to_bits() == integrated.to_bits() {
+        return moved;
+    }
+    let Some(heading) = vel.try_normalize() else {
+        return moved;
+    };
+    (heading * speed, up, speed)
+}
+
 /// `vel` turned back towards `previous` so that the heading changes by at most
 /// `max_angle` radians (its speed kept): a body's `max_turn_rate` times the step.
 #[must_use]
@@ -184,6 +213,30 @@ mod tests {
         let (v, up, _) = integrate(Vec3::X * 0.6, Vec3::Y, Vec3::X * -4.0, &LIMITS, 0.1);
         assert!((v.length() - 0.5).abs() < 1e-5, "{v}");
         assert!(up.dot(v).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_heading_steered_body_relaxes_to_its_cruise_speed_alike_at_any_step() {
+        // From 1 m/s towards a cruise of 3 at 2 per second: 3 − 2·e^(−2) after a second,
+        // whatever the step, and whatever the integrator made of the speed.
+        let limits = Limits {
+            min_speed: 0.5,
+            max_speed: 6.0,
+            ..LIMITS
+        };
+        for (dt, steps) in [(0.1_f32, 10), (0.01, 100)] {
+            let mut v = Vec3::X;
+            for _ in 0..steps {
+                let pushed = (v * 1.7, Vec3::Y, v.length() * 1.7);
+                v = at_cruise(v, pushed, (3.0, 2.0), &limits, dt).0;
+            }
+            let want = 3.0 - 2.0 * (-2.0_f32).exp();
+            assert!(
+                (v.length() - want).abs() < 1e-3,
+                "at dt = {dt}: {} m/s, not {want}",
+                v.length()
+            );
+        }
     }
 
     #[test]

@@ -16,7 +16,7 @@ use super::kinds::{KindView, Kinds};
 use super::plan::{HIT_OBSTACLE, LOST_TARGET, NO_STATE, SpeciesPlan, in_chain, time_in_chain};
 use super::probe::Probe;
 use crate::body::lanes::{LANES, integrate_lanes};
-use crate::body::locomotion::{limit_turn, settle_touching};
+use crate::body::locomotion::{at_cruise, limit_turn, settle_touching};
 use crate::body::steering::{self, Agent, Context, PERSONAL_SPACE, Surfaces};
 use crate::body::swim::advance_phase;
 use crate::mind::machine::fire;
@@ -201,6 +201,8 @@ impl<'a> Pass<'a> {
             index: self.index,
             tank: self.tank,
             radius,
+            mass: body.mass,
+            turns_at_rate: body.max_turn_rate.is_some(),
             range,
             target: u.target,
             wander: &mut u.wander,
@@ -269,6 +271,14 @@ impl<'a> Pass<'a> {
                     continue;
                 }
                 let body = &plan.species.file.body;
+                let state = &plan.states[usize::from(u.state)];
+                let moved = if state.steers_heading {
+                    let m = &state.moves;
+                    let rate = m.gain * m.limits.inv_mass;
+                    at_cruise(u.vel, moved, (m.cruise_speed, rate), &m.limits, self.dt)
+                } else {
+                    moved
+                };
                 let moved = match body.max_turn_rate {
                     None => moved,
                     Some(rate) => turn_limited(u.vel, moved, rate, self.dt),

@@ -179,6 +179,10 @@ pub struct StatePlan {
     pub hunting: bool,
     /// Whether it forages (eats food on contact).
     pub foraging: bool,
+    /// Whether it steers its heading only, at its cruise speed (it blends a zone-model
+    /// school): whatever pushes it (its avoidance too) turns it, and its speed relaxes to
+    /// its cruise speed.
+    pub steers_heading: bool,
 }
 
 /// How one state moves the body: limits for the integrator, and the agent's cruise speed,
@@ -341,6 +345,7 @@ impl SpeciesPlan {
                     ways_out,
                     hunting: steers(|n| n.prey.is_some()),
                     foraging: steers(|n| n.food),
+                    steers_heading: steers(|n| n.zones.is_some()),
                 }
             })
             .collect();

@@ -135,11 +135,41 @@ pub struct School {
     #[serde(default = "ten")]
     #[schemars(range(min = 0.0))]
     pub attraction: f32,
-    /// Zone model: angular noise `σ`, the standard deviation in radians of a random turn
-    /// added to the desired direction each step.
-    #[serde(default = "zone_noise")]
+    /// Zone model: angular noise as a rate, in radians per √second: each step of `dt`
+    /// seconds the desired direction turns by a random angle of standard deviation
+    /// `noise_rate · √dt` about a random axis across it, so that the variance it adds
+    /// over a second does not depend on the step. Default 0.158, Couzin et al.'s
+    /// σ = 0.05 rad at their step τ = 0.1 s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0, max = 10.0))]
+    pub noise_rate: Option<f32>,
+    /// Zone model, the older form of `noise_rate`: `σ` in radians *per step*, which made
+    /// the same fish another animal at another `dt`. Still read: a scene converts it at
+    /// its own `dt` to `noise_rate = σ / √dt` and warns with that value (a species used
+    /// outside a scene is read at τ = 0.1 s). Write `noise_rate` instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 3.2))]
-    pub noise: f32,
+    pub noise: Option<f32>,
+}
+
+impl School {
+    /// The step at which a per-step `noise` is read when no scene gave its own: Couzin et
+    /// al.'s τ, in seconds.
+    pub const NOISE_REFERENCE_DT: f32 = 0.1;
+
+    /// The default `noise_rate`: σ = 0.05 rad at τ = 0.1 s, in radians per √second.
+    pub const DEFAULT_NOISE_RATE: f32 = 0.158_113_88;
+
+    /// The heading's rotational noise in radians per √second: `noise_rate`, else the
+    /// per-step `noise` read at a step of `dt` seconds, else the default.
+    #[must_use]
+    pub fn noise_rate_at(&self, dt: f32) -> f32 {
+        match (self.noise_rate, self.noise) {
+            (Some(rate), _) => rate,
+            (None, Some(per_step)) => per_step / dt.sqrt(),
+            (None, None) => Self::DEFAULT_NOISE_RATE,
+        }
+    }
 }
 
 /// How `school` steers.
@@ -258,9 +288,6 @@ fn half() -> f32 {
 }
 fn ten() -> f32 {
     10.0
-}
-fn zone_noise() -> f32 {
-    0.05
 }
 fn tenth() -> f32 {
     0.1

@@ -7,6 +7,7 @@ use crate::compiled::Species;
 use crate::diagnostic::{Diagnostic, FileReport};
 use crate::scene::SceneFile;
 use crate::source::{KeyPath, SourceDoc};
+use crate::species::Behaviour;
 
 /// The longest side a world box may have, in metres: every position stays exact to a
 /// millimetre in `f32`, and the neighbour grid stays a size a machine can hold.
@@ -81,6 +82,45 @@ pub(crate) fn species_fit(
                     .at(doc.value_span(&key)),
                 );
             }
+        }
+    }
+}
+
+/// Reads each zone model's per-step `noise` at the scene's own `dt` as the per-second
+/// `noise_rate` the runtime steps with, and warns with the value to write: the fish is
+/// the animal it was at this `dt`, and stays it at any other `dt` a run steps with.
+pub(crate) fn per_step_noise(
+    file: &SceneFile,
+    doc: &SourceDoc,
+    species: &mut [Species],
+    report: &mut FileReport,
+) {
+    for (i, s) in species.iter_mut().enumerate() {
+        let key = KeyPath::parse("population").index(i).key("species");
+        let name = s.name().to_owned();
+        for (behaviour, b) in &mut s.file.behaviours {
+            let Behaviour::School(school) = b else {
+                continue;
+            };
+            let (Some(sigma), None) = (school.noise, school.noise_rate) else {
+                continue;
+            };
+            let rate = school.noise_rate_at(file.dt);
+            (school.noise_rate, school.noise) = (Some(rate), None);
+            report.diagnostics.push(
+                Diagnostic::warning(
+                    "per-step-noise",
+                    key.to_string(),
+                    format!(
+                        "`{name}` writes `behaviours.{behaviour}.noise = {sigma}` in radians per step: at this scene's dt = {} s that is `noise_rate = {rate:.4}` rad/√s, and it is read so",
+                        file.dt
+                    ),
+                )
+                .at(doc.value_span(&key))
+                .help(Some(format!(
+                    "write `noise_rate = {rate:.4}` in place of `noise` in that species' `[behaviours.{behaviour}]`"
+                ))),
+            );
         }
     }
 }

@@ -27,6 +27,7 @@ pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Ma
     };
     c.identity();
     c.body();
+    c.per_step_noise();
     c.tags();
     c.names();
     let guards = c.guards();
@@ -106,6 +107,33 @@ impl<'a> Checker<'a> {
                 ),
             )
             .help = Some("speeds must satisfy min_speed ≤ cruise_speed ≤ max_speed".into());
+        }
+    }
+
+    /// A zone model's `noise` written per step: the same fish would be another animal at
+    /// another `dt`, so it is read at a scene's `dt` and the per-second value suggested.
+    fn per_step_noise(&mut self) {
+        let file = self.file;
+        for (name, b) in &file.behaviours {
+            let Behaviour::School(school) = b else {
+                continue;
+            };
+            let (Some(sigma), None) = (school.noise, school.noise_rate) else {
+                continue;
+            };
+            let at = path("behaviours").key(name).key("noise");
+            let reference = crate::species::School::NOISE_REFERENCE_DT;
+            let rate = sigma / reference.sqrt();
+            let d = self.warn(
+                "per-step-noise",
+                &at,
+                format!(
+                    "`noise = {sigma}` is radians per step, so this fish turns differently at another `dt`"
+                ),
+            );
+            d.help = Some(format!(
+                "write `noise_rate` in rad/√s instead (σ / √dt: `noise_rate = {rate:.4}` at dt = {reference} s); until then each scene converts it at its own `dt`"
+            ));
         }
     }
 

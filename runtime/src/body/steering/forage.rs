@@ -55,6 +55,8 @@ mod tests {
                 },
                 tank: &tank,
                 radius: 0.1,
+                mass: 1.0,
+                turns_at_rate: false,
                 range: 5.0,
                 target: u32::MAX,
                 wander: &mut wander,

@@ -93,6 +93,10 @@ pub struct Context<'a> {
     pub tank: &'a Tank,
     /// Its body radius.
     pub radius: f32,
+    /// Its body mass.
+    pub mass: f32,
+    /// Whether its body has a `max_turn_rate` (which then caps every turn).
+    pub turns_at_rate: bool,
     /// Its perception range (also how far ahead it looks for obstacles).
     pub range: f32,
     /// Its hunt target, a fish id or [`crate::NO_FISH`].

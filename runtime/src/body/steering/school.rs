@@ -64,15 +64,44 @@ fn jitter(direction: Vec3, sigma: f32, rng: &mut rand_xoshiro::Xoshiro128PlusPlu
     glam::Quat::from_axis_angle(axis, angle) * direction
 }
 
-/// The zone model's force: Couzin's desired direction, jittered, at cruise speed. Kept
-/// out of line so the boids path, which every other species takes, stays as small as it
-/// was.
+/// The zone model's force: it steers the heading, not the speed. Couzin's desired
+/// direction, turned by a random angle of standard deviation `noise_rate · √dt` about a
+/// random axis, is aimed at whole when the body has a `max_turn_rate` (which then turns
+/// it at that rate until there, Couzin's rule at any step), and otherwise approached as a
+/// first-order response of rate `gain / mass` (the fraction `1 − e^(−rate·dt)` of the
+/// angle each step, the same approach at any step), at cruise speed: the force is the one
+/// that reaches that velocity in the step. Reynolds'
+/// `steer` towards the desired velocity instead slows a fish in every turn and, where
+/// `gain · dt / mass` passes 1, overshoots it to its top speed. Kept out of line so the
+/// boids path, which every other species takes, stays as small as it was.
 #[inline(never)]
 fn zone_force(school: &School, ctx: &mut Context<'_>) -> Vec3 {
-    let heading = ctx.agent.heading;
+    let agent = ctx.agent;
+    let heading = agent.heading;
     let desired = ctx.senses.zones.desired(heading).unwrap_or(heading);
-    let turned = jitter(desired, school.noise, ctx.rng);
-    ctx.agent.steer(turned * ctx.agent.cruise_speed)
+    // The noise is a rate: its per-step angle grows as √dt, as a random walk's does.
+    let sigma = school.noise_rate_at(School::NOISE_REFERENCE_DT) * ctx.dt.sqrt();
+    let turned = jitter(desired, sigma, ctx.rng);
+    let mass = ctx.mass.max(1e-6);
+    // With a turning rate, Couzin's rule at any step: turn towards the desired direction
+    // at that rate until there (the body caps the turn); without one, a first-order
+    // approach at `gain / mass` per second.
+    let share = if ctx.turns_at_rate {
+        1.0
+    } else {
+        1.0 - (-agent.gain / mass * ctx.dt).exp()
+    };
+    let aim = if share >= 1.0 {
+        turned
+    } else {
+        let angle = heading.dot(turned).clamp(-1.0, 1.0).acos();
+        let axis = heading
+            .cross(turned)
+            .try_normalize()
+            .unwrap_or_else(|| heading.any_orthonormal_vector());
+        glam::Quat::from_axis_angle(axis, angle * share) * heading
+    };
+    (aim * agent.cruise_speed - agent.vel) * (mass / ctx.dt.max(1e-6))
 }
 
 impl Steer for School {
