@@ -25,4 +25,5 @@ def test_the_wheel_carries_both_licences_and_the_project_s_links(root):
         repository = tomllib.load(f)["workspace"]["package"]["repository"]
     urls = meta.get_all("Project-URL") or []
     assert any(u.endswith(repository) for u in urls), f"no project URL {repository} in {urls}"
-    assert re.search(r"^# shoal-fish", meta.get_payload() or "", re.M), "the readme is the long description"
+    text = dist.read_text("METADATA") or ""
+    assert re.search(r"^# shoal-fish", text, re.M), "the readme is the long description"
