@@ -123,7 +123,7 @@ impl<'a> Checker<'a> {
             };
             let at = path("behaviours").key(name).key("noise");
             let reference = crate::species::School::NOISE_REFERENCE_DT;
-            let rate = sigma / reference.sqrt();
+            let rate = school.noise_rate_at(reference);
             let d = self.warn(
                 "per-step-noise",
                 &at,
