@@ -256,3 +256,76 @@ fn a_fit_writes_a_species_that_extends_the_original_and_validates() {
     }
     let _ = std::fs::remove_dir_all(&fit_out);
 }
+
+/// A fit whose output folder lies outside the species' project could not write a
+/// species that `extends` the original: it is refused before any run, saying where to
+/// write instead.
+#[test]
+fn a_fit_out_of_the_project_is_refused_before_it_runs() {
+    let out = tempfile::tempdir().expect("dir");
+    let dir = out.path();
+    let sim = simulate_into(&dir.join("sim"), 20);
+    let elsewhere = dir.join("fit");
+    let (code, _, err) = common::shoal(
+        std::path::Path::new(common::ROOT),
+        &[
+            "fit",
+            SCENE,
+            "--tracks",
+            sim.join("trajectories.csv").to_str().expect("utf-8"),
+            "--3d",
+            "--vary",
+            "couzin_mill.behaviours.school.orientation=0.5:3",
+            "--out",
+            elsewhere.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(2), "a usage error: {err}");
+    assert!(
+        err.contains("outside the output's project") && err.contains("write the fit inside"),
+        "{err}"
+    );
+    assert!(!elsewhere.exists(), "nothing written: {err}");
+}
+
+/// A window with no frames in it is an error, not a table of zeros; a frame rate that
+/// makes the fish sprint at hundreds of body lengths a second is warned of by name.
+#[test]
+fn an_empty_window_is_refused_and_an_impossible_speed_is_warned_of() {
+    let out = tempfile::tempdir().expect("dir");
+    let sim = simulate_into(out.path(), 40);
+    let tracks = sim.join("trajectories.csv");
+    let tracks = tracks.to_str().expect("utf-8");
+    let root = std::path::Path::new(common::ROOT);
+    let (code, text, err) = common::shoal(
+        root,
+        &[
+            "tracks", "stats", tracks, "--3d", "--from", "20", "--to", "10",
+        ],
+    );
+    assert_eq!(code, Some(2), "{text}{err}");
+    assert!(
+        err.contains("`--from 20 --to 10` holds 0 frame(s)")
+            && err.contains("the tracks run from 0 to"),
+        "{err}"
+    );
+    let (code, _, err) = common::shoal(root, &["tracks", "stats", tracks, "--3d"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!err.contains("warning"), "a run at its own rate: {err}");
+    // The sidecar says 3,200 fps where the run was written at 10: a typo's speeds.
+    let sidecar = sim.join("trajectories.toml");
+    let described = std::fs::read_to_string(&sidecar).expect("the run's sidecar");
+    std::fs::write(
+        &sidecar,
+        described.replace("frame_rate = 10\n", "frame_rate = 3200\n"),
+    )
+    .expect("write the sidecar");
+    let (code, _, err) = common::shoal(root, &["tracks", "stats", tracks, "--3d"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("warning:")
+            && err.contains("at 3200 fps")
+            && err.contains("is the frame rate"),
+        "{err}"
+    );
+}

@@ -166,7 +166,7 @@ pub const CODES: &[CodeInfo] = &[
     ),
     code(
         "outside-world",
-        "Something in the scene (an obstacle, a start ball) lies outside the world box.",
+        "Something in the scene (an obstacle, a population's start ball) lies outside the world box or the round tank.",
         "Move it inside the box, or make the box larger.",
     ),
     code(
@@ -253,6 +253,11 @@ pub const CODES: &[CodeInfo] = &[
         "unused-behaviour",
         "A behaviour is declared but no state uses it.",
         "Give it a weight in some state, or remove it.",
+    ),
+    code(
+        "wide-spread",
+        "A distribution's spread would draw more than 1 % of fish outside the key's range (clamped to its edge) or out of the body's speed order.",
+        "Narrow the spread, draw between `min` and `max` inside the range, or move the speeds further apart.",
     ),
     code(
         "zero-weight",

@@ -250,6 +250,22 @@ fn parse_species_in(
         all.append(&mut varying);
         varying = all;
     }
+    for (keys, message) in variation::speeds_out_of_order(&file.body, &varying) {
+        // At the key this file writes (the drawn one where it writes both); an order
+        // that only the parent's keys break is the parent's own warning.
+        let Some(key) = keys.into_iter().find(|k| doc.locate(k).exact) else {
+            continue;
+        };
+        let at = doc.value_span(&key);
+        report.diagnostics.push(
+            Diagnostic::warning("wide-spread", key.to_string(), message)
+                .at(at)
+                .help(Some(
+                    "narrow the spreads, or move the speeds further apart: every fish needs min_speed ≤ cruise_speed ≤ max_speed".to_owned(),
+                )),
+        );
+    }
+    report.sort();
     // A gait's distributions are drawn at each kick, not once for the fish.
     let (per_kick, varying) = varying.into_iter().partition(Varying::is_per_kick);
     let species = machine

@@ -57,6 +57,37 @@ impl Distribution {
         }
     }
 
+    /// The share of draws at or below `x`.
+    #[must_use]
+    pub fn cdf(&self, x: f64) -> f64 {
+        use statrs::distribution::{ContinuousCDF as _, LogNormal, Normal, Uniform};
+        let point = |at: f64| if x >= at { 1.0 } else { 0.0 };
+        match *self {
+            Self::Normal { mean, sd } => {
+                Normal::new(mean, sd).map_or_else(|_| point(mean), |d| d.cdf(x))
+            }
+            Self::Uniform { min, max } => {
+                Uniform::new(min, max).map_or_else(|_| point(min), |d| d.cdf(x))
+            }
+            Self::LogNormal { median, log_sd } => {
+                LogNormal::new(median.ln(), log_sd).map_or_else(|_| point(median), |d| d.cdf(x))
+            }
+        }
+    }
+
+    /// The value below which a share `p` (strictly between 0 and 1) of draws fall.
+    #[must_use]
+    pub fn quantile(&self, p: f64) -> f64 {
+        use statrs::distribution::{ContinuousCDF as _, LogNormal, Normal, Uniform};
+        match *self {
+            Self::Normal { mean, sd } => Normal::new(mean, sd).map_or(mean, |d| d.inverse_cdf(p)),
+            Self::Uniform { min, max } => Uniform::new(min, max).map_or(min, |d| d.inverse_cdf(p)),
+            Self::LogNormal { median, log_sd } => {
+                LogNormal::new(median.ln(), log_sd).map_or(median, |d| d.inverse_cdf(p))
+            }
+        }
+    }
+
     /// The distribution as a file writes it.
     #[must_use]
     pub fn to_toml(&self) -> String {
@@ -126,9 +157,84 @@ impl Bounds {
         }
     }
 
+    /// The range in words: `above 0`, `0 to 360`.
+    fn describe(&self) -> String {
+        let low = if self.min_exclusive {
+            "above"
+        } else {
+            "at least"
+        };
+        match (self.min.is_finite(), self.max.is_finite()) {
+            (true, true) => format!("{} to {}", self.min, self.max),
+            (true, false) => format!("{low} {}", self.min),
+            (false, true) => format!("at most {}", self.max),
+            (false, false) => "any number".to_owned(),
+        }
+    }
+
     fn allows(&self, x: f64) -> bool {
         x <= self.max && (x > self.min || (!self.min_exclusive && x >= self.min))
     }
+}
+
+/// The share of a key's draws beyond which a spread is warned of (clamped into the
+/// key's range, or out of the body's speed order): more than one fish in a hundred.
+pub const WIDE_SHARE: f64 = 0.01;
+
+/// The body's speeds that must stay in order, slower first, for every fish drawn.
+const SPEED_ORDER: [(&str, &str); 2] = [
+    ("body.min_speed", "body.cruise_speed"),
+    ("body.cruise_speed", "body.max_speed"),
+];
+
+/// Speeds whose spreads draw more than [`WIDE_SHARE`] of fish out of the body's order
+/// (`min_speed` ≤ `cruise_speed` ≤ `max_speed`): the two keys, the drawn one first, and
+/// what share of fish would be out of order.
+pub(crate) fn speeds_out_of_order(
+    body: &crate::species::Body,
+    varying: &[Varying],
+) -> Vec<([KeyPath; 2], String)> {
+    let value = |key: &str| match key {
+        "body.min_speed" => f64::from(body.min_speed),
+        "body.cruise_speed" => f64::from(body.cruise_speed),
+        _ => f64::from(body.max_speed),
+    };
+    let drawn = |key: &str| varying.iter().find(|v| v.key.to_string() == key);
+    let mut out = Vec::new();
+    for (slow, fast) in SPEED_ORDER {
+        let share = match (drawn(slow), drawn(fast)) {
+            (None, None) => continue,
+            (Some(s), None) => 1.0 - s.distribution.cdf(value(fast)),
+            (None, Some(f)) => f.distribution.cdf(value(slow)),
+            (Some(s), Some(f)) => share_above(&s.distribution, &f.distribution),
+        };
+        if share > WIDE_SHARE {
+            // The drawn key first (the faster one's when both are).
+            let keys = if drawn(fast).is_some() {
+                [fast, slow]
+            } else {
+                [slow, fast]
+            };
+            out.push((
+                keys.map(KeyPath::parse),
+                format!(
+                    "{:.1} % of fish would draw a `{slow}` above their `{fast}`",
+                    share * 100.0
+                ),
+            ));
+        }
+    }
+    out
+}
+
+/// The share of independent draws of `a` and `b` in which `a` is the larger: the mean,
+/// over `b`'s quantiles, of the share of `a` above each.
+fn share_above(a: &Distribution, b: &Distribution) -> f64 {
+    const STEPS: u32 = 1000;
+    let total: f64 = (0..STEPS)
+        .map(|k| 1.0 - a.cdf(b.quantile((f64::from(k) + 0.5) / f64::from(STEPS))))
+        .sum();
+    total / f64::from(STEPS)
 }
 
 /// What reading the distributions out of a file gives.
@@ -224,6 +330,23 @@ fn read_one(
             "keep `min` and `max` inside the key's range (the reference gives it)",
         );
         return;
+    }
+    let clamped = distribution.cdf(bounds.min) + (1.0 - distribution.cdf(bounds.max));
+    if clamped > WIDE_SHARE {
+        out.diagnostics.push(
+            Diagnostic::warning(
+                "wide-spread",
+                path.to_string(),
+                format!(
+                    "`{path}` = {}: {:.1} % of fish would draw a value outside the key's range ({}) and be clamped to its edge",
+                    distribution.to_toml(),
+                    clamped * 100.0,
+                    bounds.describe()
+                ),
+            )
+            .at(span.clone())
+            .help(Some("narrow the spread, or draw between `min` and `max` inside the range".to_owned())),
+        );
     }
     if let Some(span) = span {
         replace_keeping_length(&mut out.text, span, distribution.central());

@@ -106,6 +106,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .iter()
         .find(|s| s.name() == species)
         .context("the fitted species is not in the scene")?;
+    out_can_extend(&args.out, &fitted_species.path)?;
     let estimated: Vec<Setting> = shoal_study::gait_from_kicks(fitted_species, &data)
         .into_iter()
         .filter(|e| !args.vary.iter().any(|b| b.key == e.key))
@@ -323,6 +324,26 @@ fn write_outputs(
         fit.species
     );
     Ok(())
+}
+
+/// Refuses, before any run, an output folder whose fitted species could not `extends`
+/// the original: an `extends` path stays inside its file's project.
+fn out_can_extend(out: &Path, species: &Path) -> Result<()> {
+    use shoal_schema::validate::assets::{inside, project_root};
+    let root = project_root(&std::path::absolute(out)?.join("fitted.toml"));
+    if inside(species, &root) {
+        return Ok(());
+    }
+    bail!(
+        "`--out {}`: the fitted species extends `{}`, which is outside the output's project \
+         (`{}`, the nearest folder above it with `shoal.toml`, `.git` or `Cargo.toml`), and an \
+         `extends` path stays inside its project; write the fit inside `{}`, or put a \
+         `shoal.toml` in a folder above both",
+        out.display(),
+        species.display(),
+        root.display(),
+        project_root(species).display()
+    )
 }
 
 /// A species file that extends `species` with only the fitted keys.

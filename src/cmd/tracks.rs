@@ -51,13 +51,17 @@ enum Command {
     },
 }
 
+/// A median speed, in body lengths a second, above which the tracks are warned of: a
+/// sprint of the fastest small fish, held as a median, points at a wrong frame rate.
+const IMPLAUSIBLE_SPEED: f64 = 50.0;
+
 /// How to read tracks and take their statistics (shared with `shoal fit`).
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReadArgs {
     /// Frames per second (or `frame_rate` in the sidecar `NAME.toml`).
     #[arg(long)]
     frame_rate: Option<f64>,
-    /// Unit of the coordinates: m, cm, mm or bl (or `unit` in the sidecar).
+    /// Unit of the coordinates: m, cm, mm, px (video pixels) or bl (or `unit` in the sidecar).
     #[arg(long, value_parser = parse_unit)]
     unit: Option<Unit>,
     /// Body length in that unit (or `body_length` in the sidecar).
@@ -75,6 +79,10 @@ pub struct ReadArgs {
     /// Take the statistics in 3D (default: the horizontal plane, as tanks are filmed).
     #[arg(long = "3d")]
     volume: bool,
+    /// Read no sidecar `NAME.toml` beside the tracks (one that is not Shoal's, holding
+    /// none of `frame_rate`, `unit` and `body_length`, is passed over with a note anyway).
+    #[arg(long)]
+    no_sidecar: bool,
     /// The tank is round: measure each fish's distance to its wall (the circle about the
     /// middle of the tracks' extent through the farthest detection).
     #[arg(long)]
@@ -105,7 +113,6 @@ impl ReadArgs {
     /// The statistics of the trials in `paths`, pooled, and the first one's frame rate
     /// and frames in the window.
     pub fn trials(&self, paths: &[PathBuf]) -> Result<(Stats, f64, usize)> {
-        let options = self.options();
         let (mut frame_rate, mut frames) = (0.0, 0);
         let mut each = Vec::with_capacity(paths.len());
         for (k, path) in paths.iter().enumerate() {
@@ -114,15 +121,55 @@ impl ReadArgs {
                 frame_rate = tracks.frame_rate();
                 frames = tracks.window(self.from, self.to).frames();
             }
-            each.push(Stats::of(&tracks, &options));
+            each.push(self.stats(path, &tracks)?);
         }
         let stats = Stats::pooled(each).context("no tracks given")?;
         Ok((stats, frame_rate, frames))
     }
 
+    /// The statistics of `tracks` (read from `path`) in the window, warning of speeds no
+    /// fish swims.
+    ///
+    /// # Errors
+    /// A window that holds too few frames to measure a speed.
+    pub fn stats(&self, path: &Path, tracks: &Tracks) -> Result<Stats> {
+        let window = tracks.window(self.from, self.to).frames();
+        if window < 2 {
+            let end = tracks.time(tracks.frames().saturating_sub(1));
+            let asked = match (self.from, self.to) {
+                (Some(from), Some(to)) => format!("`--from {from} --to {to}`"),
+                (Some(from), None) => format!("`--from {from}`"),
+                (None, Some(to)) => format!("`--to {to}`"),
+                (None, None) => "the whole run".to_owned(),
+            };
+            anyhow::bail!(
+                "{}: {asked} holds {window} frame(s), and a speed needs two; the tracks run from 0 to {end:.2} s",
+                path.display()
+            );
+        }
+        let stats = Stats::of(tracks, &self.options());
+        let median = shoal_tracks::Summary::of(&stats.speed).median;
+        if median > IMPLAUSIBLE_SPEED {
+            eprintln!(
+                "warning: {}: the fish's median speed is {median:.0} body lengths a second at {} fps; few fish sprint at {IMPLAUSIBLE_SPEED:.0}: is the frame rate (or the unit, or the body length) right?",
+                path.display(),
+                tracks.frame_rate()
+            );
+        }
+        Ok(stats)
+    }
+
     /// Reads `path` as these arguments say.
     pub fn read(&self, path: &Path) -> Result<Tracks> {
-        let meta = Meta::given(self.frame_rate, self.unit, self.body_length)?;
+        let mut meta = Meta::given(self.frame_rate, self.unit, self.body_length)?;
+        if self.no_sidecar {
+            meta = meta.without_sidecar();
+        } else if let Some(foreign) = Meta::foreign_sidecar(path) {
+            eprintln!(
+                "note: {} is not a Shoal sidecar (it has none of frame_rate, unit, body_length): not read",
+                foreign.display()
+            );
+        }
         let tracks = shoal_tracks::read::read(path, meta, self.species.as_deref())?;
         if self.volume && tracks.space() == Space::Plane {
             anyhow::bail!(
@@ -172,9 +219,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             read,
             out,
         } => {
-            let options = read.options();
-            let seen = Stats::of(&read.read(data)?, &options);
-            let made = Stats::of(&read.read(sim)?, &options);
+            let seen = read.stats(data, &read.read(data)?)?;
+            let made = read.stats(sim, &read.read(sim)?)?;
             let comparison = Comparison::of(&seen, &made, &Statistic::ALL);
             print!("{}", comparison_table(&comparison));
             if let Some(out) = out {

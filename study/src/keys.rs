@@ -189,6 +189,20 @@ fn set_path(value: &mut Json, path: &[&str], x: f64, key: &str) -> Result<(), Ke
     Ok(())
 }
 
+/// A typed species file (its parents already merged in) as TOML that stands alone at the
+/// species' own path: without `extends`, whose parents would merge in a second time, and
+/// without its model, which is written relative to the file that named it (perhaps a
+/// parent elsewhere) and was checked when that file was loaded.
+fn self_contained_text(mut json: Json) -> Result<String, String> {
+    if let Json::Object(map) = &mut json {
+        map.remove("extends");
+        if let Some(Json::Object(look)) = map.get_mut("look") {
+            look.remove("model");
+        }
+    }
+    toml::to_string(&json).map_err(|e| e.to_string())
+}
+
 /// `scene` with every setting made, each owner revalidated.
 ///
 /// # Errors
@@ -229,7 +243,7 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
         let species = &scene.species[index];
         let mut json = serde_json::to_value(&species.file).map_err(|e| invalid(e.to_string()))?;
         set_path(&mut json, &path, *value, key)?;
-        let text = toml::to_string(&json).map_err(|e| invalid(e.to_string()))?;
+        let text = self_contained_text(json).map_err(invalid)?;
         let (report, parsed) = shoal_schema::parse_species(&species.path, &text);
         let mut parsed = parsed.ok_or_else(|| {
             let why: Vec<String> = report
@@ -250,6 +264,11 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
         };
         parsed.variation = kept(&species.variation);
         parsed.per_kick = kept(&species.per_kick);
+        // What the text left out to stand alone: its parent and its model, both resolved.
+        parsed.file.extends.clone_from(&species.file.extends);
+        parsed.file.look.model.clone_from(&species.file.look.model);
+        parsed.parent.clone_from(&species.parent);
+        parsed.model.clone_from(&species.model);
         scene.species[index] = parsed;
     }
     Ok(scene)

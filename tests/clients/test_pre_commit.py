@@ -73,6 +73,13 @@ def test_the_hook_fails_on_a_broken_species_with_its_location_and_passes_when_fi
     # One cargo target folder for both runs (and a developer's), so the second builds nothing.
     env.setdefault("PRE_COMMIT_HOME", str(ROOT / "target" / "pre-commit-home"))
     env.setdefault("CARGO_TARGET_DIR", str(ROOT / "target" / "pre-commit"))
+    # pre-commit installs with `cargo install`, a release build. What this test proves (the
+    # hook is found, run on the right files, its message located) does not depend on the
+    # optimiser, which took most of the install's time: build it unoptimised here. A user's
+    # hook is still the optimised build.
+    env.setdefault("CARGO_PROFILE_RELEASE_OPT_LEVEL", "0")
+    env.setdefault("CARGO_PROFILE_RELEASE_DEBUG", "false")
+    env.setdefault("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16")
 
     failed = try_repo(repo, env)
     output = failed.stdout + failed.stderr

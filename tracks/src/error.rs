@@ -15,7 +15,7 @@ pub enum TracksError {
         source: std::io::Error,
     },
     /// A mistake at a place in a file.
-    #[error("{}:{line}:{column}: `{key}`: {message}", path.display())]
+    #[error("{}:{line}:{column}: {}{message}", path.display(), keyed(key))]
     At {
         /// The file.
         path: PathBuf,
@@ -44,6 +44,16 @@ pub enum TracksError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// `` `key`: `` before a message, or nothing where the mistake has no key (a sidecar
+/// that is not TOML at all).
+fn keyed(key: &str) -> String {
+    if key.is_empty() {
+        String::new()
+    } else {
+        format!("`{key}`: ")
+    }
 }
 
 impl TracksError {

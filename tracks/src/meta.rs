@@ -18,20 +18,24 @@ pub enum Unit {
     Centimetre,
     /// Millimetres.
     Millimetre,
+    /// Pixels of the video (idtracker.ai's and an uncalibrated TRex's unit): the body
+    /// length is then given in pixels too.
+    Pixel,
     /// Body lengths: the coordinates are already in the unit the statistics use.
     BodyLength,
 }
 
 impl Unit {
     /// Every unit with its name in files and flags.
-    pub const ALL: [(Self, &'static str); 4] = [
+    pub const ALL: [(Self, &'static str); 5] = [
         (Self::Metre, "m"),
         (Self::Centimetre, "cm"),
         (Self::Millimetre, "mm"),
+        (Self::Pixel, "px"),
         (Self::BodyLength, "bl"),
     ];
 
-    /// The unit named `name` (`m`, `cm`, `mm` or `bl`).
+    /// The unit named `name` (`m`, `cm`, `mm`, `px` or `bl`).
     #[must_use]
     pub fn parse(name: &str) -> Option<Self> {
         Self::ALL
@@ -53,6 +57,12 @@ impl Unit {
     #[must_use]
     pub fn names() -> String {
         Self::ALL.map(|(_, n)| n).join(", ")
+    }
+}
+
+impl std::fmt::Display for Unit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -78,6 +88,18 @@ impl BodyLength {
     }
 }
 
+impl std::fmt::Display for BodyLength {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::One(l) => write!(f, "{l}"),
+            Self::PerSpecies(map) => {
+                let each: Vec<String> = map.iter().map(|(s, l)| format!("{s} = {l}")).collect();
+                write!(f, "{{ {} }}", each.join(", "))
+            }
+        }
+    }
+}
+
 /// Where a value of the description came from, so a mistake can be shown there.
 #[derive(Debug, Clone, PartialEq)]
 enum Origin {
@@ -92,7 +114,12 @@ pub struct Meta {
     frame_rate: Option<(f64, Origin)>,
     unit: Option<(Unit, Origin)>,
     body_length: Option<(BodyLength, Origin)>,
+    /// The sidecar is not to be read (`--no-sidecar`).
+    no_sidecar: bool,
 }
+
+/// The keys of Shoal's sidecar: a `NAME.toml` holding none of them is another tool's.
+const SIDECAR_KEYS: [&str; 3] = ["frame_rate", "unit", "body_length"];
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -133,18 +160,48 @@ impl Meta {
             frame_rate: frame_rate.map(|f| (f, Origin::Flag("--frame-rate"))),
             unit: unit.map(|u| (u, Origin::Flag("--unit"))),
             body_length: body_length.map(|l| (BodyLength::One(l), Origin::Flag("--body-length"))),
+            no_sidecar: false,
         })
     }
 
+    /// This description, told to read no sidecar beside the tracks.
+    #[must_use]
+    pub fn without_sidecar(self) -> Self {
+        Self {
+            no_sidecar: true,
+            ..self
+        }
+    }
+
+    /// The sidecar path of `tracks` when a file is there that is TOML but not Shoal's
+    /// (none of `frame_rate`, `unit` or `body_length`: a lab's own notes, say), which
+    /// [`Meta::with_sidecar_of`] then passes over.
+    #[must_use]
+    pub fn foreign_sidecar(tracks: &Path) -> Option<PathBuf> {
+        let path = tracks.with_extension("toml");
+        if path == tracks || !path.is_file() {
+            return None;
+        }
+        let text = std::fs::read_to_string(&path).ok()?;
+        let table = toml::from_str::<toml::Table>(&text).ok()?;
+        (!SIDECAR_KEYS.iter().any(|k| table.contains_key(*k))).then_some(path)
+    }
+
     /// The sidecar of `tracks` (`NAME.toml` beside `NAME.csv`), read into this
-    /// description; a value both give must agree.
+    /// description; a value both give must agree. Nothing is read when the description
+    /// says so ([`Meta::without_sidecar`]) or the file is another tool's
+    /// ([`Meta::foreign_sidecar`]).
     ///
     /// # Errors
     /// A sidecar that does not parse, has an unknown key, a non-positive frame rate or
     /// body length, an unknown unit, or a value that differs from what was given.
     pub fn with_sidecar_of(self, tracks: &Path) -> Result<Self, TracksError> {
         let path = tracks.with_extension("toml");
-        if path == tracks || !path.is_file() {
+        if self.no_sidecar
+            || path == tracks
+            || !path.is_file()
+            || Self::foreign_sidecar(tracks).is_some()
+        {
             return Ok(self);
         }
         let text = std::fs::read_to_string(&path).map_err(|source| TracksError::Io {
@@ -269,7 +326,7 @@ fn describe(origin: &Origin) -> String {
 }
 
 /// The value `new` from a sidecar, unless `old` was given and differs.
-fn agree<T: PartialEq + std::fmt::Debug>(
+fn agree<T: PartialEq + std::fmt::Display>(
     old: Option<(T, Origin)>,
     new: (T, Origin),
     key: &str,
@@ -284,7 +341,7 @@ fn agree<T: PartialEq + std::fmt::Debug>(
                 *at,
                 key,
                 format!(
-                    "mixed descriptions: this says {:?}, but {} says {value:?}",
+                    "mixed descriptions: this says {}, but {} says {value}",
                     new.0,
                     describe(&origin)
                 ),

@@ -193,3 +193,66 @@ fn trex_npz_exports_are_read_one_fish_per_file() {
     );
     assert_eq!(tracks.at(2, 0), None, "TRex's inf is a gap");
 }
+
+/// idtracker.ai and an uncalibrated TRex write pixels: a `px` column (or `--unit px`)
+/// with the body length in pixels gives body lengths like any other unit.
+#[test]
+fn pixels_are_a_unit_with_the_body_length_in_pixels() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = file(dir.path(), "video.csv", "frame,id,x_px,y_px\n0,a,60,120\n");
+    let tracks = read(
+        &path,
+        Meta::given(Some(30.0), None, Some(30.0)).expect("meta"),
+        None,
+    )
+    .expect("pixel tracks");
+    assert_eq!(tracks.at(0, 0), Some(glam::DVec3::new(2.0, 0.0, 4.0)));
+    assert_eq!(Unit::parse("px"), Some(Unit::Pixel));
+}
+
+/// A sidecar's mistakes read as the file writes them: unit names, not the program's own,
+/// and no empty key where the mistake is the whole file's syntax.
+#[test]
+fn sidecar_messages_name_units_and_keys_as_written() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = file(dir.path(), "school.csv", "frame,id,x,y\n0,a,1,2\n");
+    file(
+        dir.path(),
+        "school.toml",
+        "unit = \"cm\"\nbody_length = 3.0\n",
+    );
+    let e = error(
+        &path,
+        Meta::given(Some(30.0), Some(Unit::Metre), None).expect("meta"),
+    );
+    assert!(
+        e.contains("`unit`: mixed descriptions: this says cm, but `--unit` says m"),
+        "{e}"
+    );
+    file(dir.path(), "school.toml", "unit = \"cm\nframe_rate = 30\n");
+    let e = error(&path, Meta::default());
+    assert!(e.contains("school.toml:1:") && !e.contains("``"), "{e}");
+}
+
+/// A `NAME.toml` of the lab's own beside the tracks is not Shoal's (none of its keys):
+/// it is passed over, and `without_sidecar` passes over Shoal's own too.
+#[test]
+fn a_sidecar_that_is_not_shoals_is_passed_over() {
+    let dir = tempfile::tempdir().expect("dir");
+    let path = file(dir.path(), "trial.csv", "frame,id,x,y\n0,a,3,6\n");
+    file(
+        dir.path(),
+        "trial.toml",
+        "experimenter = \"A. Lab\"\ntemperature_c = 26\n",
+    );
+    assert!(Meta::foreign_sidecar(&path).is_some());
+    let tracks = read(&path, given(30.0), None).expect("the lab's notes are not read");
+    assert_eq!(tracks.at(0, 0), Some(glam::DVec3::new(1.0, 0.0, 2.0)));
+    file(dir.path(), "trial.toml", "frame_rate = 0\n");
+    assert!(
+        Meta::foreign_sidecar(&path).is_none(),
+        "Shoal's key: Shoal's sidecar"
+    );
+    error(&path, given(30.0));
+    read(&path, given(30.0).without_sidecar(), None).expect("not read when told");
+}

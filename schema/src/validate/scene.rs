@@ -125,7 +125,8 @@ pub(crate) fn per_step_noise(
     }
 }
 
-/// Warns of events a species waits for that no species of the scene emits.
+/// Warns of events a species waits for (a transition's `on`) or heeds (a `source`
+/// behaviour) that no species of the scene emits.
 pub(crate) fn unheard_events(species: &[Species], doc: &SourceDoc, report: &mut FileReport) {
     let emitted: Vec<&str> = species
         .iter()
@@ -141,6 +142,8 @@ pub(crate) fn unheard_events(species: &[Species], doc: &SourceDoc, report: &mut 
                 })
         })
         .collect();
+    let unheard =
+        |e: &str| crate::species::BuiltinEvent::named(e).is_none() && !emitted.contains(&e);
     for (i, s) in species.iter().enumerate() {
         let key = KeyPath::parse("population").index(i).key("species");
         let m = &s.machine;
@@ -148,19 +151,35 @@ pub(crate) fn unheard_events(species: &[Species], doc: &SourceDoc, report: &mut 
             .transitions
             .iter()
             .filter_map(|t| t.on.map(|e| m.events[e].as_str()))
-            .filter(|e| crate::species::BuiltinEvent::named(e).is_none())
-            .filter(|e| !emitted.contains(e))
+            .filter(|e| unheard(e))
             .collect();
         waited.dedup();
-        for event in waited {
+        let name = s.name();
+        let mut found: Vec<(String, &str)> = waited
+            .into_iter()
+            .map(|event| (format!("`{name}` waits for the event `{event}`"), event))
+            .collect();
+        found.extend(
+            s.file
+                .behaviours
+                .iter()
+                .filter_map(|(behaviour, b)| match b {
+                    crate::species::Behaviour::Source(source) if unheard(&source.event) => Some((
+                        format!(
+                            "`{name}`'s behaviour `{behaviour}` heeds the event `{}`",
+                            source.event
+                        ),
+                        source.event.as_str(),
+                    )),
+                    _ => None,
+                }),
+        );
+        for (what, event) in found {
             report.diagnostics.push(
                 Diagnostic::warning(
                     "unheard-event",
                     key.to_string(),
-                    format!(
-                        "`{}` waits for the event `{event}`, but no species in this scene emits it",
-                        s.name()
-                    ),
+                    format!("{what}, but no species in this scene emits it"),
                 )
                 .at(doc.value_span(&key))
                 .help(Some(format!(
@@ -189,6 +208,52 @@ fn headings(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
                     "an aligned start needs a direction: `[0, 0, 0]` points nowhere",
                 )
                 .at(doc.value_span(&at)),
+            );
+        }
+    }
+    out
+}
+
+/// Everything placed in the tank (a population's start ball, an obstacle) is inside
+/// its shape: the box, or the round tank within it.
+fn placements(scene: &SceneFile, doc: &SourceDoc, cylinder: bool) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let mut error = |code, at: KeyPath, message: String| {
+        let span = doc.value_span(&at);
+        out.push(Diagnostic::error(code, at.to_string(), message).at(span));
+    };
+    let size = scene.world.size;
+    let half = [size[0] / 2.0, size[2] / 2.0];
+    let inside = |c: [f32; 3]| {
+        c[0].abs() <= half[0]
+            && c[2].abs() <= half[1]
+            && (0.0..=size[1]).contains(&c[1])
+            && (!cylinder || c[0].hypot(c[2]) <= half[0])
+    };
+    let shape = if cylinder { "round tank" } else { "world box" };
+    for (i, p) in scene.population.iter().enumerate() {
+        let Some(start) = &p.start else { continue };
+        if !inside(start.center) {
+            error(
+                "outside-world",
+                KeyPath::parse("population")
+                    .index(i)
+                    .key("start")
+                    .key("center"),
+                format!(
+                    "population {i}'s start ball is centred at {:?}, outside the {shape}: its fish would be pushed to the wall",
+                    start.center
+                ),
+            );
+        }
+    }
+    for (i, o) in scene.obstacles.iter().enumerate() {
+        let c = o.center;
+        if !inside(c) {
+            error(
+                "outside-world",
+                KeyPath::parse("obstacles").index(i).key("center"),
+                format!("obstacle {i} is centred at {c:?}, outside the {shape}"),
             );
         }
     }
@@ -239,24 +304,6 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             ),
         );
     }
-    let half = [size[0] / 2.0, size[2] / 2.0];
-    for (i, o) in scene.obstacles.iter().enumerate() {
-        let c = o.center;
-        let inside = c[0].abs() <= half[0]
-            && c[2].abs() <= half[1]
-            && (0.0..=size[1]).contains(&c[1])
-            && (!cylinder || c[0].hypot(c[2]) <= half[0]);
-        if !inside {
-            error(
-                "outside-world",
-                KeyPath::parse("obstacles").index(i).key("center"),
-                format!(
-                    "obstacle {i} is centred at {c:?}, outside the {}",
-                    if cylinder { "round tank" } else { "world box" }
-                ),
-            );
-        }
-    }
     if scene.population.is_empty() {
         error(
             "empty-population",
@@ -287,6 +334,7 @@ pub fn check(scene: &SceneFile, doc: &SourceDoc) -> Vec<Diagnostic> {
             );
         }
     }
+    out.extend(placements(scene, doc, cylinder));
     out.extend(headings(scene, doc));
     out
 }
