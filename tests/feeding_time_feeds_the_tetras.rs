@@ -82,6 +82,49 @@ fn tetras_feed_when_the_pellets_drop_and_sharks_do_not() {
         feeding_steps > 1000,
         "tetras spent time in `feed`: {feeding_steps}"
     );
+    // Food eaten is counted for its eater's species, as fish eaten are.
+    let food = &world.stats().food;
+    assert_eq!(food[tetra], world.food_eaten(), "every pellet is the tetras'");
+    assert_eq!(food[shark], 0, "sharks ate no pellet");
+}
+
+/// The summary says how much food each species ate, beside the fish it ate: feeding
+/// tetras are not left reading `ate 0`.
+#[test]
+fn the_summary_counts_food_eaten() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let (code, text, err) = common::shoal(
+        std::path::Path::new(common::ROOT),
+        &[
+            "simulate",
+            "species/scenes/feeding_time.toml",
+            "--steps",
+            "1500",
+            "--out",
+            dir.path().to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let tetras = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("neon_tetra_feeding"))
+        .unwrap_or_else(|| panic!("a tetra line: {text}"));
+    let food: u64 = tetras
+        .split(" fish, ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("ate N fish, M food: {tetras}"));
+    assert!(food > 0, "the tetras ate food: {tetras}");
+    let summary: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(dir.path().join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
+    let json_food = summary["species"]
+        .as_array()
+        .and_then(|all| all.iter().find(|s| s["species"] == "neon_tetra_feeding"))
+        .and_then(|s| s["ate_food"].as_u64());
+    assert_eq!(json_food, Some(food), "summary.json says the same");
 }
 
 #[test]

@@ -184,7 +184,7 @@ pub(crate) fn write_messages(
                     }
                 }
             }
-            Event::Sighted { .. } | Event::Respawned { .. } => {}
+            Event::Sighted { .. } | Event::Heard { .. } | Event::Respawned { .. } => {}
         }
     }
 }

@@ -306,6 +306,29 @@ impl World {
         Ok(PyArray1::from_vec(py, out))
     }
 
+    /// Each fish's own value of the key `key` (dotted, `body.cruise_speed`), drawn from
+    /// its species' distribution: a float64 array, NaN for fish whose species writes
+    /// the key as one number.
+    fn drawn<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let w = &self.world;
+        let varies = (0..w.species().len())
+            .any(|s| w.plan(s).species.variation.iter().any(|v| v.key.to_string() == key));
+        if !varies {
+            return Err(PyValueError::new_err(format!(
+                "no species of this world draws `{key}` from a distribution"
+            )));
+        }
+        let out: Vec<f64> = (0..w.fish_count())
+            .map(|i| {
+                w.drawn(i)
+                    .into_iter()
+                    .find(|(k, _)| k == key)
+                    .map_or(f64::NAN, |(_, v)| v)
+            })
+            .collect();
+        Ok(PyArray1::from_vec(py, out))
+    }
+
     /// The group measures `shoal simulate` prints, per species, in the world's order:
     /// `{species: {measure: value}}`.
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

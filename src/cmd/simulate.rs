@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use shoal_runtime::World;
 use shoal_schema::Loader;
-use shoal_study::record::TRAJECTORY_COLUMNS;
+use shoal_study::record::{EVENT_COLUMNS, TRAJECTORY_COLUMNS};
 use shoal_study::{Evasion, Recorder, group_stats};
 
 /// Arguments of `shoal simulate`.
@@ -30,6 +30,10 @@ pub struct Args {
     /// Write a trajectory row every this many steps (at least 1).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     every: u64,
+    /// Write every transition (with the guard that fired) and every event (emitted,
+    /// heard, a catch, food eaten, a sighting, a respawn) of every step to this CSV.
+    #[arg(long, value_name = "FILE")]
+    events: Option<PathBuf>,
 }
 
 /// Loads a scene, printing every diagnostic if it is invalid.
@@ -86,6 +90,23 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         traj_csv = Some((t, traj_path));
     }
 
+    let mut events_csv = match &args.events {
+        Some(target) => {
+            let (dir, name) = (
+                target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new(".")),
+                target.file_name().and_then(|n| n.to_str()).with_context(|| {
+                    format!("`--events {}`: name a file", target.display())
+                })?,
+            );
+            let staged = super::output::stage(dir, name)?;
+            let mut e = csv::Writer::from_writer(staged.file);
+            e.write_record(EVENT_COLUMNS)
+                .with_context(|| format!("could not write `{}`", staged.target.display()))?;
+            Some((e, staged.target))
+        }
+        None => None,
+    };
+
     let bar = super::progress_bar(
         args.steps,
         "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
@@ -110,6 +131,12 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             )
             .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
         }
+        if let Some((e, events_path)) = events_csv.as_mut() {
+            for row in recorder.event_rows(&world) {
+                e.write_record(row)
+                    .with_context(|| format!("could not write `{}`", events_path.display()))?;
+            }
+        }
         if let Some((t, traj_path)) = traj_csv.as_mut()
             && step % args.every.max(1) == 0
         {
@@ -123,6 +150,14 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     bar.finish_and_clear();
     let summary = summary(&world, &names, &evasion);
     print!("{}", summary.0);
+    if let Some((writer, target)) = events_csv {
+        let file = writer
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("{}", e.error()))
+            .with_context(|| format!("could not write `{}`", target.display()))?;
+        super::output::commit(file, &target)?;
+        eprintln!("wrote {}", target.display());
+    }
     if let Some(out) = &args.out {
         // The run is complete: only now does any output replace the previous run's.
         for (writer, target) in [metrics_csv, traj_csv].into_iter().flatten() {
@@ -136,15 +171,35 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             &out.join("trajectories.toml"),
             trajectories_sidecar(&world, dt, args.every).as_bytes(),
         )?;
+        super::output::write(&out.join("drawn.csv"), &drawn_csv(&world, &names)?)?;
         let mut json = serde_json::to_vec_pretty(&summary.1)?;
         json.push(b'\n');
         super::output::write(&out.join("summary.json"), &json)?;
         eprintln!(
-            "wrote {}/{{metrics.csv,trajectories.csv,trajectories.toml,summary.json}}",
+            "wrote {}/{{metrics.csv,trajectories.csv,trajectories.toml,drawn.csv,summary.json}}",
             out.display()
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `drawn.csv`: each fish's own value of every key its species draws from a
+/// distribution (`fish,species,key,value`, at full precision), so a run's individuals
+/// can be told apart; only the header for a scene whose fish are all alike.
+fn drawn_csv(world: &World, names: &[String]) -> Result<Vec<u8>> {
+    let mut out = csv::Writer::from_writer(Vec::new());
+    out.write_record(["fish", "species", "key", "value"])?;
+    for i in 0..world.fish_count() {
+        for (key, value) in world.drawn(i) {
+            out.write_record([
+                i.to_string(),
+                names[world.fish.species(i)].clone(),
+                key,
+                value.to_string(),
+            ])?;
+        }
+    }
+    out.into_inner().map_err(|e| anyhow::anyhow!("{}", e.error()))
 }
 
 /// The description `shoal tracks` reads beside `trajectories.csv`: its frame rate, its
@@ -196,10 +251,11 @@ fn summary(world: &World, names: &[String], evasion: &Evasion) -> (String, serde
         let g = group_stats(world, s);
         let _ = writeln!(
             text,
-            "  {:<12} alive {:>5}  ate {:>4}  eaten {:>4}  P {:.2}  M {:.2}  groups {} (largest {}: P {:.2}, M {:.2})  nearest neighbour {:.2} m",
+            "  {:<12} alive {:>5}  ate {:>4} fish, {:>4} food  eaten {:>4}  P {:.2}  M {:.2}  groups {} (largest {}: P {:.2}, M {:.2})  nearest neighbour {:.2} m",
             names[s],
             g.alive,
             stats.kills[s],
+            stats.food[s],
             stats.eaten[s],
             g.polarisation,
             g.rotation,
@@ -242,7 +298,7 @@ fn summary(world: &World, names: &[String], evasion: &Evasion) -> (String, serde
         });
         json.push(serde_json::json!({
             "evasion": evasion_json,
-            "species": names[s], "alive": g.alive, "ate": stats.kills[s], "eaten": stats.eaten[s],
+            "species": names[s], "alive": g.alive, "ate": stats.kills[s], "ate_food": stats.food[s], "eaten": stats.eaten[s],
             "polarisation": g.polarisation, "rotation": g.rotation, "groups": g.groups,
             "largest_group": g.largest, "largest_polarisation": g.largest_polarisation,
             "largest_rotation": g.largest_rotation, "nn_distance": g.nearest_neighbour,

@@ -2,7 +2,7 @@
 //! (`metrics.csv`) and every living fish's place and motion (`trajectories.csv`), as
 //! text rows formatted once here for every writer.
 
-use shoal_runtime::{World, metrics};
+use shoal_runtime::{Event, World, metrics};
 
 /// The per-species columns of `metrics.csv` and `sweep.csv`, after `SPECIES_`.
 pub const METRICS: [&str; 8] = [
@@ -19,6 +19,13 @@ pub const METRICS: [&str; 8] = [
 /// The columns of `trajectories.csv`.
 pub const TRAJECTORY_COLUMNS: [&str; 11] = [
     "step", "time", "fish", "species", "state", "x", "y", "z", "vx", "vy", "vz",
+];
+
+/// The columns of `events.csv`: what happened (`transition`, `emitted`, `heard`, `ate`,
+/// `ate_food`, `sighted`, `respawned`), to which fish, and what explains it (the guard
+/// that fired, the events, the tag), with the other fish involved (the prey, the emitter).
+pub const EVENT_COLUMNS: [&str; 9] = [
+    "step", "time", "event", "fish", "species", "from", "to", "why", "other",
 ];
 
 /// The group measures of species `s`. Two fish are in one group when a chain of fish,
@@ -94,6 +101,31 @@ impl Recorder {
         row
     }
 
+    /// One `events.csv` row per event of `world`'s last step, in the log's order.
+    #[must_use]
+    pub fn event_rows(&self, world: &World) -> Vec<[String; 9]> {
+        let (step, time) = (world.steps().to_string(), format!("{:.4}", world.time()));
+        world
+            .events()
+            .iter()
+            .map(|e| {
+                let described = describe(world, e);
+                let species = self.names[world.fish.species(described.fish as usize)].clone();
+                [
+                    step.clone(),
+                    time.clone(),
+                    described.event.to_owned(),
+                    described.fish.to_string(),
+                    species,
+                    described.from,
+                    described.to,
+                    described.why,
+                    described.other.map(|o| o.to_string()).unwrap_or_default(),
+                ]
+            })
+            .collect()
+    }
+
     /// One `trajectories.csv` row per living fish.
     #[must_use]
     pub fn trajectory_rows(&self, world: &World, step: u64) -> Vec<[String; 11]> {
@@ -117,5 +149,94 @@ impl Recorder {
                 ]
             })
             .collect()
+    }
+}
+
+/// One event in words, for a row of `events.csv`.
+struct Described {
+    event: &'static str,
+    fish: u32,
+    from: String,
+    to: String,
+    why: String,
+    other: Option<u32>,
+}
+
+/// The names of the events set in `bits`, space separated.
+fn event_names(world: &World, bits: u32) -> String {
+    let names: Vec<&str> = world
+        .event_names()
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| bits & (1 << i) != 0)
+        .map(|(_, n)| n.as_str())
+        .collect();
+    names.join(" ")
+}
+
+fn describe(world: &World, e: &Event) -> Described {
+    let plain = |event, fish| Described {
+        event,
+        fish,
+        from: String::new(),
+        to: String::new(),
+        why: String::new(),
+        other: None,
+    };
+    match *e {
+        Event::StateChanged {
+            fish,
+            from,
+            to,
+            transition,
+        } => {
+            let species = &world.plan(world.fish.species(fish as usize)).species;
+            let state = |k: u16| species.machine.states[usize::from(k)].name.clone();
+            let why = species
+                .machine
+                .transitions
+                .get(usize::from(transition))
+                .and_then(|t| species.file.transitions.get(t.source_index))
+                .map(|t| match &t.on {
+                    Some(on) => format!("on {on} when {}", t.when),
+                    None => t.when.clone(),
+                })
+                .unwrap_or_default();
+            Described {
+                from: state(from),
+                to: state(to),
+                why,
+                ..plain("transition", fish)
+            }
+        }
+        Event::Sighted { fish, slot } => {
+            let sees = &world.plan(world.fish.species(fish as usize)).species.file.perception.sees;
+            Described {
+                why: sees.get(usize::from(slot)).cloned().unwrap_or_default(),
+                ..plain("sighted", fish)
+            }
+        }
+        Event::Ate { predator, prey } => Described {
+            other: Some(prey),
+            ..plain("ate", predator)
+        },
+        Event::AteFood { fish, at } => Described {
+            why: format!("{:.4} {:.4} {:.4}", at[0], at[1], at[2]),
+            ..plain("ate_food", fish)
+        },
+        Event::Emitted { fish, events } => Described {
+            why: event_names(world, events),
+            ..plain("emitted", fish)
+        },
+        Event::Heard {
+            fish,
+            emitter,
+            events,
+        } => Described {
+            why: event_names(world, events),
+            other: Some(emitter),
+            ..plain("heard", fish)
+        },
+        Event::Respawned { fish } => plain("respawned", fish),
     }
 }

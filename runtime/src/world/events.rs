@@ -1,4 +1,5 @@
-//! The event log: state changes, sightings, kills and births, read by the CLI and editor.
+//! The event log: state changes, sightings, kills, events emitted and heard, and births,
+//! read by the CLI and editor.
 
 use serde::Serialize;
 
@@ -43,6 +44,16 @@ pub enum Event {
         /// The fish.
         fish: u32,
         /// The events, as bits of [`crate::World::event_names`] (bit `i` is name `i`).
+        events: u32,
+    },
+    /// A fish heard an event, emitted in the step before (or, for `kin_eaten`, the
+    /// catch of a fish of its species in this one).
+    Heard {
+        /// The hearer.
+        fish: u32,
+        /// The fish the event came from (the eaten one, for `kin_eaten`).
+        emitter: u32,
+        /// The event, as one bit of [`crate::World::event_names`].
         events: u32,
     },
     /// An eaten fish came back.

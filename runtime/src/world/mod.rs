@@ -77,6 +77,8 @@ pub struct Stats {
     pub kills: Vec<u64>,
     /// Fish lost, per prey species.
     pub eaten: Vec<u64>,
+    /// Items of food eaten, per eater species.
+    pub food: Vec<u64>,
     /// Fish-seconds spent in each state, per species.
     pub state_time: Vec<Vec<f64>>,
     /// Transitions taken, per species.
@@ -231,6 +233,7 @@ impl World {
         let stats = Stats {
             kills: vec![0; n],
             eaten: vec![0; n],
+            food: vec![0; n],
             state_time: plans
                 .iter()
                 .map(|p| vec![0.0; p.species.machine.states.len()])

@@ -105,6 +105,7 @@ fn event_fish(e: &Event) -> u32 {
         | Event::Sighted { fish, .. }
         | Event::AteFood { fish, .. }
         | Event::Emitted { fish, .. }
+        | Event::Heard { fish, .. }
         | Event::Respawned { fish } => fish,
         Event::Ate { predator, .. } => predator,
     }
@@ -358,6 +359,7 @@ impl World {
             }
             f.inbox |= ATE;
             self.food_eaten += 1;
+            self.stats.food[self.fish.species(i)] += 1;
         }
         #[expect(clippy::cast_possible_truncation, reason = "feeding times are f32")]
         let now = (self.time + f64::from(dt)) as f32;
@@ -385,24 +387,38 @@ impl World {
             for e in 0..self.plans[species].emits.len() {
                 let (bit, range) = self.plans[species].emits[e];
                 if bits & bit != 0 {
-                    self.broadcast(pos, range, bit, None);
+                    self.broadcast(i, pos, range, bit, None);
                 }
             }
         }
     }
 
     /// Sets event `bit` in the inbox of every fish within `range` of `pos` (as the step's
-    /// index has them) that listens for it, of species `only` when given.
-    fn broadcast(&mut self, pos: Vec3, range: f32, bit: u32, only: Option<usize>) {
+    /// index has them) that listens for it, of species `only` when given; `emitter` is
+    /// where it came from, for the log.
+    fn broadcast(&mut self, emitter: u32, pos: Vec3, range: f32, bit: u32, only: Option<usize>) {
         let (grid, fish, plans) = (&self.grid, &mut self.fish, &self.plans);
         let (heard, step) = (&mut self.heard, self.steps);
+        let mut log = self.record_events.then_some(&mut self.events);
         let ids = grid.ids();
         grid.for_each_in_range(pos, range, Vec3::X, |near| {
             let id = ids[near.slot] as usize;
             let species = fish.species(id);
-            if plans[species].listens & bit != 0 && only.is_none_or(|s| s == species) {
+            // Every other fish: an emitter does not hear its own call.
+            if id != emitter as usize
+                && plans[species].listens & bit != 0
+                && only.is_none_or(|s| s == species)
+            {
                 let f = fish.get_mut_in_place(id);
                 f.inbox |= bit;
+                if let Some(log) = log.as_mut() {
+                    #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
+                    log.push(Event::Heard {
+                        fish: id as u32,
+                        emitter,
+                        events: bit,
+                    });
+                }
                 if plans[species].heeds & bit != 0 {
                     if heard.len() <= id {
                         heard.resize(id + 1, Heard::default());
@@ -417,7 +433,8 @@ impl World {
         let (prey_species, prey_plan) = (self.fish.species(prey), self.plan_index(prey));
         if self.plans[prey_species].listens & KIN_EATEN != 0 {
             let range = self.plans[prey_plan].species.file.perception.range;
-            self.broadcast(self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
+            #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
+            self.broadcast(prey as u32, self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
         }
         let value = self.plans[prey_plan].species.file.body.food_value;
         let delay = self.respawn[prey_species].delay;
