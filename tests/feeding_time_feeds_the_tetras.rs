@@ -84,7 +84,11 @@ fn tetras_feed_when_the_pellets_drop_and_sharks_do_not() {
     );
     // Food eaten is counted for its eater's species, as fish eaten are.
     let food = &world.stats().food;
-    assert_eq!(food[tetra], world.food_eaten(), "every pellet is the tetras'");
+    assert_eq!(
+        food[tetra],
+        world.food_eaten(),
+        "every pellet is the tetras'"
+    );
     assert_eq!(food[shark], 0, "sharks ate no pellet");
 }
 

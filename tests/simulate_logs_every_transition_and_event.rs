@@ -21,13 +21,19 @@ fn read_events(path: &Path) -> Vec<Row> {
         .collect();
     assert_eq!(
         header,
-        ["step", "time", "event", "fish", "species", "from", "to", "why", "other"]
+        [
+            "step", "time", "event", "fish", "species", "from", "to", "why", "other"
+        ]
     );
     reader
         .records()
         .map(|r| {
             let r = r.expect("a row");
-            header.iter().cloned().zip(r.iter().map(str::to_owned)).collect()
+            header
+                .iter()
+                .cloned()
+                .zip(r.iter().map(str::to_owned))
+                .collect()
         })
         .collect()
 }
@@ -67,9 +73,7 @@ fn the_event_log_holds_transitions_with_their_guards_and_alarms_with_their_heare
         assert!(!r["from"].is_empty() && !r["to"].is_empty(), "{r:?}");
     }
     // A transition lands on a leaf: `threatened`'s children are `flee` and `freeze`.
-    let threatened = |state: &str| {
-        guppy.file.states[state].parent.as_deref() == Some("threatened")
-    };
+    let threatened = |state: &str| guppy.file.states[state].parent.as_deref() == Some("threatened");
     let alarms: Vec<&Row> = of("emitted").filter(|r| r["why"] == "alarm").collect();
     assert!(!alarms.is_empty(), "a threatened guppy raised the alarm");
     for alarm in &alarms {
@@ -83,7 +87,10 @@ fn the_event_log_holds_transitions_with_their_guards_and_alarms_with_their_heare
     let heard: Vec<&Row> = of("heard").filter(|r| r["why"] == "alarm").collect();
     assert!(!heard.is_empty(), "guppies heard the alarm");
     for h in &heard {
-        assert_eq!(h["species"], "guppy", "only guppies listen for alarms: {h:?}");
+        assert_eq!(
+            h["species"], "guppy",
+            "only guppies listen for alarms: {h:?}"
+        );
         assert!(
             alarms.iter().any(|a| a["fish"] == h["other"]),
             "each hearer names an emitter that raised it: {h:?}"

@@ -6,14 +6,14 @@ use lsp_types::{
     CompletionItem, CompletionItemKind, Documentation, InsertTextFormat, MarkupContent, MarkupKind,
 };
 use serde_json::Value as Json;
-use shoal_schema::expr::{Argument, FUNCTIONS};
+use shoal_schema::expr::{Argument, Builtin, Function};
 use shoal_schema::source::KeyPath;
 use shoal_schema::species::{ANY_STATE, BuiltinEvent, FOOD_TAG, KIN_TAG};
 use shoal_schema::{FileKind, key_schema};
 
 use crate::context::{Cursor, cursor, guard_word};
 use crate::document::Document;
-use crate::hover::{BUILTIN_NAMES, function_doc};
+use crate::hover::function_doc;
 use crate::names::NameKind;
 
 /// The completions at byte `offset` of `document`.
@@ -255,7 +255,7 @@ fn tags(document: &Document) -> Vec<CompletionItem> {
 fn guard(document: &Document, written: &str) -> Vec<CompletionItem> {
     let (_, function) = guard_word(written);
     if let Some(f) = function {
-        return match shoal_schema::expr::argument_of(f) {
+        return match Function::named(f).map(Function::argument) {
             Some(Argument::State) => document
                 .known_names(NameKind::State)
                 .into_iter()
@@ -281,19 +281,15 @@ fn guard(document: &Document, written: &str) -> Vec<CompletionItem> {
                 .map(|n| item(n, CompletionItemKind::FUNCTION, Some("guard".into()))),
         )
         .collect();
-    for (name, meaning) in BUILTIN_NAMES {
+    for builtin in Builtin::ALL {
         out.push(item(
-            name,
+            builtin.name(),
             CompletionItemKind::CONSTANT,
-            Some((*meaning).into()),
+            Some(builtin.meaning().into()),
         ));
     }
-    for (name, _) in FUNCTIONS {
-        let mut i = item(
-            name,
-            CompletionItemKind::FUNCTION,
-            function_doc(name).map(str::to_owned),
-        );
+    for name in Function::ALL.map(Function::name) {
+        let mut i = item(name, CompletionItemKind::FUNCTION, function_doc(name));
         i.insert_text = Some(format!("{name}($0)"));
         i.insert_text_format = Some(InsertTextFormat::SNIPPET);
         out.push(i);

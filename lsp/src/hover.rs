@@ -3,40 +3,18 @@
 
 use std::fmt::Write as _;
 
+use shoal_schema::expr::{Builtin, Function};
 use shoal_schema::key_schema;
 use shoal_schema::source::{KeyPath, SourceDoc};
 
 use crate::document::Document;
 use crate::names::NameKind;
 
-/// The names a guard may read that are not declared in the file.
-pub const BUILTIN_NAMES: &[(&str, &str)] = &[
-    (
-        "time_in_state",
-        "seconds since the fish entered its current state",
-    ),
-    ("speed", "the fish's speed, in metres per second"),
-    (
-        "size",
-        "the fish's body length, in metres (its own, when its radius is drawn per fish)",
-    ),
-];
-
-/// What a guard function does.
+/// What a guard function does: its signature and meaning, from the guard language's
+/// table.
 #[must_use]
-pub fn function_doc(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "visible" => "visible(TAG): how many fish with the tag the fish sees",
-        "nearest" => {
-            "nearest(TAG): the distance to the nearest fish with the tag it sees, in metres"
-        }
-        "in" => "in(STATE): 1 while the state (or one of its children) is active",
-        "time_in" => "time_in(STATE): seconds since the state was entered",
-        "heard" => {
-            "heard(EVENT): the distance, in metres, to where the event last came from (infinity if never)"
-        }
-        _ => return None,
-    })
+pub fn function_doc(name: &str) -> Option<String> {
+    Function::named(name).map(|f| format!("{}: {}", f.signature(), f.meaning()))
 }
 
 /// The hover text (Markdown) at byte `offset`, and the span it is about.
@@ -53,8 +31,8 @@ pub fn hover(document: &Document, offset: usize) -> Option<(String, std::ops::Ra
         if let Some(text) = function_doc(word) {
             return Some((format!("`{text}`"), span));
         }
-        if let Some((_, meaning)) = BUILTIN_NAMES.iter().find(|(n, _)| *n == word) {
-            return Some((format!("**`{word}`**: {meaning}"), span));
+        if let Some(builtin) = Builtin::named(word) {
+            return Some((format!("**`{word}`**: {}", builtin.meaning()), span));
         }
     }
     let key = path.last_key()?;
@@ -161,17 +139,4 @@ fn string_at(doc: &SourceDoc, path: &KeyPath) -> Option<String> {
     let raw = doc.text().get(at.value?)?;
     let value: toml_edit::Value = raw.parse().ok()?;
     value.as_str().map(str::to_owned)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use shoal_schema::expr::FUNCTIONS;
-
-    #[test]
-    fn every_guard_function_has_a_doc() {
-        for (name, _) in FUNCTIONS {
-            assert!(function_doc(name).is_some(), "{name}");
-        }
-    }
 }

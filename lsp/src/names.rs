@@ -506,12 +506,7 @@ impl NameIndex {
 
     fn expr_uses(&mut self, expr: &Expr, base: usize) {
         match &expr.kind {
-            ExprKind::Name(name)
-                if !matches!(
-                    name.as_str(),
-                    "true" | "false" | "time_in_state" | "speed" | "size"
-                ) =>
-            {
+            ExprKind::Name(name) if !shoal_schema::expr::is_reserved(name) => {
                 let kind = if self.declared(NameKind::Guard, name) {
                     NameKind::Guard
                 } else {
@@ -530,7 +525,9 @@ impl NameIndex {
                 tag_span,
             } => {
                 self.uses.push(Use {
-                    kind: match shoal_schema::expr::argument_of(function) {
+                    kind: match shoal_schema::expr::Function::named(function)
+                        .map(shoal_schema::expr::Function::argument)
+                    {
                         Some(shoal_schema::expr::Argument::State) => NameKind::State,
                         Some(shoal_schema::expr::Argument::Event) => NameKind::Event,
                         _ => NameKind::Tag,

@@ -210,19 +210,9 @@ pub enum RenameError {
 /// Names a state, behaviour, motivation or guard cannot take: the guard language's
 /// words and built-ins, and `any`.
 fn reserved(name: &str) -> bool {
-    let words = [
-        "and",
-        "or",
-        "not",
-        "true",
-        "false",
-        shoal_schema::species::ANY_STATE,
-    ];
-    words.contains(&name)
-        || crate::hover::BUILTIN_NAMES.iter().any(|(n, _)| *n == name)
-        || shoal_schema::expr::FUNCTIONS
-            .iter()
-            .any(|(f, _)| *f == name)
+    ["and", "or", "not", shoal_schema::species::ANY_STATE].contains(&name)
+        || shoal_schema::expr::is_reserved(name)
+        || shoal_schema::expr::Function::named(name).is_some()
 }
 
 /// The errors of `text` validated as the species at `path`: each one's code and message.

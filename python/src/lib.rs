@@ -311,8 +311,13 @@ impl World {
     /// the key as one number.
     fn drawn<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let w = &self.world;
-        let varies = (0..w.species().len())
-            .any(|s| w.plan(s).species.variation.iter().any(|v| v.key.to_string() == key));
+        let varies = (0..w.species().len()).any(|s| {
+            w.plan(s)
+                .species
+                .variation
+                .iter()
+                .any(|v| v.key.to_string() == key)
+        });
         if !varies {
             return Err(PyValueError::new_err(format!(
                 "no species of this world draws `{key}` from a distribution"

@@ -20,6 +20,7 @@ pub fn markdown() -> String {
     section(&mut out, "Species file", &species);
     section(&mut out, "Scene file", &scene);
     individuals(&mut out);
+    guards(&mut out);
     events(&mut out);
     codes(&mut out);
     out
@@ -45,6 +46,52 @@ fn individuals(out: &mut String) {
             .collect::<Vec<_>>()
             .join(", ")
     );
+}
+
+/// The guard language, from its table of words.
+fn guards(out: &mut String) {
+    use crate::expr::{Builtin, Function, LITERALS, OPERATORS};
+    out.push_str(
+        "## Guard language\n\n\
+         A transition's `when`, a named guard under `[guards]` and a level motivation's \
+         `rate` are expressions over numbers: comparisons and logic give 1 (true) or 0 \
+         (false), and a guard holds where its value is not 0. A name is a motivation of the \
+         species (its level, 0 to 1), a named guard (written out in place; chains may not \
+         loop), or one of the built-in names below.\n\n\
+         | built-in name | reads |\n|---|---|\n",
+    );
+    for b in Builtin::ALL {
+        let _ = writeln!(out, "| `{}` | {} |", b.name(), b.meaning());
+    }
+    out.push_str("\n| function | reads | its argument |\n|---|---|---|\n");
+    for f in Function::ALL {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} |",
+            f.signature(),
+            f.meaning(),
+            f.argument().accepts()
+        );
+    }
+    let literals: Vec<String> = LITERALS
+        .iter()
+        .map(|(word, value)| format!("`{word}` is {value}"))
+        .collect();
+    let _ = write!(
+        out,
+        "\nNumbers are written as in TOML (`0.5`, `3`); {}. Operators, loosest first \
+         (one comparison per operand: `a < b < c` is an error; brackets group):\n\n\
+         | operators | meaning |\n|---|---|\n",
+        literals.join(" and ")
+    );
+    for (symbols, meaning) in OPERATORS {
+        let spelled: Vec<String> = symbols
+            .split_whitespace()
+            .map(|o| format!("`{o}`"))
+            .collect();
+        let _ = writeln!(out, "| {} | {meaning} |", spelled.join(" "));
+    }
+    out.push('\n');
 }
 
 /// The built-in events, from their enum.

@@ -82,3 +82,65 @@ pub fn write(target: &Path, bytes: &[u8]) -> Result<()> {
     shoal_schema::write_atomic(target, bytes)
         .with_context(|| format!("could not write `{}`", target.display()))
 }
+
+/// A CSV file being written row by row, staged as [`stage`] does and committed whole.
+pub struct StagedCsv {
+    writer: csv::Writer<NamedTempFile>,
+    target: PathBuf,
+}
+
+impl StagedCsv {
+    /// Stages `target` and writes its `header`.
+    ///
+    /// # Errors
+    /// The target is refused, or the folder or file cannot be made or written.
+    pub fn create<I, T>(target: &Path, header: I) -> Result<Self>
+    where
+        I: IntoIterator<Item = T>,
+        T: AsRef<[u8]>,
+    {
+        let dir = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .with_context(|| format!("`{}` names no file", target.display()))?;
+        let staged = stage(dir, name)?;
+        let mut out = Self {
+            writer: csv::Writer::from_writer(staged.file),
+            target: staged.target,
+        };
+        out.row(header)?;
+        Ok(out)
+    }
+
+    /// Writes one row.
+    ///
+    /// # Errors
+    /// The write fails.
+    pub fn row<I, T>(&mut self, record: I) -> Result<()>
+    where
+        I: IntoIterator<Item = T>,
+        T: AsRef<[u8]>,
+    {
+        self.writer
+            .write_record(record)
+            .with_context(|| format!("could not write `{}`", self.target.display()))
+    }
+
+    /// Flushes the rows and renames the file into place.
+    ///
+    /// # Errors
+    /// The flush, sync or rename fails.
+    pub fn commit(self) -> Result<()> {
+        let target = self.target;
+        let file = self
+            .writer
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("{}", e.error()))
+            .with_context(|| format!("could not write `{}`", target.display()))?;
+        commit(file, &target)
+    }
+}

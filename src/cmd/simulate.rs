@@ -10,6 +10,8 @@ use shoal_schema::Loader;
 use shoal_study::record::{EVENT_COLUMNS, TRAJECTORY_COLUMNS};
 use shoal_study::{Evasion, Recorder, group_stats};
 
+use super::output::StagedCsv;
+
 /// Arguments of `shoal simulate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -66,47 +68,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let names = recorder.names().to_vec();
     let mut evasion = Evasion::new(&world);
 
-    let mut metrics_csv = None;
-    let mut traj_csv = None;
-    if let Some(out) = &args.out {
-        // Every target is checked before the run, so a refused one fails at once.
-        super::output::check_target(&out.join("summary.json"))?;
-        let staged = super::output::stage(out, "metrics.csv")?;
-        let metrics_path = staged.target;
-        let mut m = csv::Writer::from_writer(staged.file);
-        m.write_record(
-            recorder
-                .metrics_header()
-                .into_iter()
-                .chain(evasion.columns(&names)),
-        )
-        .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
-        metrics_csv = Some((m, metrics_path));
-        let staged = super::output::stage(out, "trajectories.csv")?;
-        let traj_path = staged.target;
-        let mut t = csv::Writer::from_writer(staged.file);
-        t.write_record(TRAJECTORY_COLUMNS)
-            .with_context(|| format!("could not write `{}`", traj_path.display()))?;
-        traj_csv = Some((t, traj_path));
-    }
-
-    let mut events_csv = match &args.events {
-        Some(target) => {
-            let (dir, name) = (
-                target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new(".")),
-                target.file_name().and_then(|n| n.to_str()).with_context(|| {
-                    format!("`--events {}`: name a file", target.display())
-                })?,
-            );
-            let staged = super::output::stage(dir, name)?;
-            let mut e = csv::Writer::from_writer(staged.file);
-            e.write_record(EVENT_COLUMNS)
-                .with_context(|| format!("could not write `{}`", staged.target.display()))?;
-            Some((e, staged.target))
-        }
-        None => None,
-    };
-
+    let mut csvs = Csvs::open(args, &recorder, &evasion)?;
     let bar = super::progress_bar(
         args.steps,
         "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
@@ -122,51 +84,18 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     for step in 1..=args.steps {
         world.step(dt);
         evasion.observe(&world);
-        if let Some((m, metrics_path)) = metrics_csv.as_mut() {
-            m.write_record(
-                recorder
-                    .metrics_row(&world, step)
-                    .into_iter()
-                    .chain(evasion.row(&world)),
-            )
-            .with_context(|| format!("could not write `{}`", metrics_path.display()))?;
-        }
-        if let Some((e, events_path)) = events_csv.as_mut() {
-            for row in recorder.event_rows(&world) {
-                e.write_record(row)
-                    .with_context(|| format!("could not write `{}`", events_path.display()))?;
-            }
-        }
-        if let Some((t, traj_path)) = traj_csv.as_mut()
-            && step % args.every.max(1) == 0
-        {
-            for row in recorder.trajectory_rows(&world, step) {
-                t.write_record(row)
-                    .with_context(|| format!("could not write `{}`", traj_path.display()))?;
-            }
-        }
+        csvs.record(&world, step, args.every, &recorder, &evasion)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
     let summary = summary(&world, &names, &evasion);
     print!("{}", summary.0);
-    if let Some((writer, target)) = events_csv {
-        let file = writer
-            .into_inner()
-            .map_err(|e| anyhow::anyhow!("{}", e.error()))
-            .with_context(|| format!("could not write `{}`", target.display()))?;
-        super::output::commit(file, &target)?;
+    // The run is complete: only now does any output replace the previous run's.
+    csvs.commit()?;
+    if let Some(target) = &args.events {
         eprintln!("wrote {}", target.display());
     }
     if let Some(out) = &args.out {
-        // The run is complete: only now does any output replace the previous run's.
-        for (writer, target) in [metrics_csv, traj_csv].into_iter().flatten() {
-            let file = writer
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("{}", e.error()))
-                .with_context(|| format!("could not write `{}`", target.display()))?;
-            super::output::commit(file, &target)?;
-        }
         super::output::write(
             &out.join("trajectories.toml"),
             trajectories_sidecar(&world, dt, args.every).as_bytes(),
@@ -181,6 +110,86 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The CSV files a run writes as it goes: the per-step metrics and the trajectories
+/// (with `--out`) and the event log (with `--events`).
+struct Csvs {
+    metrics: Option<StagedCsv>,
+    trajectories: Option<StagedCsv>,
+    events: Option<StagedCsv>,
+}
+
+impl Csvs {
+    /// Stages every file the arguments ask for, with its header, before the run.
+    fn open(args: &Args, recorder: &Recorder, evasion: &Evasion) -> Result<Self> {
+        let (mut metrics, mut trajectories) = (None, None);
+        if let Some(out) = &args.out {
+            // Every target is checked before the run, so a refused one fails at once.
+            super::output::check_target(&out.join("summary.json"))?;
+            let header = recorder
+                .metrics_header()
+                .into_iter()
+                .chain(evasion.columns(recorder.names()));
+            metrics = Some(StagedCsv::create(&out.join("metrics.csv"), header)?);
+            trajectories = Some(StagedCsv::create(
+                &out.join("trajectories.csv"),
+                TRAJECTORY_COLUMNS,
+            )?);
+        }
+        let events = match &args.events {
+            Some(target) => Some(StagedCsv::create(target, EVENT_COLUMNS)?),
+            None => None,
+        };
+        Ok(Self {
+            metrics,
+            trajectories,
+            events,
+        })
+    }
+
+    /// The rows of the step just taken.
+    fn record(
+        &mut self,
+        world: &World,
+        step: u64,
+        every: u64,
+        recorder: &Recorder,
+        evasion: &Evasion,
+    ) -> Result<()> {
+        if let Some(m) = self.metrics.as_mut() {
+            m.row(
+                recorder
+                    .metrics_row(world, step)
+                    .into_iter()
+                    .chain(evasion.row(world)),
+            )?;
+        }
+        if let Some(e) = self.events.as_mut() {
+            for row in recorder.event_rows(world) {
+                e.row(row)?;
+            }
+        }
+        if let Some(t) = self.trajectories.as_mut()
+            && step.is_multiple_of(every.max(1))
+        {
+            for row in recorder.trajectory_rows(world, step) {
+                t.row(row)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Renames every file into place.
+    fn commit(self) -> Result<()> {
+        for csv in [self.metrics, self.trajectories, self.events]
+            .into_iter()
+            .flatten()
+        {
+            csv.commit()?;
+        }
+        Ok(())
+    }
 }
 
 /// `drawn.csv`: each fish's own value of every key its species draws from a
@@ -199,7 +208,8 @@ fn drawn_csv(world: &World, names: &[String]) -> Result<Vec<u8>> {
             ])?;
         }
     }
-    out.into_inner().map_err(|e| anyhow::anyhow!("{}", e.error()))
+    out.into_inner()
+        .map_err(|e| anyhow::anyhow!("{}", e.error()))
 }
 
 /// The description `shoal tracks` reads beside `trajectories.csv`: its frame rate, its

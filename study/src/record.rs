@@ -210,7 +210,12 @@ fn describe(world: &World, e: &Event) -> Described {
             }
         }
         Event::Sighted { fish, slot } => {
-            let sees = &world.plan(world.fish.species(fish as usize)).species.file.perception.sees;
+            let sees = &world
+                .plan(world.fish.species(fish as usize))
+                .species
+                .file
+                .perception
+                .sees;
             Described {
                 why: sees.get(usize::from(slot)).cloned().unwrap_or_default(),
                 ..plain("sighted", fish)

@@ -35,7 +35,22 @@ impl Operand {
             Op::InState(i) => Self::InState(i),
             Op::TimeIn(i) => Self::TimeIn(i),
             Op::Heard(i) => Self::Heard(i),
-            _ => return None,
+            // Every instruction that computes rather than reads, listed so that a new
+            // input cannot fall through unhandled.
+            Op::Neg
+            | Op::Not
+            | Op::Add
+            | Op::Sub
+            | Op::Mul
+            | Op::Div
+            | Op::Lt
+            | Op::Le
+            | Op::Gt
+            | Op::Ge
+            | Op::Eq
+            | Op::Ne
+            | Op::And
+            | Op::Or => return None,
         })
     }
 

@@ -434,7 +434,13 @@ impl World {
         if self.plans[prey_species].listens & KIN_EATEN != 0 {
             let range = self.plans[prey_plan].species.file.perception.range;
             #[expect(clippy::cast_possible_truncation, reason = "fish ids fit in u32")]
-            self.broadcast(prey as u32, self.fish.pos(prey), range, KIN_EATEN, Some(prey_species));
+            self.broadcast(
+                prey as u32,
+                self.fish.pos(prey),
+                range,
+                KIN_EATEN,
+                Some(prey_species),
+            );
         }
         let value = self.plans[prey_plan].species.file.body.food_value;
         let delay = self.respawn[prey_species].delay;

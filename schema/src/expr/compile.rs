@@ -4,6 +4,7 @@ use std::ops::Range;
 
 use super::ast::{BinOp, Expr, ExprKind};
 use super::program::{OPS_LIMIT, Op, Program, STACK_LIMIT};
+use super::vocabulary::{Argument, Builtin, Function};
 
 /// Why an expression could not be compiled, and where in its text.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -51,32 +52,6 @@ pub trait Resolver {
     }
 }
 
-/// What a guard function's argument names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Argument {
-    /// A tag of `perception.sees`.
-    Tag,
-    /// A state.
-    State,
-    /// An event of the species (one it waits for, emits or heeds).
-    Event,
-}
-
-/// The functions of the guard language, with what each one's argument names.
-pub const FUNCTIONS: [(&str, Argument); 5] = [
-    ("visible", Argument::Tag),
-    ("nearest", Argument::Tag),
-    ("in", Argument::State),
-    ("time_in", Argument::State),
-    ("heard", Argument::Event),
-];
-
-/// What function `name`'s argument names, if it is a function.
-#[must_use]
-pub fn argument_of(name: &str) -> Option<Argument> {
-    FUNCTIONS.iter().find(|(f, _)| *f == name).map(|(_, a)| *a)
-}
-
 /// The closest of `candidates` to `word`, if one is close enough to be a likely typo.
 #[must_use]
 pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
@@ -116,11 +91,11 @@ fn emit_name(
         out.ops.push(op);
         Ok(1)
     };
-    match name {
-        "time_in_state" => leaf(out, Op::TimeInState),
-        "speed" => leaf(out, Op::Speed),
-        "size" => leaf(out, Op::Size),
-        _ => {
+    match Builtin::named(name) {
+        Some(Builtin::TimeInState) => leaf(out, Op::TimeInState),
+        Some(Builtin::Speed) => leaf(out, Op::Speed),
+        Some(Builtin::Size) => leaf(out, Op::Size),
+        None => {
             if let Some(i) = r.motivation(name) {
                 return leaf(out, Op::Motivation(i));
             }
@@ -215,26 +190,22 @@ fn emit_call(
     r: &dyn Resolver,
     out: &mut Program,
 ) -> Result<usize, CompileError> {
-    let make: fn(u16) -> Op = match function {
-        "visible" => Op::Visible,
-        "nearest" => Op::Nearest,
-        "in" => Op::InState,
-        "time_in" => Op::TimeIn,
-        "heard" => Op::Heard,
-        _ => {
-            return Err(CompileError {
-                message: format!("unknown function `{function}`"),
-                span: expr.span.clone(),
-                help: suggest(function, FUNCTIONS.map(|(f, _)| f)).or_else(|| {
-                    Some(
-                        "functions: visible(tag), nearest(tag), in(state), time_in(state), heard(event)"
-                            .into(),
-                    )
-                }),
-            });
-        }
+    let Some(called) = Function::named(function) else {
+        return Err(CompileError {
+            message: format!("unknown function `{function}`"),
+            span: expr.span.clone(),
+            help: suggest(function, Function::ALL.map(Function::name))
+                .or_else(|| Some(format!("functions: {}", Function::signatures()))),
+        });
     };
-    let argument = argument_of(function).unwrap_or(Argument::Tag);
+    let make: fn(u16) -> Op = match called {
+        Function::Visible => Op::Visible,
+        Function::Nearest => Op::Nearest,
+        Function::In => Op::InState,
+        Function::TimeIn => Op::TimeIn,
+        Function::Heard => Op::Heard,
+    };
+    let argument = called.argument();
     let found = match argument {
         Argument::Tag => r.tag(tag),
         Argument::State => r.state(tag),

@@ -19,8 +19,10 @@ mod ast;
 mod compile;
 mod parser;
 mod program;
+mod vocabulary;
 
 pub use ast::{BinOp, Expr, ExprKind};
-pub use compile::{Argument, CompileError, FUNCTIONS, Resolver, argument_of, compile, suggest};
+pub use compile::{CompileError, Resolver, compile, suggest};
 pub use parser::{ParseError, parse};
 pub use program::{GuardInputs, OPS_LIMIT, Op, Program, STACK_LIMIT};
+pub use vocabulary::{Argument, Builtin, Function, LITERALS, OPERATORS, is_reserved};

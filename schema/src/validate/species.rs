@@ -12,12 +12,6 @@ use crate::expr::{self, Program, Resolver, suggest};
 use crate::source::{KeyPath, SourceDoc};
 use crate::species::{Behaviour, FOOD_TAG, KIN_TAG, SpeciesFile};
 
-/// Names the guard language defines itself; a motivation or guard may not take them.
-const BUILTIN_NAMES: [&str; 5] = ["time_in_state", "speed", "size", "true", "false"];
-
-/// The built-in names, for suggestions.
-const BUILTIN_VALUES: [&str; 3] = ["time_in_state", "speed", "size"];
-
 /// Runs every semantic check; returns the findings and, when there is no error, the machine.
 pub fn check(file: &SpeciesFile, doc: &SourceDoc) -> (Vec<Diagnostic>, Option<Machine>) {
     let mut c = Checker {
@@ -271,7 +265,7 @@ impl<'a> Checker<'a> {
     fn names(&mut self) {
         let file = self.file;
         for name in file.motivations.keys() {
-            if BUILTIN_NAMES.contains(&name.as_str()) {
+            if crate::expr::is_reserved(name) {
                 self.error(
                     "reserved-name",
                     &path("motivations").key(name),
@@ -281,7 +275,7 @@ impl<'a> Checker<'a> {
         }
         for name in file.guards.keys() {
             let at = path("guards").key(name);
-            if BUILTIN_NAMES.contains(&name.as_str()) {
+            if crate::expr::is_reserved(name) {
                 self.error(
                     "reserved-name",
                     &at,
@@ -487,7 +481,7 @@ impl Resolver for Names<'_> {
     fn names(&self) -> Vec<String> {
         let mut names: Vec<String> = self.file.motivations.keys().cloned().collect();
         names.extend(self.file.guards.keys().cloned());
-        names.extend(BUILTIN_VALUES.map(String::from));
+        names.extend(expr::Builtin::ALL.map(|b| b.name().to_owned()));
         names
     }
 
