@@ -137,10 +137,13 @@ fn values(document: &Document, key: &KeyPath, written: &str) -> Vec<CompletionIt
             .map(|n| item(n, CompletionItemKind::VARIABLE, Some("motivation".into())))
             .collect(),
         (_, Some("on" | "emit")) => events(document),
+        (Some("behaviours"), Some("event")) => heeded_events(document),
         (Some("transitions"), Some("when"))
         | (Some("guards"), _)
         | (Some("motivations"), Some("rate")) => guard(document, written),
-        (_, Some("sees" | "fears" | "from" | "targets" | "prey" | "tags")) => tags(document),
+        (_, Some("sees")) => tags(document, true),
+        (_, Some("tags")) => tags(document, false),
+        (_, Some("fears" | "from" | "targets" | "prey")) => seen_tags(document),
         _ => enumerated(document, key),
     }
 }
@@ -222,8 +225,63 @@ fn events(document: &Document) -> Vec<CompletionItem> {
     out
 }
 
-fn tags(document: &Document) -> Vec<CompletionItem> {
-    let mut seen: Vec<String> = vec![KIN_TAG.into(), FOOD_TAG.into()];
+/// The events this species names (waits for, emits or heeds): what `heard(` accepts.
+fn species_events(document: &Document) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for u in document.known().flat_map(|k| &k.uses) {
+        if u.kind == NameKind::Event && !out.contains(&u.name) {
+            out.push(u.name.clone());
+        }
+    }
+    out
+}
+
+/// What a `source` behaviour may heed: an event fish emit (this species' own, as
+/// written), or `kin_eaten`, the one built-in event that comes from a place.
+fn heeded_events(document: &Document) -> Vec<CompletionItem> {
+    let kin_eaten = BuiltinEvent::KinEaten;
+    let mut out = vec![item(
+        kin_eaten.name(),
+        CompletionItemKind::EVENT,
+        Some(kin_eaten.meaning().into()),
+    )];
+    for name in species_events(document) {
+        if BuiltinEvent::named(&name).is_none() {
+            out.push(item(
+                &name,
+                CompletionItemKind::EVENT,
+                Some("emitted".into()),
+            ));
+        }
+    }
+    out
+}
+
+/// The tags of `perception.sees`: the only ones a guard's `visible(`/`nearest(`, a
+/// behaviour's `from` and a motivation's `fears` may name.
+fn seen_tags(document: &Document) -> Vec<CompletionItem> {
+    let text = document
+        .value_in_chain(&KeyPath::parse("perception.sees"))
+        .unwrap_or_default();
+    let mut seen: Vec<&str> = Vec::new();
+    for tag in text.split('"').skip(1).step_by(2) {
+        if !seen.contains(&tag) {
+            seen.push(tag);
+        }
+    }
+    seen.into_iter()
+        .map(|t| item(t, CompletionItemKind::CONSTANT, Some("seen tag".into())))
+        .collect()
+}
+
+/// Tags to offer in `sees` (`reserved`: with `kin` and `food`, which only a fish's
+/// senses take) or in the species' own `tags` (without them).
+fn tags(document: &Document, reserved: bool) -> Vec<CompletionItem> {
+    let mut seen: Vec<String> = if reserved {
+        vec![KIN_TAG.into(), FOOD_TAG.into()]
+    } else {
+        Vec::new()
+    };
     if let Some(doc) = document.best_doc() {
         for path in ["tags", "perception.sees"] {
             let node = doc.locate(&KeyPath::parse(path));
@@ -261,12 +319,11 @@ fn guard(document: &Document, written: &str) -> Vec<CompletionItem> {
                 .into_iter()
                 .map(|n| item(n, CompletionItemKind::CLASS, Some("state".into())))
                 .collect(),
-            Some(Argument::Event) => document
-                .known_names(NameKind::Event)
+            Some(Argument::Event) => species_events(document)
                 .into_iter()
-                .map(|n| item(n, CompletionItemKind::EVENT, Some("event".into())))
+                .map(|n| item(&n, CompletionItemKind::EVENT, Some("event".into())))
                 .collect(),
-            Some(Argument::Tag) => tags(document),
+            Some(Argument::Tag) => seen_tags(document),
             None => Vec::new(),
         };
     }

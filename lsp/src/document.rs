@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use lsp_types::Uri;
-use shoal_schema::source::SourceDoc;
+use shoal_schema::source::{KeyPath, SourceDoc};
 use shoal_schema::{FileKind, detect_kind};
 
 use crate::names::{NameIndex, NameKind};
@@ -109,6 +109,29 @@ impl Document {
     /// then those of each file it `extends`, nearest first.
     pub fn known(&self) -> impl Iterator<Item = &NameIndex> {
         std::iter::once(&self.last_names).chain(self.parents.iter().map(|p| &p.names))
+    }
+
+    /// The raw text of the value at `path`, from this file or, where it does not write
+    /// it, from the nearest file it `extends` that does.
+    #[must_use]
+    pub fn value_in_chain(&self, path: &KeyPath) -> Option<String> {
+        let own = self.best_doc().and_then(|doc| {
+            let node = doc.locate(path);
+            node.value
+                .filter(|_| node.exact)
+                .and_then(|s| doc.text().get(s))
+                .map(str::to_owned)
+        });
+        own.or_else(|| {
+            self.parents.iter().find_map(|p| {
+                let doc = SourceDoc::parse(&p.file.text).ok()?;
+                let node = doc.locate(path);
+                node.value
+                    .filter(|_| node.exact)
+                    .and_then(|s| doc.text().get(s))
+                    .map(str::to_owned)
+            })
+        })
     }
 
     /// The text parsed, when it parses as it is.

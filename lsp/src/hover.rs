@@ -36,6 +36,10 @@ pub fn hover(document: &Document, offset: usize) -> Option<(String, std::ops::Ra
         }
     }
     let key = path.last_key()?;
+    if let Some(text) = distribution_key(document, doc, &path, key) {
+        let span = doc.key_span(&path).unwrap_or(offset..offset);
+        return Some((text, span));
+    }
     let found = key_schema(document.kind, Some(doc), &path)?;
     // A tag (`kind`, `model`) has no text of its own: its table's kind says what it is.
     let mut parent = path.clone();
@@ -44,7 +48,60 @@ pub fn hover(document: &Document, offset: usize) -> Option<(String, std::ops::Ra
         .description
         .or_else(|| key_schema(document.kind, Some(doc), &parent).and_then(|p| p.description))?;
     let span = doc.key_span(&path).unwrap_or(offset..offset);
-    Some((format!("**`{key}`** (`{path}`)\n\n{description}"), span))
+    let drawn = drawn_from(doc, &path)
+        .map(|d| {
+            let when = if path.keys().take(2).eq(["body", "gait"]) {
+                "at each kick"
+            } else {
+                "once for each fish when it spawns"
+            };
+            format!(
+                "\n\nDrawn {when} from `{d}`, clamped into the key's range; the species as a whole stands at its central value."
+            )
+        })
+        .unwrap_or_default();
+    Some((
+        format!("**`{key}`** (`{path}`)\n\n{description}{drawn}"),
+        span,
+    ))
+}
+
+/// A key of a distribution (`sd` in `cruise_speed = { mean = 1, sd = 0.2 }`): what it is,
+/// and which number it is drawn for.
+fn distribution_key(
+    document: &Document,
+    doc: &SourceDoc,
+    path: &KeyPath,
+    key: &str,
+) -> Option<String> {
+    let (_, meaning) = shoal_schema::DISTRIBUTION_KEYS
+        .iter()
+        .find(|(k, _)| *k == key)?;
+    let mut number = path.clone();
+    number.0.pop();
+    let schema = key_schema(document.kind, Some(doc), &number)?;
+    let is_number = matches!(
+        schema
+            .schema
+            .get("type")
+            .and_then(serde_json::Value::as_str),
+        Some("number")
+    );
+    is_number.then(|| format!("**`{key}`**: {meaning}, which each fish's `{number}` is drawn from"))
+}
+
+/// The distribution written at `path`, as its text, if the value there is one.
+fn drawn_from(doc: &SourceDoc, path: &KeyPath) -> Option<String> {
+    let at = doc.locate(path);
+    let raw = doc.text().get(at.value?)?.trim();
+    let table: toml_edit::Value = raw.parse().ok()?;
+    table
+        .as_inline_table()
+        .filter(|t| {
+            t.iter()
+                .all(|(k, _)| shoal_schema::DISTRIBUTION_KEYS.iter().any(|(d, _)| *d == k))
+        })
+        .map(|_| raw.split_whitespace().collect::<Vec<_>>().join(" "))
 }
 
 /// Whether the value at `path` is a guard expression.

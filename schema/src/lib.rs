@@ -79,5 +79,5 @@ pub use scene::{
     Terrain, WorldBox,
 };
 pub use species::{SpeciesFile, SwimParams};
-pub use variation::{Bounds, Distribution, VARYING_TABLES, Varying};
+pub use variation::{Bounds, DISTRIBUTION_KEYS, Distribution, VARYING_TABLES, Varying};
 pub use write::{permissions_for, write_atomic};

@@ -177,6 +177,28 @@ impl Bounds {
     }
 }
 
+/// The keys of a distribution written at a number, with what each is.
+pub const DISTRIBUTION_KEYS: [(&str, &str); 6] = [
+    ("mean", "the mean of a normal distribution (`{ mean, sd }`)"),
+    (
+        "sd",
+        "the standard deviation of a normal distribution, 0 or more",
+    ),
+    (
+        "min",
+        "the smallest value of a uniform distribution (`{ min, max }`)",
+    ),
+    ("max", "the largest value of a uniform distribution"),
+    (
+        "median",
+        "the median of a log-normal distribution (`{ median, log_sd }`), above 0: for sizes",
+    ),
+    (
+        "log_sd",
+        "the standard deviation of a log-normal's natural logarithm, 0 or more",
+    ),
+];
+
 /// The share of a key's draws beyond which a spread is warned of (clamped into the
 /// key's range, or out of the body's speed order): more than one fish in a hundred.
 pub const WIDE_SHARE: f64 = 0.01;

@@ -274,3 +274,55 @@ async def test_a_burst_coast_gait_completes_its_keys_and_a_slow_kick_is_an_error
             break
     assert order, "no gait-order error for a kick slower than the glide's floor"
     assert order[0].range.start.line == position_of(slow, "kick_speed =").line
+
+
+GUPPY = ROOT / "species" / "guppy.toml"
+VARIED = ROOT / "species" / "schooling" / "varied.toml"
+
+
+async def complete_at_end(client: LanguageClient, path, text: str) -> set[str]:
+    open_text(client, path, text)
+    lines = text.split("\n")
+    at = types.Position(line=len(lines) - 1, character=len(lines[-1]))
+    result = await client.text_document_completion_async(
+        types.CompletionParams(text_document=types.TextDocumentIdentifier(uri=path.as_uri()), position=at)
+    )
+    items = result.items if hasattr(result, "items") else result
+    return {i.label for i in items}
+
+
+async def test_completion_offers_only_what_the_validator_accepts(client: LanguageClient):
+    text = GUPPY.read_text()
+    # `heard(`: the events the guppy names (it emits and waits for `alarm`).
+    heard = await complete_at_end(client, GUPPY, text + '\n[guards]\nnear_alarm = "heard(')
+    assert "alarm" in heard, heard
+    assert not heard & {"caught", "lost_target", "predator"}, heard
+    # A `source` behaviour's `event`: events fish emit, and `kin_eaten`.
+    source = await complete_at_end(
+        client, GUPPY, text + '\n[behaviours.toward]\nkind = "source"\nevent = "'
+    )
+    assert {"alarm", "kin_eaten"} <= source, source
+    assert "caught" not in source, "a built-in event with no origin"
+    # `visible(`: the tags of `perception.sees`, not the species' own.
+    visible = await complete_at_end(client, GUPPY, text + '\n[guards]\nnear = "visible(')
+    assert visible == {"predator", "kin", "food"}, visible
+    # A flee's `from = [`: the same.
+    flee = await complete_at_end(
+        client, GUPPY, text + '\n[behaviours.run]\nkind = "flee"\nfrom = ["'
+    )
+    assert flee == {"predator", "kin", "food"}, flee
+
+
+async def test_hover_explains_a_distribution_and_says_a_key_is_drawn(client: LanguageClient):
+    text = open_text(client, VARIED)
+    uri = types.TextDocumentIdentifier(uri=VARIED.as_uri())
+    sd = await client.text_document_hover_async(
+        types.HoverParams(text_document=uri, position=position_of(text, "sd = 0.4"))
+    )
+    assert sd is not None and "standard deviation" in sd.contents.value, sd
+    assert "body.cruise_speed" in sd.contents.value, sd.contents.value
+    key = await client.text_document_hover_async(
+        types.HoverParams(text_document=uri, position=position_of(text, "cruise_speed = {"))
+    )
+    assert key is not None and "Drawn once for each fish" in key.contents.value, key
+    assert "{ mean = 3.0, sd = 0.4 }" in key.contents.value, key.contents.value
