@@ -177,6 +177,30 @@ fn tracks_stats_and_compare_write_their_tables_and_pictures() {
         "the same file is at distance 0: {text}"
     );
     assert!(cmp_out.join("compare.png").is_file() && cmp_out.join("compare.csv").is_file());
+    // Data with no sidecar, described by flags, against the run with its own: the flags
+    // describe the data, and do not clash with the model's sidecar.
+    let data = dir.join("tracked.csv");
+    std::fs::copy(&traj, &data).expect("copy the run");
+    let (code, text, err) = common::shoal(
+        root,
+        &[
+            "tracks",
+            "compare",
+            data.to_str().expect("utf-8"),
+            traj.to_str().expect("utf-8"),
+            "--frame-rate",
+            "10",
+            "--unit",
+            "m",
+            "--body-length",
+            "0.4",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        text.contains("distance (sum of W1 / data spread): 0.0000"),
+        "the same fish, described twice: {text}"
+    );
 }
 
 #[test]

@@ -43,8 +43,19 @@ enum Command {
         data: PathBuf,
         /// The model's tracks (a `shoal simulate --out` folder's `trajectories.csv`).
         sim: PathBuf,
+        /// How to read and window both; its `--frame-rate`, `--unit` and
+        /// `--body-length` describe the data only.
         #[command(flatten)]
         read: ReadArgs,
+        /// The model's frame rate, where its own sidecar does not say it.
+        #[arg(long)]
+        model_frame_rate: Option<f64>,
+        /// The model's coordinate unit, where its header and sidecar do not say it.
+        #[arg(long, value_parser = parse_unit)]
+        model_unit: Option<Unit>,
+        /// The model's body length in its unit, where its sidecar does not say it.
+        #[arg(long)]
+        model_body_length: Option<f64>,
         /// Folder for `compare.csv` and `compare.png`.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -217,10 +228,20 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             data,
             sim,
             read,
+            model_frame_rate,
+            model_unit,
+            model_body_length,
             out,
         } => {
             let seen = read.stats(data, &read.read(data)?)?;
-            let made = read.stats(sim, &read.read(sim)?)?;
+            // The model is described by its own flags (or its sidecar), not the data's.
+            let model = ReadArgs {
+                frame_rate: *model_frame_rate,
+                unit: *model_unit,
+                body_length: *model_body_length,
+                ..read.clone()
+            };
+            let made = model.stats(sim, &model.read(sim)?)?;
             let comparison = Comparison::of(&seen, &made, &Statistic::ALL);
             print!("{}", comparison_table(&comparison));
             if let Some(out) = out {
