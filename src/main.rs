@@ -4,6 +4,7 @@
 //! `edit`.
 
 mod cmd;
+mod common;
 
 use std::process::ExitCode;
 

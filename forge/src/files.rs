@@ -78,3 +78,38 @@ pub fn collect(
     }
     Ok(())
 }
+
+/// The files under some paths, each loaded and checked as `shoal validate` checks them.
+#[derive(Debug)]
+pub struct Checked {
+    /// The loader, holding one report per file read (with the files they pulled in).
+    pub loader: shoal_schema::Loader,
+    /// Links passed over because they lead out of the project.
+    pub skipped: Vec<PathBuf>,
+    /// Files that could not be read, each as `could not read `PATH`: WHY`.
+    pub unreadable: Vec<String>,
+}
+
+/// Collects the species and scene files under each of `paths` ([`collect`]) and loads
+/// each one: the validate flow of the command line and the Python package, written once.
+///
+/// # Errors
+/// A path that does not exist or a folder that cannot be listed.
+pub fn check(paths: &[PathBuf]) -> Result<Checked, CollectError> {
+    let (mut files, mut skipped) = (Vec::new(), Vec::new());
+    for path in paths {
+        collect(path, &mut files, &mut skipped)?;
+    }
+    let mut loader = shoal_schema::Loader::new();
+    let mut unreadable = Vec::new();
+    for file in &files {
+        if let Err(shoal_schema::LoadError::Io { path, source }) = loader.any(file) {
+            unreadable.push(format!("could not read `{}`: {source}", path.display()));
+        }
+    }
+    Ok(Checked {
+        loader,
+        skipped,
+        unreadable,
+    })
+}

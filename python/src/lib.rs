@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shoal_runtime::World as RuntimeWorld;
 use shoal_schema::Loader;
-use shoal_study::{Recorder, Run, Setting, Sweep};
+use shoal_study::{Run, Setting, Sweep};
 
 /// A located finding of the validator, as `shoal validate` prints it.
 #[pyclass(frozen, get_all, module = "shoal._native")]
@@ -55,22 +55,13 @@ impl Finding {
     reason = "pyo3 hands arguments over owned"
 )]
 fn validate(paths: Vec<PathBuf>) -> PyResult<Vec<Finding>> {
-    let (mut files, mut skipped) = (Vec::new(), Vec::new());
-    for path in &paths {
-        shoal_forge::files::collect(path, &mut files, &mut skipped)
-            .map_err(|e| PyIOError::new_err(e.to_string()))?;
-    }
-    let mut loader = Loader::new();
-    for file in &files {
-        if let Err(shoal_schema::LoadError::Io { path, source }) = loader.any(file) {
-            return Err(PyIOError::new_err(format!(
-                "could not read `{}`: {source}",
-                path.display()
-            )));
-        }
+    let checked =
+        shoal_forge::files::check(&paths).map_err(|e| PyIOError::new_err(e.to_string()))?;
+    if let Some(first) = checked.unreadable.first() {
+        return Err(PyIOError::new_err(first.clone()));
     }
     let cwd = std::env::current_dir().unwrap_or_default();
-    let reports = loader.reports();
+    let reports = checked.loader.reports();
     let names: Vec<String> = reports
         .iter()
         .map(|r| shoal_forge::relative_path(&r.path, &cwd))
@@ -379,27 +370,21 @@ fn simulate_csv(
         .filter(|&e| e >= 1)
         .ok_or_else(|| PyValueError::new_err(format!("`every` is 1 or more, not {every}")))?;
     let seed = seed.unwrap_or(scene.loaded.file.seed);
-    let mut world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
+    let world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let dt = scene.loaded.file.dt;
     py.detach(|| {
-        let recorder = Recorder::new(&world);
-        // The attacks on each prey species, followed as `shoal simulate` follows them.
-        let mut evasion = shoal_study::Evasion::new(&world);
+        // Recorded as `shoal simulate` records it.
+        let mut run = shoal_study::record::RecordedRun::new(world, dt, every);
         let mut metrics = csv::Writer::from_writer(Vec::new());
         let mut trajectories = csv::Writer::from_writer(Vec::new());
-        let columns = evasion.columns(recorder.names());
-        metrics.write_record(recorder.metrics_header().into_iter().chain(columns))?;
+        metrics.write_record(run.metrics_header())?;
         trajectories.write_record(shoal_study::record::TRAJECTORY_COLUMNS)?;
-        for step in 1..=steps {
-            world.step(dt);
-            evasion.observe(&world);
-            let row = recorder.metrics_row(&world, step);
-            metrics.write_record(row.into_iter().chain(evasion.row(&world)))?;
-            if step % every == 0 {
-                for row in recorder.trajectory_rows(&world, step) {
-                    trajectories.write_record(row)?;
-                }
+        for _ in 0..steps {
+            let rows = run.step();
+            metrics.write_record(rows.metrics)?;
+            for row in rows.trajectories {
+                trajectories.write_record(row)?;
             }
         }
         let text = |w: csv::Writer<Vec<u8>>| {

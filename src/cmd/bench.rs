@@ -120,7 +120,7 @@ fn throughput(scene: &Scene, args: &Args) -> Result<()> {
 /// An invalid scene.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
-    let scene = super::simulate::load(&path)?;
+    let scene = crate::common::scene::load(&path)?;
     if args.digest {
         // The digest's large world grows on all sides, as it always has, so that digests
         // compare across versions.

@@ -12,7 +12,7 @@ use anyhow::{Context, Result, bail};
 use shoal_study::{Bounds, Filming, Fit, Fitted, Setting, Stage};
 use shoal_tracks::{Statistic, Stats};
 
-use super::tracks::{
+use crate::common::tracks::{
     DATA_COLOUR, MODEL_COLOUR, ReadArgs, comparison_csv, comparison_table, tracks_named,
 };
 
@@ -84,7 +84,7 @@ fn parse_bounds(text: &str) -> Result<Bounds, String> {
 /// An invalid scene or tracks, a key the species refuses, or an output that cannot be
 /// written.
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let scene = super::simulate::load(&args.scene)?;
+    let scene = crate::common::scene::load(&args.scene)?;
     let options = args.read.options();
     let (data, frame_rate, trial_frames) = args.read.trials(&args.tracks)?;
     let species = args

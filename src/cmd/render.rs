@@ -61,7 +61,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
     // A refused output fails before any work.
     super::output::check_target(&args.out)?;
-    let scene = super::simulate::load(&path)?;
+    let scene = crate::common::scene::load(&path)?;
     let mut world = World::from_scene_with_seed(&scene, args.seed.unwrap_or(scene.file.seed))
         .context("could not build the world")?;
     let gpu = Gpu::headless().context("could not open a graphics device")?;

@@ -6,9 +6,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use shoal_runtime::World;
-use shoal_schema::Loader;
 use shoal_study::record::{EVENT_COLUMNS, TRAJECTORY_COLUMNS};
-use shoal_study::{Evasion, Recorder, group_stats};
+use shoal_study::record::{RecordedRun, StepRows};
+use shoal_study::{Evasion, group_stats};
 
 use super::output::StagedCsv;
 
@@ -38,37 +38,19 @@ pub struct Args {
     events: Option<PathBuf>,
 }
 
-/// Loads a scene, printing every diagnostic if it is invalid.
-///
-/// # Errors
-/// The scene or one of its species is invalid or unreadable.
-pub fn load(scene: &std::path::Path) -> Result<shoal_schema::Scene> {
-    let mut loader = Loader::new();
-    let result = loader.scene(scene);
-    for report in loader.reports() {
-        if !report.diagnostics.is_empty() {
-            eprint!("{}", report.render(false));
-        }
-    }
-    result.with_context(|| format!("could not load scene `{}`", scene.display()))
-}
-
 /// Runs the command.
 ///
 /// # Errors
 /// An invalid scene or an output file that could not be written.
 pub fn run(args: &Args) -> Result<ExitCode> {
     let path = super::scene_or_default(args.scene.clone());
-    let scene = load(&path)?;
+    let scene = crate::common::scene::load(&path)?;
     let seed = args.seed.unwrap_or(scene.file.seed);
     let dt = args.dt.unwrap_or(scene.file.dt);
-    let mut world =
-        World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
-    let recorder = Recorder::new(&world);
-    let names = recorder.names().to_vec();
-    let mut evasion = Evasion::new(&world);
-
-    let mut csvs = Csvs::open(args, &recorder, &evasion)?;
+    let world = World::from_scene_with_seed(&scene, seed).context("could not build the world")?;
+    let mut run = RecordedRun::new(world, dt, args.every);
+    let names = run.recorder.names().to_vec();
+    let mut csvs = Csvs::open(args, &run)?;
     let bar = super::progress_bar(
         args.steps,
         "{spinner} simulating [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
@@ -76,19 +58,19 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     eprintln!(
         "scene `{}`: {} fish of {} species, seed {seed}, dt {dt} s, {} steps ({:.1} s simulated)",
         scene.file.name,
-        world.fish_count(),
+        run.world.fish_count(),
         names.len(),
         args.steps,
         f64::from(dt) * f64::from(u32::try_from(args.steps).unwrap_or(u32::MAX))
     );
-    for step in 1..=args.steps {
-        world.step(dt);
-        evasion.observe(&world);
-        csvs.record(&world, step, args.every, &recorder, &evasion)?;
+    for _ in 0..args.steps {
+        let rows = run.step();
+        csvs.record(&run, rows)?;
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let summary = summary(&world, &names, &evasion);
+    let (world, evasion) = (&run.world, &run.evasion);
+    let summary = summary(world, &names, evasion);
     print!("{}", summary.0);
     // The run is complete: only now does any output replace the previous run's.
     csvs.commit()?;
@@ -98,9 +80,9 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if let Some(out) = &args.out {
         super::output::write(
             &out.join("trajectories.toml"),
-            trajectories_sidecar(&world, dt, args.every).as_bytes(),
+            trajectories_sidecar(world, dt, args.every).as_bytes(),
         )?;
-        super::output::write(&out.join("drawn.csv"), &drawn_csv(&world, &names)?)?;
+        super::output::write(&out.join("drawn.csv"), &drawn_csv(world, &names)?)?;
         let mut json = serde_json::to_vec_pretty(&summary.1)?;
         json.push(b'\n');
         super::output::write(&out.join("summary.json"), &json)?;
@@ -122,16 +104,15 @@ struct Csvs {
 
 impl Csvs {
     /// Stages every file the arguments ask for, with its header, before the run.
-    fn open(args: &Args, recorder: &Recorder, evasion: &Evasion) -> Result<Self> {
+    fn open(args: &Args, run: &RecordedRun) -> Result<Self> {
         let (mut metrics, mut trajectories) = (None, None);
         if let Some(out) = &args.out {
             // Every target is checked before the run, so a refused one fails at once.
             super::output::check_target(&out.join("summary.json"))?;
-            let header = recorder
-                .metrics_header()
-                .into_iter()
-                .chain(evasion.columns(recorder.names()));
-            metrics = Some(StagedCsv::create(&out.join("metrics.csv"), header)?);
+            metrics = Some(StagedCsv::create(
+                &out.join("metrics.csv"),
+                run.metrics_header(),
+            )?);
             trajectories = Some(StagedCsv::create(
                 &out.join("trajectories.csv"),
                 TRAJECTORY_COLUMNS,
@@ -149,31 +130,17 @@ impl Csvs {
     }
 
     /// The rows of the step just taken.
-    fn record(
-        &mut self,
-        world: &World,
-        step: u64,
-        every: u64,
-        recorder: &Recorder,
-        evasion: &Evasion,
-    ) -> Result<()> {
+    fn record(&mut self, run: &RecordedRun, rows: StepRows) -> Result<()> {
         if let Some(m) = self.metrics.as_mut() {
-            m.row(
-                recorder
-                    .metrics_row(world, step)
-                    .into_iter()
-                    .chain(evasion.row(world)),
-            )?;
+            m.row(rows.metrics)?;
         }
         if let Some(e) = self.events.as_mut() {
-            for row in recorder.event_rows(world) {
+            for row in run.recorder.event_rows(&run.world) {
                 e.row(row)?;
             }
         }
-        if let Some(t) = self.trajectories.as_mut()
-            && step.is_multiple_of(every.max(1))
-        {
-            for row in recorder.trajectory_rows(world, step) {
+        if let Some(t) = self.trajectories.as_mut() {
+            for row in rows.trajectories {
                 t.row(row)?;
             }
         }

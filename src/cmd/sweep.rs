@@ -137,7 +137,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         bail!("`--continue` runs one key up and down: give exactly one --vary");
     }
     let path = super::scene_or_default(args.scene.clone());
-    let scene = super::simulate::load(&path)?;
+    let scene = crate::common::scene::load(&path)?;
     let sweep = Sweep {
         vary: args
             .vary

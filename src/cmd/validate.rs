@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use shoal_schema::{FileReport, LoadError, Loader, Severity};
+use shoal_schema::{FileReport, Severity};
 
 /// Arguments of `shoal validate`.
 #[derive(Debug, clap::Args)]
@@ -40,24 +40,15 @@ enum Format {
 /// # Errors
 /// Only when it could not run at all (a path that does not exist, an unreadable folder).
 pub fn run(args: &Args) -> Result<ExitCode> {
-    let (mut files, mut skipped) = (Vec::new(), Vec::new());
-    for path in &args.paths {
-        shoal_forge::files::collect(path, &mut files, &mut skipped)?;
-    }
-    for link in &skipped {
+    let checked = shoal_forge::files::check(&args.paths)?;
+    for link in &checked.skipped {
         eprintln!(
             "note: skipped `{}`: a link that leads outside the project",
             link.display()
         );
     }
-    let mut loader = Loader::new();
-    let mut unreadable = Vec::new();
-    for file in &files {
-        if let Err(LoadError::Io { path, source }) = loader.any(file) {
-            unreadable.push(format!("could not read `{}`: {source}", path.display()));
-        }
-    }
-    let reports = loader.reports();
+    let unreadable = checked.unreadable.as_slice();
+    let reports = checked.loader.reports();
     let count = |s: Severity| {
         reports
             .iter()
@@ -67,10 +58,10 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     };
     let (errors, warnings) = (count(Severity::Error), count(Severity::Warning));
     match args.format {
-        Format::Json => print_json(reports, &unreadable)?,
-        Format::Human => print_human(reports, &unreadable, errors, warnings),
+        Format::Json => print_json(reports, unreadable)?,
+        Format::Human => print_human(reports, unreadable, errors, warnings),
         Format::Github | Format::Sarif | Format::Gitlab => {
-            print_forge(args.format, reports, &unreadable)?;
+            print_forge(args.format, reports, unreadable)?;
         }
     }
     let failed = errors > 0 || (args.deny_warnings && warnings > 0);

@@ -245,3 +245,73 @@ fn describe(world: &World, e: &Event) -> Described {
         Event::Respawned { fish } => plain("respawned", fish),
     }
 }
+
+/// A run recorded as `shoal simulate` records it, written once for the command line and
+/// the Python package: the world stepped at its scene's `dt`, each prey species' attacks
+/// followed, and each step's `metrics.csv` row and (every `every` steps)
+/// `trajectories.csv` rows.
+#[derive(Debug)]
+pub struct RecordedRun {
+    /// The world, as the last step left it.
+    pub world: World,
+    /// Names the rows' species.
+    pub recorder: Recorder,
+    /// The attacks followed so far.
+    pub evasion: crate::Evasion,
+    dt: f32,
+    every: u64,
+}
+
+/// The rows one step of a [`RecordedRun`] adds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepRows {
+    /// Its `metrics.csv` row.
+    pub metrics: Vec<String>,
+    /// Its `trajectories.csv` rows: one per living fish on a sampled step, else none.
+    pub trajectories: Vec<[String; 11]>,
+}
+
+impl RecordedRun {
+    /// A run of `world`, stepped by `dt` seconds, its trajectories sampled every `every`
+    /// steps (at least 1).
+    #[must_use]
+    pub fn new(world: World, dt: f32, every: u64) -> Self {
+        Self {
+            recorder: Recorder::new(&world),
+            evasion: crate::Evasion::new(&world),
+            world,
+            dt,
+            every: every.max(1),
+        }
+    }
+
+    /// The header of `metrics.csv`: the group measures, then the attacks' columns.
+    #[must_use]
+    pub fn metrics_header(&self) -> Vec<String> {
+        self.recorder
+            .metrics_header()
+            .into_iter()
+            .chain(self.evasion.columns(self.recorder.names()))
+            .collect()
+    }
+
+    /// Takes the next step and returns its rows.
+    pub fn step(&mut self) -> StepRows {
+        self.world.step(self.dt);
+        self.evasion.observe(&self.world);
+        let step = self.world.steps();
+        StepRows {
+            metrics: self
+                .recorder
+                .metrics_row(&self.world, step)
+                .into_iter()
+                .chain(self.evasion.row(&self.world))
+                .collect(),
+            trajectories: if step.is_multiple_of(self.every) {
+                self.recorder.trajectory_rows(&self.world, step)
+            } else {
+                Vec::new()
+            },
+        }
+    }
+}
