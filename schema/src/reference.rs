@@ -347,6 +347,38 @@ mod tests {
 
     use super::*;
 
+    /// Every word of the guard language is in the reference, with its meaning: the
+    /// section is written from the compiler's own table.
+    #[test]
+    fn the_reference_tables_every_word_of_the_guard_language() {
+        use crate::expr::{Builtin, Function, OPERATORS};
+        let page = markdown();
+        let section = page
+            .split("## Guard language")
+            .nth(1)
+            .and_then(|rest| rest.split("\n## ").next())
+            .expect("a Guard language section");
+        for b in Builtin::ALL {
+            assert!(
+                section.contains(&format!("| `{}` | {}", b.name(), b.meaning())),
+                "{}",
+                b.name()
+            );
+        }
+        for f in Function::ALL {
+            assert!(
+                section.contains(&format!("| `{}` | {}", f.signature(), f.meaning())),
+                "{}",
+                f.name()
+            );
+        }
+        for (symbols, _) in OPERATORS {
+            for o in symbols.split_whitespace() {
+                assert!(section.contains(&format!("`{o}`")), "{o}");
+            }
+        }
+    }
+
     /// The keys each heading's table lists, read back from the Markdown.
     fn tables(markdown: &str) -> BTreeMap<String, BTreeSet<String>> {
         let mut out: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
