@@ -57,7 +57,15 @@ def _progress(total: int, desc: str):
 
 
 def step(world: World, n: int, chunk: int = 100) -> World:
-    """Steps ``world`` ``n`` times with a progress bar where tqdm is installed."""
+    """Steps ``world`` ``n`` times with a progress bar where tqdm is installed.
+
+    ``n`` and ``chunk`` are refused as ``World.step`` refuses a count: below 0 (and a
+    chunk below 1) is a ``ValueError``.
+    """
+    if n < 0:
+        raise ValueError(f"a step count is 0 or more, not {n}")
+    if chunk < 1:
+        raise ValueError(f"a chunk is 1 step or more, not {chunk}")
     bar = _progress(n, "stepping") if n >= 10 * chunk else None
     done = 0
     while done < n:

@@ -8,6 +8,8 @@ mod fit;
 mod tracks;
 
 use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyIOError, PyValueError};
@@ -179,74 +181,111 @@ impl Scene {
     }
 }
 
-/// A running world.
-#[pyclass(module = "shoal._native")]
+/// A running world. Its state sits behind a lock, so that threads sharing one World
+/// take turns: each step (and each read) runs whole, one thread at a time.
+#[pyclass(frozen, module = "shoal._native")]
 struct World {
-    world: RuntimeWorld,
+    world: Mutex<RuntimeWorld>,
     dt: f32,
+}
+
+/// How long a step call runs with the GIL released before it looks for a signal (a
+/// notebook's interrupt): short enough that Ctrl+C answers within a second.
+const SIGNAL_CHECK: Duration = Duration::from_millis(200);
+
+impl World {
+    /// The world, for reading or stepping: waits for a step another thread is taking.
+    fn lock(&self) -> std::sync::MutexGuard<'_, RuntimeWorld> {
+        // A panic cannot leave a step half taken (the runtime never panics mid-step), so a
+        // poisoned lock still holds a whole world.
+        self.world
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
+/// A seed from Python: a whole number from 0 to 2⁶⁴ − 1, else a `ValueError`.
+fn seed_from(seed: Option<i128>) -> PyResult<Option<u64>> {
+    seed.map(|s| {
+        u64::try_from(s).map_err(|_| {
+            PyValueError::new_err(format!(
+                "a seed is a whole number from 0 to 18446744073709551615, not {s}"
+            ))
+        })
+    })
+    .transpose()
 }
 
 #[pymethods]
 impl World {
     #[new]
     #[pyo3(signature = (scene, seed = None))]
-    fn new(scene: &Scene, seed: Option<u64>) -> PyResult<Self> {
-        let seed = seed.unwrap_or(scene.loaded.file.seed);
+    fn new(scene: &Scene, seed: Option<i128>) -> PyResult<Self> {
+        let seed = seed_from(seed)?.unwrap_or(scene.loaded.file.seed);
         let world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(Self {
-            world,
+            world: Mutex::new(world),
             dt: scene.loaded.file.dt,
         })
     }
 
     /// Steps the world `n` times at the scene's `dt`, with the GIL released (other
-    /// Python threads run meanwhile).
+    /// Python threads run meanwhile). It looks for signals every fifth of a second, so
+    /// a notebook's interrupt raises `KeyboardInterrupt` with the world at a step
+    /// boundary; two threads stepping one World take turns, step by step.
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
-        let n = u64::try_from(n)
+    fn step(&self, py: Python<'_>, n: i64) -> PyResult<()> {
+        let mut left = u64::try_from(n)
             .map_err(|_| PyValueError::new_err(format!("a step count is 0 or more, not {n}")))?;
-        let (world, dt) = (&mut self.world, self.dt);
-        py.detach(|| {
-            for _ in 0..n {
-                world.step(dt);
-            }
-        });
+        while left > 0 {
+            left -= py.detach(|| {
+                let mut world = self.lock();
+                let started = Instant::now();
+                let mut taken = 0;
+                while taken < left && started.elapsed() < SIGNAL_CHECK {
+                    world.step(self.dt);
+                    taken += 1;
+                }
+                taken
+            });
+            py.check_signals()?;
+        }
         Ok(())
     }
 
     /// Steps taken so far.
     #[getter]
     fn steps(&self) -> u64 {
-        self.world.steps()
+        self.lock().steps()
     }
 
     /// Simulated time, in seconds.
     #[getter]
     fn time(&self) -> f64 {
-        self.world.time()
+        self.lock().time()
     }
 
     /// How many fish slots (eaten fish keep theirs until they respawn).
     fn __len__(&self) -> usize {
-        self.world.fish_count()
+        self.lock().fish_count()
     }
 
     /// Every fish's position, an `(n, 3)` float32 array.
     fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        let w = &self.world;
+        let w = &*self.lock();
         vectors(py, w.fish_count(), |i| w.fish.pos(i).to_array())
     }
 
     /// Every fish's velocity, an `(n, 3)` float32 array.
     fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        let w = &self.world;
+        let w = &*self.lock();
         vectors(py, w.fish_count(), |i| w.fish.vel(i).to_array())
     }
 
     /// Each fish's species, as an index into `species_names()`: an int32 array.
     fn species<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
-        let w = &self.world;
+        let w = &*self.lock();
         let out: Vec<i32> = (0..w.fish_count())
             .map(|i| i32::try_from(w.fish.species(i)).unwrap_or(-1))
             .collect();
@@ -255,18 +294,18 @@ impl World {
 
     /// The names of the species, in the world's order.
     fn species_names(&self) -> Vec<String> {
-        self.world.species().map(|s| s.name().to_owned()).collect()
+        self.lock().species().map(|s| s.name().to_owned()).collect()
     }
 
     /// Whether each fish is alive: a bool array.
     fn alive<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        let w = &self.world;
+        let w = &*self.lock();
         PyArray1::from_vec(py, (0..w.fish_count()).map(|i| w.fish.alive(i)).collect())
     }
 
     /// Each fish's current state's name.
     fn states(&self) -> Vec<String> {
-        let w = &self.world;
+        let w = &*self.lock();
         (0..w.fish_count())
             .map(|i| w.state_name(i).to_owned())
             .collect()
@@ -275,7 +314,7 @@ impl World {
     /// Each fish's motivation `name`, a float32 array: NaN for fish whose species has
     /// no such motivation.
     fn motivation<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let w = &self.world;
+        let w = &*self.lock();
         let index: Vec<Option<usize>> = (0..w.species().len())
             .map(|s| {
                 w.plan(s)
@@ -301,7 +340,7 @@ impl World {
     /// its species' distribution: a float64 array, NaN for fish whose species writes
     /// the key as one number.
     fn drawn<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let w = &self.world;
+        let w = &*self.lock();
         let varies = (0..w.species().len()).any(|s| {
             w.plan(s)
                 .species
@@ -328,7 +367,7 @@ impl World {
     /// The group measures `shoal simulate` prints, per species, in the world's order:
     /// `{species: {measure: value}}`.
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let w = &self.world;
+        let w = &*self.lock();
         let out = PyDict::new(py);
         for (s, species) in w.species().enumerate() {
             let values = shoal_study::metric_values(&shoal_study::group_stats(w, s));
@@ -361,7 +400,7 @@ fn simulate_csv(
     scene: &Scene,
     steps: i64,
     every: i64,
-    seed: Option<u64>,
+    seed: Option<i128>,
 ) -> PyResult<(String, String)> {
     let steps = u64::try_from(steps)
         .map_err(|_| PyValueError::new_err(format!("a step count is 0 or more, not {steps}")))?;
@@ -369,7 +408,7 @@ fn simulate_csv(
         .ok()
         .filter(|&e| e >= 1)
         .ok_or_else(|| PyValueError::new_err(format!("`every` is 1 or more, not {every}")))?;
-    let seed = seed.unwrap_or(scene.loaded.file.seed);
+    let seed = seed_from(seed)?.unwrap_or(scene.loaded.file.seed);
     let world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let dt = scene.loaded.file.dt;

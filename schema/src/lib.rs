@@ -72,7 +72,10 @@ pub use diagnostic::{Diagnostic, FileReport, JsonDiagnostic, LineCol, Severity, 
 pub use inherit::MAX_EXTENDS;
 pub use inherit::{TransitionOrigins, merged_species_file, merged_view};
 pub use json_schema::{FileKind, key_schema, scene_schema, species_schema};
-pub use load::{LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_species};
+pub use load::{
+    LoadError, Loader, Scene, check_scene_text, detect_kind, load_scene, load_species,
+    parse_species,
+};
 pub use read::{MAX_FILE_BYTES, read_capped, relative_path};
 pub use scene::{
     Feeding, Food, Obstacle, Patch, Population, SceneFile, StartBall, StartHeading, TankShape,

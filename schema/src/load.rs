@@ -333,6 +333,22 @@ pub struct Loader {
     provided: HashMap<PathBuf, String>,
 }
 
+/// Checks a scene file's text on its own, as the loader does before it reads the species
+/// the scene names: its types, ranges and the scene's own checks (the step, the box, the
+/// populations). The species are not read.
+#[must_use]
+pub fn check_scene_text(path: &Path, text: &str) -> (FileReport, Option<SceneFile>) {
+    let mut report = FileReport::new(path, Arc::from(text));
+    let parsed = parse_typed::<SceneFile>(text, scene_walk_schema(), &mut report);
+    let file = parsed.map(|(file, doc)| {
+        report.diagnostics.extend(scene_checks::check(&file, &doc));
+        file
+    });
+    report.sort();
+    let file = file.filter(|_| !report.has_errors());
+    (report, file)
+}
+
 impl Loader {
     /// A loader with nothing loaded.
     #[must_use]

@@ -220,10 +220,28 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
             owner: owner.to_owned(),
             why,
         };
+        if !value.is_finite() {
+            // What the file's own check says of a number that is not one.
+            return Err(invalid(format!(
+                "`{}` must be a finite number, not {value}",
+                path.join(".")
+            )));
+        }
         if owner == "scene" {
             let mut json = serde_json::to_value(&scene.file).map_err(|e| invalid(e.to_string()))?;
             set_path(&mut json, &path, *value, key)?;
-            scene.file = serde_json::from_value(json).map_err(|e| invalid(e.to_string()))?;
+            // Checked as the file would be, with the file's own messages.
+            let text = toml::to_string(&json).map_err(|e| invalid(e.to_string()))?;
+            let (report, file) = shoal_schema::check_scene_text(&scene.path, &text);
+            scene.file = file.ok_or_else(|| {
+                let why: Vec<String> = report
+                    .diagnostics
+                    .iter()
+                    .filter(|d| d.is_error())
+                    .map(|d| d.message.clone())
+                    .collect();
+                invalid(why.join("; "))
+            })?;
             continue;
         }
         let index = scene
@@ -353,6 +371,36 @@ mod tests {
             set("salmon.body.mass", 1.0),
             Err(KeyError::NoSpecies { .. })
         ));
+    }
+
+    /// A scene key is checked as the file checks it, with the file's own messages: a step
+    /// of 0 or below, a negative count and a number that is not one are refused.
+    #[test]
+    fn every_value_the_file_refuses_is_refused() {
+        let scene = default_scene();
+        let set = |key: &str, value: f64| {
+            configured(
+                &scene,
+                &[Setting {
+                    key: key.into(),
+                    value,
+                }],
+            )
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+        };
+        for dt in [0.0, -0.1, 2.0] {
+            let e = set("scene.dt", dt).expect_err("a step the file refuses");
+            assert!(e.contains("`dt`") || e.contains("dt"), "{e}");
+        }
+        let e = set("scene.population.0.count", -3.0).expect_err("a negative count");
+        assert!(!e.contains("unsupported"), "{e}");
+        let e = set("neon_tetra.body.mass", f64::NAN).expect_err("NaN");
+        assert!(e.contains("must be a finite number, not NaN"), "{e}");
+        let e = set("scene.seed", f64::INFINITY).expect_err("infinity");
+        assert!(e.contains("must be a finite number"), "{e}");
+        set("scene.dt", 0.05).expect("a good step");
+        set("scene.world.size.0", 50.0).expect("a good size");
     }
 
     #[test]
