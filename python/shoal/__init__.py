@@ -10,13 +10,12 @@ computes.
 
 from __future__ import annotations
 
-import io
 import math
 from typing import Any, Iterable, Mapping, Sequence
 
 import pandas as pd
 
-from shoal._native import FitPlan, Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_csv
+from shoal._native import FitPlan, Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_columns
 from shoal._native import validate as _validate
 from shoal._native import __version__
 
@@ -84,15 +83,21 @@ def simulate(
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Runs ``scene`` for ``steps`` steps and returns ``(trajectories, metrics)``.
 
-    The DataFrames have the columns and values of ``shoal simulate --out``'s
-    ``trajectories.csv`` (a row per living fish every ``every`` steps) and
-    ``metrics.csv`` (a row per step).
+    The DataFrames have the columns of ``shoal simulate --out``'s ``trajectories.csv``
+    (a row per living fish every ``every`` steps) and ``metrics.csv`` (a row per step),
+    built from the runtime's own values rather than the files' four decimals: positions
+    and velocities float32, times and measures float64, counts int64, ``species`` and
+    ``state`` categories. A measure with nothing to measure (the order or nearest
+    neighbour of fewer than two fish, a host-moved body's) is NaN.
     """
-    metrics, trajectories = simulate_csv(scene, steps, every, seed)
-    return pd.read_csv(io.StringIO(trajectories)), pd.read_csv(io.StringIO(metrics))
+    trajectories, metrics = simulate_columns(scene, steps, every, seed)
+    frame = pd.DataFrame(trajectories)
+    for name in ("species", "state"):
+        frame[name] = frame[name].astype("category")
+    return frame, pd.DataFrame(metrics)
 
 
-def _run_task(scene_path: str, settings: list, values: list, options: dict, run: tuple) -> list[str]:
+def _run_task(scene_path: str, settings: list, values: list, options: dict, run: tuple) -> tuple:
     """One sweep run on a worker: the scene loaded and edited there, only the run's own
     combination configured (`values`: its keys each with its one value), one row back."""
     scene = load_scene(scene_path)
@@ -115,7 +120,8 @@ def sweep(
 
     Returns the rows ``shoal sweep`` writes to ``sweep.csv``: run, replicate, seed, the
     varied keys' values, and each species' group measures averaged over the last
-    ``last`` share of each run. Keys are named as ``shoal sweep --vary`` names them; the
+    ``last`` share of each run, at full precision (the file rounds to six decimals; a
+    measure with nothing to measure is NaN). Keys are named as ``shoal sweep --vary`` names them; the
     first key varies slowest.
 
     With a ``dask.distributed.Client``, each run is a task on its workers and the rows
@@ -145,9 +151,12 @@ def sweep(
             for run in runs
         ]
         rows = client.gather(futures)
-    text = io.StringIO()
-    pd.DataFrame(rows, columns=plan.header).to_csv(text, index=False)
-    return pd.read_csv(io.StringIO(text.getvalue()))
+    # Full precision: the run, replicate and seed as int64, every value float64.
+    flat = [[index, replicate, seed, *values] for index, replicate, seed, values in rows]
+    frame = pd.DataFrame(flat, columns=plan.header)
+    for name in ("run", "replicate", "seed"):
+        frame[name] = frame[name].astype("int64")
+    return frame
 
 
 def read_idtracker(

@@ -5,6 +5,7 @@
 //! `DataFrame`s and spreads sweeps over Dask.
 
 mod fit;
+mod frames;
 mod tracks;
 
 use std::path::PathBuf;
@@ -271,16 +272,29 @@ impl World {
         self.lock().fish_count()
     }
 
-    /// Every fish's position, an `(n, 3)` float32 array.
+    /// Every fish's position, an `(n, 3)` float32 array: NaN for an eaten fish (its slot
+    /// waits for a respawn; `alive()` says which).
     fn positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         let w = &*self.lock();
-        vectors(py, w.fish_count(), |i| w.fish.pos(i).to_array())
+        vectors(py, w.fish_count(), |i| {
+            if w.fish.alive(i) {
+                w.fish.pos(i).to_array()
+            } else {
+                [f32::NAN; 3]
+            }
+        })
     }
 
-    /// Every fish's velocity, an `(n, 3)` float32 array.
+    /// Every fish's velocity, an `(n, 3)` float32 array: NaN for an eaten fish.
     fn velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         let w = &*self.lock();
-        vectors(py, w.fish_count(), |i| w.fish.vel(i).to_array())
+        vectors(py, w.fish_count(), |i| {
+            if w.fish.alive(i) {
+                w.fish.vel(i).to_array()
+            } else {
+                [f32::NAN; 3]
+            }
+        })
     }
 
     /// Each fish's species, as an index into `species_names()`: an int32 array.
@@ -303,11 +317,11 @@ impl World {
         PyArray1::from_vec(py, (0..w.fish_count()).map(|i| w.fish.alive(i)).collect())
     }
 
-    /// Each fish's current state's name.
-    fn states(&self) -> Vec<String> {
+    /// Each fish's current state's name; `None` for an eaten fish, which has none.
+    fn states(&self) -> Vec<Option<String>> {
         let w = &*self.lock();
         (0..w.fish_count())
-            .map(|i| w.state_name(i).to_owned())
+            .map(|i| w.fish.alive(i).then(|| w.state_name(i).to_owned()))
             .collect()
     }
 
@@ -331,7 +345,11 @@ impl World {
             )));
         }
         let out: Vec<f32> = (0..w.fish_count())
-            .map(|i| index[w.fish.species(i)].map_or(f32::NAN, |k| w.motivation(i, k)))
+            .map(|i| {
+                index[w.fish.species(i)]
+                    .filter(|_| w.fish.alive(i))
+                    .map_or(f32::NAN, |k| w.motivation(i, k))
+            })
             .collect();
         Ok(PyArray1::from_vec(py, out))
     }
@@ -388,52 +406,6 @@ fn vectors(py: Python<'_>, n: usize, each: impl Fn(usize) -> [f32; 3]) -> Bound<
     let array = numpy::ndarray::Array2::from_shape_vec((n, 3), flat)
         .unwrap_or_else(|_| numpy::ndarray::Array2::zeros((0, 3)));
     PyArray2::from_owned_array(py, array)
-}
-
-/// Runs `scene` for `steps` steps from `seed` and returns `(metrics.csv,
-/// trajectories.csv)` as `shoal simulate --out` writes them (trajectory rows every
-/// `every` steps), with the GIL released.
-#[pyfunction]
-#[pyo3(signature = (scene, steps, every = 10, seed = None))]
-fn simulate_csv(
-    py: Python<'_>,
-    scene: &Scene,
-    steps: i64,
-    every: i64,
-    seed: Option<i128>,
-) -> PyResult<(String, String)> {
-    let steps = u64::try_from(steps)
-        .map_err(|_| PyValueError::new_err(format!("a step count is 0 or more, not {steps}")))?;
-    let every = u64::try_from(every)
-        .ok()
-        .filter(|&e| e >= 1)
-        .ok_or_else(|| PyValueError::new_err(format!("`every` is 1 or more, not {every}")))?;
-    let seed = seed_from(seed)?.unwrap_or(scene.loaded.file.seed);
-    let world = RuntimeWorld::from_scene_with_seed(&scene.loaded, seed)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let dt = scene.loaded.file.dt;
-    py.detach(|| {
-        // Recorded as `shoal simulate` records it.
-        let mut run = shoal_study::record::RecordedRun::new(world, dt, every);
-        let mut metrics = csv::Writer::from_writer(Vec::new());
-        let mut trajectories = csv::Writer::from_writer(Vec::new());
-        metrics.write_record(run.metrics_header())?;
-        trajectories.write_record(shoal_study::record::TRAJECTORY_COLUMNS)?;
-        for _ in 0..steps {
-            let rows = run.step();
-            metrics.write_record(rows.metrics)?;
-            for row in rows.trajectories {
-                trajectories.write_record(row)?;
-            }
-        }
-        let text = |w: csv::Writer<Vec<u8>>| {
-            w.into_inner()
-                .map_err(|e| csv::Error::from(e.into_error()))
-                .map(|b| String::from_utf8_lossy(&b).into_owned())
-        };
-        Ok::<_, csv::Error>((text(metrics)?, text(trajectories)?))
-    })
-    .map_err(|e| PyIOError::new_err(e.to_string()))
 }
 
 /// A sweep prepared: the combinations configured and validated once.
@@ -512,14 +484,15 @@ impl SweepPlan {
         self.sweep.values(combination)
     }
 
-    /// Runs one run, with the GIL released, and returns its `sweep.csv` row.
+    /// Runs one run, with the GIL released, and returns its `sweep.csv` row at full
+    /// precision: `(run, replicate, seed, [values of the keys..., measures...])`.
     fn row(
         &self,
         py: Python<'_>,
         index: u64,
         combination: usize,
         replicate: u64,
-    ) -> PyResult<Vec<String>> {
+    ) -> PyResult<(u64, u64, u64, Vec<f64>)> {
         let scene = self
             .scenes
             .get(combination)
@@ -529,8 +502,12 @@ impl SweepPlan {
             combination,
             replicate,
         };
-        py.detach(|| self.sweep.row(run, scene))
-            .map_err(|e| PyValueError::new_err(e.to_string()))
+        let (seed, measures) = py
+            .detach(|| self.sweep.row_values(run, scene))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let mut values = self.sweep.values(combination);
+        values.extend(measures);
+        Ok((index, replicate, seed, values))
     }
 }
 
@@ -541,7 +518,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(load_scene, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(frames::simulate_columns, m)?)?;
     m.add_class::<Finding>()?;
     m.add_class::<Scene>()?;
     m.add_class::<World>()?;

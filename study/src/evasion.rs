@@ -225,9 +225,19 @@ impl Evasion {
             .collect()
     }
 
-    /// The values of [`Evasion::columns`] after the last step observed.
+    /// The values of [`Evasion::columns`] after the last step observed, as text.
     #[must_use]
     pub fn row(&self, world: &World) -> Vec<String> {
+        self.values(world)
+            .chunks(2)
+            .flat_map(|pair| [format!("{:.4}", pair[0]), format!("{:.0}", pair[1])])
+            .collect()
+    }
+
+    /// The values of [`Evasion::columns`] after the last step observed: each prey
+    /// species' spread (metres) and the attacks on it under way (a count).
+    #[must_use]
+    pub fn values(&self, world: &World) -> Vec<f64> {
         self.prey_species()
             .into_iter()
             .flat_map(|s| {
@@ -236,9 +246,10 @@ impl Evasion {
                     .iter()
                     .filter(|a| a.prey == s && a.hunting)
                     .count();
+                #[expect(clippy::cast_precision_loss, reason = "attack counts")]
                 [
-                    format!("{:.4}", spread(world, &world.members(s))),
-                    under_way.to_string(),
+                    spread(world, &world.members(s)),
+                    under_way as f64,
                 ]
             })
             .collect()

@@ -16,6 +16,9 @@ pub const METRICS: [&str; 8] = [
     "nn_distance",
 ];
 
+/// Which of [`METRICS`] count (fish, groups): whole numbers.
+pub const METRIC_COUNTS: [bool; 8] = [true, false, false, true, true, false, false, false];
+
 /// The columns of `trajectories.csv`.
 pub const TRAJECTORY_COLUMNS: [&str; 11] = [
     "step", "time", "fish", "species", "state", "x", "y", "z", "vx", "vy", "vz",
@@ -30,10 +33,23 @@ pub const EVENT_COLUMNS: [&str; 9] = [
 
 /// The group measures of species `s`. Two fish are in one group when a chain of fish,
 /// each within one perception range of the next, joins them: each could see the next.
+/// A measure with nothing to measure is NaN, not a number that looks measured: the
+/// order (P, M) and the nearest neighbour of fewer than two fish, and every order
+/// measure of a body the host moves (it does not school).
 #[must_use]
 pub fn group_stats(world: &World, s: usize) -> metrics::GroupStats {
     let link = world.plan(s).species.file.perception.range;
-    metrics::GroupStats::of(world, &world.members(s), link)
+    let mut g = metrics::GroupStats::of(world, &world.members(s), link);
+    if g.alive < 2 || world.plan(s).driven {
+        g.polarisation = f32::NAN;
+        g.rotation = f32::NAN;
+        g.nearest_neighbour = f32::NAN;
+    }
+    if g.largest < 2 || world.plan(s).driven {
+        g.largest_polarisation = f32::NAN;
+        g.largest_rotation = f32::NAN;
+    }
+    g
 }
 
 /// The measures in the order of [`METRICS`].
@@ -87,18 +103,46 @@ impl Recorder {
     /// The `metrics.csv` row of the world as it is after `step` steps.
     #[must_use]
     pub fn metrics_row(&self, world: &World, step: u64) -> Vec<String> {
-        let mut row = vec![step.to_string(), format!("{:.4}", world.time())];
+        let values = self.metric_numbers(world, step);
+        let counts = self.metric_counts();
+        values
+            .iter()
+            .zip(counts)
+            .enumerate()
+            .map(|(k, (v, count))| match (k, count) {
+                (1, _) => format!("{v:.4}"),
+                (_, true) => format!("{v:.0}"),
+                // A measure that is whole (a P of exactly 1) is written without decimals.
+                _ if v.fract() == 0.0 => format!("{v:.0}"),
+                _ => format!("{v:.4}"),
+            })
+            .collect()
+    }
+
+    /// The `metrics.csv` row's values, unrounded, in [`Recorder::metrics_header`]'s
+    /// order: counts as whole numbers, NaN where a measure has nothing to measure.
+    #[must_use]
+    pub fn metric_numbers(&self, world: &World, step: u64) -> Vec<f64> {
+        #[expect(clippy::cast_precision_loss, reason = "step counts")]
+        let mut row = vec![step as f64, world.time()];
         for s in 0..self.names.len() {
-            row.extend(metric_values(&group_stats(world, s)).map(|v| {
-                if v.fract() == 0.0 {
-                    format!("{v:.0}")
-                } else {
-                    format!("{v:.4}")
-                }
-            }));
+            row.extend(metric_values(&group_stats(world, s)));
         }
-        row.push(world.stats().kills.iter().sum::<u64>().to_string());
+        #[expect(clippy::cast_precision_loss, reason = "fish counts")]
+        row.push(world.stats().kills.iter().sum::<u64>() as f64);
         row
+    }
+
+    /// Which of [`Recorder::metrics_header`]'s columns count (steps, fish, groups,
+    /// kills): whole numbers in every row.
+    #[must_use]
+    pub fn metric_counts(&self) -> Vec<bool> {
+        let mut counts = vec![true, false];
+        for _ in &self.names {
+            counts.extend(METRIC_COUNTS);
+        }
+        counts.push(true);
+        counts
     }
 
     /// One `events.csv` row per event of `world`'s last step, in the log's order.
@@ -130,26 +174,54 @@ impl Recorder {
     #[must_use]
     pub fn trajectory_rows(&self, world: &World, step: u64) -> Vec<[String; 11]> {
         let time = format!("{:.4}", world.time());
-        (0..world.fish_count())
-            .filter(|&i| world.fish.alive(i))
-            .map(|i| {
-                let (p, v) = (world.fish.pos(i), world.fish.vel(i));
+        fish_rows(world)
+            .into_iter()
+            .map(|r| {
+                let [x, y, z] = r.position.map(|c| format!("{c:.4}"));
+                let [vx, vy, vz] = r.velocity.map(|c| format!("{c:.4}"));
                 [
                     step.to_string(),
                     time.clone(),
-                    i.to_string(),
-                    self.names[world.fish.species(i)].clone(),
-                    world.state_name(i).to_owned(),
-                    format!("{:.4}", p.x),
-                    format!("{:.4}", p.y),
-                    format!("{:.4}", p.z),
-                    format!("{:.4}", v.x),
-                    format!("{:.4}", v.y),
-                    format!("{:.4}", v.z),
+                    r.fish.to_string(),
+                    self.names[r.species].clone(),
+                    world.state_name(r.fish).to_owned(),
+                    x,
+                    y,
+                    z,
+                    vx,
+                    vy,
+                    vz,
                 ]
             })
             .collect()
     }
+}
+
+/// One living fish at one step, unrounded: a `trajectories.csv` row before it is text.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FishRow {
+    /// The fish's index.
+    pub fish: usize,
+    /// Its species' index.
+    pub species: usize,
+    /// Its position, metres.
+    pub position: [f32; 3],
+    /// Its velocity, metres a second.
+    pub velocity: [f32; 3],
+}
+
+/// Every living fish of `world`, in index order (its state is `world.state_name(fish)`).
+#[must_use]
+pub fn fish_rows(world: &World) -> Vec<FishRow> {
+    (0..world.fish_count())
+        .filter(|&i| world.fish.alive(i))
+        .map(|i| FishRow {
+            fish: i,
+            species: world.fish.species(i),
+            position: world.fish.pos(i).to_array(),
+            velocity: world.fish.vel(i).to_array(),
+        })
+        .collect()
 }
 
 /// One event in words, for a row of `events.csv`.
@@ -295,10 +367,25 @@ impl RecordedRun {
             .collect()
     }
 
-    /// Takes the next step and returns its rows.
-    pub fn step(&mut self) -> StepRows {
+    /// Whether each column of [`RecordedRun::metrics_header`] counts (whole numbers).
+    #[must_use]
+    pub fn metric_counts(&self) -> Vec<bool> {
+        let attacks = self.evasion.columns(self.recorder.names()).len() / 2;
+        let mut counts = self.recorder.metric_counts();
+        counts.extend(std::iter::repeat_n([false, true], attacks).flatten());
+        counts
+    }
+
+    /// Takes the next step; whether its trajectories are sampled.
+    fn advance(&mut self) -> bool {
         self.world.step(self.dt);
         self.evasion.observe(&self.world);
+        self.world.steps().is_multiple_of(self.every)
+    }
+
+    /// Takes the next step and returns its rows.
+    pub fn step(&mut self) -> StepRows {
+        let sampled = self.advance();
         let step = self.world.steps();
         StepRows {
             metrics: self
@@ -307,11 +394,25 @@ impl RecordedRun {
                 .into_iter()
                 .chain(self.evasion.row(&self.world))
                 .collect(),
-            trajectories: if step.is_multiple_of(self.every) {
+            trajectories: if sampled {
                 self.recorder.trajectory_rows(&self.world, step)
             } else {
                 Vec::new()
             },
         }
+    }
+
+    /// Takes the next step and returns its rows' values, unrounded: the metrics (in
+    /// [`RecordedRun::metrics_header`]'s order) and, on a sampled step, the living fish.
+    pub fn step_numbers(&mut self) -> (Vec<f64>, Option<Vec<FishRow>>) {
+        let sampled = self.advance();
+        let step = self.world.steps();
+        let metrics = self
+            .recorder
+            .metric_numbers(&self.world, step)
+            .into_iter()
+            .chain(self.evasion.values(&self.world))
+            .collect();
+        (metrics, sampled.then(|| fish_rows(&self.world)))
     }
 }

@@ -133,19 +133,29 @@ impl Sweep {
         run: Run,
         configured: &Scene,
     ) -> Result<Vec<String>, shoal_runtime::WorldError> {
-        let seed = Self::seed(configured, run.replicate);
+        let (seed, measures) = self.row_values(run, configured)?;
         let mut row = vec![
             run.index.to_string(),
             run.replicate.to_string(),
             seed.to_string(),
         ];
         row.extend(self.values(run.combination).iter().map(f64::to_string));
-        row.extend(
-            self.measure(configured, seed)?
-                .iter()
-                .map(|v| format!("{v:.6}")),
-        );
+        row.extend(measures.iter().map(|v| format!("{v:.6}")));
         Ok(row)
+    }
+
+    /// Runs `run` on `configured` and returns its seed and its measures unrounded (the
+    /// `sweep.csv` row's last columns, averaged over the run's last share).
+    ///
+    /// # Errors
+    /// The world cannot be built from the scene.
+    pub fn row_values(
+        &self,
+        run: Run,
+        configured: &Scene,
+    ) -> Result<(u64, Vec<f64>), shoal_runtime::WorldError> {
+        let seed = Self::seed(configured, run.replicate);
+        Ok((seed, self.measure(configured, seed)?))
     }
 
     /// One run's measures, averaged over its last share.
