@@ -97,12 +97,10 @@ def simulate(
     return frame, pd.DataFrame(metrics)
 
 
-def _run_task(scene_path: str, settings: list, values: list, options: dict, run: tuple) -> tuple:
-    """One sweep run on a worker: the scene loaded and edited there, only the run's own
-    combination configured (`values`: its keys each with its one value), one row back."""
-    scene = load_scene(scene_path)
-    for key, value in settings:
-        scene.set(key, value)
+def _run_task(scene: Scene, values: list, options: dict, run: tuple) -> tuple:
+    """One sweep run on a worker: the scene the caller loaded (pickled with its texts and
+    settings), only the run's own combination configured (`values`: its keys each with
+    its one value), one row back."""
     index, _, replicate = run
     return SweepPlan(scene, values, **options).row(index, 0, replicate)
 
@@ -141,13 +139,13 @@ def sweep(
         if bar is not None:
             bar.close()
     else:
-        path, settings = str(scene.path), scene.settings
-
         def own(combination: int) -> list:
             return [(key, [v]) for (key, _), v in zip(vary_list, plan.values(combination))]
 
+        # The scene itself goes to the workers (its texts, not its path), once.
+        carried = client.scatter(scene, broadcast=True)
         futures = [
-            client.submit(_run_task, path, settings, own(run[1]), options, run, pure=False)
+            client.submit(_run_task, carried, own(run[1]), options, run, pure=False)
             for run in runs
         ]
         rows = client.gather(futures)
@@ -213,12 +211,9 @@ def track_stats(
     return {"samples": samples, "order": order, "summary": summary}
 
 
-def _fit_task(scene_path: str, settings: list, data: dict, vary: list, options: dict, point: list) -> float:
-    """One grid point of a fit on a worker: the scene loaded and edited there, the plan
-    made again from plain arguments, one distance back."""
-    scene = load_scene(scene_path)
-    for key, value in settings:
-        scene.set(key, value)
+def _fit_task(scene: Scene, data: dict, vary: list, options: dict, point: list) -> float:
+    """One grid point of a fit on a worker: the scene the caller loaded (pickled with its
+    texts and settings), the plan made again from plain arguments, one distance back."""
     return FitPlan(scene, data, vary, **options).distance(point)
 
 
@@ -281,8 +276,9 @@ def fit(
             bar.close()
     else:
         shared = client.scatter(data, broadcast=True)
+        carried = client.scatter(scene, broadcast=True)
         futures = [
-            client.submit(_fit_task, str(scene.path), scene.settings, shared, bounds, options, p, pure=False)
+            client.submit(_fit_task, carried, shared, bounds, options, p, pure=False)
             for p in points
         ]
         distances = client.gather(futures)

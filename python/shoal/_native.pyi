@@ -1,6 +1,7 @@
 """Type stubs of Shoal's native module, so editors complete and check calls."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +25,7 @@ class Scene:
     """A scene with its species, loaded and validated; edited by dotted keys."""
 
     @property
-    def path(self) -> str: ...
+    def path(self) -> Path: ...
     @property
     def settings(self) -> list[tuple[str, float]]: ...
     @property
@@ -77,6 +78,7 @@ class SweepPlan:
 
 def validate(paths: list[str]) -> list[Finding]: ...
 def load_scene(path: str | PathLike[str]) -> Scene: ...
+def _scene_from_carried(json: str, path: str | PathLike[str], settings: list[tuple[str, float]]) -> Scene: ...
 def simulate_columns(
     scene: Scene, steps: int, every: int = 10, seed: int | None = None
 ) -> tuple[dict[str, Any], dict[str, Any]]: ...

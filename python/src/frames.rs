@@ -48,7 +48,10 @@ impl FishColumns {
         out.set_item("fish", PyArray1::from_vec(py, self.fish))?;
         out.set_item("species", self.species)?;
         out.set_item("state", self.state)?;
-        for (name, column) in ["x", "y", "z", "vx", "vy", "vz"].into_iter().zip(self.coordinates) {
+        for (name, column) in ["x", "y", "z", "vx", "vy", "vz"]
+            .into_iter()
+            .zip(self.coordinates)
+        {
             out.set_item(name, PyArray1::from_vec(py, column))?;
         }
         Ok(out)

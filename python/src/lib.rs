@@ -18,6 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shoal_runtime::World as RuntimeWorld;
 use shoal_schema::Loader;
+use shoal_study::portable::PortableScene;
 use shoal_study::{Run, Setting, Sweep};
 
 /// A located finding of the validator, as `shoal validate` prints it.
@@ -122,6 +123,22 @@ fn load_scene(path: PathBuf) -> PyResult<Scene> {
     }
 }
 
+/// What a pickled scene holds: its carried JSON, its path and its settings.
+type Carried = (String, PathBuf, Vec<(String, f64)>);
+
+/// A scene a pickle carried ([`Scene::__reduce__`]), rebuilt without reading a file.
+#[pyfunction]
+fn _scene_from_carried(json: &str, path: PathBuf, settings: Vec<(String, f64)>) -> PyResult<Scene> {
+    let loaded = PortableScene::from_json(json)
+        .and_then(|p| p.scene())
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(Scene {
+        path,
+        loaded,
+        settings,
+    })
+}
+
 #[pymethods]
 impl Scene {
     /// Sets the number at a dotted key, as `shoal sweep --vary` names it
@@ -170,6 +187,17 @@ impl Scene {
             .iter()
             .map(|s| s.name().to_owned())
             .collect()
+    }
+
+    /// How pickle (and so Dask) carries a scene: the texts it was loaded from, merged
+    /// and with every setting made, so that a worker runs this scene whatever the files
+    /// on its machine say now and wherever it was started.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Carried)> {
+        let json = PortableScene::of(&self.loaded)
+            .and_then(|p| p.to_json())
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let rebuild = py.import("shoal._native")?.getattr("_scene_from_carried")?;
+        Ok((rebuild, (json, self.path.clone(), self.settings.clone())))
     }
 
     fn __repr__(&self) -> String {
@@ -518,6 +546,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add_function(wrap_pyfunction!(load_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(_scene_from_carried, m)?)?;
     m.add_function(wrap_pyfunction!(frames::simulate_columns, m)?)?;
     m.add_class::<Finding>()?;
     m.add_class::<Scene>()?;

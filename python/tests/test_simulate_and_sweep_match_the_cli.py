@@ -108,3 +108,26 @@ def test_a_scene_edited_before_a_dask_sweep_is_edited_on_the_workers_too(root: P
     pd.testing.assert_frame_equal(spread, here, check_exact=True)
     plain = shoal.sweep(shoal.load_scene(root / MILL), vary, steps=40, every=5)
     assert not plain.equals(here), "the edit changed the runs"
+
+
+def test_dask_runs_the_scene_that_was_loaded_not_the_files_on_disk(project: Path, tmp_path: Path, monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    monkeypatch.chdir(project)
+    scene = shoal.load_scene("species/scenes/default.toml")  # a relative path
+    vary = {"neon_tetra.perception.range": [3.0, 5.0]}
+    before = shoal.sweep(scene, vary, steps=40, every=5)
+    # The file changes on disk after loading: nothing loaded changes with it.
+    tetra = project / "species" / "neon_tetra.toml"
+    tetra.write_text(tetra.read_text().replace("max_speed = 4.2", "max_speed = 2.0", 1))
+    edited = shoal.sweep(shoal.load_scene("species/scenes/default.toml"), vary, steps=40, every=5)
+    assert not edited.equals(before), "the edit matters to a scene loaded after it"
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # the workers start here, where the relative path is not
+    here = shoal.sweep(scene, vary, steps=40, every=5)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        spread = shoal.sweep(scene, vary, steps=40, every=5, client=client)
+    pd.testing.assert_frame_equal(here, before, check_exact=True)
+    pd.testing.assert_frame_equal(spread, before, check_exact=True)

@@ -247,10 +247,7 @@ impl Evasion {
                     .filter(|a| a.prey == s && a.hunting)
                     .count();
                 #[expect(clippy::cast_precision_loss, reason = "attack counts")]
-                [
-                    spread(world, &world.members(s)),
-                    under_way as f64,
-                ]
+                [spread(world, &world.members(s)), under_way as f64]
             })
             .collect()
     }

@@ -193,7 +193,7 @@ fn set_path(value: &mut Json, path: &[&str], x: f64, key: &str) -> Result<(), Ke
 /// species' own path: without `extends`, whose parents would merge in a second time, and
 /// without its model, which is written relative to the file that named it (perhaps a
 /// parent elsewhere) and was checked when that file was loaded.
-fn self_contained_text(mut json: Json) -> Result<String, String> {
+pub(crate) fn self_contained_text(mut json: Json) -> Result<String, String> {
     if let Json::Object(map) = &mut json {
         map.remove("extends");
         if let Some(Json::Object(look)) = map.get_mut("look") {

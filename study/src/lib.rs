@@ -11,6 +11,7 @@ pub mod evasion;
 pub mod fit;
 pub mod gait_estimate;
 pub mod keys;
+pub mod portable;
 pub mod record;
 pub mod sweep;
 pub mod tracks;
