@@ -11,8 +11,10 @@ computes.
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable, Mapping, Sequence
+import pickle
+from typing import Any, Callable, Iterable, Mapping, Sequence
 
+import numpy as np
 import pandas as pd
 
 from shoal._native import FitPlan, Finding, Scene, Tracks, World, SweepPlan, load_scene, simulate_columns
@@ -78,8 +80,32 @@ def step(world: World, n: int, chunk: int = 100) -> World:
     return world
 
 
+def _fish_report(world: World, reporter) -> Any:
+    """A reporter's value: a per-fish array (length ``len(world)``) or one number."""
+    if callable(reporter):
+        return reporter(world)
+    kind, _, name = reporter.partition(":")
+    if kind == "motivation":
+        return world.motivation(name)
+    if kind == "drawn":
+        return world.drawn(name)
+    if kind == "parent":
+        return np.array(world.parents(), dtype=object)
+    if kind == "metric":
+        species, _, measure = name.partition(".")
+        return world.metrics()[species][measure]
+    raise ValueError(
+        f"reporter `{reporter}`: write motivation:NAME, drawn:KEY, parent, "
+        "metric:SPECIES.MEASURE, or pass a function of the World"
+    )
+
+
 def simulate(
-    scene: Scene, steps: int, every: int = 10, seed: int | None = None
+    scene: Scene,
+    steps: int,
+    every: int = 10,
+    seed: int | None = None,
+    reporters: Mapping[str, Any] | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Runs ``scene`` for ``steps`` steps and returns ``(trajectories, metrics)``.
 
@@ -89,12 +115,49 @@ def simulate(
     and velocities float32, times and measures float64, counts int64, ``species`` and
     ``state`` categories. A measure with nothing to measure (the order or nearest
     neighbour of fewer than two fish, a host-moved body's) is NaN.
+
+    ``reporters`` adds columns of your own, sampled every ``every`` steps, as Mesa's
+    ``DataCollector`` does: ``{"fear": "motivation:fear", "speed": "drawn:body.cruise_speed",
+    "parent": "parent", "P": "metric:neon_tetra.polarisation", "mean_x": lambda w: ...}``.
+    A reporter that gives one value per fish (``motivation:``, ``drawn:``, ``parent``, or a
+    function returning an array of ``len(world)``) becomes a column of ``trajectories``;
+    one that gives a single number (``metric:SPECIES.MEASURE``, or a function returning a
+    number) becomes a column of ``metrics``, NaN on the steps between samples.
     """
     trajectories, metrics = simulate_columns(scene, steps, every, seed)
-    frame = pd.DataFrame(trajectories)
+    frame, measures = pd.DataFrame(trajectories), pd.DataFrame(metrics)
     for name in ("species", "state"):
         frame[name] = frame[name].astype("category")
-    return frame, pd.DataFrame(metrics)
+    if reporters:
+        _report(scene, steps, every, seed, reporters, frame, measures)
+    return frame, measures
+
+
+def _report(scene, steps, every, seed, reporters, frame, measures) -> None:
+    """Fills the reporters' columns from a World stepped alongside (the same run, bit for
+    bit: a World and ``simulate`` step alike)."""
+    world = World(scene, seed=seed)
+    per_fish = {name: [] for name in reporters}
+    per_world = {name: np.full(len(measures), np.nan) for name in reporters}
+    kinds: dict[str, str] = {}
+    for step in range(every, steps + 1, every):
+        world.step(every)
+        alive = world.alive()
+        for name, reporter in reporters.items():
+            value = _fish_report(world, reporter)
+            fish_values = isinstance(value, np.ndarray) and value.shape[:1] == (len(world),)
+            kind = "fish" if fish_values else "world"
+            if kinds.setdefault(name, kind) != kind:
+                raise ValueError(f"reporter `{name}` gave per-fish values at one step and not at another")
+            if fish_values:
+                per_fish[name].append(value[alive])
+            else:
+                per_world[name][step - 1] = float(value)
+    for name, kind in kinds.items():
+        if kind == "fish":
+            frame[name] = np.concatenate(per_fish[name]) if per_fish[name] else []
+        else:
+            measures[name] = per_world[name]
 
 
 def _run_task(scene: Scene, values: list, options: dict, run: tuple) -> tuple:
@@ -113,8 +176,13 @@ def sweep(
     last: float = 0.5,
     every: int = 10,
     client: Any = None,
+    series: bool = False,
 ) -> pd.DataFrame:
     """Runs every combination of the ``vary`` keys' values ``replicates`` times.
+
+    With ``series=True`` it returns each run's whole time series instead of its averages,
+    as Mesa's ``batch_run`` does: a long frame of run, replicate, seed, the keys' values,
+    step and time, and every species' group measures every ``every`` steps.
 
     Returns the rows ``shoal sweep`` writes to ``sweep.csv``: run, replicate, seed, the
     varied keys' values, and each species' group measures averaged over the last
@@ -129,6 +197,8 @@ def sweep(
     options = dict(replicates=replicates, steps=steps, last=last, every=every)
     plan = SweepPlan(scene, vary_list, **options)
     runs = plan.runs()
+    if series:
+        return _series(scene, vary_list, plan, runs, steps, every, client)
     if client is None:
         bar = _progress(len(runs), "sweeping")
         rows = []
@@ -153,6 +223,47 @@ def sweep(
     flat = [[index, replicate, seed, *values] for index, replicate, seed, values in rows]
     frame = pd.DataFrame(flat, columns=plan.header)
     for name in ("run", "replicate", "seed"):
+        frame[name] = frame[name].astype("int64")
+    return frame
+
+
+def _series_task(scene: Scene, settings: list, seed: int, steps: int, every: int) -> list:
+    """One run's time series: the scene (a copy, carried whole) with the run's own
+    settings, stepped from `seed`, its group measures every `every` steps."""
+    scene = pickle.loads(pickle.dumps(scene))  # the run's own copy to set keys on
+    for key, value in settings:
+        scene.set(key, value)
+    world = World(scene, seed=seed)
+    rows = []
+    for _ in range(every, steps + 1, every):
+        world.step(every)
+        measures = world.metrics()
+        rows.append([world.steps, world.time, *(v for m in measures.values() for v in m.values())])
+    return rows
+
+
+def _series(scene, vary_list, plan, runs, steps, every, client) -> pd.DataFrame:
+    """``sweep(series=True)``: every run's time series, in run order."""
+    keys = [key for key, _ in vary_list]
+    tasks = []
+    for index, combination, replicate in runs:
+        values = plan.values(combination)
+        seed = scene.seed + replicate
+        tasks.append(((index, replicate, seed, values), list(zip(keys, values)), seed))
+    if client is None:
+        results = [_series_task(scene, settings, seed, steps, every) for _, settings, seed in tasks]
+    else:
+        carried = client.scatter(scene, broadcast=True)
+        results = client.gather([
+            client.submit(_series_task, carried, settings, seed, steps, every, pure=False)
+            for _, settings, seed in tasks
+        ])
+    names = World(scene).metrics()
+    measures = [f"{s}_{m}" for s, ms in names.items() for m in ms]
+    flat = [[index, replicate, seed, *values, *row]
+            for ((index, replicate, seed, values), _, _), rows in zip(tasks, results) for row in rows]
+    frame = pd.DataFrame(flat, columns=["run", "replicate", "seed", *keys, "step", "time", *measures])
+    for name in ("run", "replicate", "seed", "step"):
         frame[name] = frame[name].astype("int64")
     return frame
 

@@ -345,6 +345,23 @@ impl World {
         PyArray1::from_vec(py, (0..w.fish_count()).map(|i| w.fish.alive(i)).collect())
     }
 
+    /// The parent of each fish's current state (a nested state's), `None` for a state at
+    /// the top and for an eaten fish.
+    fn parents(&self) -> Vec<Option<String>> {
+        let w = &*self.lock();
+        (0..w.fish_count())
+            .map(|i| {
+                if !w.fish.alive(i) {
+                    return None;
+                }
+                let file = &w.plan(w.fish.species(i)).species.file;
+                file.states
+                    .get(w.state_name(i))
+                    .and_then(|s| s.parent.clone())
+            })
+            .collect()
+    }
+
     /// Each fish's current state's name; `None` for an eaten fish, which has none.
     fn states(&self) -> Vec<Option<String>> {
         let w = &*self.lock();
