@@ -73,7 +73,7 @@ pub use inherit::MAX_EXTENDS;
 pub use inherit::{TransitionOrigins, merged_species_file, merged_view};
 pub use json_schema::{FileKind, key_schema, scene_schema, species_schema};
 pub use load::{
-    LoadError, Loader, Scene, check_scene_text, detect_kind, load_scene, load_species,
+    LoadError, Loader, Scene, detect_kind, load_scene, load_species, parse_scene_file,
     parse_species,
 };
 pub use read::{MAX_FILE_BYTES, read_capped, relative_path};

@@ -337,7 +337,7 @@ pub struct Loader {
 /// the scene names: its types, ranges and the scene's own checks (the step, the box, the
 /// populations). The species are not read.
 #[must_use]
-pub fn check_scene_text(path: &Path, text: &str) -> (FileReport, Option<SceneFile>) {
+pub fn parse_scene_file(path: &Path, text: &str) -> (FileReport, Option<SceneFile>) {
     let mut report = FileReport::new(path, Arc::from(text));
     let parsed = parse_typed::<SceneFile>(text, scene_walk_schema(), &mut report);
     let file = parsed.map(|(file, doc)| {

@@ -232,7 +232,7 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
             set_path(&mut json, &path, *value, key)?;
             // Checked as the file would be, with the file's own messages.
             let text = toml::to_string(&json).map_err(|e| invalid(e.to_string()))?;
-            let (report, file) = shoal_schema::check_scene_text(&scene.path, &text);
+            let (report, file) = shoal_schema::parse_scene_file(&scene.path, &text);
             scene.file = file.ok_or_else(|| {
                 let why: Vec<String> = report
                     .diagnostics
