@@ -203,6 +203,17 @@ pub(crate) fn self_contained_text(mut json: Json) -> Result<String, String> {
     toml::to_string(&json).map_err(|e| e.to_string())
 }
 
+/// A refused file's errors, one message after another.
+pub(crate) fn errors_of(report: &shoal_schema::FileReport) -> String {
+    let errors: Vec<&str> = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| d.message.as_str())
+        .collect();
+    errors.join("; ")
+}
+
 /// `scene` with every setting made, each owner revalidated.
 ///
 /// # Errors
@@ -233,15 +244,7 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
             // Checked as the file would be, with the file's own messages.
             let text = toml::to_string(&json).map_err(|e| invalid(e.to_string()))?;
             let (report, file) = shoal_schema::parse_scene_file(&scene.path, &text);
-            scene.file = file.ok_or_else(|| {
-                let why: Vec<String> = report
-                    .diagnostics
-                    .iter()
-                    .filter(|d| d.is_error())
-                    .map(|d| d.message.clone())
-                    .collect();
-                invalid(why.join("; "))
-            })?;
+            scene.file = file.ok_or_else(|| invalid(errors_of(&report)))?;
             continue;
         }
         let index = scene
@@ -263,14 +266,7 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
         set_path(&mut json, &path, *value, key)?;
         let text = self_contained_text(json).map_err(invalid)?;
         let (report, parsed) = shoal_schema::parse_species(&species.path, &text);
-        let mut parsed = parsed.ok_or_else(|| {
-            let why: Vec<String> = report
-                .diagnostics
-                .iter()
-                .map(|d| d.message.clone())
-                .collect();
-            invalid(why.join("; "))
-        })?;
+        let mut parsed = parsed.ok_or_else(|| invalid(errors_of(&report)))?;
         // The text holds the central values of its distributions: every other key keeps
         // its own, and the key set is one number now.
         let set = path.join(".");
@@ -295,6 +291,17 @@ pub fn configured(scene: &Scene, settings: &[Setting]) -> Result<Scene, KeyError
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `scene` with one key set, or why not.
+    fn set_one(scene: &Scene, key: &str, value: f64) -> Result<Scene, KeyError> {
+        configured(
+            scene,
+            &[Setting {
+                key: key.into(),
+                value,
+            }],
+        )
+    }
 
     fn default_scene() -> Scene {
         let path =
@@ -346,15 +353,7 @@ mod tests {
     #[test]
     fn numbers_are_set_at_dotted_keys_integers_as_integers() {
         let scene = default_scene();
-        let set = |key: &str, value: f64| {
-            configured(
-                &scene,
-                &[Setting {
-                    key: key.into(),
-                    value,
-                }],
-            )
-        };
+        let set = |key: &str, value: f64| set_one(&scene, key, value);
         let faster = set("neon_tetra.body.max_speed", 5.0).expect("a species key");
         assert!((faster.species[0].file.body.max_speed - 5.0).abs() < 1e-6);
         let crowd = set("scene.population.0.count", 300.0).expect("an integer key");
@@ -379,15 +378,9 @@ mod tests {
     fn every_value_the_file_refuses_is_refused() {
         let scene = default_scene();
         let set = |key: &str, value: f64| {
-            configured(
-                &scene,
-                &[Setting {
-                    key: key.into(),
-                    value,
-                }],
-            )
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+            set_one(&scene, key, value)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
         };
         for dt in [0.0, -0.1, 2.0] {
             let e = set("scene.dt", dt).expect_err("a step the file refuses");

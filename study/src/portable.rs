@@ -178,13 +178,7 @@ impl CarriedSpecies {
         let (report, parsed) = shoal_schema::parse_species(&self.path, &self.text);
         let mut species = parsed.ok_or_else(|| PortableError::Species {
             species: self.path.display().to_string(),
-            why: report
-                .diagnostics
-                .iter()
-                .filter(|d| d.is_error())
-                .map(|d| d.message.clone())
-                .collect::<Vec<_>>()
-                .join("; "),
+            why: crate::keys::errors_of(&report),
         })?;
         species.variation = self
             .variation

@@ -121,6 +121,13 @@ pub struct Meta {
 /// The keys of Shoal's sidecar: a `NAME.toml` holding none of them is another tool's.
 const SIDECAR_KEYS: [&str; 3] = ["frame_rate", "unit", "body_length"];
 
+/// Whether a sidecar's `text` is TOML holding none of Shoal's keys (text that does not
+/// parse is Shoal's to report, at its place).
+fn is_foreign(text: &str) -> bool {
+    toml::from_str::<toml::Table>(text)
+        .is_ok_and(|table| !SIDECAR_KEYS.iter().any(|k| table.contains_key(*k)))
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Sidecar {
@@ -183,8 +190,7 @@ impl Meta {
             return None;
         }
         let text = std::fs::read_to_string(&path).ok()?;
-        let table = toml::from_str::<toml::Table>(&text).ok()?;
-        (!SIDECAR_KEYS.iter().any(|k| table.contains_key(*k))).then_some(path)
+        is_foreign(&text).then_some(path)
     }
 
     /// The sidecar of `tracks` (`NAME.toml` beside `NAME.csv`), read into this
@@ -197,17 +203,16 @@ impl Meta {
     /// body length, an unknown unit, or a value that differs from what was given.
     pub fn with_sidecar_of(self, tracks: &Path) -> Result<Self, TracksError> {
         let path = tracks.with_extension("toml");
-        if self.no_sidecar
-            || path == tracks
-            || !path.is_file()
-            || Self::foreign_sidecar(tracks).is_some()
-        {
+        if self.no_sidecar || path == tracks || !path.is_file() {
             return Ok(self);
         }
         let text = std::fs::read_to_string(&path).map_err(|source| TracksError::Io {
             path: path.clone(),
             source,
         })?;
+        if is_foreign(&text) {
+            return Ok(self);
+        }
         self.with_sidecar(&path, &text)
     }
 
