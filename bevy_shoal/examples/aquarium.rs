@@ -12,19 +12,20 @@
     reason = "Bevy systems take their resources (`Res`) by value"
 )]
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use bevy::asset::AssetPath;
 use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, save_to_disk};
-use bevy_shoal::{Fish, FishSpecies, Shoal, ShoalBody, ShoalCommands, ShoalPlugin, ShoalSystems};
+use bevy_shoal::{
+    Fish, FishSpecies, FishSwim, Shoal, ShoalBody, ShoalCommands, ShoalPlugin, ShoalSystems,
+};
 
 /// The scene, as an asset path under the repository root.
 const SCENE: &str = "species/scenes/aquarium.toml";
 /// Joints of the shipped glTF fish: `spine.00` to `spine.07`.
-const JOINTS: usize = 8;
+const JOINTS: usize = FishSwim::JOINTS;
 /// The diver's speed under the keys, m/s.
 const DIVER_SPEED: f32 = 3.0;
 
@@ -179,7 +180,7 @@ fn dress_fish(
             .id();
         commands
             .entity(entity)
-            .insert((Dressed, Visibility::default()))
+            .insert((Dressed, Visibility::default(), FishSwim::default()))
             .add_child(child);
     }
 }
@@ -213,29 +214,25 @@ fn find_joints(
     }
 }
 
-/// Bends every backbone by its fish's wave: joint `k` turns by the change of slope
-/// from joint `k − 1`, about the fish's up (sideways) or its side (flukes).
+/// Bends every backbone by its fish's wave (the plugin's [`FishSwim`]: a burst-and-coast
+/// fish beats its tail in a kick and glides straight): joint `k` turns by the change of
+/// slope from joint `k − 1`, about the fish's up (sideways) or its side (flukes).
 fn swim(
     shoal: Res<Shoal>,
-    fish: Query<(&Fish, &FishSpecies)>,
+    fish: Query<(&FishSwim, &FishSpecies)>,
     mut joints: Query<(&Joint, &mut Transform)>,
-    mut angles: Local<HashMap<Entity, ([f32; JOINTS], bool)>>,
 ) {
-    let (Some(world), Some(scene)) = (shoal.world(), shoal.scene()) else {
+    let Some(scene) = shoal.scene() else {
         return;
     };
-    angles.clear();
     for (joint, mut transform) in &mut joints {
-        let Some((theta, flukes)) = angles.get(&joint.fish).copied().or_else(|| {
-            let (f, species) = fish.get(joint.fish).ok()?;
-            let mut theta = [0.0; JOINTS];
-            world.joint_angles(f.id as usize, &mut theta);
-            let flukes = scene.species[species.index].file.look.shape.flukes;
-            angles.insert(joint.fish, (theta, flukes));
-            Some((theta, flukes))
-        }) else {
+        let Ok((swim, species)) = fish.get(joint.fish) else {
             continue;
         };
+        let (theta, flukes) = (
+            swim.joint_angles,
+            scene.species[species.index].file.look.shape.flukes,
+        );
         let k = joint.index.min(JOINTS - 1);
         let bend = theta[k] - if k == 0 { 0.0 } else { theta[k - 1] };
         transform.rotation = if flukes {

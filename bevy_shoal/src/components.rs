@@ -89,3 +89,21 @@ pub struct DrivenFish {
     /// Its position at the last step, in world axes.
     pub last: bevy_math::Vec3,
 }
+
+/// How a fish's body bends after the last step, for a game that bends its own rig:
+/// each backbone joint's angle (radians, the swimming wave of `docs/model.md`,
+/// "Swimming") and how strongly the tail beats (1 to 0: a burst-and-coast fish beats
+/// through its kicks and is straight while it glides). Mirrored only onto fish entities
+/// that carry it: insert `FishSwim::default()` on those you draw bent.
+#[derive(Component, Debug, Clone, Copy, PartialEq, Default)]
+pub struct FishSwim {
+    /// Each joint's angle from the nose back, radians.
+    pub joint_angles: [f32; FishSwim::JOINTS],
+    /// How strongly the tail beats, 1 to 0.
+    pub beat: f32,
+}
+
+impl FishSwim {
+    /// Joints mirrored: the shipped glTF fish's `spine.00` to `spine.07`.
+    pub const JOINTS: usize = 8;
+}

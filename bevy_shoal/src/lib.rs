@@ -46,7 +46,7 @@ mod shoal;
 
 pub use assets::{SceneLoader, ShoalAssetError, ShoalScene, ShoalSpecies, SpeciesLoader};
 pub use commands::ShoalCommands;
-pub use components::{DrivenFish, Fish, FishSpecies, FishState, Motivations, ShoalBody};
+pub use components::{DrivenFish, Fish, FishSpecies, FishState, FishSwim, Motivations, ShoalBody};
 pub use messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
 pub use plugin::{ShoalPlugin, ShoalSystems};
 pub use shoal::{Shoal, size_of, transform_of};

@@ -11,7 +11,7 @@ use shoal_runtime::Event;
 use shoal_runtime::body::lanes::{LANES, body_rotations};
 use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
 
-use crate::components::{Fish, FishState, Motivations};
+use crate::components::{Fish, FishState, FishSwim, Motivations};
 use crate::messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
 use crate::shoal::{Running, Shoal, motivation_array, size_of, to_bevy};
 
@@ -55,6 +55,26 @@ pub(crate) fn mirror_fish(
         if !motivations.names.is_empty() {
             motivations.values = now.motivations;
         }
+    }
+}
+
+/// Writes each [`FishSwim`] the game put on a fish entity: the backbone's joint angles
+/// and the tail's beat after the step.
+pub(crate) fn mirror_swim(shoal: Res<Shoal>, mut fish: Query<(&Fish, &mut FishSwim)>) {
+    let Some(world) = shoal.world() else {
+        return;
+    };
+    for (f, mut swim) in &mut fish {
+        let id = f.id as usize;
+        if id >= world.fish.len() || !world.fish.alive(id) {
+            continue;
+        }
+        let mut angles = [0.0; FishSwim::JOINTS];
+        world.joint_angles(id, &mut angles);
+        *swim = FishSwim {
+            joint_angles: angles,
+            beat: world.tail_beat(id),
+        };
     }
 }
 

@@ -82,7 +82,11 @@ impl Plugin for ShoalPlugin {
                 (
                     drive::drive_bodies.in_set(ShoalSystems::Drive),
                     mirror::step_world.in_set(ShoalSystems::Step),
-                    (mirror::mirror_fish, mirror::write_messages)
+                    (
+                        mirror::mirror_fish,
+                        mirror::mirror_swim,
+                        mirror::write_messages,
+                    )
                         .chain()
                         .in_set(ShoalSystems::Mirror),
                 ),

@@ -78,7 +78,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
                     &out.join("stats.png"),
                 )?;
                 eprintln!(
-                    "wrote {}/{{stats.csv,order.csv,force_map.csv,stats.png}}",
+                    "wrote {}/{{stats.csv,order.csv,force_map.csv,autocorrelation.csv,stats.png}}",
                     out.display()
                 );
             }
@@ -98,6 +98,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
             let made = model.stats(sim, &model.read(sim)?)?;
             let comparison = Comparison::of(&seen, &made, &Statistic::ALL);
             print!("{}", comparison_table(&comparison));
+            println!("data:  {}", memory_line(&seen.autocorrelation));
+            println!("model: {}", memory_line(&made.autocorrelation));
             if let Some(out) = out {
                 super::output::write(
                     &out.join("compare.csv"),
@@ -151,10 +153,26 @@ fn table(stats: &Stats) -> String {
             s.unit()
         );
     }
+    let _ = writeln!(text, "{}", memory_line(&stats.autocorrelation));
     text
 }
 
-/// `stats.csv` (summaries), `order.csv` (P and M over time), `force_map.csv`.
+/// The speed's memory, for people: how long until its autocorrelation falls below 1/e.
+pub(crate) fn memory_line(autocorrelation: &shoal_tracks::stats::Autocorrelation) -> String {
+    match (autocorrelation.memory(), autocorrelation.curve().last()) {
+        (Some(lag), _) => format!("speed autocorrelation falls below 1/e after {lag:.3} s"),
+        (None, Some((reach, r))) => {
+            format!("speed autocorrelation stays above 1/e for {reach:.2} s (r = {r:.3} there)")
+        }
+        (None, None) => {
+            "speed autocorrelation: no samples: needs a fish detected in consecutive frames"
+                .to_owned()
+        }
+    }
+}
+
+/// `stats.csv` (summaries), `order.csv` (P and M over time), `force_map.csv`,
+/// `autocorrelation.csv` (the speed autocorrelation by lag).
 fn write_stats(stats: &Stats, out: &Path) -> Result<()> {
     let mut summary = csv::Writer::from_writer(Vec::new());
     summary.write_record(["statistic", "unit", "n", "mean", "q1", "median", "q3"])?;
@@ -201,10 +219,16 @@ fn write_stats(stats: &Stats, out: &Path) -> Result<()> {
             ])?;
         }
     }
+    let mut memory = csv::Writer::from_writer(Vec::new());
+    memory.write_record(["lag_s", "speed_autocorrelation"])?;
+    for (lag, r) in stats.autocorrelation.curve() {
+        memory.write_record([lag.to_string(), r.to_string()])?;
+    }
     for (name, writer) in [
         ("stats.csv", summary),
         ("order.csv", order),
         ("force_map.csv", map),
+        ("autocorrelation.csv", memory),
     ] {
         let bytes = writer.into_inner().context("could not write the table")?;
         super::output::write(&out.join(name), &bytes)?;

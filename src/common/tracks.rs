@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use plotters::style::RGBColor;
-use shoal_tracks::{Comparison, Meta, Options, Space, Stats, Summary, Tracks, Unit};
+use shoal_tracks::{Comparison, Meta, Options, Smoothing, Space, Stats, Summary, Tracks, Unit};
 
 /// Blue for data, orange for a model (Okabe–Ito, readable by colour-blind eyes).
 pub const DATA_COLOUR: RGBColor = RGBColor(0, 114, 178);
@@ -49,6 +49,25 @@ pub struct ReadArgs {
     /// middle of the tracks' extent through the farthest detection).
     #[arg(long)]
     round_tank: bool,
+    /// Smooth positions before differencing them, with a cubic Savitzky–Golay filter:
+    /// `auto` (over 0.05 s of frames, for tracks faster than 100 fps), `off`, or a
+    /// window of that many frames (odd, at least 5).
+    #[arg(long, default_value = "auto", value_parser = parse_smoothing)]
+    smooth: Smoothing,
+}
+
+fn parse_smoothing(text: &str) -> Result<Smoothing, String> {
+    match text {
+        "auto" => Ok(Smoothing::Auto),
+        "off" => Ok(Smoothing::Off),
+        _ => match text.parse::<usize>() {
+            Ok(n) if Smoothing::takes(n) => Ok(Smoothing::Frames(n)),
+            _ => Err(format!(
+                "`{text}` is not a smoothing: write `auto`, `off` or an odd number of frames above {}",
+                Smoothing::ORDER
+            )),
+        },
+    }
 }
 
 pub fn parse_unit(text: &str) -> Result<Unit, String> {
@@ -85,6 +104,7 @@ impl ReadArgs {
                 Space::Plane
             },
             round_tank: self.round_tank,
+            smoothing: self.smooth,
             ..Options::default()
         }
     }
@@ -127,6 +147,14 @@ impl ReadArgs {
             );
         }
         let stats = Stats::of(tracks, &self.options());
+        if let Some(frames) = stats.smoothed_over {
+            #[expect(clippy::cast_precision_loss, reason = "a frame count")]
+            let seconds = frames as f64 / tracks.frame_rate();
+            eprintln!(
+                "{}: positions smoothed before differencing (Savitzky–Golay, cubic, {frames} frames = {seconds:.3} s; `--smooth off` to keep them raw)",
+                path.display()
+            );
+        }
         let median = shoal_tracks::Summary::of(&stats.speed).median;
         if median > IMPLAUSIBLE_SPEED {
             eprintln!(

@@ -134,6 +134,11 @@ impl Tracks {
         p.is_finite().then_some(p)
     }
 
+    /// Moves fish `fish` at frame `frame` to `p` (a detection).
+    pub(crate) fn set(&mut self, frame: usize, fish: usize, p: DVec3) {
+        self.positions[frame * self.ids.len() + fish] = p;
+    }
+
     /// The share of fish × frames with no position.
     #[must_use]
     #[expect(clippy::cast_precision_loss, reason = "counts")]

@@ -81,7 +81,9 @@ impl BurstCoastPlan {
 }
 
 /// Where a burst-and-coast fish is in its bout, kept in its record. All zero before its
-/// first bout (a fish just spawned or respawned).
+/// first bout (a fish just spawned or respawned). A zone-model fish with no gait keeps
+/// its heading decision here the same way: the seconds since it decided, its interval
+/// and the heading it decided on.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Bout {
     /// Seconds since this bout's kick began.

@@ -68,7 +68,8 @@ pub struct Fish {
     pub motivation_stock: [f32; MAX_MOTIVATIONS],
     /// Its random stream.
     pub rng: Xoshiro128PlusPlus,
-    /// Where it is in its bout, for a burst-and-coast gait (untouched otherwise).
+    /// Where it is in its bout, for a burst-and-coast gait; for a zone-model school
+    /// without one, its heading decision held until the next (untouched otherwise).
     pub bout: Bout,
 }
 

@@ -208,6 +208,7 @@ impl<'a> Pass<'a> {
             target: u.target,
             wander: &mut u.wander,
             rng: &mut u.rng,
+            decision: plan.gait.is_none().then_some(&mut u.bout),
             dt: self.dt,
             heard: heard_by(self.heard, u.id, plan).map(|h| (h.from, h.events)),
             event: 0,

@@ -767,16 +767,25 @@ impl World {
     pub fn joint_angles(&self, fish: usize, angles: &mut [f32]) {
         let f = self.fish.get(fish);
         let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
-        let beat = if plan.gait.is_some() {
-            f.bout.beat()
-        } else {
-            1.0
-        };
         let swim = shoal_schema::SwimParams {
-            amplitude: plan.swim.amplitude * beat,
+            amplitude: plan.swim.amplitude * self.tail_beat(fish),
             ..plan.swim
         };
         crate::body::swim::joint_angles(&swim, f.phase, angles);
+    }
+
+    /// How strongly a fish's tail beats this step, 1 to 0: always 1 for a steady swimmer;
+    /// for a burst-and-coast fish 1 through each kick, dying away over the glide's first
+    /// tenth of a second, so its body is straight while it coasts.
+    #[must_use]
+    pub fn tail_beat(&self, fish: usize) -> f32 {
+        let f = self.fish.get(fish);
+        let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
+        if plan.gait.is_some() {
+            f.bout.beat()
+        } else {
+            1.0
+        }
     }
 
     /// Bytes held by the world's per-fish data and index.

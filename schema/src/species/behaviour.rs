@@ -260,10 +260,10 @@ pub struct School {
     #[serde(default = "ten")]
     #[schemars(range(min = 0.0))]
     pub attraction: f32,
-    /// Zone model: angular noise as a rate, in radians per √second: each step of `dt`
-    /// seconds the desired direction turns by a random angle of standard deviation
-    /// `noise_rate · √dt` about a random axis across it, so that the variance it adds
-    /// over a second does not depend on the step. Default 0.158, Couzin et al.'s
+    /// Zone model: angular noise as a rate, in radians per √second: at each decision
+    /// the desired direction turns by a random angle of standard deviation
+    /// `noise_rate · √t` about a random axis across it (t the seconds since the last
+    /// decision), so that the variance it adds over a second does not depend on the step. Default 0.158, Couzin et al.'s
     /// σ = 0.05 rad at their step τ = 0.1 s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 10.0))]
@@ -275,6 +275,14 @@ pub struct School {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0, max = 3.2))]
     pub noise: Option<f32>,
+    /// Zone model: seconds between the fish's decisions, Couzin et al.'s τ (default
+    /// 0.1). At each decision the fish reads its zones, takes its desired direction
+    /// turned by the noise gathered since the last one, and holds it until the next,
+    /// turning towards it meanwhile: so a step finer than τ films the same animal more
+    /// often instead of making another. A step of τ or more decides every step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0.0), range(max = 10.0))]
+    pub decision_interval: Option<f32>,
 }
 
 impl School {
@@ -284,6 +292,13 @@ impl School {
 
     /// The default `noise_rate`: σ = 0.05 rad at τ = 0.1 s, in radians per √second.
     pub const DEFAULT_NOISE_RATE: f32 = 0.158_113_88;
+
+    /// Seconds between a zone-model fish's decisions: `decision_interval`, else
+    /// [`School::NOISE_REFERENCE_DT`].
+    #[must_use]
+    pub fn decision_interval(&self) -> f32 {
+        self.decision_interval.unwrap_or(Self::NOISE_REFERENCE_DT)
+    }
 
     /// The heading's rotational noise in radians per √second: `noise_rate`, else the
     /// per-step `noise` read at a step of `dt` seconds, else the default.

@@ -87,8 +87,9 @@ pub(crate) fn species_fit(
 }
 
 /// Reads each zone model's per-step `noise` at the scene's own `dt` as the per-second
-/// `noise_rate` the runtime steps with, and warns with the value to write: the fish is
-/// the animal it was at this `dt`, and stays it at any other `dt` a run steps with.
+/// `noise_rate` the runtime steps with, its decisions (unless written) one a step of that
+/// `dt`, and warns with the value to write: the fish is the animal it was at this `dt`,
+/// and stays it at any other `dt` a run steps with.
 pub(crate) fn per_step_noise(
     file: &SceneFile,
     doc: &SourceDoc,
@@ -107,6 +108,8 @@ pub(crate) fn per_step_noise(
             };
             let rate = school.noise_rate_at(file.dt);
             (school.noise_rate, school.noise) = (Some(rate), None);
+            // A per-step file decided every step: at this scene's dt it still does.
+            school.decision_interval.get_or_insert(file.dt);
             report.diagnostics.push(
                 Diagnostic::warning(
                     "per-step-noise",

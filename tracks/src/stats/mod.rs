@@ -11,22 +11,27 @@
 //! - in a round tank, the distance to the wall R − |pᵢ − c|, in body lengths;
 //! - kicks, read off each fish's speed (`kicks.rs`): the kick duration, its peak speed,
 //!   the kick length, the interval between kicks and the glide's time constant;
+//! - the speed autocorrelation, Pearson's r of |vᵢ(t)| and |vᵢ(t + τ)| over every fish
+//!   and t, for lags τ up to 2 s (`autocorrelation.rs`);
 //! - polarisation P(t) = |Σ v̂ᵢ| / n and rotation M(t) = |Σ r̂ᵢ × v̂ᵢ| / n (r̂ᵢ the unit
 //!   vector from the centroid), as in Couzin et al. (2002);
 //! - force maps: where neighbours sit around a focal fish and how it turns and speeds
 //!   up as a function of that position (Katz et al. 2011; Herbert-Read et al. 2011).
 //!
-//! A value that needs a missing detection is left out, never guessed.
+//! A value that needs a missing detection is left out, never guessed. Tracks filmed
+//! faster than 100 fps are smoothed first ([`Smoothing`]).
 
+mod autocorrelation;
 mod force_map;
 mod kicks;
 mod motion;
 
 use glam::DVec3;
 
+pub use autocorrelation::Autocorrelation;
 pub use force_map::ForceMap;
 
-use crate::{Space, Tracks};
+use crate::{Smoothing, Space, Tracks};
 use motion::Motion;
 
 /// How the statistics are taken.
@@ -46,6 +51,8 @@ pub struct Options {
     /// being the circle about the middle of the tracks' extent through the farthest
     /// detection from it.
     pub round_tank: bool,
+    /// How positions are smoothed before they are differenced.
+    pub smoothing: Smoothing,
 }
 
 impl Default for Options {
@@ -57,6 +64,7 @@ impl Default for Options {
             map_reach: 4.0,
             map_cell: 0.5,
             round_tank: false,
+            smoothing: Smoothing::Auto,
         }
     }
 }
@@ -103,6 +111,11 @@ pub struct Stats {
     pub glide_tau: Vec<f64>,
     /// P and M at each frame with at least two moving fish.
     pub order: Vec<Moment>,
+    /// The speed autocorrelation, by lag.
+    pub autocorrelation: Autocorrelation,
+    /// The frames the positions were smoothed over before differencing (none: not
+    /// smoothed).
+    pub smoothed_over: Option<usize>,
     /// Neighbour positions and the focal fish's answer to them.
     pub map: ForceMap,
 }
@@ -312,6 +325,8 @@ impl Stats {
             kick_speed: Vec::new(),
             glide_tau: Vec::new(),
             order: Vec::new(),
+            autocorrelation: Autocorrelation::empty(0.0),
+            smoothed_over: None,
             map: ForceMap::new(options.map_reach, options.map_cell),
         }
     }
@@ -320,9 +335,19 @@ impl Stats {
     #[must_use]
     pub fn of(tracks: &Tracks, options: &Options) -> Self {
         let window = tracks.window(options.from, options.to);
+        let smoothed_over = options
+            .smoothing
+            .window(window.frame_rate())
+            .filter(|n| Smoothing::takes(*n));
+        let window = match smoothed_over {
+            Some(frames) => window.smoothed(frames),
+            None => window,
+        };
         let flat = options.space == Space::Plane || window.space() == Space::Plane;
         let motion = Motion::of(&window, flat);
         let mut stats = Self::empty(options);
+        stats.smoothed_over = smoothed_over;
+        stats.autocorrelation = Autocorrelation::of(&motion, window.fish());
         let wall = options.round_tank.then(|| round_wall(&motion, &window));
         for frame in 0..window.frames() {
             let here: Vec<DVec3> = (0..window.fish())
@@ -473,6 +498,8 @@ impl Stats {
         self.kick_speed.extend(other.kick_speed);
         self.glide_tau.extend(other.glide_tau);
         self.order.extend(other.order);
+        self.autocorrelation.pool(&other.autocorrelation);
+        self.smoothed_over = self.smoothed_over.or(other.smoothed_over);
         if self.map.cells == other.map.cells {
             for k in 0..self.map.count.len() {
                 self.map.count[k] += other.map.count[k];

@@ -61,6 +61,7 @@ mod tests {
                 target: u32::MAX,
                 wander: &mut wander,
                 rng: &mut rng,
+                decision: None,
                 dt: 0.1,
                 heard: None,
                 event: 0,

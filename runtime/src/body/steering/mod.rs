@@ -32,6 +32,7 @@ use glam::Vec3;
 use rand_xoshiro::Xoshiro128PlusPlus;
 use shoal_schema::species::Behaviour;
 
+use crate::body::gait::Bout;
 use crate::perception::Index;
 use crate::perception::senses::{Senses, Sums};
 use crate::perception::zones::Zones;
@@ -110,6 +111,9 @@ pub struct Context<'a> {
     pub wander: &'a mut Vec3,
     /// Its random stream.
     pub rng: &'a mut Xoshiro128PlusPlus,
+    /// Its heading decision, kept between steps for a zone-model school (none for a
+    /// fish whose gait decides at its kicks).
+    pub decision: Option<&'a mut Bout>,
     /// The step in seconds.
     pub dt: f32,
     /// Where the emitted events it heeds last came from, and which they were (scene-wide

@@ -64,9 +64,35 @@ fn jitter(direction: Vec3, sigma: f32, rng: &mut rand_xoshiro::Xoshiro128PlusPlu
     glam::Quat::from_axis_angle(axis, angle) * direction
 }
 
+/// The direction a zone-model fish heads for this step: `desired` with the noise
+/// gathered since its last decision, taken at each decision and held until the next
+/// (in `ctx.decision`), or taken afresh every step where the step is as long as the
+/// interval or the fish keeps no decision (its gait decides at its kicks instead). The
+/// noise is a rate: its angle grows as the square root of the time it gathered over, as
+/// a random walk's does.
+fn decided(school: &School, desired: Vec3, ctx: &mut Context<'_>) -> Vec3 {
+    let rate = school.noise_rate_at(School::NOISE_REFERENCE_DT);
+    let interval = school.decision_interval();
+    let dt = ctx.dt;
+    match ctx.decision.as_deref_mut() {
+        Some(held) if interval > dt => {
+            let first = held.interval <= 0.0;
+            held.clock += dt;
+            // Due at the step nearest the interval's end.
+            if first || held.clock + 0.5 * dt >= interval {
+                let gathered = if first { interval } else { held.clock };
+                held.heading = jitter(desired, rate * gathered.sqrt(), ctx.rng);
+                (held.clock, held.interval) = (0.0, interval);
+            }
+            held.heading
+        }
+        _ => jitter(desired, rate * dt.sqrt(), ctx.rng),
+    }
+}
+
 /// The zone model's force: it steers the heading, not the speed. Couzin's desired
-/// direction, turned by a random angle of standard deviation `noise_rate · √dt` about a
-/// random axis, is aimed at whole when the body has a `max_turn_rate` (which then turns
+/// direction, turned by the noise and held between decisions ([`decided`]), is aimed
+/// at whole when the body has a `max_turn_rate` (which then turns
 /// it at that rate until there, Couzin's rule at any step), and otherwise approached as a
 /// first-order response of rate `gain / mass` (the fraction `1 − e^(−rate·dt)` of the
 /// angle each step, the same approach at any step), at cruise speed: the force is the one
@@ -79,9 +105,7 @@ fn zone_force(school: &School, ctx: &mut Context<'_>) -> Vec3 {
     let agent = ctx.agent;
     let heading = agent.heading;
     let desired = ctx.senses.zones.desired(heading).unwrap_or(heading);
-    // The noise is a rate: its per-step angle grows as √dt, as a random walk's does.
-    let sigma = school.noise_rate_at(School::NOISE_REFERENCE_DT) * ctx.dt.sqrt();
-    let turned = jitter(desired, sigma, ctx.rng);
+    let turned = decided(school, desired, ctx);
     let mass = ctx.mass.max(1e-6);
     // With a turning rate, Couzin's rule at any step: turn towards the desired direction
     // at that rate until there (the body caps the turn); without one, a first-order
