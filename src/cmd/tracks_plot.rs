@@ -274,7 +274,7 @@ where
     DB::ErrorType: 'static,
 {
     let (width, _) = area.dim_in_pixel();
-    let (left, bar) = area.split_horizontally(width.saturating_sub(90));
+    let (left, bar) = area.split_horizontally(width.saturating_sub(100));
     let reach = map.reach;
     let mut chart = ChartBuilder::on(&left)
         .caption(caption, ("sans-serif", 18))
@@ -355,7 +355,7 @@ where
         .margin_top(34)
         .margin_bottom(46)
         .margin_right(4)
-        .y_label_area_size(52)
+        .y_label_area_size(66)
         .build_cartesian_2d(0.0..1.0, low..top)
         .map_err(plot_error)?;
     chart
@@ -364,6 +364,8 @@ where
         .disable_mesh()
         .y_desc(unit)
         .y_labels(5)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 13))
         .y_label_formatter(&|v| format!("{v:.2}"))
         .draw()
         .map_err(plot_error)?;
