@@ -27,7 +27,12 @@ fn the_mirrored_bend_follows_the_kicks_and_glides() {
         let world = app.world().resource::<Shoal>().world().expect("running");
         let mut angles = [0.0; FishSwim::JOINTS];
         world.joint_angles(0, &mut angles);
-        assert_eq!(swim.joint_angles, angles, "the runtime's bend, as it is");
+        // The same numbers, copied: bit for bit.
+        assert_eq!(
+            swim.joint_angles.map(f32::to_bits),
+            angles.map(f32::to_bits),
+            "the runtime's bend, as it is"
+        );
         assert!((swim.beat - world.tail_beat(0)).abs() < f32::EPSILON);
         let bend = swim
             .joint_angles

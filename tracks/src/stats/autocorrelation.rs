@@ -52,7 +52,7 @@ impl Autocorrelation {
         };
         for i in 0..fish_count {
             let speed: Vec<Option<f64>> = (0..motion.frames())
-                .map(|f| motion.velocity(f, i).map(|v| v.length()))
+                .map(|f| motion.velocity(f, i).map(glam::DVec3::length))
                 .collect();
             for (k, sums) in out.sums.iter_mut().enumerate() {
                 let lag = k * every;
@@ -113,5 +113,55 @@ impl Autocorrelation {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::*;
+    use crate::{Space, Tracks};
+
+    /// One fish along the x axis at 50 fps for 20 s, moving `speed(t)` BL/s.
+    fn along(speed: impl Fn(f64) -> f64) -> Tracks {
+        let (fps, mut x) = (50.0, 0.0);
+        let positions = (0..1000)
+            .map(|f| {
+                let p = DVec3::new(x, 0.0, 0.0);
+                x += speed(f64::from(f) / fps) / fps;
+                p
+            })
+            .collect();
+        Tracks::new(fps, 0, vec!["a".into()], Space::Plane, positions).expect("tracks")
+    }
+
+    #[test]
+    fn a_kick_every_half_second_is_forgotten_within_it_and_recalled_at_the_next() {
+        // A kick to 4 BL/s every 0.5 s, gliding down with τ = 0.15 s.
+        let tracks = along(|t| 1.0 + 3.0 * (-(t % 0.5) / 0.15).exp());
+        let a = Autocorrelation::of(&Motion::of(&tracks, true), 1);
+        let memory = a.memory().expect("falls below 1/e");
+        assert!(memory > 0.05 && memory < 0.25, "memory {memory} s");
+        let at = |lag: f64| {
+            a.curve()
+                .into_iter()
+                .find(|(l, _)| (l - lag).abs() < 1e-9)
+                .map(|(_, r)| r)
+                .expect("the lag")
+        };
+        assert!(at(0.0) > 0.999 && at(0.5) > 0.9, "r(0.5 s) = {}", at(0.5));
+        assert!(at(0.26) < 0.0, "half a cycle on: r = {}", at(0.26));
+    }
+
+    #[test]
+    fn a_slow_drift_of_speed_is_remembered_and_pooling_adds_pairs() {
+        let tracks = along(|t| 2.0 + (t / 5.0).sin());
+        let one = Autocorrelation::of(&Motion::of(&tracks, true), 1);
+        assert_eq!(one.memory(), None, "stays above 1/e for 2 s");
+        let mut two = one.clone();
+        two.pool(&one);
+        assert_eq!(two.curve(), one.curve(), "the same pairs twice: the same r");
+        assert_eq!(two.sums[3][0].to_bits(), (2.0 * one.sums[3][0]).to_bits());
     }
 }
