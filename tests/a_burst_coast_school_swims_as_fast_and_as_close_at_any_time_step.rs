@@ -7,29 +7,22 @@
 
 mod common;
 
-use shoal_study::{Filming, film};
 use shoal_tracks::{Options, Statistic, Stats, ks_distance};
 
 /// The five tetras' statistics at `dt`, filmed at 10 fps for 400 s after 20 s, seeds 1–8.
 fn stats_at(dt: f32) -> Stats {
-    let mut scene = common::scene("species/schooling/scenes/rummy_nose_five.toml");
-    scene.file.dt = dt;
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "a test's step count"
-    )]
-    let settle = (20.0 / dt).round() as u64;
-    let filming = Filming {
-        settle,
-        every: Filming::every_for(10.0, dt),
+    let shoot = common::Shoot {
+        settle: 20.0,
+        fps: 10.0,
         frames: 4000,
     };
-    let runs = (1..=8).map(|seed| {
-        let tracks = film(&scene, seed, 0, filming).expect("film");
-        Stats::of(&tracks, &Options::default())
-    });
-    Stats::pooled(runs).expect("eight runs")
+    common::filmed_stats(
+        "species/schooling/scenes/rummy_nose_five.toml",
+        dt,
+        shoot,
+        1..=8,
+        &Options::default(),
+    )
 }
 
 #[test]

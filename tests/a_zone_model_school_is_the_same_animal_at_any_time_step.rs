@@ -14,34 +14,21 @@
 
 mod common;
 
-use shoal_study::{Filming, film};
 use shoal_tracks::{Options, Space, Statistic, Stats, Summary, ks_distance};
 
 /// The scene's statistics at `dt`, in 3D: 100 s to settle, then 200 s filmed at 2 fps,
 /// seeds 1–5 pooled.
 fn stats_at(scene: &str, dt: f32) -> Stats {
-    let mut scene = common::scene(scene);
-    scene.file.dt = dt;
-    #[expect(
-        clippy::cast_possible_truncation,
-        clippy::cast_sign_loss,
-        reason = "a test's step count"
-    )]
-    let settle = (100.0 / dt).round() as u64;
-    let filming = Filming {
-        settle,
-        every: Filming::every_for(2.0, dt),
+    let shoot = common::Shoot {
+        settle: 100.0,
+        fps: 2.0,
         frames: 400,
     };
-    let runs = (1..=5).map(|seed| {
-        let tracks = film(&scene, seed, 0, filming).expect("film");
-        let options = Options {
-            space: Space::Volume,
-            ..Options::default()
-        };
-        Stats::of(&tracks, &options)
-    });
-    Stats::pooled(runs).expect("five runs")
+    let options = Options {
+        space: Space::Volume,
+        ..Options::default()
+    };
+    common::filmed_stats(scene, dt, shoot, 1..=5, &options)
 }
 
 /// The mean of P or M over the filmed frames.

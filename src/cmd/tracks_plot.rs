@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use anyhow::Result;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use shoal_tracks::{Statistic, Stats};
 
@@ -100,6 +101,43 @@ pub fn draw(sets: &[(&str, &Stats, RGBColor)], title: &str, png: &Path) -> Resul
     super::output::write(png, &bytes)
 }
 
+/// A chart of the distributions: values across, shares or correlations up.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws `points` as a line of `colour`, named `label` in the legend.
+fn labelled_line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    colour: RGBColor,
+    label: String,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+        .map_err(plot_error)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend of every labelled line, in the upper right corner.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.8))
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(())
+}
+
 /// The median of `values`, if any.
 fn median(values: &[f64]) -> Option<f64> {
     let m = shoal_tracks::Summary::of(values);
@@ -159,11 +197,7 @@ where
             Some(m) => format!("{name}: median {m:.3}"),
             None => format!("{name}: no samples"),
         };
-        chart
-            .draw_series(LineSeries::new(line, colour.stroke_width(2)))
-            .map_err(plot_error)?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2)));
+        labelled_line(&mut chart, line, *colour, label)?;
         if let Some(m) = median(values) {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -175,15 +209,7 @@ where
                 .map_err(plot_error)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(plot_error)?;
-    Ok(())
+    draw_legend(&mut chart)
 }
 
 /// The speed autocorrelation of each set by lag, with the 1/e line its memory is read at.
@@ -237,20 +263,9 @@ where
             None if curve.is_empty() => format!("{name}: no samples"),
             None => format!("{name}: above 1/e throughout"),
         };
-        chart
-            .draw_series(LineSeries::new(curve, colour.stroke_width(2)))
-            .map_err(plot_error)?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], colour.stroke_width(2)));
+        labelled_line(&mut chart, curve, *colour, label)?;
     }
-    chart
-        .configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.8))
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(plot_error)?;
-    Ok(())
+    draw_legend(&mut chart)
 }
 
 /// Which of a force map's layers a chart shows.

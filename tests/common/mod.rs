@@ -64,6 +64,46 @@ pub fn scene(rel: &str) -> Scene {
     shoal_schema::load_scene(&repo(rel)).unwrap_or_else(|e| panic!("{e:?}"))
 }
 
+/// How a scene is filmed for its statistics: seconds to settle, frames per second, and
+/// frames.
+#[derive(Debug, Clone, Copy)]
+pub struct Shoot {
+    /// Seconds before the first frame.
+    pub settle: f32,
+    /// Frames per second.
+    pub fps: f64,
+    /// Frames filmed.
+    pub frames: usize,
+}
+
+/// The statistics of the first species of the scene at `rel`, stepped at `dt` and filmed
+/// as `shoot` says, for each seed of `seeds`, pooled.
+pub fn filmed_stats(
+    rel: &str,
+    dt: f32,
+    shoot: Shoot,
+    seeds: std::ops::RangeInclusive<u64>,
+    options: &shoal_tracks::Options,
+) -> shoal_tracks::Stats {
+    let mut scene = scene(rel);
+    scene.file.dt = dt;
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "a test's step count"
+    )]
+    let filming = shoal_study::Filming {
+        settle: (shoot.settle / dt).round() as u64,
+        every: shoal_study::Filming::every_for(shoot.fps, dt),
+        frames: shoot.frames,
+    };
+    let runs = seeds.map(|seed| {
+        let tracks = shoal_study::film(&scene, seed, 0, filming).expect("film");
+        shoal_tracks::Stats::of(&tracks, options)
+    });
+    shoal_tracks::Stats::pooled(runs).expect("at least one seed")
+}
+
 /// An open tank (no terrain, no rocks) with the given species.
 pub fn open_world(size: Vec3, species: &[Species], seed: u64) -> World {
     World::empty(Tank::open(size), species, seed).expect("species fit the runtime")
