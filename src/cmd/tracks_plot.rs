@@ -362,6 +362,13 @@ fn draw_colour_bar<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    // Two significant digits at the bar's top: shares of neighbours are thousandths.
+    #[expect(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "a digit count from 1 to 6"
+    )]
+    let digits = (1.0 - top.log10().floor()).clamp(1.0, 6.0) as usize;
     let (low, unit) = match layer {
         MapLayer::Density => (0.0, "share of neighbours"),
         MapLayer::Turning => (-top, "turning (BL/s², left +)"),
@@ -381,7 +388,7 @@ where
         .y_labels(5)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 13))
-        .y_label_formatter(&|v| format!("{v:.2}"))
+        .y_label_formatter(&|v| format!("{v:.digits$}"))
         .draw()
         .map_err(plot_error)?;
     let steps = 60;
