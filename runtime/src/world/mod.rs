@@ -768,7 +768,7 @@ impl World {
         let f = self.fish.get(fish);
         let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
         let swim = shoal_schema::SwimParams {
-            amplitude: plan.swim.amplitude * self.tail_beat(fish),
+            amplitude: plan.swim.amplitude * beat_of(f, plan),
             ..plan.swim
         };
         crate::body::swim::joint_angles(&swim, f.phase, angles);
@@ -780,12 +780,10 @@ impl World {
     #[must_use]
     pub fn tail_beat(&self, fish: usize) -> f32 {
         let f = self.fish.get(fish);
-        let plan = &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))];
-        if plan.gait.is_some() {
-            f.bout.beat()
-        } else {
-            1.0
-        }
+        beat_of(
+            f,
+            &self.plans[plan_of(&self.individual, f.id as usize, usize::from(f.species))],
+        )
     }
 
     /// Bytes held by the world's per-fish data and index.
@@ -794,5 +792,14 @@ impl World {
         self.fish.bytes()
             + self.grid.bytes()
             + self.tallies.capacity() * std::mem::size_of::<Tally>()
+    }
+}
+
+/// How strongly fish `f`, running `plan`, beats its tail ([`World::tail_beat`]).
+fn beat_of(f: &Fish, plan: &SpeciesPlan) -> f32 {
+    if plan.gait.is_some() {
+        f.bout.beat()
+    } else {
+        1.0
     }
 }
