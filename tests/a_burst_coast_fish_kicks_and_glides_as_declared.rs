@@ -162,3 +162,37 @@ fn an_alarmed_state_kicks_harder_and_sooner() {
     let peak = mean(kicks.iter().map(|&(_, p)| trace[p]));
     within("alarmed kick speed", peak, KICK_SPEED * 1.5, 0.05);
 }
+
+/// A species that `extends` a burst-and-coast parent may draw its gait's keys at each
+/// kick without writing the parent's `kind` again (the worked example's truth does).
+#[test]
+fn a_species_extending_a_burst_coast_parent_draws_its_kicks_as_it_writes() {
+    let species = shoal_schema::load_species(&common::repo("docs/fit-example/rummy_truth.toml"))
+        .unwrap_or_else(|e| panic!("{e:?}"));
+    let drawn = |key: &str| {
+        species
+            .per_kick
+            .iter()
+            .find(|v| v.key.to_string() == key)
+            .map(|v| v.distribution)
+    };
+    assert_eq!(
+        drawn("body.gait.interval"),
+        Some(shoal_schema::Distribution::LogNormal {
+            median: 0.6,
+            log_sd: 0.4
+        })
+    );
+    assert_eq!(
+        drawn("body.gait.kick_speed"),
+        Some(shoal_schema::Distribution::LogNormal {
+            median: 0.15,
+            log_sd: 0.4
+        })
+    );
+    assert_eq!(
+        drawn("body.gait.kick_duration"),
+        None,
+        "written as one number"
+    );
+}

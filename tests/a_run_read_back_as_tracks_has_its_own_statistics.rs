@@ -1,5 +1,6 @@
 //! A Shoal run written by `shoal simulate --out` and read back by `shoal tracks` gives
-//! the statistics computed from the run directly; tracks with a tenth of their
+//! the statistics computed from the run directly, bit for bit (the file holds every
+//! digit of its float32 positions, and its frame rate and body lengths as written); tracks with a tenth of their
 //! detections missing give nearly the same ones, and never a NaN; `shoal tracks` and
 //! `shoal fit` write what they say.
 
@@ -69,15 +70,19 @@ fn a_simulated_run_read_back_gives_the_statistics_of_the_run() {
     };
     let (from_file, from_run) = (Stats::of(&read, &options), direct(200));
     for s in Statistic::ALL {
-        let (a, b) = (
-            Summary::of(&s.samples(&from_file)),
-            Summary::of(&s.samples(&from_run)),
+        let (a, b) = (s.samples(&from_file), s.samples(&from_run));
+        assert!(
+            !a.is_empty() || s.is_kick() || s == Statistic::WallDistance,
+            "{}: no samples",
+            s.name()
         );
-        assert_eq!(a.n, b.n, "{}", s.name());
-        // The file rounds positions to 0.1 mm.
-        for (x, y) in [(a.median, b.median), (a.q1, b.q1), (a.q3, b.q3)] {
-            assert!(close(x, y, 1e-2), "{}: file {a:?}, run {b:?}", s.name());
-        }
+        assert!(
+            a == b,
+            "{}: file {:?}, run {:?}",
+            s.name(),
+            Summary::of(&a),
+            Summary::of(&b)
+        );
     }
 }
 

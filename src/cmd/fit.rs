@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
-use shoal_study::{Bounds, Filming, Fit, Fitted, Setting, Stage};
+use shoal_study::{Bounds, Estimate, Filming, Fit, Fitted, Stage};
 use shoal_tracks::{Statistic, Stats};
 
 use crate::common::tracks::{
@@ -107,17 +107,6 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         .find(|s| s.name() == species)
         .context("the fitted species is not in the scene")?;
     out_can_extend(&args.out, &fitted_species.path)?;
-    let estimated: Vec<Setting> = shoal_study::gait_from_kicks(fitted_species, &data)
-        .into_iter()
-        .filter(|e| !args.vary.iter().any(|b| b.key == e.key))
-        .collect();
-    for e in &estimated {
-        eprintln!(
-            "estimated from the tracks' kicks (not searched): {} = {:.4}",
-            e.key, e.value
-        );
-    }
-    let scene = shoal_study::configured(&scene, &estimated)?;
     let fit = Fit {
         vary: args.vary.clone(),
         grid: usize::try_from(args.grid).unwrap_or(5),
@@ -147,13 +136,26 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if let Some(warning) = frame_rate_warning(frame_rate, scene.file.dt, fit.filming.every) {
         eprintln!("warning: {warning}");
     }
+    // A burst-and-coast species' gait is read twice, with a second search after the first.
+    let second_round = if matches!(
+        fitted_species.file.body.gait,
+        shoal_schema::species::Gait::BurstCoast(_)
+    ) {
+        args.iterations * 2 + 1
+    } else {
+        0
+    };
     let grid_runs = fit.grid_points().len() as u64;
     let bar = super::progress_bar(
-        grid_runs + args.iterations * args.starts * 2,
+        grid_runs + args.iterations * args.starts * 2 + second_round,
         "{spinner} fitting [{bar:40}] {pos}/{len} candidates ({elapsed}, eta {eta}) {msg}",
     );
     let best = std::sync::Mutex::new(f64::INFINITY);
-    let fitted = fit.run(&scene, &data, &|trial| {
+    let shoal_study::GaitFit {
+        fitted,
+        gait: estimated,
+        scene,
+    } = shoal_study::fit_with_gait(&fit, &scene, &data, &|trial| {
         bar.inc(1);
         if let Ok(mut best) = best.lock()
             && trial.distance < *best
@@ -163,6 +165,13 @@ pub fn run(args: &Args) -> Result<ExitCode> {
         }
     })?;
     bar.finish_and_clear();
+    for e in &estimated {
+        eprintln!(
+            "estimated from the tracks' kicks (not searched): {} = {}",
+            e.key,
+            e.to_toml()
+        );
+    }
     for warning in bound_warnings(&fit, &fitted) {
         eprintln!("warning: {warning}");
     }
@@ -204,7 +213,7 @@ fn bound_warnings(fit: &Fit, fitted: &Fitted) -> Vec<String> {
 }
 
 /// The fitted values (and those read off the tracks) and data against model, for people.
-fn report_text(fit: &Fit, fitted: &Fitted, estimated: &[Setting]) -> String {
+fn report_text(fit: &Fit, fitted: &Fitted, estimated: &[Estimate]) -> String {
     let mut text = format!(
         "fitted after {} candidates ({} on the grid), distance {:.4}:\n",
         fitted.trials.len(),
@@ -225,8 +234,9 @@ fn report_text(fit: &Fit, fitted: &Fitted, estimated: &[Setting]) -> String {
     for e in estimated {
         let _ = writeln!(
             text,
-            "  {} = {:.4}   (read off the tracks' kicks)",
-            e.key, e.value
+            "  {} = {}   (read off the tracks' kicks)",
+            e.key,
+            e.to_toml()
         );
     }
     for warning in bound_warnings(fit, fitted) {
@@ -242,7 +252,7 @@ fn write_outputs(
     args: &Args,
     scene: &shoal_schema::Scene,
     fit: &Fit,
-    (fitted, estimated): (&Fitted, &[Setting]),
+    (fitted, estimated): (&Fitted, &[Estimate]),
     data: &Stats,
 ) -> Result<()> {
     let out = &args.out;
@@ -252,13 +262,19 @@ fn write_outputs(
         .find(|s| s.name() == fit.species)
         .context("the fitted species is not in the scene")?;
     std::fs::create_dir_all(out).with_context(|| format!("could not make `{}`", out.display()))?;
-    let mut values: Vec<(String, f64)> = fit
+    // Rounded to what a person would write; the fit's resolution is coarser.
+    let mut values: Vec<(String, toml_edit::Item)> = fit
         .vary
         .iter()
         .map(|b| b.key.clone())
-        .zip(fitted.values.iter().copied())
+        .zip(
+            fitted
+                .values
+                .iter()
+                .map(|v| toml_edit::value((v * 1e4).round() / 1e4)),
+        )
         .collect();
-    values.extend(estimated.iter().map(|e| (e.key.clone(), e.value)));
+    values.extend(estimated.iter().map(|e| (e.key.clone(), estimate_item(e))));
     let variant = fitted_species(
         species,
         (fit, fitted),
@@ -346,11 +362,18 @@ fn out_can_extend(out: &Path, species: &Path) -> Result<()> {
     )
 }
 
+/// An estimated gait key as its species file writes it: a number, or an inline table.
+fn estimate_item(e: &Estimate) -> toml_edit::Item {
+    e.to_toml()
+        .parse::<toml_edit::Value>()
+        .map_or_else(|_| toml_edit::value(e.value), toml_edit::Item::Value)
+}
+
 /// A species file that extends `species` with only the fitted keys.
 fn fitted_species(
     species: &shoal_schema::Species,
     (fit, fitted): (&Fit, &Fitted),
-    values: &[(String, f64)],
+    values: &[(String, toml_edit::Item)],
     out: &Path,
     tracks: &str,
 ) -> String {
@@ -377,8 +400,7 @@ fn fitted_species(
             }
             item = &mut item[*t];
         }
-        // Rounded to what a person would write; the fit's resolution is coarser.
-        item[*last] = toml_edit::value((v * 1e4).round() / 1e4);
+        item[*last] = v.clone();
     }
     // The same JSON Schema as the original's, for editors, from the new folder.
     let schema = std::fs::read_to_string(&species.path)

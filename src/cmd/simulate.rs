@@ -182,9 +182,8 @@ fn drawn_csv(world: &World, names: &[String]) -> Result<Vec<u8>> {
 /// The description `shoal tracks` reads beside `trajectories.csv`: its frame rate, its
 /// unit, and each species' body length (twice its body radius, as drawn).
 fn trajectories_sidecar(world: &World, dt: f32, every: u64) -> String {
+    use shoal_study::tracks::decimal;
     use std::fmt::Write as _;
-    // An f32 as the decimal it was written as (0.1, not 0.10000000149).
-    let decimal = |v: f32| v.to_string().parse::<f64>().unwrap_or(f64::from(v));
     #[expect(clippy::cast_precision_loss, reason = "a step count")]
     let frame_rate = 1.0 / (decimal(dt) * every.max(1) as f64);
     let mut text = format!(

@@ -3,43 +3,314 @@
 //! gait's interval, kick duration, kick speed and glide time constant, so that a fit
 //! searches only what the tracks cannot show at once.
 
-use shoal_schema::Species;
 use shoal_schema::species::Gait;
+use shoal_schema::{Distribution, Scene, Species, Varying};
 use shoal_tracks::{Statistic, Stats, Summary};
+use statrs::statistics::Statistics as _;
 
-use crate::Setting;
+use crate::{Fit, FitError, Fitted, KeyError, Setting, Stage, Trial, configured};
 
 /// The fewest kicks an estimate is taken from.
 pub const MIN_KICKS: usize = 20;
 
-/// The gait keys of `species` (a `burst_coast` one) as the kicks in `data` show them, as
-/// settings of `SPECIES.body.gait.KEY`; none when the species swims steadily or the data
-/// show fewer than [`MIN_KICKS`] kicks. Speeds are converted from the data's body
-/// lengths to the species' (twice its radius).
+/// How often [`read_gait`] corrects its reading by the model's own.
+pub const GAIT_CORRECTIONS: usize = 2;
+
+/// One gait key read off the tracks: its central value and, where the species draws it
+/// anew at each kick, the distribution the kicks show.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// `SPECIES.body.gait.KEY`.
+    pub key: String,
+    /// The median (the central value of `drawn`, when there is one).
+    pub value: f64,
+    /// The distribution each kick draws from, of the family the species declares, with
+    /// the spread the tracks show; `None` for a key the species writes as one number.
+    pub drawn: Option<Distribution>,
+}
+
+impl Estimate {
+    /// The value as a setting of its key (the central value).
+    #[must_use]
+    pub fn setting(&self) -> Setting {
+        Setting {
+            key: self.key.clone(),
+            value: self.value,
+        }
+    }
+
+    /// The value as a species file writes it: a number, or the distribution.
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        self.drawn
+            .map_or_else(|| format!("{:.4}", self.value), |d| rounded(d).to_toml())
+    }
+}
+
+/// The gait keys of `species` (a `burst_coast` one) as the kicks in `data` show them;
+/// none when the species swims steadily or the data show fewer than [`MIN_KICKS`]
+/// kicks. Speeds are converted from the data's body lengths to the species' (twice its
+/// radius). A key the species draws at each kick keeps its distribution's family with
+/// the tracks' median and spread: a model whose kicks were all alike could not match
+/// the data's spread of speeds, however its other keys were fitted.
 #[must_use]
-pub fn gait_from_kicks(species: &Species, data: &Stats) -> Vec<Setting> {
+pub fn gait_from_kicks(species: &Species, data: &Stats) -> Vec<Estimate> {
     if !matches!(species.file.body.gait, Gait::BurstCoast(_))
         || data.kick_interval.len() < MIN_KICKS
     {
         return Vec::new();
     }
-    let median = |xs: &[f64]| Summary::of(xs).median;
-    let body_length = 2.0 * f64::from(species.file.body.radius);
-    let mut keys = vec![
-        ("interval", median(&data.kick_interval)),
-        ("kick_duration", median(&data.kick_duration)),
-        ("kick_speed", median(&data.kick_speed) * body_length),
-    ];
-    if data.glide_tau.len() >= MIN_KICKS {
-        keys.push(("glide_tau", median(&data.glide_tau)));
-    }
-    keys.into_iter()
-        .filter(|(_, v)| v.is_finite() && *v > 0.0)
-        .map(|(key, value)| Setting {
-            key: format!("{}.body.gait.{key}", species.name()),
-            value,
+    kick_samples(species, data)
+        .into_iter()
+        .filter_map(|(key, samples)| {
+            let value = Summary::of(&samples).median;
+            (value.is_finite() && value > 0.0).then(|| {
+                let declared = species
+                    .per_kick
+                    .iter()
+                    .find(|v| v.key.last_key() == Some(key))
+                    .map(|v| v.distribution);
+                Estimate {
+                    key: format!("{}.body.gait.{key}", species.name()),
+                    value,
+                    drawn: declared.map(|d| spread_like(d, value, &samples)),
+                }
+            })
         })
         .collect()
+}
+
+/// Each gait key's samples in `data`: the kicks' intervals, durations, peak speeds (in
+/// the species' unit, twice its radius a body length) and glide time constants (these
+/// only from [`MIN_KICKS`] glides on).
+fn kick_samples(species: &Species, data: &Stats) -> Vec<(&'static str, Vec<f64>)> {
+    let body_length = 2.0 * f64::from(species.file.body.radius);
+    let mut keys = vec![
+        ("interval", data.kick_interval.clone()),
+        ("kick_duration", data.kick_duration.clone()),
+        (
+            "kick_speed",
+            data.kick_speed.iter().map(|s| s * body_length).collect(),
+        ),
+    ];
+    if data.glide_tau.len() >= MIN_KICKS {
+        keys.push(("glide_tau", data.glide_tau.clone()));
+    }
+    keys
+}
+/// The gait of `fit`'s species read off `data` (keys `fit` searches left out), then
+/// corrected for what reading kicks off tracks misses: a drawn kick slower than the
+/// glide it ends is no rise in speed, so the tracks show fewer, stronger kicks further
+/// apart than the fish made, and a duration is counted in whole frames. The model with
+/// the reading is filmed as `fit` films its candidates, with its searched keys `at`
+/// these values, its kicks are read the same way, and each value is scaled by data /
+/// model, [`GAIT_CORRECTIONS`] times.
+///
+/// # Errors
+/// As [`Fit::model`].
+pub fn read_gait(
+    fit: &Fit,
+    scene: &Scene,
+    data: &Stats,
+    at: &[f64],
+) -> Result<Vec<Estimate>, FitError> {
+    let index = fit.check(scene)?;
+    let species = &scene.species[index];
+    let searched = |e: &Estimate| fit.vary.iter().any(|b| b.key == e.key);
+    let read: Vec<Estimate> = gait_from_kicks(species, data)
+        .into_iter()
+        .filter(|e| !searched(e))
+        .collect();
+    let data_samples = kick_samples(species, data);
+    let mut estimates = read;
+    for _ in 0..GAIT_CORRECTIONS {
+        if estimates.is_empty() {
+            break;
+        }
+        let model = fit.model(&with_gait(scene, &estimates)?, at)?;
+        let model_samples = kick_samples(species, &model);
+        // A glide's τ is read exactly off any glide the next kick does not cut short,
+        // whatever kick came before it: there is nothing missed to correct.
+        for e in estimates
+            .iter_mut()
+            .filter(|e| !e.key.ends_with(".glide_tau"))
+        {
+            let key = e.key.rsplit('.').next().unwrap_or_default();
+            let of = |all: &[(&str, Vec<f64>)]| {
+                all.iter()
+                    .find(|(k, _)| *k == key)
+                    .map(|(_, xs)| xs.clone())
+            };
+            if let (Some(d), Some(m)) = (of(&data_samples), of(&model_samples)) {
+                e.scale_by(&d, &m);
+            }
+        }
+    }
+    Ok(estimates)
+}
+
+/// What [`fit_with_gait`] found: the fit, the gait read off the tracks, and the scene
+/// with that gait, which the fit's values are for.
+#[derive(Debug, Clone)]
+pub struct GaitFit {
+    /// The search's result (every candidate of both rounds in its trials).
+    pub fitted: Fitted,
+    /// The gait read off the tracks (empty for a steady species).
+    pub gait: Vec<Estimate>,
+    /// The scene with the gait set.
+    pub scene: Scene,
+}
+
+/// `fit` run as Calovi et al. fit theirs: the gait read off the tracks first (at the
+/// searched keys' midpoints), the rest searched; then, because what reading kicks misses
+/// depends on the searched keys too, the gait read again at the values found and the
+/// search continued from them. A steady species is fitted in one round.
+///
+/// # Errors
+/// As [`Fit::run`].
+pub fn fit_with_gait(
+    fit: &Fit,
+    scene: &Scene,
+    data: &Stats,
+    progress: &(dyn Fn(&Trial) + Sync),
+) -> Result<GaitFit, FitError> {
+    let middle: Vec<f64> = fit.vary.iter().map(|b| b.low.midpoint(b.high)).collect();
+    let gait = read_gait(fit, scene, data, &middle)?;
+    let first_scene = with_gait(scene, &gait)?;
+    let first = fit.run(&first_scene, data, progress)?;
+    if gait.is_empty() {
+        return Ok(GaitFit {
+            fitted: first,
+            gait,
+            scene: first_scene,
+        });
+    }
+    let gait = read_gait(fit, scene, data, &first.values)?;
+    let scene = with_gait(scene, &gait)?;
+    let restart = Trial {
+        stage: Stage::Local,
+        distance: fit.distance(&scene, data, &first.values)?,
+        values: first.values,
+    };
+    progress(&restart);
+    let mut fitted = fit.refine(&scene, data, vec![restart], progress)?;
+    let mut trials = first.trials;
+    trials.append(&mut fitted.trials);
+    fitted.trials = trials;
+    Ok(GaitFit {
+        fitted,
+        gait,
+        scene,
+    })
+}
+
+impl Estimate {
+    /// Scales this estimate by how far the `model`'s kicks fall short of the `data`'s:
+    /// the central value by the ratio of their means (a mean moves smoothly with the
+    /// value, where a median of durations counted in frames jumps), the spread by the
+    /// ratio of theirs. A ratio that is not a finite positive number is left out.
+    fn scale_by(&mut self, data: &[f64], model: &[f64]) {
+        let ratio = |d: f64, m: f64| {
+            let r = d / m;
+            if r.is_finite() && r > 0.0 { r } else { 1.0 }
+        };
+        let logs =
+            |xs: &[f64]| -> Vec<f64> { xs.iter().filter(|x| **x > 0.0).map(|x| x.ln()).collect() };
+        self.value *= ratio(data.mean(), model.mean());
+        self.drawn = self.drawn.map(|d| match d {
+            Distribution::LogNormal { log_sd, .. } => Distribution::LogNormal {
+                median: self.value,
+                log_sd: log_sd * ratio(logs(data).std_dev(), logs(model).std_dev()),
+            },
+            Distribution::Normal { sd, .. } => Distribution::Normal {
+                mean: self.value,
+                sd: sd * ratio(data.std_dev(), model.std_dev()),
+            },
+            Distribution::Uniform { min, max } => {
+                let half = (max - min) / 2.0 * ratio(data.std_dev(), model.std_dev());
+                Distribution::Uniform {
+                    min: self.value - half,
+                    max: self.value + half,
+                }
+            }
+        });
+    }
+}
+
+/// A distribution of `declared`'s family about `median` with the spread of `samples`.
+fn spread_like(declared: Distribution, median: f64, samples: &[f64]) -> Distribution {
+    match declared {
+        Distribution::LogNormal { .. } => Distribution::LogNormal {
+            median,
+            log_sd: samples
+                .iter()
+                .filter(|x| **x > 0.0)
+                .map(|x| x.ln())
+                .std_dev(),
+        },
+        Distribution::Normal { .. } => Distribution::Normal {
+            mean: median,
+            sd: samples.std_dev(),
+        },
+        // The uniform of the same mean and standard deviation.
+        Distribution::Uniform { .. } => {
+            let half = 3.0_f64.sqrt() * samples.std_dev();
+            Distribution::Uniform {
+                min: median - half,
+                max: median + half,
+            }
+        }
+    }
+}
+
+/// `d` with its parameters rounded to what a person would write.
+fn rounded(d: Distribution) -> Distribution {
+    let r = |x: f64| (x * 1e4).round() / 1e4;
+    match d {
+        Distribution::Normal { mean, sd } => Distribution::Normal {
+            mean: r(mean),
+            sd: r(sd),
+        },
+        Distribution::Uniform { min, max } => Distribution::Uniform {
+            min: r(min),
+            max: r(max),
+        },
+        Distribution::LogNormal { median, log_sd } => Distribution::LogNormal {
+            median: r(median),
+            log_sd: r(log_sd),
+        },
+    }
+}
+
+/// `scene` with the gait of its species set as `estimates` say: each central value set
+/// (and checked) as [`configured`] sets a key, and each drawn key drawn at every kick
+/// from its estimated distribution, within the key's own bounds.
+///
+/// # Errors
+/// A key the scene's species lack, or a value their files refuse.
+pub fn with_gait(scene: &Scene, estimates: &[Estimate]) -> Result<Scene, KeyError> {
+    let settings: Vec<Setting> = estimates.iter().map(Estimate::setting).collect();
+    let mut out = configured(scene, &settings)?;
+    for e in estimates {
+        let Some(distribution) = e.drawn else {
+            continue;
+        };
+        let (owner, path) = e.key.split_once('.').unwrap_or_default();
+        let declared = scene
+            .species
+            .iter()
+            .find(|s| s.name() == owner)
+            .and_then(|s| s.per_kick.iter().find(|v| v.key.to_string() == path));
+        if let (Some(species), Some(declared)) =
+            (out.species.iter_mut().find(|s| s.name() == owner), declared)
+        {
+            species.per_kick.push(Varying {
+                distribution,
+                ..declared.clone()
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// The statistics a fit of `species` compares: every one for a burst-and-coast species

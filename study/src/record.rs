@@ -177,8 +177,11 @@ impl Recorder {
         fish_rows(world)
             .into_iter()
             .map(|r| {
-                let [x, y, z] = r.position.map(|c| format!("{c:.4}"));
-                let [vx, vy, vz] = r.velocity.map(|c| format!("{c:.4}"));
+                // Every digit the runtime holds: a 3 cm fish filmed at 50 fps moves a few
+                // tenths of a millimetre a frame, which four decimals of a metre would
+                // turn into steps of speed and turning (tracking noise that is not there).
+                let [x, y, z] = r.position.map(|c| c.to_string());
+                let [vx, vy, vz] = r.velocity.map(|c| c.to_string());
                 [
                     step.to_string(),
                     time.clone(),

@@ -22,7 +22,7 @@ impl TrackRecorder {
         let radius = world.plan(species).species.file.body.radius;
         Self {
             fish: world.members(species),
-            body_length: 2.0 * f64::from(radius),
+            body_length: 2.0 * decimal(radius),
             positions: Vec::new(),
         }
     }
@@ -71,7 +71,7 @@ impl Filming {
     #[must_use]
     #[expect(clippy::cast_precision_loss, reason = "a step count")]
     pub fn frame_rate(&self, dt: f32) -> f64 {
-        1.0 / (f64::from(dt) * self.every.max(1) as f64)
+        1.0 / (decimal(dt) * self.every.max(1) as f64)
     }
 
     /// The steps between frames that come nearest `frame_rate` at step `dt`.
@@ -84,6 +84,14 @@ impl Filming {
     pub fn every_for(frame_rate: f64, dt: f32) -> u64 {
         (1.0 / (frame_rate * f64::from(dt))).round().max(1.0) as u64
     }
+}
+
+/// An f32 as the decimal it was written as (0.02, not 0.0199999995529651): how a run's
+/// frame rate and body lengths are written beside its `trajectories.csv`, and taken when
+/// it is filmed in memory, so that both give one kick of five frames the same duration.
+#[must_use]
+pub fn decimal(v: f32) -> f64 {
+    v.to_string().parse::<f64>().unwrap_or(f64::from(v))
 }
 
 /// Runs `scene` with `seed` and films species `species` as `filming` says.

@@ -155,7 +155,8 @@ pub fn schema_at<'s>(
                     current
                         .get("additionalProperties")
                         .filter(|a| a.is_object())
-                }),
+                })
+                .or_else(|| walker.only_branch_with(current, k)),
             Seg::Index(_) => current.get("items"),
         }?;
         node = node.and_then(|n| n.child(seg)).map(|(_, child)| child);
@@ -187,6 +188,18 @@ impl<'s> Walker<'s, '_> {
     }
 
     /// Picks the branch of an internally tagged enum that the node's tag names.
+    /// The schema of `key` in the one branch of a tagged table that declares it: a file
+    /// that `extends` another may leave the tag (`kind`) to its parent.
+    fn only_branch_with(&self, schema: &'s Json, key: &str) -> Option<&'s Json> {
+        let mut declaring = schema
+            .get("oneOf")?
+            .as_array()?
+            .iter()
+            .filter_map(|b| self.resolve(b).get("properties")?.get(key));
+        let first = declaring.next()?;
+        declaring.next().is_none().then_some(first)
+    }
+
     fn branch(&self, schema: &'s Json, node: Node<'_>) -> Option<&'s Json> {
         let branches = schema.get("oneOf")?.as_array()?;
         let table = node.table()?;

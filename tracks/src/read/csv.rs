@@ -112,6 +112,16 @@ impl Cell<'_> {
             .map_err(|_| self.error(path, format!("`{t}` is not a number")))
     }
 
+    /// A coordinate Shoal wrote from a float32 (every digit it needs): read back as that
+    /// float32 exactly, so a run's file gives the statistics its run in memory does.
+    fn single(&self, path: &Path) -> Result<f64, TracksError> {
+        let wide = self.coordinate(path)?;
+        if wide.is_nan() {
+            return Ok(wide);
+        }
+        Ok(self.text.parse::<f32>().map_or(wide, f64::from))
+    }
+
     /// A whole number (written `12` or `12.0`).
     #[expect(
         clippy::cast_possible_truncation,
@@ -375,7 +385,7 @@ fn read_shoal(
         }
         let mut v = [0.0; 3];
         for (axis, (column, key)) in xyz.iter().zip(["x", "y", "z"]).enumerate() {
-            v[axis] = cell(&record, *column, key, line).coordinate(path)?;
+            v[axis] = cell(&record, *column, key, line).single(path)?;
         }
         rows.push((st, k, DVec3::from_array(v)));
     }

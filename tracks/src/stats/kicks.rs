@@ -4,13 +4,20 @@
 //! swimming). Of each kick: its duration (low to high) and its peak speed; of each pair
 //! of kicks in one stretch of detections, the interval between their starts, the path
 //! swum between them, and the glide's time constant between the first's peak and the
-//! second's low.
+//! second's low; of each kick with a frame before its start and after its peak, the
+//! angle it turned the fish's heading by, from the one to the other (Calovi et al.'s
+//! heading change δφ, unsigned).
 
 use super::Stats;
 use super::motion::Motion;
 
 /// How much a speed must rise from its low for the rise to be a kick.
 pub const RISE: f64 = 1.2;
+
+/// The least share of its speed a glide must lose for its time constant to be read: a
+/// glide that barely slows (a fish coasting into its next kick, or cut short by it)
+/// reads as a τ of hours, which would swamp every mean and distance taken over them.
+pub const GLIDE_LOSS: f64 = 0.05;
 
 /// Adds the kicks of `fish` to `stats`.
 pub(super) fn of_fish(motion: &Motion<'_>, fish: usize, stats: &mut Stats) {
@@ -54,6 +61,9 @@ fn kicks_in(
                 stats.kick_speed.push(here);
                 kick_starts.push(l);
                 peaks.push(k);
+                if let Some(turned) = heading_change(motion, fish, stretch, (l, k)) {
+                    stats.heading_change.push(turned);
+                }
             }
             low = None;
         }
@@ -67,7 +77,7 @@ fn kicks_in(
         {
             let (a, b) = (stretch[peak + 1], stretch[low - 1]);
             let ratio = a.1 / b.1;
-            if ratio > 1.0 {
+            if b.1 <= (1.0 - GLIDE_LOSS) * a.1 {
                 stats.glide_tau.push((b.0 - a.0) as f64 / fps / ratio.ln());
             }
         }
@@ -86,4 +96,18 @@ fn kicks_in(
             .sum();
         stats.kick_length.push(path);
     }
+}
+
+/// The angle between the fish's heading in the frame before the kick from `low` to
+/// `peak` and in the frame after it: both glide, so the kick's whole turn lies between.
+fn heading_change(
+    motion: &Motion<'_>,
+    fish: usize,
+    stretch: &[(usize, f64)],
+    (low, peak): (usize, usize),
+) -> Option<f64> {
+    let before = motion.velocity(stretch.get(low.checked_sub(1)?)?.0, fish)?;
+    let after = motion.velocity(stretch.get(peak + 1)?.0, fish)?;
+    let cos = before.dot(after) / (before.length() * after.length());
+    cos.is_finite().then(|| cos.clamp(-1.0, 1.0).acos())
 }

@@ -109,6 +109,8 @@ pub struct Stats {
     pub kick_speed: Vec<f64>,
     /// Each glide's time constant τ (its speed decays as e^(−t/τ)), seconds.
     pub glide_tau: Vec<f64>,
+    /// Each kick's change of heading, radians.
+    pub heading_change: Vec<f64>,
     /// P and M at each frame with at least two moving fish.
     pub order: Vec<Moment>,
     /// The speed autocorrelation, by lag.
@@ -149,6 +151,8 @@ pub enum Statistic {
     KickSpeed,
     /// A glide's time constant.
     GlideTau,
+    /// A kick's change of heading.
+    HeadingChange,
     /// Polarisation over time.
     Polarisation,
     /// Rotation over time.
@@ -157,7 +161,7 @@ pub enum Statistic {
 
 impl Statistic {
     /// Every statistic, in the order tables list them.
-    pub const ALL: [Self; 15] = [
+    pub const ALL: [Self; 16] = [
         Self::Speed,
         Self::Turning,
         Self::NearestNeighbour,
@@ -171,6 +175,7 @@ impl Statistic {
         Self::KickInterval,
         Self::KickSpeed,
         Self::GlideTau,
+        Self::HeadingChange,
         Self::Polarisation,
         Self::Rotation,
     ];
@@ -186,6 +191,7 @@ impl Statistic {
                 | Self::KickInterval
                 | Self::KickSpeed
                 | Self::GlideTau
+                | Self::HeadingChange
         )
     }
 
@@ -206,6 +212,7 @@ impl Statistic {
             Self::KickInterval => "kick_interval",
             Self::KickSpeed => "kick_speed",
             Self::GlideTau => "glide_tau",
+            Self::HeadingChange => "heading_change",
             Self::Polarisation => "polarisation",
             Self::Rotation => "rotation",
         }
@@ -218,7 +225,7 @@ impl Statistic {
             Self::Speed | Self::KickSpeed => "BL/s",
             Self::Turning => "rad/s",
             Self::Acceleration => "BL/s²",
-            Self::RelativeHeading | Self::ViewingAngle => "rad",
+            Self::RelativeHeading | Self::ViewingAngle | Self::HeadingChange => "rad",
             Self::NearestNeighbour
             | Self::CentroidDistance
             | Self::WallDistance
@@ -256,6 +263,7 @@ impl Statistic {
             Self::KickInterval => &stats.kick_interval,
             Self::KickSpeed => &stats.kick_speed,
             Self::GlideTau => &stats.glide_tau,
+            Self::HeadingChange => &stats.heading_change,
             Self::Polarisation | Self::Rotation => return None,
         })
     }
@@ -276,6 +284,7 @@ impl Statistic {
             Self::KickInterval => Some(&mut stats.kick_interval),
             Self::KickSpeed => Some(&mut stats.kick_speed),
             Self::GlideTau => Some(&mut stats.glide_tau),
+            Self::HeadingChange => Some(&mut stats.heading_change),
             Self::Polarisation | Self::Rotation => None,
         }
     }
@@ -298,7 +307,8 @@ impl Statistic {
             | Self::KickLength
             | Self::KickInterval
             | Self::KickSpeed
-            | Self::GlideTau => {
+            | Self::GlideTau
+            | Self::HeadingChange => {
                 "kicks: a speed that rises by a fifth from a low (none in steady swimming)"
             }
         }
@@ -324,6 +334,7 @@ impl Stats {
             kick_interval: Vec::new(),
             kick_speed: Vec::new(),
             glide_tau: Vec::new(),
+            heading_change: Vec::new(),
             order: Vec::new(),
             autocorrelation: Autocorrelation::empty(0.0),
             smoothed_over: None,
@@ -497,6 +508,7 @@ impl Stats {
         self.kick_interval.extend(other.kick_interval);
         self.kick_speed.extend(other.kick_speed);
         self.glide_tau.extend(other.glide_tau);
+        self.heading_change.extend(other.heading_change);
         self.order.extend(other.order);
         self.autocorrelation.pool(&other.autocorrelation);
         self.smoothed_over = self.smoothed_over.or(other.smoothed_over);
