@@ -31,6 +31,11 @@ use shoal_tracks::{Options, Statistic, Stats};
 const SPECIES: &str = "rummy_nose_tetra";
 const TRUTH: &str = "docs/fit-example/rummy_tank_truth.toml";
 const SCENE: &str = "species/schooling/scenes/rummy_nose_five.toml";
+/// Trials of the "real fish": the data's own sampling noise moves the fit's optimum along
+/// the valley where a stronger wall and a weaker attraction look alike (with 8 trials, a
+/// true (0.25, 0.2) came back as (0.21, 0.27) whatever the candidates' seeds).
+const TRIALS: u64 = 24;
+
 /// As `shoal fit` films the worked example: 10 s to settle (the data's `--from`), then
 /// 110 s at the scene's 50 fps. A school of five mills up over tens of seconds, so shorter
 /// runs would show another school than the data's.
@@ -148,7 +153,7 @@ fn fitted_values(fit: &Fit, values: &[f64], gait: &[Estimate]) -> Vec<(String, f
 fn recover(truth: &Truth) {
     let plan = plan();
     let true_scene = truth.scene();
-    let runs: Vec<Stats> = (0..8)
+    let runs: Vec<Stats> = (0..TRIALS)
         .into_par_iter()
         .map(|k| {
             Stats::of(

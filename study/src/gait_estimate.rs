@@ -42,8 +42,20 @@ impl Estimate {
     /// The value as a species file writes it: a number, or the distribution.
     #[must_use]
     pub fn to_toml(&self) -> String {
-        self.drawn
-            .map_or_else(|| format!("{:.4}", self.value), |d| rounded(d).to_toml())
+        let e = self.rounded();
+        e.drawn.map_or_else(|| e.value.to_string(), |d| d.to_toml())
+    }
+
+    /// This estimate rounded to the four decimals a fitted species file writes, so that
+    /// the model fitted is the file written: a glide τ read as 0.6999990 and used as such
+    /// would shift every glide of the model off the data's by more than their spread.
+    #[must_use]
+    pub fn rounded(&self) -> Self {
+        Self {
+            key: self.key.clone(),
+            value: round4(self.value),
+            drawn: self.drawn.map(rounded),
+        }
     }
 }
 
@@ -146,7 +158,7 @@ pub fn read_gait(
             }
         }
     }
-    Ok(estimates)
+    Ok(estimates.iter().map(Estimate::rounded).collect())
 }
 
 /// What [`fit_with_gait`] found: the fit, the gait read off the tracks, and the scene
@@ -263,9 +275,14 @@ fn spread_like(declared: Distribution, median: f64, samples: &[f64]) -> Distribu
     }
 }
 
-/// `d` with its parameters rounded to what a person would write.
+/// `x` to four decimals.
+fn round4(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+/// `d` with its parameters rounded to four decimals.
 fn rounded(d: Distribution) -> Distribution {
-    let r = |x: f64| (x * 1e4).round() / 1e4;
+    let r = round4;
     match d {
         Distribution::Normal { mean, sd } => Distribution::Normal {
             mean: r(mean),
