@@ -11,7 +11,7 @@
 //! candidate can match them exactly.
 //!
 //! What these statistics do not pin down (measured while writing this test, and said in
-//! the README): the kick noise γ_R of five fish that spend most kicks near the wall,
+//! the README): the kick noise `γ_R` of five fish that spend most kicks near the wall,
 //! where the noise is damped, trades against the wall's repulsion (a true (0.3, 0.25)
 //! was fitted as (0.21, 0.29), (0.25, 0.27) and (0.27, 0.29)); and interactions nearly as
 //! weak as the shipped pair's (wall 0.15, attraction 0.1, beside a noise of 0.45) came back
