@@ -136,18 +136,8 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     if let Some(warning) = frame_rate_warning(frame_rate, scene.file.dt, fit.filming.every) {
         eprintln!("warning: {warning}");
     }
-    // A burst-and-coast species' gait is read twice, with a second search after the first.
-    let second_round = if matches!(
-        fitted_species.file.body.gait,
-        shoal_schema::species::Gait::BurstCoast(_)
-    ) {
-        args.iterations * 2 + 1
-    } else {
-        0
-    };
-    let grid_runs = fit.grid_points().len() as u64;
     let bar = super::progress_bar(
-        grid_runs + args.iterations * args.starts * 2 + second_round,
+        shoal_study::candidates_at_most(&fit, fitted_species),
         "{spinner} fitting [{bar:40}] {pos}/{len} candidates ({elapsed}, eta {eta}) {msg}",
     );
     let best = std::sync::Mutex::new(f64::INFINITY);
@@ -271,7 +261,7 @@ fn write_outputs(
             fitted
                 .values
                 .iter()
-                .map(|v| toml_edit::value((v * 1e4).round() / 1e4)),
+                .map(|v| toml_edit::value(shoal_study::as_written(*v))),
         )
         .collect();
     values.extend(estimated.iter().map(|e| (e.key.clone(), estimate_item(e))));

@@ -3,6 +3,8 @@
 //! gait's interval, kick duration, kick speed and glide time constant, so that a fit
 //! searches only what the tracks cannot show at once.
 
+use std::borrow::Cow;
+
 use shoal_schema::species::Gait;
 use shoal_schema::{Distribution, Scene, Species, Varying};
 use shoal_tracks::{Statistic, Stats, Summary};
@@ -53,9 +55,25 @@ impl Estimate {
     pub fn rounded(&self) -> Self {
         Self {
             key: self.key.clone(),
-            value: round4(self.value),
+            value: as_written(self.value),
             drawn: self.drawn.map(rounded),
         }
+    }
+
+    /// Scales this estimate by how far the `model`'s kicks fall short of the `data`'s:
+    /// the central value by the ratio of their means (a mean moves smoothly with the
+    /// value, where a median of durations counted in frames jumps), the spread by the
+    /// ratio of theirs. A ratio that is not a finite positive number is left out.
+    fn scale_by(&mut self, data: &[f64], model: &[f64]) {
+        let ratio = |d: f64, m: f64| {
+            let r = d / m;
+            if r.is_finite() && r > 0.0 { r } else { 1.0 }
+        };
+        self.value *= ratio(data.mean(), model.mean());
+        self.drawn = self.drawn.map(|d| {
+            let widened = ratio(spread_of(d, data), spread_of(d, model));
+            shaped(d, self.value, spread(d) * widened)
+        });
     }
 }
 
@@ -85,7 +103,7 @@ pub fn gait_from_kicks(species: &Species, data: &Stats) -> Vec<Estimate> {
                 Estimate {
                     key: format!("{}.body.gait.{key}", species.name()),
                     value,
-                    drawn: declared.map(|d| spread_like(d, value, &samples)),
+                    drawn: declared.map(|d| shaped(d, value, spread_of(d, &samples))),
                 }
             })
         })
@@ -95,21 +113,32 @@ pub fn gait_from_kicks(species: &Species, data: &Stats) -> Vec<Estimate> {
 /// Each gait key's samples in `data`: the kicks' intervals, durations, peak speeds (in
 /// the species' unit, twice its radius a body length) and glide time constants (these
 /// only from [`MIN_KICKS`] glides on).
-fn kick_samples(species: &Species, data: &Stats) -> Vec<(&'static str, Vec<f64>)> {
+fn kick_samples<'a>(species: &Species, data: &'a Stats) -> Vec<(&'static str, Cow<'a, [f64]>)> {
     let body_length = 2.0 * f64::from(species.file.body.radius);
     let mut keys = vec![
-        ("interval", data.kick_interval.clone()),
-        ("kick_duration", data.kick_duration.clone()),
+        ("interval", Cow::Borrowed(data.kick_interval.as_slice())),
+        (
+            "kick_duration",
+            Cow::Borrowed(data.kick_duration.as_slice()),
+        ),
         (
             "kick_speed",
-            data.kick_speed.iter().map(|s| s * body_length).collect(),
+            Cow::Owned(data.kick_speed.iter().map(|s| s * body_length).collect()),
         ),
     ];
     if data.glide_tau.len() >= MIN_KICKS {
-        keys.push(("glide_tau", data.glide_tau.clone()));
+        keys.push(("glide_tau", Cow::Borrowed(data.glide_tau.as_slice())));
     }
     keys
 }
+
+/// The samples of gait key `key` among `all` (from [`kick_samples`]).
+fn samples_of<'s>(all: &'s [(&str, Cow<'_, [f64]>)], key: &str) -> Option<&'s [f64]> {
+    all.iter()
+        .find(|(k, _)| *k == key)
+        .map(|(_, xs)| xs.as_ref())
+}
+
 /// The gait of `fit`'s species read off `data` (keys `fit` searches left out), then
 /// corrected for what reading kicks off tracks misses: a drawn kick slower than the
 /// glide it ends is no rise in speed, so the tracks show fewer, stronger kicks further
@@ -129,12 +158,11 @@ pub fn read_gait(
     let index = fit.check(scene)?;
     let species = &scene.species[index];
     let searched = |e: &Estimate| fit.vary.iter().any(|b| b.key == e.key);
-    let read: Vec<Estimate> = gait_from_kicks(species, data)
+    let mut estimates: Vec<Estimate> = gait_from_kicks(species, data)
         .into_iter()
         .filter(|e| !searched(e))
         .collect();
     let data_samples = kick_samples(species, data);
-    let mut estimates = read;
     for _ in 0..GAIT_CORRECTIONS {
         if estimates.is_empty() {
             break;
@@ -148,13 +176,11 @@ pub fn read_gait(
             .filter(|e| !e.key.ends_with(".glide_tau"))
         {
             let key = e.key.rsplit('.').next().unwrap_or_default();
-            let of = |all: &[(&str, Vec<f64>)]| {
-                all.iter()
-                    .find(|(k, _)| *k == key)
-                    .map(|(_, xs)| xs.clone())
-            };
-            if let (Some(d), Some(m)) = (of(&data_samples), of(&model_samples)) {
-                e.scale_by(&d, &m);
+            if let (Some(d), Some(m)) = (
+                samples_of(&data_samples, key),
+                samples_of(&model_samples, key),
+            ) {
+                e.scale_by(d, m);
             }
         }
     }
@@ -171,6 +197,20 @@ pub struct GaitFit {
     pub gait: Vec<Estimate>,
     /// The scene with the gait set.
     pub scene: Scene,
+}
+
+/// The most candidates [`fit_with_gait`] measures for `fit` of `species`: the grid, a
+/// local search from each start (argmin's Nelder–Mead measures about two a step), and
+/// for a burst-and-coast species the second round's restart and search.
+#[must_use]
+pub fn candidates_at_most(fit: &Fit, species: &Species) -> u64 {
+    let steps = fit.iterations * 2;
+    let second_round = if matches!(species.file.body.gait, Gait::BurstCoast(_)) {
+        steps + 1
+    } else {
+        0
+    };
+    fit.grid_points().len() as u64 + steps * fit.starts as u64 + second_round
 }
 
 /// `fit` run as Calovi et al. fit theirs: the gait read off the tracks first (at the
@@ -216,73 +256,58 @@ pub fn fit_with_gait(
     })
 }
 
-impl Estimate {
-    /// Scales this estimate by how far the `model`'s kicks fall short of the `data`'s:
-    /// the central value by the ratio of their means (a mean moves smoothly with the
-    /// value, where a median of durations counted in frames jumps), the spread by the
-    /// ratio of theirs. A ratio that is not a finite positive number is left out.
-    fn scale_by(&mut self, data: &[f64], model: &[f64]) {
-        let ratio = |d: f64, m: f64| {
-            let r = d / m;
-            if r.is_finite() && r > 0.0 { r } else { 1.0 }
-        };
-        let logs =
-            |xs: &[f64]| -> Vec<f64> { xs.iter().filter(|x| **x > 0.0).map(|x| x.ln()).collect() };
-        self.value *= ratio(data.mean(), model.mean());
-        self.drawn = self.drawn.map(|d| match d {
-            Distribution::LogNormal { log_sd, .. } => Distribution::LogNormal {
-                median: self.value,
-                log_sd: log_sd * ratio(logs(data).std_dev(), logs(model).std_dev()),
-            },
-            Distribution::Normal { sd, .. } => Distribution::Normal {
-                mean: self.value,
-                sd: sd * ratio(data.std_dev(), model.std_dev()),
-            },
-            Distribution::Uniform { min, max } => {
-                let half = (max - min) / 2.0 * ratio(data.std_dev(), model.std_dev());
-                Distribution::Uniform {
-                    min: self.value - half,
-                    max: self.value + half,
-                }
-            }
-        });
+/// How widely `samples` spread, as a distribution of `family`'s measures it: the
+/// standard deviation of ln x for a log-normal, of x for a normal, the half-width of the
+/// uniform of the same standard deviation.
+fn spread_of(family: Distribution, samples: &[f64]) -> f64 {
+    match family {
+        Distribution::LogNormal { .. } => samples
+            .iter()
+            .filter(|x| **x > 0.0)
+            .map(|x| x.ln())
+            .std_dev(),
+        Distribution::Normal { .. } => samples.std_dev(),
+        Distribution::Uniform { .. } => 3.0_f64.sqrt() * samples.std_dev(),
     }
 }
 
-/// A distribution of `declared`'s family about `median` with the spread of `samples`.
-fn spread_like(declared: Distribution, median: f64, samples: &[f64]) -> Distribution {
-    match declared {
+/// The spread of `d`, as [`spread_of`] measures it.
+fn spread(d: Distribution) -> f64 {
+    match d {
+        Distribution::LogNormal { log_sd, .. } => log_sd,
+        Distribution::Normal { sd, .. } => sd,
+        Distribution::Uniform { min, max } => (max - min) / 2.0,
+    }
+}
+
+/// A distribution of `family`'s about `centre` (its median, mean or midpoint) with
+/// `spread` (as [`spread_of`] measures it).
+fn shaped(family: Distribution, centre: f64, spread: f64) -> Distribution {
+    match family {
         Distribution::LogNormal { .. } => Distribution::LogNormal {
-            median,
-            log_sd: samples
-                .iter()
-                .filter(|x| **x > 0.0)
-                .map(|x| x.ln())
-                .std_dev(),
+            median: centre,
+            log_sd: spread,
         },
         Distribution::Normal { .. } => Distribution::Normal {
-            mean: median,
-            sd: samples.std_dev(),
+            mean: centre,
+            sd: spread,
         },
-        // The uniform of the same mean and standard deviation.
-        Distribution::Uniform { .. } => {
-            let half = 3.0_f64.sqrt() * samples.std_dev();
-            Distribution::Uniform {
-                min: median - half,
-                max: median + half,
-            }
-        }
+        Distribution::Uniform { .. } => Distribution::Uniform {
+            min: centre - spread,
+            max: centre + spread,
+        },
     }
 }
 
-/// `x` to four decimals.
-fn round4(x: f64) -> f64 {
+/// `x` rounded to the four decimals a fitted species file writes.
+#[must_use]
+pub fn as_written(x: f64) -> f64 {
     (x * 1e4).round() / 1e4
 }
 
 /// `d` with its parameters rounded to four decimals.
 fn rounded(d: Distribution) -> Distribution {
-    let r = round4;
+    let r = as_written;
     match d {
         Distribution::Normal { mean, sd } => Distribution::Normal {
             mean: r(mean),

@@ -20,7 +20,8 @@ pub use continuation::{Branch, Continuation, ContinuationError};
 pub use evasion::{Attack, Evasion, EvasionSummary};
 pub use fit::{Bounds, Fit, FitError, Fitted, Stage, Trial};
 pub use gait_estimate::{
-    Estimate, GaitFit, fit_with_gait, gait_from_kicks, read_gait, statistics_for, with_gait,
+    Estimate, GaitFit, as_written, candidates_at_most, fit_with_gait, gait_from_kicks, read_gait,
+    statistics_for, with_gait,
 };
 pub use keys::{KeyError, Setting, configured, parse_values};
 pub use record::{METRICS, Recorder, group_stats, metric_values};

@@ -187,7 +187,6 @@ impl<'s> Walker<'s, '_> {
         resolve(self.defs, schema)
     }
 
-    /// Picks the branch of an internally tagged enum that the node's tag names.
     /// The schema of `key` in the one branch of a tagged table that declares it: a file
     /// that `extends` another may leave the tag (`kind`) to its parent.
     fn only_branch_with(&self, schema: &'s Json, key: &str) -> Option<&'s Json> {
@@ -200,6 +199,7 @@ impl<'s> Walker<'s, '_> {
         declaring.next().is_none().then_some(first)
     }
 
+    /// Picks the branch of an internally tagged enum that the node's tag names.
     fn branch(&self, schema: &'s Json, node: Node<'_>) -> Option<&'s Json> {
         let branches = schema.get("oneOf")?.as_array()?;
         let table = node.table()?;

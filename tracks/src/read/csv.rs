@@ -102,24 +102,30 @@ impl Cell<'_> {
         TracksError::at(path, self.place, self.key, message)
     }
 
-    /// A coordinate: empty, `nan` or an infinity is a missed detection.
+    /// A coordinate: empty, `nan` or an infinity is a missed detection (NaN).
     fn coordinate(&self, path: &Path) -> Result<f64, TracksError> {
-        let t = self.text;
-        if t.is_empty() || t.eq_ignore_ascii_case("nan") || t.to_ascii_lowercase().contains("inf") {
-            return Ok(f64::NAN);
-        }
-        t.parse::<f64>()
-            .map_err(|_| self.error(path, format!("`{t}` is not a number")))
+        self.parsed::<f64>(path)
     }
 
     /// A coordinate Shoal wrote from a float32 (every digit it needs): read back as that
     /// float32 exactly, so a run's file gives the statistics its run in memory does.
     fn single(&self, path: &Path) -> Result<f64, TracksError> {
-        let wide = self.coordinate(path)?;
-        if wide.is_nan() {
-            return Ok(wide);
+        self.parsed::<f32>(path)
+    }
+
+    /// A coordinate parsed as a `T` and widened: NaN for a missed detection.
+    fn parsed<T>(&self, path: &Path) -> Result<f64, TracksError>
+    where
+        T: std::str::FromStr,
+        f64: From<T>,
+    {
+        let t = self.text;
+        if t.is_empty() || t.eq_ignore_ascii_case("nan") || t.to_ascii_lowercase().contains("inf") {
+            return Ok(f64::NAN);
         }
-        Ok(self.text.parse::<f32>().map_or(wide, f64::from))
+        t.parse::<T>()
+            .map(f64::from)
+            .map_err(|_| self.error(path, format!("`{t}` is not a number")))
     }
 
     /// A whole number (written `12` or `12.0`).
