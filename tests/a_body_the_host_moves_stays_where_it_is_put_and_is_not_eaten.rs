@@ -23,10 +23,17 @@ fn diver_at(k: usize) -> (Vec3, Vec3) {
     (Vec3::new(-12.0 + 2.0 * t, 6.0, 0.0), Vec3::X * 2.0)
 }
 
-/// Steps `world` for `steps` at 60 Hz, driving fish `diver` along [`diver_at`].
-fn drive(world: &mut World, diver: usize, steps: usize, mut each: impl FnMut(&World)) {
+/// Steps `world` for `steps` at 60 Hz, driving fish `diver` where `path` says before
+/// each step (given the world and the step), calling `each` after it.
+fn drive(
+    world: &mut World,
+    diver: usize,
+    steps: usize,
+    mut path: impl FnMut(&World, usize) -> (Vec3, Vec3),
+    mut each: impl FnMut(&World),
+) {
     for k in 0..steps {
-        let (pos, vel) = diver_at(k);
+        let (pos, vel) = path(world, k);
         world
             .drive(diver, pos, vel)
             .expect("the diver is host-moved");
@@ -48,8 +55,18 @@ fn tetras_flee_a_driven_diver_and_a_swimming_fish_cannot_be_driven() {
     let diver = world.spawn(1, diver_at(0).0, Vec3::ZERO);
     assert!(world.is_driven(diver) && !world.is_driven(tetras[0]));
     assert!(world.drive(tetras[0], Vec3::ZERO, Vec3::ZERO).is_err());
+    // The host swims the diver at 2 m/s into the school wherever it has drifted (a
+    // straight path across the tank missed it by 3 m, which frightened no one).
+    let mut at = diver_at(0).0;
+    let into_the_school = |w: &World, _| {
+        #[expect(clippy::cast_precision_loss, reason = "60 tetras")]
+        let school = tetras.iter().map(|&i| w.fish.pos(i)).sum::<Vec3>() / tetras.len() as f32;
+        let vel = (school - at).normalize_or_zero() * 2.0;
+        at += vel / 60.0;
+        (at, vel)
+    };
     let mut most_fled = 0;
-    drive(&mut world, diver, 9 * 60, |w| {
+    drive(&mut world, diver, 9 * 60, into_the_school, |w| {
         let fleeing = tetras
             .iter()
             .filter(|&&i| w.state_name(i) == "flee")
@@ -58,7 +75,7 @@ fn tetras_flee_a_driven_diver_and_a_swimming_fish_cannot_be_driven() {
     });
     assert!(
         most_fled * 2 > tetras.len(),
-        "most tetras fled the diver passing through: {most_fled} of {}",
+        "most tetras fled the diver swimming into their school: {most_fled} of {}",
         tetras.len()
     );
 }

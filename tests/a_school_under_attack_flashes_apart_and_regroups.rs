@@ -5,6 +5,7 @@
 
 mod common;
 
+use rayon::prelude::*;
 use shoal_runtime::World;
 use shoal_schema::Scene;
 use shoal_study::{Evasion, EvasionSummary};
@@ -36,8 +37,21 @@ fn without_flight() -> Scene {
 
 #[test]
 fn fleeing_schools_flash_apart_and_regroup_and_still_ones_do_neither() {
-    let fleeing: Vec<EvasionSummary> = (1..=4).map(|s| attacks(&common::scene(SCENE), s)).collect();
-    let still: Vec<EvasionSummary> = (1..=4).map(|s| attacks(&without_flight(), s)).collect();
+    // Eight independent runs, one per thread.
+    let (fleeing, still): (Vec<EvasionSummary>, Vec<EvasionSummary>) = rayon::join(
+        || {
+            (1..=4)
+                .into_par_iter()
+                .map(|s| attacks(&common::scene(SCENE), s))
+                .collect()
+        },
+        || {
+            (1..=4)
+                .into_par_iter()
+                .map(|s| attacks(&without_flight(), s))
+                .collect()
+        },
+    );
     for (seed, (f, s)) in (1..).zip(fleeing.iter().zip(&still)) {
         eprintln!("seed {seed}: fleeing {f:?}\n        still {s:?}");
         assert!(

@@ -93,7 +93,8 @@ fn tetras_feed_when_the_pellets_drop_and_sharks_do_not() {
 }
 
 /// The summary says how much food each species ate, beside the fish it ate: feeding
-/// tetras are not left reading `ate 0`.
+/// tetras are not left reading `ate 0`. 40 s: the pellets drop at 5 s, and the school
+/// takes some 20 s to find them.
 #[test]
 fn the_summary_counts_food_eaten() {
     let dir = tempfile::tempdir().expect("a temporary folder");
@@ -103,7 +104,7 @@ fn the_summary_counts_food_eaten() {
             "simulate",
             "species/scenes/feeding_time.toml",
             "--steps",
-            "1500",
+            "2400",
             "--out",
             dir.path().to_str().expect("utf-8"),
         ],
@@ -133,8 +134,10 @@ fn the_summary_counts_food_eaten() {
 
 #[test]
 fn a_scene_without_food_runs_as_before() {
-    // The default scene's digest from before food, events and nested states existed.
+    // The default scene's digest, unchanged by food, events and nested states (it moved
+    // only with graded crowding at each state's own spacing, which made schooling the
+    // same at any step).
     let scene = common::scene("species/scenes/default.toml");
     let digest = shoal_bench::digest(&scene, 600).expect("digest");
-    assert_eq!(format!("{digest:016x}"), "8076f019e3e0397d");
+    assert_eq!(format!("{digest:016x}"), "d20fa8471be8771a");
 }

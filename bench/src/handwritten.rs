@@ -17,6 +17,7 @@ use shoal_runtime::body::swim::advance_phase;
 use shoal_runtime::perception::cos_half_fov;
 use shoal_runtime::perception::grid::{Grid, Key, NOT_INDEXED, Near};
 use shoal_runtime::perception::prey::score_prey;
+use shoal_runtime::perception::senses::crowding_weight;
 use shoal_runtime::random::{random_direction as direction, unit};
 use shoal_schema::species::Body;
 use shoal_schema::{Scene, Species, SwimParams};
@@ -393,6 +394,8 @@ impl Thinker<'_> {
         let (mut mates, mut sum_pos, mut sum_vel, mut crowding) =
             (0_u32, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         let (mut calm, mut hunting, mut away) = (0.0_f32, 0.0_f32, Vec3::ZERO);
+        // Crowding at the state's own spacing: the huddle's in flight, the school's else.
+        let spacing = if me.state == FLEE { 0.35 } else { 0.6 };
         let data = self.grid.payloads();
         self.grid
             .for_each_in_range(pos, kind.range, agent.heading, |near| {
@@ -414,9 +417,7 @@ impl Thinker<'_> {
                     mates += 1;
                     sum_pos += pos + offset;
                     sum_vel += e.vel;
-                    if d < 0.6 {
-                        crowding += push;
-                    }
+                    crowding += push * crowding_weight(d, spacing);
                 }
             });
         me.drive = (calm + 2.5 * hunting).min(1.0);
@@ -432,7 +433,9 @@ impl Thinker<'_> {
         if next != me.state {
             Self::set_state(me, next);
         }
-        let school = |w: [f32; 3]| steering::school(agent, mates, sum_pos, sum_vel, crowding, w);
+        let school = |w: [f32; 3]| {
+            steering::school(agent, mates, (sum_pos, sum_vel), (crowding, spacing), w)
+        };
         match me.state {
             WANDER => Self::cruise(me, agent, 1.0, 2.0, 0.6, dt),
             SCHOOL => school([1.2, 3.0, 2.0]) + 0.15 * Self::cruise(me, agent, 1.0, 2.0, 0.6, dt),

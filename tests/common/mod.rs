@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
+use rayon::prelude::*;
 use shoal_runtime::{Tank, World};
 use shoal_schema::{Scene, Species};
 
@@ -97,10 +98,15 @@ pub fn filmed_stats(
         every: shoal_study::Filming::every_for(shoot.fps, dt),
         frames: shoot.frames,
     };
-    let runs = seeds.map(|seed| {
-        let tracks = shoal_study::film(&scene, seed, 0, filming).expect("film");
-        shoal_tracks::Stats::of(&tracks, options)
-    });
+    // One seed per thread: the runs are independent, and pooled in the seeds' order.
+    let runs: Vec<shoal_tracks::Stats> = seeds
+        .collect::<Vec<u64>>()
+        .into_par_iter()
+        .map(|seed| {
+            let tracks = shoal_study::film(&scene, seed, 0, filming).expect("film");
+            shoal_tracks::Stats::of(&tracks, options)
+        })
+        .collect();
     shoal_tracks::Stats::pooled(runs).expect("at least one seed")
 }
 

@@ -24,6 +24,28 @@ pub fn mask(sees: &[String], tags: &[String]) -> u8 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Sums(u8);
 
+/// The fraction of its schooling spacing within which a mate crowds a fish in full.
+pub const FULL_CROWDING: f32 = 0.8;
+
+/// How much a mate `distance` away crowds a fish of schooling `spacing`: nothing at the
+/// spacing, rising linearly to all at [`FULL_CROWDING`] of it. A mate that crowded in
+/// full the moment it came inside the spacing switched separation on and off at the
+/// step's own rhythm, so a finer step made another school.
+#[must_use]
+#[inline]
+pub fn crowding_weight(distance: f32, spacing: f32) -> f32 {
+    ((1.0 - distance / spacing) / (1.0 - FULL_CROWDING)).clamp(0.0, 1.0)
+}
+
+/// How strongly separation acts on a fish whose crowding sum has length `crowding`: in
+/// full once one mate crowds it in full (at [`FULL_CROWDING`] of the `spacing`), less
+/// for mates only just inside the spacing, so that it grows continuously.
+#[must_use]
+#[inline]
+pub fn crowded(crowding: f32, spacing: f32) -> f32 {
+    (crowding * spacing * FULL_CROWDING).min(1.0)
+}
+
 impl Sums {
     /// Nothing beyond the count (and the nearest, where read).
     pub const NONE: Self = Self(0);
@@ -62,7 +84,8 @@ pub struct SlotSense {
     pub sum_pos: Vec3,
     /// Σ velocities.
     pub sum_vel: Vec3,
-    /// Σ (p − pⱼ)/d² over those closer than the species' spacing.
+    /// Σ w(d)·(p − pⱼ)/d² over those closer than the species' spacing, w the
+    /// [`crowding_weight`].
     pub crowding: Vec3,
     /// Σ (p − pⱼ)/d² over all of them: the way out.
     pub away: Vec3,
@@ -100,9 +123,9 @@ impl SlotSense {
         // Which sums a slot makes is the same for every neighbour: these branches predict.
         let push = -n.offset * (inv_d * inv_d);
         if sums.has(Sums::SCHOOL) {
-            // Multiplied in rather than branched on: whether a mate is close is a coin
-            // toss per neighbour, and a mispredicted branch costs more than the arithmetic.
-            let close = f32::from(u8::from(n.distance < me.spacing));
+            // Weighted in rather than branched on: whether a mate is close is a coin toss
+            // per neighbour, and a mispredicted branch costs more than the arithmetic.
+            let close = crowding_weight(n.distance, me.spacing);
             self.sum_pos += me.pos + n.offset;
             self.sum_vel += n.velocity;
             self.crowding += push * close;
@@ -139,6 +162,9 @@ pub struct Senses {
     /// The nearest food item in view, `(index, position)`, for a species that senses
     /// food.
     pub food: Option<(u32, Vec3)>,
+    /// The schooling spacing it weighed crowding by: its state's (a school steers by the
+    /// same one).
+    pub spacing: f32,
 }
 
 impl Default for Senses {
@@ -151,6 +177,7 @@ impl Default for Senses {
             target_score: None,
             zones: ZoneSense::EMPTY,
             food: None,
+            spacing: 1.0,
         }
     }
 }

@@ -164,6 +164,7 @@ impl<'a> Pass<'a> {
         };
         // What it received is for this step only; what it suffers now is for the next.
         let inbox = std::mem::take(&mut u.inbox);
+        senses.spacing = plan.states[usize::from(u.state)].spacing;
         self.perceive(u.pos, species, plan, heading, u.target, senses);
         self.think(u, plan, senses, speed, inbox, outcome, probe);
         (speed, heading)
@@ -204,6 +205,7 @@ impl<'a> Pass<'a> {
             radius,
             mass: body.mass,
             turns_at_rate: body.max_turn_rate.is_some(),
+            spacing: senses.spacing,
             range,
             target: u.target,
             wander: &mut u.wander,
@@ -548,7 +550,7 @@ impl<'a> Pass<'a> {
         );
         let bias = plan.straggler_bias;
         // The fish's own field of view: an individual's may differ from its species'.
-        let (cos_fov, spacing) = (plan.cos_half_fov, plan.spacing);
+        let (cos_fov, spacing) = (plan.cos_half_fov, senses.spacing);
         let views = self.kinds.views(species);
         let grid = self.index.grid;
         let data = grid.payloads();

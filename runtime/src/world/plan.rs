@@ -93,8 +93,6 @@ pub struct SpeciesPlan {
     pub exits: Vec<Vec<u16>>,
     /// Cosine of half the field of view (−1 for all round).
     pub cos_half_fov: f32,
-    /// Largest separation spacing of its school behaviours.
-    pub spacing: f32,
     /// Slots it eats.
     pub eats_slots: u8,
     /// The first hunt behaviour's `straggler_bias` (0 without one).
@@ -193,6 +191,10 @@ pub struct StatePlan {
     /// Whether its blend is the heading to take at each kick of a burst-and-coast gait
     /// (it blends a `kick_turn`), not a push.
     pub aims_kicks: bool,
+    /// The spacing its fish weigh crowding by (see
+    /// [`crowding_weight`](crate::perception::senses::crowding_weight)): the widest of the
+    /// schools it blends, or of the species' schools where it blends none.
+    pub spacing: f32,
 }
 
 /// How one state moves the body: limits for the integrator, and the agent's cruise speed,
@@ -339,6 +341,7 @@ impl SpeciesPlan {
             .collect();
         let heeds =
             behaviours.iter().fold(0, |m, b| m | b.event) | heard_in_guards(machine, &event_bits);
+        let widest = needs.iter().filter_map(|n| n.spacing).fold(0.0, f32::max);
         let states = machine::ways_out(machine, &waits)
             .into_iter()
             .zip(state_moves(species))
@@ -359,6 +362,7 @@ impl SpeciesPlan {
                     foraging: steers(|n| n.food),
                     steers_heading: steers(|n| n.zones.is_some()),
                     aims_kicks: steers(|n| n.aims),
+                    spacing: state_spacing(&s.behaviours, &needs).unwrap_or(widest),
                 }
             })
             .collect();
@@ -388,7 +392,6 @@ impl SpeciesPlan {
             motivations,
             exits: machine::exits(machine),
             cos_half_fov: cos_half_fov(file.perception.fov),
-            spacing: needs.iter().filter_map(|n| n.spacing).fold(0.0, f32::max),
             eats_slots: slots_where(|n| n.prey.is_some()),
             reads_nearest: needs.iter().any(|n| n.nearest) || guards_read_nearest(machine),
             zones,
@@ -484,6 +487,16 @@ fn state_moves(species: &Species) -> Vec<StateMoves> {
             }
         })
         .collect()
+}
+
+/// The widest `spacing` of the schools a state blends with a weight, if it blends any:
+/// a fleeing state's tighter `huddle` keeps its own spacing.
+fn state_spacing(blend: &[(usize, f32)], needs: &[Needs]) -> Option<f32> {
+    blend
+        .iter()
+        .filter(|&&(_, w)| w > 0.0)
+        .filter_map(|&(b, _)| needs[b].spacing)
+        .reduce(f32::max)
 }
 
 /// Per state, the state and its ancestors, innermost first.

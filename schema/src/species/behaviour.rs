@@ -232,7 +232,8 @@ pub struct School {
     #[serde(default = "one")]
     #[schemars(range(min = 0.0))]
     pub cohesion: f32,
-    /// Mates closer than this, in metres, push apart.
+    /// Mates closer than this, in metres, push apart: one just inside a little, one within
+    /// 0.8 of it in full. A state that blends several schools crowds by the widest.
     #[serde(default = "one")]
     #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub spacing: f32,

@@ -7,20 +7,23 @@ use glam::Vec3;
 use shoal_schema::species::{School, SchoolModel};
 
 use super::{Agent, Context, Needs, Steer};
-use crate::perception::senses::Sums;
+use crate::perception::senses::{Sums, crowded};
 use crate::perception::zones::Zones;
 use crate::random::{random_direction, unit};
 
 /// The school force from mate sums: `count` mates whose positions sum to `sum_pos` and
-/// velocities to `sum_vel`, and `crowding` = Σ (p − pⱼ)/d² over mates closer than spacing.
+/// velocities to `sum_vel`, and `crowding` = Σ w(d)·(p − pⱼ)/d² over mates closer than
+/// `spacing` (w the crowding weight). Separation steers away at full speed, as strongly
+/// as the fish is [`crowded`]: from not at all for a mate at the spacing to in full for
+/// one at [`FULL_CROWDING`](crate::perception::senses::FULL_CROWDING) of it or closer.
+/// Continuous, so its effect over a second does not depend on the step.
 #[must_use]
 #[inline]
 pub fn school(
     agent: &Agent,
     count: u32,
-    sum_pos: Vec3,
-    sum_vel: Vec3,
-    crowding: Vec3,
+    (sum_pos, sum_vel): (Vec3, Vec3),
+    (crowding, spacing): (Vec3, f32),
     weights: [f32; 3],
 ) -> Vec3 {
     if count == 0 {
@@ -29,7 +32,8 @@ pub fn school(
     #[expect(clippy::cast_precision_loss, reason = "neighbour counts are small")]
     let n = count as f32;
     let [w_sep, w_align, w_coh] = weights;
-    let separation = agent.steer_along(crowding, agent.max_speed);
+    let separation =
+        agent.steer_along(crowding, agent.max_speed) * crowded(crowding.length(), spacing);
     let inv_n = 1.0 / n;
     let mean_vel = sum_vel * inv_n;
     let alignment =
@@ -149,9 +153,8 @@ impl Steer for School {
         school(
             ctx.agent,
             mates.count,
-            mates.sum_pos,
-            mates.sum_vel,
-            mates.crowding,
+            (mates.sum_pos, mates.sum_vel),
+            (mates.crowding, ctx.spacing),
             [self.separation, self.alignment, self.cohesion],
         )
     }
@@ -167,14 +170,19 @@ mod tests {
         let a = test_agent();
         let mates = 2;
         let pos = Vec3::new(0.0, 0.0, 5.0) * 2.0;
-        let f = school(&a, mates, pos, Vec3::X * 2.0, Vec3::ZERO, [0.0, 0.0, 1.0]);
+        let f = school(
+            &a,
+            mates,
+            (pos, Vec3::X * 2.0),
+            (Vec3::ZERO, 1.0),
+            [0.0, 0.0, 1.0],
+        );
         assert!(f.z > 0.0);
         let f = school(
             &a,
             mates,
-            pos,
-            Vec3::X * 2.0,
-            Vec3::new(0.0, 0.0, -3.0),
+            (pos, Vec3::X * 2.0),
+            (Vec3::new(0.0, 0.0, -3.0), 1.0),
             [1.0, 0.0, 0.0],
         );
         assert!(f.z < 0.0);
@@ -186,9 +194,8 @@ mod tests {
         let f = school(
             &a,
             3,
-            Vec3::ZERO,
-            Vec3::Z * 3.0,
-            Vec3::ZERO,
+            (Vec3::ZERO, Vec3::Z * 3.0),
+            (Vec3::ZERO, 1.0),
             [0.0, 1.0, 0.0],
         );
         assert!(f.z > 0.0 && f.x < 0.0);
@@ -197,7 +204,13 @@ mod tests {
     #[test]
     fn no_mates_no_force() {
         assert_eq!(
-            school(&test_agent(), 0, Vec3::ONE, Vec3::ONE, Vec3::ONE, [1.0; 3]),
+            school(
+                &test_agent(),
+                0,
+                (Vec3::ONE, Vec3::ONE),
+                (Vec3::ONE, 1.0),
+                [1.0; 3]
+            ),
             Vec3::ZERO
         );
     }
