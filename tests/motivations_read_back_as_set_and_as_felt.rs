@@ -48,3 +48,31 @@ fn motivations_read_back_as_set_and_as_felt() {
         "no shark near the dolphin"
     );
 }
+
+#[test]
+fn a_fear_set_from_outside_says_it_lasts_one_step_and_hunger_does_not() {
+    let species = [common::species("dolphin")];
+    let mut world = common::open_world(Vec3::new(60.0, 12.0, 60.0), &species, 3);
+    let dolphin = world.spawn(0, Vec3::new(0.0, 6.0, 0.0), Vec3::Z);
+    let why = world
+        .motivation_recomputed(dolphin, "fear")
+        .expect("the dolphin fears");
+    assert!(
+        why.is_some_and(|w| w.contains("recomputed every step")),
+        "{why:?}"
+    );
+    assert_eq!(
+        world.motivation_recomputed(dolphin, "hunger").ok(),
+        Some(None)
+    );
+    assert!(world.motivation_recomputed(dolphin, "boredom").is_err());
+    // As said: the fear set goes at the next step (no shark in view), the hunger stays.
+    world.set_motivation(dolphin, "fear", 0.9).expect("fear");
+    world
+        .set_motivation(dolphin, "hunger", 0.9)
+        .expect("hunger");
+    world.step(1.0 / 60.0);
+    let value = |name| world.motivation_named(dolphin, name).expect(name);
+    assert!(value("fear").abs() < f32::EPSILON, "fear recomputed");
+    assert!(value("hunger") > 0.85, "hunger kept: {}", value("hunger"));
+}

@@ -18,8 +18,18 @@ pub trait ShoalCommands {
     /// Drops `count` food pellets about `at`; they sink and go stale, and fish that
     /// sense `food` find and eat them.
     fn drop_food(&mut self, at: Vec3, count: u32);
-    /// Sets motivation `motivation` of the fish (or body) `fish` to `value`.
+    /// Sets motivation `motivation` of the fish (or body) `fish` to `value`. A motivation
+    /// its model recomputes every step from what the fish senses (fear by proximity)
+    /// keeps it only until the next step: the first such call for a species says so.
     fn set_motivation(&mut self, fish: Entity, motivation: impl Into<String>, value: f32);
+    /// Takes the fish of entity `fish` out of the water for good and despawns the entity
+    /// (despawning it yourself does the same): it is not seen, schooled with, fled from
+    /// or respawned again, and no message names it afterwards.
+    fn despawn_fish(&mut self, fish: Entity);
+    /// Takes every fish out of the water for good and despawns their entities: the world
+    /// is empty. Bodies ([`crate::ShoalBody`]) are the game's own entities and stay in
+    /// the water while the game keeps them.
+    fn clear(&mut self);
 }
 
 impl ShoalCommands for Commands<'_, '_> {
@@ -51,13 +61,63 @@ impl ShoalCommands for Commands<'_, '_> {
                 warn!("shoal: entity {fish} is not a fish");
                 return;
             };
-            let Some(world) = w.resource_mut::<Shoal>().into_inner().world_mut() else {
+            let Some(running) = w.resource_mut::<Shoal>().into_inner().running.as_mut() else {
                 return;
             };
-            if let Err(e) = world.set_motivation(id as usize, &motivation, value) {
+            let id = id as usize;
+            if let Err(e) = running.world.set_motivation(id, &motivation, value) {
                 warn!("shoal: {e}");
+                return;
+            }
+            // Said once per species and motivation: a game sets it every frame.
+            let species = running.world.fish.species(id);
+            if let Ok(Some(why)) = running.world.motivation_recomputed(id, &motivation)
+                && running
+                    .told_recomputed
+                    .insert((species, motivation.clone()))
+            {
+                warn!(
+                    "shoal: `{motivation}` of entity {fish} set to {value}, but {why}: the \
+                     next step replaces it (said once per species and motivation)"
+                );
             }
         });
+    }
+
+    fn despawn_fish(&mut self, fish: Entity) {
+        self.queue(move |w: &mut World| {
+            if w.get::<Fish>(fish).is_some() {
+                // Its fish retires as the `Fish` goes (`despawn::retire_removed`).
+                w.despawn(fish);
+            } else {
+                warn!("shoal: entity {fish} is not a fish, not despawned");
+            }
+        });
+    }
+
+    fn clear(&mut self) {
+        self.queue(clear);
+    }
+}
+
+/// Retires every fish but the game's bodies, and despawns the entities of those it had.
+fn clear(w: &mut World) {
+    let Some(running) = w.resource_mut::<Shoal>().into_inner().running.as_mut() else {
+        warn!("shoal: no world yet, nothing to clear");
+        return;
+    };
+    let mut entities = Vec::new();
+    for id in 0..running.world.fish.len() {
+        if running.world.is_driven(id) {
+            continue;
+        }
+        running.world.retire(id);
+        if let Some(e) = running.entities.get_mut(id) {
+            entities.push(std::mem::replace(e, Entity::PLACEHOLDER));
+        }
+    }
+    for entity in entities.into_iter().filter(|&e| e != Entity::PLACEHOLDER) {
+        w.despawn(entity);
     }
 }
 

@@ -83,6 +83,7 @@ pub(crate) fn follow_scene(
         entities: Vec::new(),
         departed: Vec::new(),
         staged: Vec::new(),
+        told_recomputed: std::collections::HashSet::new(),
         world,
         scene: scene.clone(),
     });

@@ -37,6 +37,7 @@
 mod assets;
 mod commands;
 mod components;
+mod despawn;
 mod drive;
 mod follow;
 mod messages;

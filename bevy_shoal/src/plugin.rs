@@ -11,7 +11,7 @@ use bevy_ecs::schedule::{IntoScheduleConfigs, SystemSet};
 use crate::assets::{SceneLoader, ShoalScene, ShoalSpecies, SpeciesLoader};
 use crate::messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
 use crate::shoal::Shoal;
-use crate::{drive, follow, mirror};
+use crate::{despawn, drive, follow, mirror};
 
 /// Runs a Shoal scene in a Bevy app: add it after Bevy's `AssetPlugin` (the species
 /// files are read from its folder).
@@ -66,6 +66,7 @@ impl Plugin for ShoalPlugin {
             .add_message::<FoodEaten>()
             .add_message::<EventEmitted>()
             .insert_resource(Shoal::new(self.scene.clone()))
+            .add_observer(despawn::retire_removed)
             .configure_sets(
                 FixedUpdate,
                 (
@@ -75,7 +76,7 @@ impl Plugin for ShoalPlugin {
                 )
                     .chain(),
             )
-            .add_systems(Startup, follow::request_scene)
+            .add_systems(Startup, (follow::request_scene, say_if_unlogged))
             .add_systems(Update, follow::follow_scene)
             .add_systems(
                 FixedUpdate,
@@ -91,5 +92,16 @@ impl Plugin for ShoalPlugin {
                         .in_set(ShoalSystems::Mirror),
                 ),
             );
+    }
+}
+
+/// Says on stderr, once at start, that no log subscriber is installed: the species'
+/// diagnostics and the plugin's warnings are log records, and would vanish unseen.
+fn say_if_unlogged() {
+    if !bevy_log::tracing::dispatcher::has_been_set() {
+        eprintln!(
+            "shoal: no log subscriber is installed (Bevy's `LogPlugin`, in `DefaultPlugins`, \
+             or your own), so species diagnostics and Shoal's warnings will not be shown"
+        );
     }
 }

@@ -43,6 +43,9 @@ pub(crate) struct Running {
     /// Per record (in the world's storage order), what its entity shows after the last
     /// step.
     pub staged: Vec<crate::mirror::Staged>,
+    /// The (species, motivation) pairs whose `set_motivation` was already said not to
+    /// last (a recomputed motivation).
+    pub told_recomputed: std::collections::HashSet<(usize, String)>,
 }
 
 /// The names the mirrored components and messages share, per species.

@@ -471,6 +471,29 @@ impl World {
         name: &str,
         value: f32,
     ) -> Result<(), WorldError> {
+        let (plan, m) = self.motivation_of(fish, name)?;
+        let stock = plan.motivations[m].stock_for(value);
+        self.fish.get_mut_in_place(fish).motivation_stock[m] = stock;
+        Ok(())
+    }
+
+    /// Why a value [`World::set_motivation`] gives motivation `name` of fish `fish` lasts
+    /// only until the next step, if it does: its model recomputes it every step from
+    /// what the fish senses (fear by proximity).
+    ///
+    /// # Errors
+    /// [`WorldError::UnknownMotivation`]: the fish's species declares no such motivation.
+    pub fn motivation_recomputed(
+        &self,
+        fish: usize,
+        name: &str,
+    ) -> Result<Option<&'static str>, WorldError> {
+        let (plan, m) = self.motivation_of(fish, name)?;
+        Ok(plan.motivations[m].recomputed())
+    }
+
+    /// The plan fish `fish` runs and the index of its motivation `name`.
+    fn motivation_of(&self, fish: usize, name: &str) -> Result<(&SpeciesPlan, usize), WorldError> {
         let plan = &self.plans[self.plan_index(fish)];
         let m = plan
             .species
@@ -481,9 +504,7 @@ impl World {
                 species: plan.species.name().to_owned(),
                 motivation: name.to_owned(),
             })?;
-        let stock = plan.motivations[m].stock_for(value);
-        self.fish.get_mut_in_place(fish).motivation_stock[m] = stock;
-        Ok(())
+        Ok((plan, m))
     }
 
     /// Whether fish `fish` is a body the host moves (its species' `body.motion = "host"`).

@@ -60,6 +60,10 @@ impl Motive for Fear {
     fn reads(&self) -> (u8, Sums) {
         (self.slots, Sums::FEAR)
     }
+
+    fn recomputed(&self) -> Option<&'static str> {
+        Some("a `proximity` motivation is recomputed every step from the feared fish in view")
+    }
 }
 
 /// Fear from `Σ 1/d` over feared fish in view, split into calm and hunting ones:

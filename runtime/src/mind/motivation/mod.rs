@@ -44,6 +44,12 @@ pub trait Motive {
         let _ = food;
         stock
     }
+    /// Why a value set from outside lasts only until the next step, for a model that
+    /// recomputes its value every step from what the fish senses (`None`: it lasts, and
+    /// the model goes on from it).
+    fn recomputed(&self) -> Option<&'static str> {
+        None
+    }
 }
 
 /// Declares [`Model`], one variant per model, and dispatches [`Motive`] to it.
@@ -89,6 +95,9 @@ macro_rules! models {
             }
             fn reads(&self) -> (u8, Sums) {
                 match self { $(Self::$variant(m) => m.reads(),)* }
+            }
+            fn recomputed(&self) -> Option<&'static str> {
+                match self { $(Self::$variant(m) => m.recomputed(),)* }
             }
         }
     };
