@@ -108,12 +108,8 @@ fn clear(w: &mut World) {
     };
     let mut entities = Vec::new();
     for id in 0..running.world.fish.len() {
-        if running.world.is_driven(id) {
-            continue;
-        }
-        running.world.retire(id);
-        if let Some(e) = running.entities.get_mut(id) {
-            entities.push(std::mem::replace(e, Entity::PLACEHOLDER));
+        if !running.world.is_driven(id) {
+            entities.push(running.retire(id));
         }
     }
     for entity in entities.into_iter().filter(|&e| e != Entity::PLACEHOLDER) {

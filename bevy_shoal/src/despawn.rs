@@ -1,7 +1,6 @@
 //! The game owns the fish entities: despawning one, or removing its [`Fish`], takes its
 //! fish out of the water for good, as [`crate::ShoalCommands::despawn_fish`] does.
 
-use bevy_ecs::entity::Entity;
 use bevy_ecs::lifecycle::Remove;
 use bevy_ecs::observer::On;
 use bevy_ecs::system::{Query, ResMut};
@@ -26,7 +25,6 @@ pub(crate) fn retire_removed(
     };
     let id = id as usize;
     if running.entities.get(id) == Some(&remove.entity) {
-        running.world.retire(id);
-        running.entities[id] = Entity::PLACEHOLDER;
+        running.retire(id);
     }
 }

@@ -24,8 +24,7 @@ pub(crate) fn drive_bodies(
     };
     for gone in removed.read() {
         if let Some(id) = running.entities.iter().position(|&e| e == gone) {
-            running.world.retire(id);
-            running.entities[id] = Entity::PLACEHOLDER;
+            running.retire(id);
         }
     }
     let dt = running.scene.file.dt;

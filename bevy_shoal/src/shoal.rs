@@ -132,6 +132,15 @@ impl Running {
         }
     }
 
+    /// Takes fish `id` out of the water for good and unlinks its entity, which it
+    /// returns ([`Entity::PLACEHOLDER`] for none).
+    pub fn retire(&mut self, id: usize) -> Entity {
+        self.world.retire(id);
+        self.entities.get_mut(id).map_or(Entity::PLACEHOLDER, |e| {
+            std::mem::replace(e, Entity::PLACEHOLDER)
+        })
+    }
+
     /// Records `entity` as fish `id`'s.
     pub fn link(&mut self, id: usize, entity: Entity) {
         if self.entities.len() <= id {

@@ -84,8 +84,8 @@ pub struct SlotSense {
     pub sum_pos: Vec3,
     /// Σ velocities.
     pub sum_vel: Vec3,
-    /// Σ w(d)·(p − pⱼ)/d² over those closer than the species' spacing, w the
-    /// [`crowding_weight`].
+    /// Σ w(d)·(p − pⱼ)/d² over those closer than its state's spacing
+    /// ([`Senses::spacing`]), w the [`crowding_weight`].
     pub crowding: Vec3,
     /// Σ (p − pⱼ)/d² over all of them: the way out.
     pub away: Vec3,

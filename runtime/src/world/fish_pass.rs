@@ -205,7 +205,6 @@ impl<'a> Pass<'a> {
             radius,
             mass: body.mass,
             turns_at_rate: body.max_turn_rate.is_some(),
-            spacing: senses.spacing,
             range,
             target: u.target,
             wander: &mut u.wander,

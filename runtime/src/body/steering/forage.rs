@@ -57,7 +57,6 @@ mod tests {
                 radius: 0.1,
                 mass: 1.0,
                 turns_at_rate: false,
-                spacing: 1.0,
                 range: 5.0,
                 target: u32::MAX,
                 wander: &mut wander,

@@ -103,8 +103,6 @@ pub struct Context<'a> {
     pub mass: f32,
     /// Whether its body has a `max_turn_rate` (which then caps every turn).
     pub turns_at_rate: bool,
-    /// The spacing its senses weighed crowding by: its state's ([`Senses::spacing`]).
-    pub spacing: f32,
     /// Its perception range (also how far ahead it looks for obstacles).
     pub range: f32,
     /// Its hunt target, a fish id or [`crate::NO_FISH`].

@@ -154,7 +154,7 @@ impl Steer for School {
             ctx.agent,
             mates.count,
             (mates.sum_pos, mates.sum_vel),
-            (mates.crowding, ctx.spacing),
+            (mates.crowding, ctx.senses.spacing),
             [self.separation, self.alignment, self.cohesion],
         )
     }
