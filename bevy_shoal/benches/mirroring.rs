@@ -1,14 +1,16 @@
 //! What embedding costs: with 10,000 fish, the time the plugin spends mirroring the
-//! world into entities (spawning, despawning, every `Transform`, state and motivation,
-//! and the messages) against the time of the step itself, as a ratio in one run. Exits
-//! with 1 when mirroring costs more than 15 % of a step.
+//! world into entities after each step (spawning, despawning, every pose, velocity,
+//! state and motivation, the messages) against the time of the step itself, as a ratio
+//! in one run; and, apart, the time of drawing every `Transform` between steps, which
+//! is paid once per frame (here one frame per fixed step). Exits with 1 when mirroring
+//! costs more than 15 % of a step.
 //!
 //! `cargo bench -p bevy_shoal --bench mirroring [-- STEPS]`
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use bevy_app::{App, FixedUpdate, TaskPoolPlugin};
+use bevy_app::{App, FixedUpdate, RunFixedMainLoop, RunFixedMainLoopSystems, TaskPoolPlugin};
 use bevy_asset::AssetPlugin;
 use bevy_ecs::prelude::*;
 use bevy_shoal::{Fish, Shoal, ShoalPlugin, ShoalSystems};
@@ -23,6 +25,8 @@ struct Clock {
     started: Option<Instant>,
     step: Duration,
     mirror: Duration,
+    /// Drawing transforms between steps, once a frame.
+    draw: Duration,
     timing: bool,
 }
 
@@ -36,6 +40,18 @@ fn stepped(mut clock: ResMut<Clock>) {
         && clock.timing
     {
         clock.step += now - t;
+    }
+}
+
+fn drawing(mut clock: ResMut<Clock>) {
+    clock.started = Some(Instant::now());
+}
+
+fn drawn(mut clock: ResMut<Clock>) {
+    if let Some(t) = clock.started.take()
+        && clock.timing
+    {
+        clock.draw += t.elapsed();
     }
 }
 
@@ -74,6 +90,14 @@ fn main() {
                 .before(ShoalSystems::Mirror),
             mirrored.after(ShoalSystems::Mirror),
         ),
+    )
+    .add_systems(
+        RunFixedMainLoop,
+        (
+            drawing.before(ShoalSystems::Interpolate),
+            drawn.after(ShoalSystems::Interpolate),
+        )
+            .in_set(RunFixedMainLoopSystems::AfterFixedMainLoop),
     );
     let loading = Instant::now();
     while app.world().resource::<Shoal>().world().is_none() {
@@ -102,11 +126,13 @@ fn main() {
     let ratio = clock.mirror.as_secs_f64() / clock.step.as_secs_f64();
     println!("fish {fish}, entities {entities}, steps {steps}");
     println!("step   {:8.3} ms", per(clock.step));
-    println!("mirror {:8.3} ms", per(clock.mirror));
+    println!("mirror {:8.3} ms a step", per(clock.mirror));
+    println!("draw   {:8.3} ms a frame", per(clock.draw));
     println!(
-        "mirror / step {:.1} % (budget {:.0} %)",
+        "mirror / step {:.1} % (budget {:.0} %); draw / step {:.1} % a frame",
         ratio * 100.0,
-        BUDGET * 100.0
+        BUDGET * 100.0,
+        clock.draw.as_secs_f64() / clock.step.as_secs_f64() * 100.0
     );
     if ratio > BUDGET {
         eprintln!(

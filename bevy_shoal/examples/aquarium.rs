@@ -1,7 +1,8 @@
 //! The aquarium: the shipped tank drawn by Bevy's renderer with the project's skinned
-//! glTF fish, their backbones bent by the swimming wave; a diver you move (arrow keys,
-//! `PageUp`/`PageDown` for depth) whom the tetras flee and the dolphins mob; `F` drops
-//! food where the diver is.
+//! glTF fish, their backbones bent by the swimming wave, in water that fades to blue
+//! with distance over sand lit from above; a diver you move (arrow keys,
+//! `PageUp`/`PageDown` for depth), followed by the camera, whom the tetras flee and the
+//! dolphins mob; `F` drops food where the diver is.
 //!
 //! `cargo run -p bevy_shoal --example aquarium --features render --release
 //! [-- --screenshot FILE]`: with `--screenshot` the diver swims by itself and the
@@ -28,6 +29,14 @@ const SCENE: &str = "species/scenes/aquarium.toml";
 const JOINTS: usize = FishSwim::JOINTS;
 /// The diver's speed under the keys, m/s.
 const DIVER_SPEED: f32 = 3.0;
+/// The water: the colour behind everything and what the fog fades to.
+const WATER: Color = Color::srgb(0.05, 0.22, 0.32);
+/// Where the camera keeps from the diver: behind and a little above, near enough that
+/// a 30 cm tetra a few metres past the diver is about 30 pixels long at 1280×720.
+const CAMERA_OFFSET: Vec3 = Vec3::new(0.0, 1.2, 4.5);
+/// What the camera looks at, from the diver: a little past and above it, so the water
+/// around the diver (where the fish that flee it are) fills the picture.
+const CAMERA_AIM: Vec3 = Vec3::new(0.0, 0.6, -2.0);
 
 /// `--screenshot FILE`: the frame to save, and the frames counted so far.
 #[derive(Resource)]
@@ -73,20 +82,33 @@ fn main() {
                 }),
         )
         .add_plugins(ShoalPlugin::new(SCENE))
-        .insert_resource(ClearColor(Color::srgb(0.05, 0.18, 0.28)))
+        .insert_resource(ClearColor(WATER))
         .insert_resource(GlobalAmbientLight {
-            color: Color::srgb(0.6, 0.8, 1.0),
-            brightness: 900.0,
+            color: Color::srgb(0.5, 0.75, 1.0),
+            brightness: 500.0,
             ..GlobalAmbientLight::default()
         })
         .insert_resource(Capture { file, frames: 0 })
         .add_systems(Startup, setup)
         .add_systems(FixedUpdate, move_diver.before(ShoalSystems::Drive))
-        .add_systems(Update, (dress_fish, find_joints, swim, drop_food, capture))
+        .add_systems(
+            Update,
+            (
+                dress_fish,
+                find_joints,
+                swim,
+                drop_food,
+                follow_diver,
+                capture,
+            ),
+        )
         .run();
 }
 
-/// The camera, the light, the sand and the diver.
+/// Where the diver starts.
+const DIVER_START: Vec3 = Vec3::new(-10.0, 5.0, 4.0);
+
+/// The camera in the water's fog, the light from above, the sand and the diver.
 fn setup(
     mut commands: Commands,
     mut meshes: ResMut<Assets<Mesh>>,
@@ -95,20 +117,32 @@ fn setup(
     commands.spawn((
         Camera3d::default(),
         Tonemapping::None,
-        Transform::from_xyz(0.0, 6.5, 21.0).looking_at(Vec3::new(0.0, 6.0, 0.0), Vec3::Y),
+        Transform::from_translation(DIVER_START + CAMERA_OFFSET)
+            .looking_at(DIVER_START + CAMERA_AIM, Vec3::Y),
+        // Water takes the colour away with distance: the far side of the tank is a blue haze.
+        DistanceFog {
+            color: WATER,
+            directional_light_color: Color::srgba(0.55, 0.75, 0.85, 0.35),
+            directional_light_exponent: 12.0,
+            falloff: FogFalloff::Exponential { density: 0.06 },
+        },
     ));
+    // The sun through the surface: almost straight down, so the sand is bright and the
+    // fish cast shadows on it.
     commands.spawn((
         DirectionalLight {
-            illuminance: 2500.0,
+            illuminance: 9000.0,
+            shadow_maps_enabled: true,
             ..DirectionalLight::default()
         },
-        Transform::from_xyz(4.0, 20.0, 8.0).looking_at(Vec3::ZERO, Vec3::Y),
+        Transform::from_xyz(3.0, 30.0, 6.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
+    // Sand beyond the tank's walls, so its edge is lost in the fog.
     commands.spawn((
-        Mesh3d(meshes.add(Plane3d::default().mesh().size(30.0, 30.0))),
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(140.0, 140.0))),
         MeshMaterial3d(materials.add(StandardMaterial {
-            base_color: Color::srgb(0.55, 0.47, 0.32),
-            perceptual_roughness: 1.0,
+            base_color: Color::srgb(0.78, 0.68, 0.48),
+            perceptual_roughness: 0.95,
             ..StandardMaterial::default()
         })),
     ));
@@ -117,8 +151,27 @@ fn setup(
         ShoalBody::new("diver"),
         Mesh3d(meshes.add(Capsule3d::new(0.3, 0.8))),
         MeshMaterial3d(materials.add(Color::srgb(0.95, 0.75, 0.1))),
-        Transform::from_xyz(-10.0, 5.0, 4.0).with_rotation(Quat::from_rotation_z(1.57)),
+        Transform::from_translation(DIVER_START).with_rotation(Quat::from_rotation_z(1.57)),
     ));
+}
+
+/// Keeps the camera behind and above the diver, easing after it (so steering the diver
+/// steers the view).
+fn follow_diver(
+    time: Res<Time>,
+    divers: Query<&Transform, (With<ShoalBody>, Without<Camera3d>)>,
+    mut cameras: Query<&mut Transform, With<Camera3d>>,
+) {
+    let Some(diver) = divers.iter().next() else {
+        return;
+    };
+    let ease = 1.0 - (-2.0 * time.delta_secs()).exp();
+    for mut camera in &mut cameras {
+        camera.translation = camera
+            .translation
+            .lerp(diver.translation + CAMERA_OFFSET, ease);
+        camera.look_at(diver.translation + CAMERA_AIM, Vec3::Y);
+    }
 }
 
 /// Moves the diver with the keys, or round the tank when taking a screenshot.

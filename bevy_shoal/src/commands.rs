@@ -30,6 +30,15 @@ pub trait ShoalCommands {
     /// is empty. Bodies ([`crate::ShoalBody`]) are the game's own entities and stay in
     /// the water while the game keeps them.
     fn clear(&mut self);
+    /// Runs the scene at asset path `scene` in place of the one running: the old world
+    /// keeps running while the new one loads, then its fish entities are despawned and
+    /// the new ones spawned ([`crate::SceneReady`]). A scene that cannot be loaded sends
+    /// [`crate::SceneFailed`] and the old one runs on. Loading the scene that runs starts
+    /// it afresh.
+    fn load_scene(&mut self, scene: impl Into<String>);
+    /// Stops the scene: the world goes and every fish entity is despawned (the game's
+    /// [`crate::ShoalBody`] entities stay, and claim bodies of the next scene).
+    fn unload_scene(&mut self);
 }
 
 impl ShoalCommands for Commands<'_, '_> {
@@ -97,6 +106,28 @@ impl ShoalCommands for Commands<'_, '_> {
 
     fn clear(&mut self) {
         self.queue(clear);
+    }
+
+    fn load_scene(&mut self, scene: impl Into<String>) {
+        let scene = scene.into();
+        self.queue(move |w: &mut World| {
+            let mut shoal = w.resource_mut::<Shoal>();
+            shoal.path = Some(scene);
+            shoal.handle = None;
+            shoal.fresh = true;
+            shoal.last_failure = None;
+        });
+    }
+
+    fn unload_scene(&mut self) {
+        self.queue(|w: &mut World| {
+            let mut shoal = w.resource_mut::<Shoal>();
+            shoal.path = None;
+            shoal.handle = None;
+            shoal.running = None;
+            shoal.last_failure = None;
+            // The fish entities are despawned by the next `request_scene`.
+        });
     }
 }
 

@@ -42,12 +42,19 @@ mod drive;
 mod follow;
 mod messages;
 mod mirror;
+mod perception;
 mod plugin;
 mod shoal;
 
 pub use assets::{SceneLoader, ShoalAssetError, ShoalScene, ShoalSpecies, SpeciesLoader};
 pub use commands::ShoalCommands;
-pub use components::{DrivenFish, Fish, FishSpecies, FishState, FishSwim, Motivations, ShoalBody};
-pub use messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
+pub use components::{
+    DrivenFish, Fish, FishPose, FishSpecies, FishState, FishSwim, FishVelocity, Motivations,
+    ShoalBody, StateHandle, WatchPerception,
+};
+pub use messages::{
+    EventEmitted, FishCaught, FishChangedState, FoodEaten, SceneFailed, SceneReady,
+};
+pub use perception::{LastTransition, Perception, Sensed};
 pub use plugin::{ShoalPlugin, ShoalSystems};
-pub use shoal::{Shoal, size_of, transform_of};
+pub use shoal::{Shoal, ShoalError, size_of, transform_of};

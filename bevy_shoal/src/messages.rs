@@ -16,6 +16,34 @@ pub struct FishChangedState {
     pub from: Arc<str>,
     /// The state it entered.
     pub to: Arc<str>,
+    /// The guard that fired, as written in the transition's `when`.
+    pub guard: Arc<str>,
+}
+
+/// A scene is running: the first load, a scene put in place of another
+/// ([`crate::ShoalCommands::load_scene`]), or a saved file taken up.
+#[derive(Message, Debug, Clone, PartialEq, Eq)]
+pub struct SceneReady {
+    /// The scene's asset path.
+    pub scene: String,
+    /// Its `name`.
+    pub name: String,
+    /// Fish in its world.
+    pub fish: usize,
+    /// True when a new world was built (its fish entities are new); false when a saved
+    /// species was swapped into the running world (fish, places and entities kept).
+    pub fresh: bool,
+}
+
+/// A scene could not be loaded (or a saved file taken up): the world that ran before,
+/// if any, keeps running.
+#[derive(Message, Debug, Clone, PartialEq, Eq)]
+pub struct SceneFailed {
+    /// The scene's asset path.
+    pub scene: String,
+    /// What is wrong, one rendered report per file with errors (file, line, column, key),
+    /// or why the file could not be read.
+    pub diagnostics: Vec<String>,
 }
 
 /// A predator caught a fish (or an `edible` body); the prey's entity is despawned in the

@@ -5,15 +5,16 @@ use bevy_ecs::entity::Entity;
 use bevy_ecs::message::MessageWriter;
 use bevy_ecs::system::{Commands, Query, Res, ResMut};
 use bevy_math::{Quat, Vec3};
+use bevy_time::{Fixed, Time};
 use bevy_transform::components::Transform;
 use rayon::prelude::*;
-use shoal_runtime::Event;
 use shoal_runtime::body::lanes::{LANES, body_rotations};
 use shoal_runtime::mind::motivation::MAX_MOTIVATIONS;
+use shoal_runtime::{Event, Fish as Record};
 
-use crate::components::{Fish, FishState, FishSwim, Motivations};
+use crate::components::{Fish, FishState, FishSwim, FishVelocity, Motivations};
 use crate::messages::{EventEmitted, FishCaught, FishChangedState, FoodEaten};
-use crate::shoal::{Running, Shoal, motivation_array, size_of, to_bevy};
+use crate::shoal::{Running, Shoal, size_of, to_bevy};
 
 /// Steps the world by the scene's `dt` (the fixed timestep the plugin set).
 pub(crate) fn step_world(mut shoal: ResMut<Shoal>) {
@@ -23,37 +24,76 @@ pub(crate) fn step_world(mut shoal: ResMut<Shoal>) {
     }
 }
 
-/// Spawns and despawns fish entities, then writes every mirrored fish's components.
+/// A mirrored fish entity's components the mirror writes every step.
+type Mirrored<'a> = (
+    &'a Fish,
+    &'a mut Transform,
+    &'a mut FishVelocity,
+    &'a mut FishState,
+    &'a mut Motivations,
+);
+
+/// Spawns and despawns fish entities, then writes every mirrored fish's components, on
+/// all of Bevy's compute threads.
 pub(crate) fn mirror_fish(
     mut shoal: ResMut<Shoal>,
     mut commands: Commands,
-    mut fish: Query<(&Fish, &mut Transform, &mut FishState, &mut Motivations)>,
+    mut fish: Query<Mirrored<'_>>,
 ) {
+    let interpolate = shoal.interpolate;
     let Some(running) = shoal.running.as_mut() else {
         return;
     };
+    crate::perception::record_transitions(running);
     let changed = stage(running);
     spawn_and_despawn(running, &changed, &mut commands);
-    let (world, staged, names) = (&running.world, &running.staged, &running.names);
-    // In the entities' order; each finds its fish's staged values (small: in cache).
-    for (f, mut transform, mut state, mut motivations) in &mut fish {
-        let id = f.id as usize;
-        let Some(now) = (id < world.fish.len())
-            .then(|| &staged[world.fish.slot(id)])
-            .filter(|s| s.alive)
-        else {
-            continue;
-        };
-        *transform = now.transform;
-        if state.index != now.state {
-            let species = usize::from(now.species);
-            *state = FishState {
-                index: now.state,
-                name: names.states[species][usize::from(now.state)].clone(),
+    let running = &*running;
+    let (staged, names) = (&running.staged, &running.names);
+    // In the entities' order, which is (nearly) the staged values' id order.
+    fish.iter_mut()
+        .for_each(|(f, mut transform, mut vel, mut state, mut motivations)| {
+            let Some(now) = staged.get(f.id as usize).filter(|s| s.alive) else {
+                return;
             };
-        }
-        if !motivations.names.is_empty() {
-            motivations.values = now.motivations;
+            if !interpolate {
+                *transform = now.transform;
+            }
+            vel.0 = now.vel;
+            if state.index != now.state || state.species != now.species {
+                let species = usize::from(now.species);
+                *state = FishState {
+                    species: now.species,
+                    index: now.state,
+                    name: names.states[species][usize::from(now.state)].clone(),
+                };
+            }
+            // Compared first, bit for bit: a write marks the component changed.
+            if !motivations.names.is_empty()
+                && motivations.stock.map(f32::to_bits) != now.motivations.map(f32::to_bits)
+            {
+                motivations.stock = now.motivations;
+            }
+            if motivations.generation != running.generation {
+                motivations.models = running.motivation_models(f.id as usize);
+                motivations.generation = running.generation;
+            }
+        });
+}
+
+/// Every frame, with interpolation on: each fish entity's `Transform` drawn between its
+/// last two fixed-step poses, by how far the frame is into the next fixed step.
+pub(crate) fn interpolate(
+    time: Res<Time<Fixed>>,
+    shoal: Res<Shoal>,
+    mut fish: Query<(&Fish, &mut Transform)>,
+) {
+    let Some(running) = shoal.running.as_ref() else {
+        return;
+    };
+    let fraction = time.overstep_fraction();
+    for (f, mut transform) in &mut fish {
+        if let Some(pose) = running.pose(f.id as usize) {
+            *transform = pose.at(fraction);
         }
     }
 }
@@ -81,34 +121,47 @@ pub(crate) fn mirror_swim(shoal: Res<Shoal>, mut fish: Query<(&Fish, &mut FishSw
 /// What one fish's entity shows after a step.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Staged {
-    transform: Transform,
+    pub transform: Transform,
+    vel: Vec3,
+    /// The motivations' stock.
     motivations: [f32; MAX_MOTIVATIONS],
     species: u16,
     state: u16,
-    alive: bool,
+    pub alive: bool,
 }
 
-/// Stages every fish's pose, state and motivations in the records' own order (the
-/// world keeps them in cell order): read in sequence, eight at a time for the
-/// rotations, on all of the world's threads. Returns the fish whose life and entity
-/// disagree (born, respawned, eaten).
+/// Stages every fish's pose, velocity, state and motivations in id order, the order
+/// the entities were spawned in and so the order the mirror's query visits them: the
+/// records are gathered from the world's cell order here, on all of the world's threads
+/// (rotations eight at a time), so that the single-threaded copy into the entities reads
+/// in sequence. Returns the fish whose life and entity disagree (born, respawned, eaten).
 fn stage(running: &mut Running) -> Vec<usize> {
-    let (world, entities) = (&running.world, &running.entities);
-    let records = world.fish.records();
-    running.staged.resize(records.len(), Staged::default());
+    const CHUNK: usize = LANES * 64;
+    let world = &running.world;
+    // Sizes are drawn when a fish comes into the water: kept, not read every step.
+    let known = running.sizes.len();
+    running
+        .sizes
+        .extend((known..world.fish.len()).map(|id| size_of(world, id)));
+    let (entities, sizes) = (&running.entities, &running.sizes);
+    // The last step's values become the previous ones; every value is staged afresh.
+    std::mem::swap(&mut running.staged, &mut running.previous);
+    running.staged.resize(world.fish.len(), Staged::default());
     let changed: Vec<Vec<usize>> = running
         .staged
-        .par_chunks_mut(LANES * 64)
-        .zip(records.par_chunks(LANES * 64))
-        .map(|(staged, records)| {
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(c, staged)| {
             let mut changed = Vec::new();
-            for (staged, records) in staged.chunks_mut(LANES).zip(records.chunks(LANES)) {
-                let pick = |k: usize| &records[k.min(records.len() - 1)];
-                let vel = std::array::from_fn(|k| pick(k).vel);
-                let up = std::array::from_fn(|k| pick(k).up);
+            for (l, staged) in staged.chunks_mut(LANES).enumerate() {
+                let (first, last) = (c * CHUNK + l * LANES, staged.len() - 1);
+                let records: [&Record; LANES] =
+                    std::array::from_fn(|k| world.fish.get(first + k.min(last)));
+                let vel = std::array::from_fn(|k| records[k].vel);
+                let up = std::array::from_fn(|k| records[k].up);
                 let rotations = body_rotations(&vel, &up);
-                for ((s, record), rotation) in staged.iter_mut().zip(records).zip(rotations) {
-                    let id = record.id as usize;
+                for (k, (s, rotation)) in staged.iter_mut().zip(rotations).enumerate() {
+                    let (id, record) = (first + k, records[k]);
                     let has = entities.get(id).is_some_and(|&e| e != Entity::PLACEHOLDER);
                     if record.alive != has {
                         changed.push(id);
@@ -117,9 +170,10 @@ fn stage(running: &mut Running) -> Vec<usize> {
                         transform: Transform {
                             translation: to_bevy(record.pos),
                             rotation: Quat::from_array(rotation.to_array()),
-                            scale: Vec3::splat(size_of(world, id)),
+                            scale: Vec3::splat(sizes[id]),
                         },
-                        motivations: motivation_array(world, record),
+                        vel: to_bevy(record.vel),
+                        motivations: record.motivation_stock,
                         species: record.species,
                         state: record.state,
                         alive: record.alive,
@@ -129,8 +183,14 @@ fn stage(running: &mut Running) -> Vec<usize> {
             changed
         })
         .collect();
-    let mut changed = changed.concat();
-    changed.sort_unstable();
+    let changed = changed.concat();
+    // A fish back in the water (respawned) may have drawn a new size.
+    for &id in &changed {
+        if running.staged[id].alive {
+            running.sizes[id] = size_of(&running.world, id);
+            running.staged[id].transform.scale = Vec3::splat(running.sizes[id]);
+        }
+    }
     changed
 }
 
@@ -171,12 +231,19 @@ pub(crate) fn write_messages(
     let (world, names) = (&running.world, &running.names);
     for event in world.events() {
         match *event {
-            Event::StateChanged { fish, from, to, .. } => {
-                let states = &names.states[world.fish.species(fish as usize)];
+            Event::StateChanged {
+                fish,
+                from,
+                to,
+                transition,
+            } => {
+                let species = world.fish.species(fish as usize);
+                let states = &names.states[species];
                 changed.write(FishChangedState {
                     fish: running.entity_of(fish),
                     from: states[usize::from(from)].clone(),
                     to: states[usize::from(to)].clone(),
+                    guard: names.guards[species][usize::from(transition)].clone(),
                 });
             }
             Event::Ate { predator, prey } => {

@@ -1,6 +1,8 @@
 //! The default scene stepped 600 fixed ticks through the plugin gives the same fish,
-//! bit for bit, as the runtime's `World` stepped directly with the same seed, and every
-//! fish in the water has an entity whose `Transform` is where the fish is.
+//! bit for bit, as the runtime's `World` stepped directly with the same seed (with the
+//! entities' transforms interpolated, as by default), and every fish in the water has an
+//! entity whose pose (`Shoal::pose`) ends where the fish is and whose `Transform` is drawn on the
+//! way there (at the start of it: each update here runs exactly one fixed step).
 
 #![expect(clippy::float_cmp, reason = "the claim is exact equality")]
 
@@ -47,17 +49,20 @@ fn six_hundred_ticks_through_the_plugin_match_the_world() {
     let mut mirrored = 0;
     let mut query = app.world_mut().query::<(&Fish, &Transform, &FishState)>();
     let (shoal, ecs) = (app.world().resource::<Shoal>(), app.world());
+    assert!(shoal.interpolates(), "interpolation is on by default");
     let world = shoal.world().expect("running");
     for (fish, transform, state) in query.iter(ecs) {
         let id = fish.id as usize;
+        let pose = shoal.pose(fish.id).expect("a fish in the water has a pose");
         assert!(
             world.fish.alive(id),
             "no entity for a fish out of the water"
         );
         assert_eq!(
-            transform.translation.to_array(),
+            pose.current.translation.to_array(),
             world.fish.pos(id).to_array()
         );
+        assert_eq!(transform.translation, pose.previous.translation);
         assert_eq!(&*state.name, world.state_name(id));
         mirrored += 1;
     }

@@ -11,35 +11,10 @@
 mod common;
 
 use std::collections::HashMap;
-use std::path::Path;
 
 use bevy_app::App;
 use bevy_ecs::entity::Entity;
 use bevy_shoal::{Fish, Shoal};
-
-/// The shipped tetra, its model left out (the folder has no assets), at `cruise` m/s.
-fn tetra_text(cruise: &str) -> String {
-    let text =
-        std::fs::read_to_string(common::repo().join("species/neon_tetra.toml")).expect("tetra");
-    text.lines()
-        .filter(|l| !l.starts_with("model = \"../assets/"))
-        .map(|l| {
-            if l.starts_with("cruise_speed = ") {
-                format!("cruise_speed = {cruise}")
-            } else {
-                l.to_owned()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-fn write(dir: &Path, name: &str, text: &str) {
-    // Written whole, then renamed: the watcher sees one complete file.
-    let tmp = dir.join(format!(".{name}.tmp"));
-    std::fs::write(&tmp, text).expect("write");
-    std::fs::rename(&tmp, dir.join(name)).expect("rename");
-}
 
 fn cruise(app: &App) -> f32 {
     let world = app.world().resource::<Shoal>().world().expect("running");
@@ -99,8 +74,8 @@ fn mean_speed(app: &App) -> f32 {
 #[test]
 fn a_saved_species_changes_the_running_fish_and_a_broken_one_is_ignored() {
     let dir = tempfile::tempdir().expect("temp dir");
-    write(dir.path(), "neon_tetra.toml", &tetra_text("1.6"));
-    write(
+    common::write_whole(dir.path(), "neon_tetra.toml", &common::shipped_tetra("1.6"));
+    common::write_whole(
         dir.path(),
         "tank.toml",
         "name = \"tank\"\nseed = 2\n[world]\nsize = [20.0, 10.0, 20.0]\n\
@@ -112,7 +87,7 @@ fn a_saved_species_changes_the_running_fish_and_a_broken_one_is_ignored() {
     assert_eq!(cruise(&app), 1.6);
     let slow = mean_speed(&app);
 
-    write(dir.path(), "neon_tetra.toml", &tetra_text("4.0"));
+    common::write_whole(dir.path(), "neon_tetra.toml", &common::shipped_tetra("4.0"));
     until_cruise(&mut app, 4.0);
     common::step(&mut app, 180);
     let fast = mean_speed(&app);
@@ -122,7 +97,11 @@ fn a_saved_species_changes_the_running_fish_and_a_broken_one_is_ignored() {
     );
 
     // A broken save: logged, and the last good version keeps running.
-    write(dir.path(), "neon_tetra.toml", &tetra_text("\"fast\""));
+    common::write_whole(
+        dir.path(),
+        "neon_tetra.toml",
+        &common::shipped_tetra("\"fast\""),
+    );
     let steps = common::steps(&app);
     let wait = std::time::Instant::now();
     while wait.elapsed() < std::time::Duration::from_secs(2) {
@@ -132,6 +111,6 @@ fn a_saved_species_changes_the_running_fish_and_a_broken_one_is_ignored() {
     assert_eq!(cruise(&app), 4.0, "a broken file changes nothing");
     assert!(common::steps(&app) > steps, "the world kept running");
 
-    write(dir.path(), "neon_tetra.toml", &tetra_text("2.4"));
+    common::write_whole(dir.path(), "neon_tetra.toml", &common::shipped_tetra("2.4"));
     until_cruise(&mut app, 2.4);
 }

@@ -73,6 +73,8 @@ pub struct EditorApp {
     split_applied: Option<(Split, f32)>,
     /// The last thing that happened, for the status bar.
     pub status: String,
+    /// The recovery journal's last failure, said once in the status line.
+    journal_failure: Option<String>,
     /// A key to mark in the species form at the next frame.
     pending_reveal: Option<String>,
     changes: Option<(
@@ -130,7 +132,13 @@ impl EditorApp {
             .iter()
             .filter_map(|p| SpeciesDoc::open(p).ok())
             .collect();
-        let kept: Vec<Breakpoint> = paths.iter().flat_map(|p| breakpoints::load(p)).collect();
+        // Kept from the last session, and off until turned on: the preview plays at once,
+        // and a breakpoint nobody set in this session would pause it at its first step.
+        let mut kept: Vec<Breakpoint> = paths.iter().flat_map(|p| breakpoints::load(p)).collect();
+        let were_on = kept.iter().filter(|b| b.enabled).count();
+        for b in &mut kept {
+            b.enabled = false;
+        }
         let changes = watch(&species_dir);
         let mut app = Self {
             species_dir,
@@ -149,10 +157,17 @@ impl EditorApp {
             split: Split::default(),
             split_applied: None,
             status: String::new(),
+            journal_failure: None,
             pending_reveal: None,
             changes,
         };
         app.preview.breakpoints = kept;
+        if were_on > 0 {
+            app.status = format!(
+                "{were_on} breakpoint(s) kept from the last session are off: turn them on in \
+                 the debugger to pause at them"
+            );
+        }
         // A journal of unsaved edits is shown first: its species opens with the prompt.
         let first = app
             .docs
@@ -221,10 +236,12 @@ impl EditorApp {
             Command::Resolve { index, side } => {
                 self.docs[self.current].resolve(index, side);
                 self.push_to_preview();
+                self.say_if_settled();
             }
             Command::ResolveAll(side) => {
                 self.docs[self.current].resolve_all(side);
                 self.push_to_preview();
+                self.say_if_settled();
             }
             Command::Recover => {
                 self.docs[self.current].recover();
@@ -235,15 +252,25 @@ impl EditorApp {
                 self.push_to_preview();
             }
             Command::DiscardRecovery => self.docs[self.current].discard_recovery(),
+            Command::Say(line) => self.status = line,
+        }
+    }
+
+    /// Once the last clash is settled, the status line says so (a "could not save" of
+    /// the clash is no longer true).
+    fn say_if_settled(&mut self) {
+        if self.doc().conflict.is_none() {
+            self.status = format!(
+                "settled the clash with the file on disk: {} is ready to save",
+                self.doc().path.display()
+            );
         }
     }
 
     /// Applies an edit to the current document and pushes the result into the preview.
     pub fn apply(&mut self, edit: &Edit) {
         let named = match edit {
-            Edit::AddState(name)
-            | Edit::CopyState { to: name, .. }
-            | Edit::RenameState { to: name, .. } => Some(name),
+            Edit::AddState(name) | Edit::RenameState { to: name, .. } => Some(name),
             _ => None,
         };
         if let Some(name) = named.filter(|n| !is_snake(n)) {
@@ -253,7 +280,7 @@ impl EditorApp {
             return;
         }
         // A deletion is said, so that a stray right-click on a wire is not silent.
-        let removed = match edit {
+        let said = match edit {
             Edit::RemoveTransition(i) => self.docs[self.current]
                 .shown()
                 .and_then(|d| crate::machine::read_machine(d).1.get(*i).cloned())
@@ -263,6 +290,12 @@ impl EditorApp {
                         e.to
                     )
                 }),
+            // What a paste will rename, keep and leave out, said before it is made.
+            Edit::Paste { fragment } => self.docs[self.current].shown().map(|d| {
+                let mut probe = d.clone();
+                crate::clip::paste(&mut probe, fragment)
+                    .map_or_else(|e| e.to_string(), |p| p.summary())
+            }),
             _ => None,
         };
         let doc = &mut self.docs[self.current];
@@ -277,7 +310,7 @@ impl EditorApp {
                         self.graph.selected_state = Some(to.clone());
                     }
                 }
-                self.status = removed.unwrap_or_default();
+                self.status = said.unwrap_or_default();
                 self.push_to_preview();
             }
             Err(e) => self.status = format!("could not apply: {e}"),
@@ -301,8 +334,16 @@ impl EditorApp {
 
     fn push_to_preview(&mut self) {
         self.forget_missing_state();
-        if let Some(species) = self.docs[self.current].species.clone() {
-            self.preview.update_species(&species);
+        if let Some(species) = self.docs[self.current].species.clone()
+            && self.preview.update_species(&species)
+        {
+            // Said: the fish were not asked for, and the scene file does not get them.
+            self.status = format!(
+                "`{}` is not in the scene: the preview swims {} of it to show the edit \
+                 (not saved to the scene; add it there to keep them)",
+                species.name(),
+                crate::preview::UNLISTED_FISH
+            );
         }
     }
 

@@ -62,4 +62,6 @@ pub enum Command {
     Recover,
     /// Throw the current document's journal away.
     DiscardRecovery,
+    /// Show this on the status line.
+    Say(String),
 }

@@ -484,9 +484,10 @@ impl SpeciesDoc {
             text: self.text.clone(),
             layout: self.layout.clone(),
         };
+        // A failed write is tried again after the same wait, not every frame.
+        self.journaled_at = Some(std::time::Instant::now());
         journal::write(&self.path, &now)?;
         self.journaled = Some(now);
-        self.journaled_at = Some(std::time::Instant::now());
         Ok(false)
     }
 
@@ -502,8 +503,9 @@ impl SpeciesDoc {
         if let Some(found) = self.recovery.take() {
             self.undo.push((self.snapshot(), None));
             self.redo.clear();
+            // Only a journal whose places differ moved a node.
+            self.layout_moved |= found.journal.layout != self.layout;
             self.layout = found.journal.layout;
-            self.layout_moved = true;
             self.layout_revision += 1;
             self.set_text(found.journal.text);
         }

@@ -4,6 +4,8 @@
 use shoal_schema::species::{Behaviour, BehaviourKind, Motivation, MotivationModel};
 use toml_edit::{DocumentMut, Item, Table, Value, value};
 
+use crate::keys::{replace, set_str, str_of};
+
 /// One change the editor can make to a species file.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Edit {
@@ -24,15 +26,34 @@ pub enum Edit {
         /// A [`MotivationModel`] as written in files.
         model: String,
     },
-    /// Add a copy of another state's table under a new name (paste).
-    CopyState {
-        /// The state copied.
-        from: String,
-        /// The new state's name.
-        to: String,
+    /// Paste states copied as TOML (from this species or another): taken names renamed,
+    /// the target's own behaviours, guards and motivations kept, transitions to states
+    /// it lacks left out.
+    Paste {
+        /// The copy, as TOML.
+        fragment: String,
     },
     /// Remove a state and every transition into or out of it.
     RemoveState(String),
+    /// Remove several states at once (a cut): one undo step.
+    RemoveStates(Vec<String>),
+    /// Put sibling states under a new parent, changing nothing the fish do.
+    Group {
+        /// The states.
+        states: Vec<String>,
+        /// The new parent's name.
+        parent: String,
+    },
+    /// Take a parent away, its children in its place with its blend and transitions
+    /// (refused where they could not carry what it holds).
+    Ungroup(String),
+    /// Set a state's note, kept as `# note:` comments above it (empty: none).
+    SetNote {
+        /// The state.
+        state: String,
+        /// The note.
+        text: String,
+    },
     /// Rename a state everywhere it is named.
     RenameState {
         /// Old name.
@@ -131,6 +152,7 @@ impl Edit {
                 state, behaviour, ..
             } => Some(format!("w:{state}.{behaviour}")),
             Self::SetGuard { index, .. } => Some(format!("g:{index}")),
+            Self::SetNote { state, .. } => Some(format!("n:{state}")),
             Self::SetPriority { index, .. } => Some(format!("p:{index}")),
             Self::SetNumber { key, .. }
             | Self::SetString { key, .. }
@@ -176,18 +198,20 @@ impl Edit {
                 let template = Motivation::template(model);
                 insert_named(doc, "motivations", name, table_of(&template)?)?;
             }
-            Self::CopyState { from, to } => {
-                let states = states(doc)?;
-                let mut table = states
-                    .get(from)
-                    .and_then(Item::as_table)
-                    .cloned()
-                    .ok_or_else(|| missing_state(from))?;
-                if states.contains_key(to) {
-                    return Err(EditError(format!("there is already a state `{to}`")));
+            Self::Paste { fragment } => {
+                crate::clip::paste(doc, fragment).map_err(|e| EditError(e.to_string()))?;
+            }
+            Self::Group { states, parent } => {
+                crate::nesting::group(doc, states, parent).map_err(EditError)?;
+            }
+            Self::Ungroup(parent) => crate::nesting::ungroup(doc, parent).map_err(EditError)?,
+            Self::SetNote { state, text } => {
+                crate::notes::set_note(doc, state, text).map_err(EditError)?;
+            }
+            Self::RemoveStates(names) => {
+                for name in names {
+                    Self::RemoveState(name.clone()).apply(doc)?;
                 }
-                table.decor_mut().clear();
-                states.insert(to, Item::Table(table));
             }
             Self::RemoveState(name) => {
                 states(doc)?
@@ -289,25 +313,6 @@ impl Edit {
 /// A weight as a short decimal: 0.8, not 0.800000011920929.
 fn round(x: f32) -> f64 {
     format!("{x}").parse().unwrap_or(f64::from(x))
-}
-
-/// Replaces a value, keeping the spaces and comments around it.
-fn replace(slot: &mut Value, mut new: Value) {
-    *new.decor_mut() = slot.decor().clone();
-    *slot = new;
-}
-
-fn set_str(table: &mut dyn toml_edit::TableLike, key: &str, text: &str) {
-    match table.get_mut(key).and_then(Item::as_value_mut) {
-        Some(v) => replace(v, Value::from(text)),
-        None => {
-            table.insert(key, value(text));
-        }
-    }
-}
-
-fn str_of<'a>(table: &'a Table, key: &str) -> Option<&'a str> {
-    table.get(key).and_then(Item::as_str)
 }
 
 fn missing_state(name: &str) -> EditError {

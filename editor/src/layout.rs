@@ -298,9 +298,18 @@ impl Machine<'_> {
             let min = part.iter().map(|(k, _)| *k).min().unwrap_or(usize::MAX);
             (!part.iter().any(|(k, _)| Some(*k) == first), min)
         });
+        // Only the top level wraps to the canvas: inside a parent's frame the children
+        // keep their layers left to right (wrapped, a frame's few children stood in one
+        // column and its wires tangled through it).
         let placed: Vec<Vec<(usize, Vec2)>> = placed
             .into_iter()
-            .flat_map(|part| self.wrap(&blocks, part))
+            .flat_map(|part| {
+                if level.is_none() {
+                    self.wrap(&blocks, part)
+                } else {
+                    vec![part]
+                }
+            })
             .collect();
         self.pack(&blocks, &placed)
     }
@@ -434,11 +443,15 @@ impl Machine<'_> {
     }
 }
 
-/// The smallest scale a fit (and the user's zoom) goes to.
-pub const MIN_SCALE: f32 = 0.05;
+/// The smallest scale a fit (and the user's zoom) goes to: the graph's text at the
+/// theme's body size, the smallest that reads (at 0.5 `flee` read `fiee` and
+/// underscores vanished). Zooming out stops here; a larger graph is panned.
+pub const MIN_SCALE: f32 = 1.0;
 
 /// The transform from graph to screen that shows every rect of `nodes` inside `view`,
-/// with a margin, no larger than life.
+/// with a margin, no larger than life and no smaller than [`MIN_SCALE`]. A graph too
+/// big for the view at that scale is shown from its top left corner, where the layered
+/// layout starts (the initial state's layer).
 #[must_use]
 pub fn fit(nodes: &[Rect], view: Rect) -> TSTransform {
     let Some(bounds) = nodes.iter().copied().reduce(Rect::union) else {
@@ -448,9 +461,17 @@ pub fn fit(nodes: &[Rect], view: Rect) -> TSTransform {
     let scale = (area.width() / bounds.width().max(1.0))
         .min(area.height() / bounds.height().max(1.0))
         .clamp(MIN_SCALE, 1.0);
+    // Centred along each axis it fits on, from its start along one it does not.
+    let along = |axis: fn(Vec2) -> f32| {
+        if axis(bounds.size()) * scale <= axis(area.size()) {
+            axis(area.center().to_vec2()) - axis(bounds.center().to_vec2()) * scale
+        } else {
+            axis(area.min.to_vec2()) - axis(bounds.min.to_vec2()) * scale
+        }
+    };
     TSTransform {
         scaling: scale,
-        translation: area.center().to_vec2() - bounds.center().to_vec2() * scale,
+        translation: vec2(along(|v| v.x), along(|v| v.y)),
     }
 }
 
@@ -489,16 +510,25 @@ mod tests {
     use egui::pos2;
 
     #[test]
-    fn fit_puts_every_node_inside_the_view() {
-        let nodes = [
-            node_rect([-2000.0, -900.0], 3),
-            node_rect([1500.0, 2000.0], 1),
-        ];
-        let view = Rect::from_min_size(pos2(100.0, 50.0), vec2(500.0, 300.0));
+    fn fit_puts_every_node_inside_a_view_big_enough_and_starts_a_bigger_graph_top_left() {
+        let nodes = [node_rect([-200.0, -90.0], 3), node_rect([150.0, 200.0], 1)];
+        let view = Rect::from_min_size(pos2(100.0, 50.0), vec2(800.0, 600.0));
         let t = fit(&nodes, view);
+        assert!((t.scaling - MIN_SCALE).abs() < 1e-6, "no larger than life");
         for n in nodes {
             let on_screen = Rect::from_min_max(t * n.min, t * n.max);
             assert!(view.contains_rect(on_screen), "{on_screen:?} in {view:?}");
         }
+        let far = [
+            node_rect([-2000.0, -900.0], 3),
+            node_rect([1500.0, 2000.0], 1),
+        ];
+        let t = fit(&far, view);
+        assert!(t.scaling >= MIN_SCALE, "never below the readable scale");
+        let first = Rect::from_min_max(t * far[0].min, t * far[0].max);
+        assert!(
+            view.contains(first.min),
+            "the top left node is in view: {first:?}"
+        );
     }
 }

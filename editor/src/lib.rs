@@ -12,34 +12,40 @@
 
 mod app;
 pub mod breakpoints;
+mod clip;
 mod command;
 mod debugger;
 mod document;
 mod edit;
+mod find;
 mod graph;
 mod journal;
+mod keys;
 pub mod layout;
 mod machine;
 mod merge;
+mod nesting;
+mod notes;
 mod panels;
 mod preview;
 pub mod route;
 mod scene_file;
+#[cfg(test)]
+mod shipped;
 mod split;
 pub mod strip;
 mod text;
 pub mod timeline;
-pub mod why;
 
 pub use app::{EditorApp, OpenError};
 pub use command::{Command, Side};
 pub use document::{SpeciesDoc, write_atomic};
 pub use edit::{Edit, EditError};
-pub use graph::{GraphInfo, GraphView};
+pub use graph::{GraphInfo, GraphView, ZOOM_STEP};
 pub use journal::path_for as journal_path;
 pub use layout::Layout;
 pub use merge::{Conflict, Part};
-pub use preview::Preview;
+pub use preview::{Preview, UNLISTED_FISH};
 pub use split::Split;
 
 /// eframe's window options for the editor: a window of `size`, and a wgpu device with

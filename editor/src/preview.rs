@@ -22,6 +22,16 @@ const PLOT_STEPS: u64 = 600;
 /// Most steps of the selected fish's motivations kept.
 const MAX_TRACE: usize = 200_000;
 
+/// Fish the preview swims of a species the scene does not list, so that its edits can
+/// be watched (they are not added to the scene).
+pub const UNLISTED_FISH: u32 = 20;
+
+/// How long the framed species' fish are drawn in the default view, in pixels: near
+/// enough to see them swim (a whole tank shows them as specks of a few pixels).
+const FRAMED_FISH_PX: f32 = 30.0;
+/// How far from a school's middle, in body lengths, a fish counts as one of it.
+const SCHOOL_LENGTHS: f32 = 8.0;
+
 /// The simulation and its picture.
 pub struct Preview {
     /// The scene the world was built from.
@@ -40,6 +50,15 @@ pub struct Preview {
     pub selected: Option<usize>,
     /// Follow the selected fish with the camera.
     pub follow: bool,
+    /// Show the whole tank instead of framing the fish of [`Self::framed`].
+    pub whole_tank: bool,
+    /// The species the default camera frames (the one whose graph is open).
+    pub framed: Option<usize>,
+    /// Where the framed species' fish are, eased from frame to frame so the view glides
+    /// with the school; with the species it was found for.
+    framing: Option<(usize, Vec3)>,
+    /// The camera and picture size of the last frame drawn.
+    last_view: Option<(Camera, u32, u32)>,
     /// Overlays drawn on the picture.
     pub overlays: Overlays,
     /// The selected fish's motivations at each step it was watched: step, then time and
@@ -93,6 +112,10 @@ impl Preview {
             seed,
             selected: None,
             follow: false,
+            whole_tank: false,
+            framed: None,
+            framing: None,
+            last_view: None,
             overlays: Overlays {
                 state_colors: true,
                 ..Overlays::default()
@@ -109,7 +132,7 @@ impl Preview {
             accumulator: 0.0,
             yaw: 0.9,
             pitch: 0.32,
-            zoom: 0.5,
+            zoom: 1.0,
             dragging: None,
         };
         preview.reset();
@@ -122,7 +145,8 @@ impl Preview {
     }
 
     /// Rebuilds the world from the scene (and any extra species) with the current seed:
-    /// the scene's populations, plus 20 fish of each species the scene does not list.
+    /// the scene's populations, plus [`UNLISTED_FISH`] of each species the scene does not
+    /// list.
     pub fn reset(&mut self) {
         let n = self.scene.species.len();
         let mut scene = self.scene.clone();
@@ -138,7 +162,7 @@ impl Preview {
                     }
                 }
                 for s in n..self.species.len() {
-                    for _ in 0..20 {
+                    for _ in 0..UNLISTED_FISH {
                         w.spawn_random(s);
                     }
                 }
@@ -171,8 +195,8 @@ impl Preview {
     }
 
     /// Takes a new version of a species: live, without a restart. A species the world
-    /// does not have yet joins it.
-    pub fn update_species(&mut self, species: &Species) {
+    /// does not have yet joins it, with [`UNLISTED_FISH`] fish: then it returns true.
+    pub fn update_species(&mut self, species: &Species) -> bool {
         if let Some(i) = self.species.iter().position(|s| s.name() == species.name()) {
             self.species[i] = species.clone();
             if self.world.replace_species(i, species).is_ok() {
@@ -183,9 +207,11 @@ impl Preview {
                 self.conditions.clear();
                 self.renderer_stale();
             }
+            false
         } else {
             self.species.push(species.clone());
             self.reset();
+            true
         }
     }
 
@@ -349,29 +375,71 @@ impl Preview {
         }
     }
 
-    fn camera(&self) -> Camera {
-        match self.selected.filter(|_| self.follow) {
-            Some(f) if self.world.fish.alive(f) => Camera::follow(
-                &self.world,
-                f,
-                self.world
-                    .plan(self.world.fish.species(f))
-                    .species
-                    .file
-                    .body
-                    .radius
-                    * 10.0,
-            ),
-            _ => {
-                let (lo, hi) = (self.world.tank.min, self.world.tank.max);
-                Camera::orbit(
-                    (lo + hi) * 0.5,
-                    self.yaw,
-                    self.pitch,
-                    (hi - lo).length() * self.zoom,
-                )
-            }
+    /// The camera for a picture `height` pixels tall: following the selected fish when
+    /// asked; else orbiting the framed species' fish, near enough to draw them
+    /// [`FRAMED_FISH_PX`] long; else (or asked) the whole tank. Scrolling scales the
+    /// distance of either orbit.
+    fn camera(&self, height: u32) -> Camera {
+        if let Some(f) = self
+            .selected
+            .filter(|&f| self.follow && self.world.fish.alive(f))
+        {
+            let radius = self.world.individual_species(f).file.body.radius;
+            return Camera::follow(&self.world, f, radius * 10.0);
         }
+        let (lo, hi) = (self.world.tank.min, self.world.tank.max);
+        let whole = Camera::orbit(
+            (lo + hi) * 0.5,
+            self.yaw,
+            self.pitch,
+            (hi - lo).length() * 0.5 * self.zoom,
+        );
+        let Some((species, centre)) = self.framing.filter(|_| !self.whole_tank) else {
+            return whole;
+        };
+        let length = 2.0 * self.world.plan(species).species.file.body.radius;
+        // The focal length in pixels: a length `l` at distance `d` is drawn l·f/d long.
+        #[expect(clippy::cast_precision_loss, reason = "a picture's height")]
+        let focal = height.max(1) as f32 / (2.0 * (whole.fov_y * 0.5).tan());
+        let near = (length * focal / FRAMED_FISH_PX).clamp(3.0 * length, (hi - lo).length() * 0.5);
+        Camera::orbit(centre, self.yaw, self.pitch, near * self.zoom)
+    }
+
+    /// The camera and picture size of the last frame drawn, if one was.
+    #[must_use]
+    pub fn last_view(&self) -> Option<(Camera, u32, u32)> {
+        self.last_view
+    }
+
+    /// Eases the framing towards the framed species' school as it is now, so the view
+    /// glides with it; a new species is framed at once.
+    fn ease_framing(&mut self, dt: f32) {
+        let centre = self.framed.and_then(|s| Some((s, self.school_centre(s)?)));
+        self.framing = match (self.framing, centre) {
+            (Some((was, at)), Some((s, c))) if was == s => {
+                Some((s, at.lerp(c, 1.0 - (-3.0 * dt).exp())))
+            }
+            (_, now) => now,
+        };
+    }
+
+    /// The middle of the densest group of `species`' fish: the mean place of the fish
+    /// within [`SCHOOL_LENGTHS`] body lengths of the fish with the most mates that near
+    /// (a species spread over several schools is framed on its biggest, not on the
+    /// empty water between them). Up to 64 fish are tried as the middle.
+    fn school_centre(&self, species: usize) -> Option<Vec3> {
+        let fish = self.world.members(species);
+        let reach = SCHOOL_LENGTHS * 2.0 * self.world.plan(species).species.file.body.radius;
+        let at = |f: usize| self.world.fish.pos(f);
+        let near = |c: Vec3| fish.iter().filter(move |&&f| at(f).distance(c) <= reach);
+        let middle = fish
+            .iter()
+            .step_by(fish.len().div_ceil(64).max(1))
+            .max_by_key(|&&f| near(at(f)).count())?;
+        let (sum, n) = near(at(*middle)).fold((Vec3::ZERO, 0_u16), |(sum, n), &f| {
+            (sum + at(f), n.saturating_add(1))
+        });
+        Some(sum / f32::from(n.max(1)))
     }
 
     /// Draws the picture; clicking picks the nearest fish, dragging orbits, scrolling zooms.
@@ -385,13 +453,17 @@ impl Preview {
                 Err(e) => self.no_picture = Some(e.to_string()),
             }
         }
-        let camera = self.camera();
         #[expect(
             clippy::cast_possible_truncation,
             clippy::cast_sign_loss,
             reason = "a panel's size in pixels"
         )]
         let (w, h) = (size.x as u32, size.y as u32);
+        if !self.whole_tank {
+            self.ease_framing(ui.input(|i| i.stable_dt).clamp(0.0, 0.1));
+        }
+        let camera = self.camera(h);
+        self.last_view = Some((camera, w, h));
         let mut overlays = self.overlays;
         overlays.perception_of = self.selected;
         let texture = match &mut self.painter {
@@ -441,7 +513,7 @@ impl Preview {
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            self.zoom = (self.zoom * (1.0 - scroll * 0.002)).clamp(0.05, 2.0);
+            self.zoom = (self.zoom * (1.0 - scroll * 0.002)).clamp(0.1, 4.0);
         }
         if response.clicked()
             && let Some(p) = response.interact_pointer_pos()
@@ -688,7 +760,7 @@ mod tests {
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/scenes/default.toml");
         let preview = Preview::new(shoal_schema::load_scene(&path).expect("scene"));
         let (w, h) = (800, 480);
-        let camera = preview.camera();
+        let camera = preview.camera(h);
         let fish = on_screen(&preview, &camera, w, h);
         assert!(fish.len() > 50, "the fish are in the picture");
         // A few pixels beside a fish (a click that misses the body) still picks one:
@@ -724,7 +796,7 @@ mod tests {
             .find(|&f| preview.world.is_driven(f))
             .expect("the aquarium has a diver");
         let (w, h) = (800, 480);
-        let camera = preview.camera();
+        let camera = preview.camera(h);
         let before = camera
             .project(preview.world.fish.pos(diver), w, h)
             .expect("on screen");

@@ -20,6 +20,13 @@ fn harness_sized(root: &Path, scene: &str, height: f32) -> Harness<'static, Edit
     common::editor(&root.join(scene), height)
 }
 
+/// The editor on the scratch copy's default scene, the preview paused.
+fn paused(root: &Path) -> Harness<'static, EditorApp> {
+    let mut h = harness(root, "species/scenes/default.toml");
+    pause(&mut h);
+    h
+}
+
 fn pause(h: &mut Harness<'_, EditorApp>) {
     h.state_mut().preview.playing = false;
     h.run_steps(2);
@@ -29,8 +36,7 @@ fn pause(h: &mut Harness<'_, EditorApp>) {
 fn a_species_created_in_the_ui_saves_and_validates() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     h.get_by_label("Name").focus();
     h.run_steps(1);
     h.get_by_label("Name").type_text("glass_catfish");
@@ -81,8 +87,7 @@ fn graph_edits_keep_every_other_byte_and_undo_restores_the_file() {
     let root = tmp.path();
     let path = root.join("species/neon_tetra.toml");
     let original = std::fs::read_to_string(&path).expect("tetra");
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     assert_eq!(h.state().doc().stem(), "neon_tetra");
 
     // Add a state, select it, add a transition into it, and change a weight.
@@ -136,8 +141,7 @@ fn a_weight_slider_changes_one_number_and_undo_restores_it() {
     let root = tmp.path();
     let path = root.join("species/neon_tetra.toml");
     let original = std::fs::read_to_string(&path).expect("tetra");
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     h.state_mut().graph.selected_state = Some("school".into());
     h.run_steps(2);
     h.state_mut().apply(&shoal_editor::Edit::SetWeight {
@@ -216,8 +220,7 @@ count = 2
 fn the_editor_window_snapshot() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     for _ in 0..120 {
         h.state_mut().preview.step_once();
     }
@@ -406,8 +409,7 @@ fn request_close(h: &mut Harness<'_, EditorApp>) {
 fn closing_with_unsaved_edits_asks_and_cancel_keeps_the_edit() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     h.state_mut().apply(&shoal_editor::Edit::SetNumber {
         key: "body.mass".into(),
         number: 1.25,
@@ -433,8 +435,7 @@ fn closing_with_unsaved_edits_asks_and_cancel_keeps_the_edit() {
 fn a_moved_node_is_unsaved_until_saved_and_reloads_where_it_was() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     h.run_steps(2);
     assert!(
         !h.state().doc().is_dirty(),
@@ -506,8 +507,7 @@ fn renaming_a_state_in_the_form_moves_every_transition_and_keeps_comments() {
     let tmp = scratch();
     let root = tmp.path();
     let path = root.join("species/neon_tetra.toml");
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     h.state_mut().graph.selected_state = Some("flee".into());
     h.run_steps(2);
     let place = h.state().doc().layout.get("flee").copied();
@@ -562,8 +562,7 @@ fn renaming_a_state_in_the_form_moves_every_transition_and_keeps_comments() {
 fn picking_a_fish_of_another_species_shows_its_graph_and_a_new_transition_waits() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     let world = &h.state().preview.world;
     let shark = world.members(world.species_index("bull_shark").expect("sharks"))[0];
     h.state_mut().preview.select(Some(shark));
@@ -685,18 +684,17 @@ fn button(button: egui::PointerButton, pressed: bool, pos: egui::Pos2) -> egui::
 fn a_states_menu_opens_from_its_title() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     let at = title_on_screen(&h, "wander (initial)");
     h.hover_at(at);
     for pressed in [true, false] {
         h.event(button(egui::PointerButton::Secondary, pressed, at));
     }
     h.run_steps(2);
-    h.get_by_label("Duplicate state").click();
+    h.get_by_label("Duplicate").click();
     h.run_steps(3);
     assert!(
-        h.state().graph_states().contains(&"wander_copy".to_owned()),
+        h.state().graph_states().contains(&"wander_2".to_owned()),
         "{:?}",
         h.state().graph_states()
     );
@@ -729,8 +727,7 @@ fn clicking_a_finding_in_a_closed_section_opens_it_at_the_field() {
 fn the_selected_fish_is_ringed_in_the_preview() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     // A fish in the picture: the first alive one that the preview marks.
     let mut at = None;
     for fish in 0..h.state().preview.world.fish_count() {
@@ -789,8 +786,7 @@ fn the_selected_fish_is_ringed_in_the_preview() {
 fn removing_a_transition_from_the_graph_says_so_and_undo_brings_it_back() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     let before = h.state().doc().text().to_owned();
     h.state_mut()
         .apply(&shoal_editor::Edit::RemoveTransition(0));
@@ -808,8 +804,7 @@ fn removing_a_transition_from_the_graph_says_so_and_undo_brings_it_back() {
 fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
     let tmp = scratch();
     let root = tmp.path();
-    let mut h = harness(root, "species/scenes/default.toml");
-    pause(&mut h);
+    let mut h = paused(root);
     let rows =
         |h: &Harness<'_, EditorApp>| h.state().doc().text().matches("[[transitions]]").count();
     let before = rows(&h);
@@ -837,6 +832,73 @@ fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
     assert!(
         text.contains("from = \"school\"\nto = \"wander\"\nwhen = \"false\""),
         "school -> wander, unfinished: {text}"
+    );
+}
+
+/// The point of the canvas farthest from every state (the empty canvas to drop on).
+fn empty_canvas(h: &Harness<'_, EditorApp>) -> egui::Pos2 {
+    let graph = &h.state().graph;
+    let canvas = graph.canvas().shrink(30.0);
+    let states: Vec<egui::Rect> = graph
+        .state_names()
+        .iter()
+        .filter_map(|s| graph.state_rect(s))
+        .collect();
+    let clearance = |p: egui::Pos2| {
+        states
+            .iter()
+            .map(|r| r.distance_to_pos(p))
+            .fold(f32::INFINITY, f32::min)
+    };
+    (0..=20_u8)
+        .flat_map(|i| (0..=20_u8).map(move |j| (i, j)))
+        .map(|(i, j)| canvas.min + canvas.size() * egui::vec2(f32::from(i), f32::from(j)) / 20.0)
+        .max_by(|a, b| clearance(*a).total_cmp(&clearance(*b)))
+        .expect("points on the canvas")
+}
+
+#[test]
+fn a_new_transition_dropped_on_empty_canvas_asks_for_its_target_and_makes_nothing_until_then() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    let before = h.state().doc().text().to_owned();
+    let school_rows = before.matches("from = \"school\"").count();
+    let from = h
+        .state()
+        .graph
+        .output_pin("school", school_rows)
+        .expect("school's new-transition pin");
+    let to = empty_canvas(&h);
+    let primary = egui::PointerButton::Primary;
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(button(primary, true, from));
+    h.run_steps(1);
+    for k in 1..=5_u8 {
+        h.hover_at(from + (to - from) * f32::from(k) / 5.0);
+        h.run_steps(1);
+    }
+    h.event(button(primary, false, to));
+    h.run_steps(4);
+    assert_eq!(
+        h.state().doc().text(),
+        before,
+        "nothing made before a target is chosen"
+    );
+    assert!(!h.state().doc().is_dirty(), "nothing to save yet");
+    h.get_by_label("Transition to");
+    // The menu lists the states; choosing one makes the transition.
+    h.get_by_label("wander").click();
+    h.run_steps(3);
+    let text = h.state().doc().text();
+    assert!(
+        text.contains("from = \"school\"\nto = \"wander\"\nwhen = \"false\""),
+        "school -> wander, chosen from the menu: {text}"
+    );
+    assert_eq!(
+        text.matches("[[transitions]]").count(),
+        before.matches("[[transitions]]").count() + 1
     );
 }
 
@@ -873,4 +935,407 @@ fn auto_layout_is_undone_and_redone_like_any_edit() {
     h.get_by_label("Redo").click();
     h.run_steps(3);
     assert_eq!(h.state().doc().layout, laid, "redo lays them out again");
+}
+
+#[test]
+fn the_plus_and_minus_keys_zoom_the_graph() {
+    let tmp = scratch();
+    let mut h = harness(tmp.path(), "species/scenes/default.toml");
+    pause(&mut h);
+    h.run_steps(3);
+    let scale = |h: &Harness<'_, EditorApp>| h.state().graph.to_screen().scaling;
+    let before = scale(&h);
+    for (key, want) in [
+        (egui::Key::Plus, shoal_editor::ZOOM_STEP),
+        (egui::Key::Minus, 1.0),
+        (egui::Key::Equals, shoal_editor::ZOOM_STEP),
+    ] {
+        h.key_press(key);
+        h.run_steps(2);
+        let ratio = scale(&h) / before;
+        assert!(
+            (ratio - want).abs() < 1e-3,
+            "after {key:?} the graph is at {ratio} of its size, not {want}"
+        );
+    }
+}
+
+#[test]
+fn a_parent_counts_its_children_s_fish_and_marks_its_initial_child() {
+    let tmp = scratch();
+    let mut h = harness(tmp.path(), "species/scenes/guppies.toml");
+    pause(&mut h);
+    h.state_mut().select_species("guppy");
+    for _ in 0..300 {
+        h.state_mut().preview.step_once();
+    }
+    h.run_steps(3);
+    let counts = h.state().state_counts();
+    let calm: usize = ["shoal", "feed", "court"]
+        .iter()
+        .map(|c| counts.get(*c).copied().unwrap_or(0))
+        .sum();
+    let threatened: usize = ["flee", "freeze"]
+        .iter()
+        .map(|c| counts.get(*c).copied().unwrap_or(0))
+        .sum();
+    assert!(calm + threatened > 0, "guppies in the preview: {counts:?}");
+    assert_eq!(counts.get("calm").copied().unwrap_or(0), calm, "{counts:?}");
+    assert_eq!(
+        counts.get("threatened").copied().unwrap_or(0),
+        threatened,
+        "{counts:?}"
+    );
+    for child in ["shoal (initial)", "flee (initial)"] {
+        assert!(
+            h.query_by_label_contains(child).is_some(),
+            "the initial child is marked: {child}"
+        );
+    }
+}
+
+/// The text the last frame put on the clipboard, if it put any.
+fn copied(h: &Harness<'_, EditorApp>) -> Option<String> {
+    h.output()
+        .platform_output
+        .commands
+        .iter()
+        .find_map(|c| match c {
+            egui::OutputCommand::CopyText(t) => Some(t.clone()),
+            _ => None,
+        })
+}
+
+#[test]
+fn a_parent_copied_from_one_species_pastes_into_another_valid_and_undo_gives_its_bytes_back() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    h.state_mut().select_species("guppy");
+    h.run_steps(2);
+    h.state_mut().graph.selected_state = Some("threatened".into());
+    h.run_steps(1);
+    h.event(egui::Event::Copy);
+    h.step();
+    let copy = copied(&h).expect("the platform's Copy put the states on the clipboard");
+    assert!(
+        copy.contains("[states.threatened]") && copy.contains("[states.freeze]"),
+        "{copy}"
+    );
+    h.run_steps(1);
+    assert!(
+        h.state().status.contains("copied threatened, flee, freeze"),
+        "{}",
+        h.state().status
+    );
+    h.state_mut().select_species("neon_tetra");
+    h.run_steps(2);
+    let before = h.state().doc().text().to_owned();
+    h.event(egui::Event::Paste(copy));
+    h.run_steps(2);
+    let doc = h.state().doc();
+    assert!(doc.text().contains("[states.flee_2]"), "{}", doc.text());
+    assert!(
+        doc.species.is_some() && !doc.report.has_errors(),
+        "the paste validates: {:#?}",
+        doc.report.diagnostics
+    );
+    let status = &h.state().status;
+    assert!(
+        status.contains("renamed flee as flee_2") && status.contains("threatened -> calm"),
+        "the paste says what it renamed and left out: {status}"
+    );
+    assert!(h.state().graph.state_names().contains(&"freeze".to_owned()));
+    // One undo step takes the whole paste back, to the byte.
+    tap(&mut h, egui::Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc().text(), before);
+}
+
+#[test]
+fn two_states_shift_clicked_duplicate_with_the_transitions_between_them_and_cut_undoes() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    pick(&mut h, &["wander", "school"]);
+    assert_eq!(h.state().graph.picked(), ["wander", "school"]);
+    h.input_mut().events.push(egui::Event::Key {
+        key: egui::Key::D,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND,
+    });
+    h.run_steps(2);
+    let text = h.state().doc().text().to_owned();
+    for wire in [
+        "from = \"wander_2\"\nto = \"school_2\"",
+        "from = \"school_2\"\nto = \"wander_2\"",
+    ] {
+        assert!(text.contains(wire), "the duplicates keep `{wire}`: {text}");
+    }
+    // What the validator says of them is only true: nothing leads into the copies yet.
+    let said: Vec<String> = h
+        .state()
+        .doc()
+        .report
+        .diagnostics
+        .iter()
+        .map(|d| d.message.clone())
+        .collect();
+    assert_eq!(
+        said,
+        [
+            "state `wander_2` can never be entered from `wander`",
+            "state `school_2` can never be entered from `wander`"
+        ]
+    );
+    // Cut the copies (picked by hand): the file is as it was before the duplicate.
+    h.state_mut().graph.selected_state = Some("wander_2".into());
+    h.run_steps(1);
+    h.event(egui::Event::Cut);
+    h.step();
+    let copy = copied(&h);
+    h.run_steps(2);
+    let cut = h.state().doc().text().to_owned();
+    assert!(
+        !cut.contains("wander_2") && cut.contains("school_2"),
+        "{cut}"
+    );
+    assert!(
+        copy.is_some_and(|c| c.contains("[states.wander_2]")),
+        "a cut is a copy too"
+    );
+    // One undo step brings the cut state and its transitions back.
+    tap(&mut h, egui::Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc().text(), text);
+}
+
+/// Shift-clicks each state on its body (by the bottom left corner, clear of its rows),
+/// as a user picks several.
+fn pick(h: &mut Harness<'_, EditorApp>, states: &[&str]) {
+    for state in states {
+        let rect = h.state().graph.state_rect(state).expect("drawn");
+        let at = egui::pos2(rect.min.x + 12.0, rect.max.y - 5.0);
+        h.event(egui::Event::ModifiersChanged(egui::Modifiers::SHIFT));
+        h.hover_at(at);
+        h.run_steps(1);
+        for pressed in [true, false] {
+            h.event(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::SHIFT,
+            });
+            h.run_steps(1);
+        }
+    }
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.run_steps(1);
+}
+
+/// Presses `key` with `modifiers`, down and up within one frame.
+fn tap(h: &mut Harness<'_, EditorApp>, modifiers: egui::Modifiers, key: egui::Key) {
+    for pressed in [true, false] {
+        h.input_mut().events.push(egui::Event::Key {
+            key,
+            physical_key: None,
+            pressed,
+            repeat: false,
+            modifiers,
+        });
+    }
+    h.run_steps(2);
+}
+
+#[test]
+fn states_grouped_into_a_new_parent_and_ungrouped_give_the_bytes_back() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    let before = h.state().doc().text().to_owned();
+    pick(&mut h, &["wander", "school"]);
+    tap(&mut h, egui::Modifiers::COMMAND, egui::Key::G);
+    let grouped = h.state().doc().text().to_owned();
+    assert!(grouped.contains("[states.group_1]"), "{grouped}");
+    assert_eq!(
+        grouped.matches("parent = \"group_1\"").count(),
+        2,
+        "{grouped}"
+    );
+    assert!(
+        !h.state().doc().report.has_errors(),
+        "{:#?}",
+        h.state().doc().report.diagnostics
+    );
+    h.state_mut().graph.selected_state = Some("group_1".into());
+    h.run_steps(1);
+    tap(
+        &mut h,
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::G,
+    );
+    assert_eq!(h.state().doc().text(), before, "ungrouped, byte for byte");
+    // Each was one undo step.
+    tap(&mut h, egui::Modifiers::COMMAND, egui::Key::Z);
+    assert_eq!(h.state().doc().text(), grouped);
+}
+
+#[test]
+fn ctrl_f_finds_a_state_or_a_guard_selects_it_and_brings_it_to_the_middle() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    h.state_mut().select_species("guppy");
+    h.run_steps(3);
+    for (query, state) in [("freeze", "freeze"), ("time_in(threatened)", "threatened")] {
+        tap(&mut h, egui::Modifiers::COMMAND, egui::Key::F);
+        // Ctrl+F put the keyboard in the search field.
+        h.event(egui::Event::Text(query.into()));
+        h.run_steps(2);
+        h.key_press(egui::Key::Enter);
+        h.run_steps(3);
+        let graph = &h.state().graph;
+        assert_eq!(graph.selected_state.as_deref(), Some(state), "{query}");
+        let middle = graph.canvas().center();
+        let rect = graph.state_rect(state).expect("drawn");
+        assert!(
+            rect.center().distance(middle) < 4.0 && graph.canvas().contains_rect(rect),
+            "{query}: {state} at {rect:?}, the canvas' middle {middle:?}"
+        );
+    }
+}
+
+/// The height of a row of the theme's body text on screen: the floor of the graph's type.
+fn body_row_height(h: &Harness<'_, EditorApp>) -> f32 {
+    let font = h.ctx.global_style().text_styles[&egui::TextStyle::Body].clone();
+    h.ctx.fonts_mut(|f| f.row_height(&font))
+}
+
+/// Every row of text drawn in the graph's canvas last frame: where, how tall on screen,
+/// and what it says.
+fn graph_text(h: &Harness<'_, EditorApp>) -> Vec<(egui::Rect, f32, String)> {
+    let canvas = h.state().graph.canvas();
+    let mut rows = Vec::new();
+    for clipped in &h.output().shapes {
+        let mut shapes = vec![&clipped.shape];
+        while let Some(shape) = shapes.pop() {
+            match shape {
+                egui::Shape::Vec(inner) => shapes.extend(inner.iter()),
+                egui::Shape::Text(t) => {
+                    for placed in &t.galley.rows {
+                        let rect = placed.rect().translate(t.pos.to_vec2());
+                        let text: String = placed.glyphs.iter().map(|g| g.chr).collect();
+                        let visible = rect.intersect(clipped.clip_rect);
+                        if text.trim().is_empty()
+                            || !canvas.contains(rect.center())
+                            || visible.width() <= 0.0
+                            || visible.height() <= 0.0
+                        {
+                            continue;
+                        }
+                        rows.push((rect, placed.size.y, text));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    rows
+}
+
+#[test]
+fn every_text_in_the_graph_is_at_least_the_body_size_for_every_species_at_two_window_sizes() {
+    let tmp = scratch();
+    let root = tmp.path();
+    for size in [egui::vec2(1280.0, 720.0), egui::vec2(1920.0, 1080.0)] {
+        let mut h = harness_sized(root, "species/scenes/default.toml", size.y);
+        h.set_size(size);
+        pause(&mut h);
+        let floor = body_row_height(&h);
+        let names: Vec<String> = h
+            .state()
+            .docs
+            .iter()
+            .map(shoal_editor::SpeciesDoc::stem)
+            .collect();
+        assert!(names.len() >= 7, "{names:?}");
+        for name in &names {
+            h.state_mut().select_species(name);
+            h.run_steps(4);
+            let rows = graph_text(&h);
+            assert!(!rows.is_empty(), "{name} at {size:?}: no text in the graph");
+            for (rect, height, text) in &rows {
+                assert!(
+                    *height >= floor - 0.01,
+                    "{name} at {size:?}: `{text}` is {height:.1} px tall at {rect:?} (floor {floor:.1})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_note_typed_on_a_state_is_saved_as_comments_above_it_and_shown_on_the_canvas() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let mut h = paused(root);
+    let before = h.state().doc().text().to_owned();
+    h.state_mut().graph.selected_state = Some("school".into());
+    h.run_steps(2);
+    h.get_by_label("Note").focus();
+    h.run_steps(1);
+    h.get_by_label("Note").type_text("tighter with the shark");
+    h.run_steps(3);
+    let text = h.state().doc().text().to_owned();
+    assert!(
+        text.contains("# note: tighter with the shark\n[states.school]"),
+        "{text}"
+    );
+    assert_eq!(
+        h.state().graph.note("school"),
+        Some("tighter with the shark")
+    );
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    // Opened again, the note is on the canvas, from the file.
+    let mut again = harness(root, "species/scenes/default.toml");
+    again.run_steps(2);
+    assert_eq!(
+        again.state().graph.note("school"),
+        Some("tighter with the shark")
+    );
+    // The typing was one undo step.
+    h.state_mut().undo();
+    h.run_steps(1);
+    assert_eq!(h.state().doc().text(), before);
+}
+
+#[test]
+fn every_rows_priority_box_lines_up_and_stands_clear_of_its_pin() {
+    let tmp = scratch();
+    let root = tmp.path();
+    let h = paused(root);
+    // `flee` has two transitions out: the second row was pushed under its pin.
+    let rect = h.state().graph.state_rect("flee").expect("drawn");
+    let pins: Vec<egui::Pos2> = (0..2)
+        .map(|row| h.state().graph.output_pin("flee", row).expect("a pin"))
+        .collect();
+    // The priority boxes' text as drawn, in flee's node, top to bottom.
+    let mut boxes: Vec<egui::Rect> = graph_text(&h)
+        .into_iter()
+        .filter(|(r, _, text)| text.starts_with("p ") && rect.contains(r.center()))
+        .map(|(r, _, _)| r)
+        .collect();
+    boxes.sort_by(|a, b| a.min.y.total_cmp(&b.min.y));
+    assert_eq!(boxes.len(), 2, "flee's two priority boxes: {boxes:?}");
+    assert!(
+        (boxes[0].max.x - boxes[1].max.x).abs() < 1.0,
+        "the rows line up by their pins: {boxes:?}"
+    );
+    for (b, pin) in boxes.iter().zip(&pins) {
+        assert!(
+            b.max.x + 4.0 < pin.x - 4.0,
+            "a priority box {b:?} runs under its pin at {pin:?}"
+        );
+    }
 }

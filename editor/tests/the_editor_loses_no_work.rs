@@ -109,8 +109,18 @@ fn a_disk_change_merges_with_unsaved_edits_and_a_clash_waits_for_a_choice() {
         theirs,
         "a clash is never saved over"
     );
+    assert!(
+        h.state().status.contains("could not save"),
+        "{}",
+        h.state().status
+    );
     h.get_by_label("Keep mine in every clash").click();
     h.run_steps(2);
+    let status = h.state().status.clone();
+    assert!(
+        status.contains("settled the clash") && !status.contains("could not save"),
+        "the status says what is true now: {status}"
+    );
     h.get_by_label("Save").click();
     h.run_steps(2);
     let saved = std::fs::read_to_string(&path).expect("saved");
@@ -247,4 +257,199 @@ fn a_killed_editor_leaves_a_journal_that_recovers_or_is_discarded() {
             "the journal is gone"
         );
     }
+}
+
+/// Runs frames for `millis` of wall time.
+fn run_for(h: &mut Harness<'_, EditorApp>, millis: u64) {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_millis(millis) {
+        std::thread::sleep(Duration::from_millis(50));
+        h.run_steps(1);
+    }
+}
+
+/// An edit to the shown species (the tetra), journaled.
+fn journaled_edit(h: &mut Harness<'_, EditorApp>, root: &Path) -> std::path::PathBuf {
+    h.state_mut().apply(&Edit::SetNumber {
+        key: "body.max_speed".into(),
+        number: 5.0,
+    });
+    let journal = shoal_editor::journal_path(&root.join("species/neon_tetra.toml"));
+    run_until(h, "the journal", |_| journal.exists());
+    journal
+}
+
+#[test]
+fn discard_and_close_leaves_no_journal_to_offer_next_time() {
+    let tmp = scratch();
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    let journal = journaled_edit(&mut h, tmp.path());
+    h.input_mut()
+        .viewports
+        .entry(egui::ViewportId::ROOT)
+        .or_default()
+        .events
+        .push(egui::ViewportEvent::Close);
+    h.run_steps(2);
+    h.get_by_label("Discard and close").click();
+    // The frames before the window goes, longer than the journal's wait between writes.
+    run_for(&mut h, 1500);
+    assert!(
+        !journal.exists(),
+        "the discarded edit is not journaled again before the window closes"
+    );
+}
+
+#[test]
+fn a_journal_that_cannot_be_written_is_said_once_and_tried_again_later() {
+    let tmp = scratch();
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    // A folder where the journal goes: every write of it fails, as on a full disk.
+    let journal = shoal_editor::journal_path(&tmp.path().join("species/neon_tetra.toml"));
+    std::fs::create_dir(&journal).expect("a folder in the journal's place");
+    h.state_mut().apply(&Edit::SetNumber {
+        key: "body.max_speed".into(),
+        number: 5.0,
+    });
+    run_until(&mut h, "the journal's failure", |app| {
+        app.status.contains("could not keep a recovery journal")
+    });
+    // Another message (a failed save's, say) stays on screen while the journal keeps
+    // failing: the failure is said once, and the write is not retried every frame.
+    h.state_mut().status = "could not save neon_tetra.toml: no space left".into();
+    run_for(&mut h, 2500);
+    assert_eq!(
+        h.state().status,
+        "could not save neon_tetra.toml: no space left",
+        "the save's message was not overwritten"
+    );
+    assert!(
+        h.query_by_label_contains("could not save neon_tetra.toml")
+            .is_some(),
+        "and it is on screen"
+    );
+}
+
+#[test]
+fn a_ctrl_z_tapped_within_one_frame_undoes() {
+    let tmp = scratch();
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    let before = h.state().doc().text().to_owned();
+    h.state_mut().apply(&Edit::SetNumber {
+        key: "body.max_speed".into(),
+        number: 5.0,
+    });
+    h.run_steps(1);
+    assert_ne!(h.state().doc().text(), before, "edited");
+    // Ctrl and Z down and up within one frame: only the key events carry Ctrl (the
+    // frame ends with no modifier held).
+    for pressed in [true, false] {
+        h.input_mut().events.push(egui::Event::Key {
+            key: egui::Key::Z,
+            physical_key: None,
+            pressed,
+            repeat: false,
+            modifiers: egui::Modifiers::COMMAND,
+        });
+    }
+    h.run_steps(1);
+    assert_eq!(h.state().doc().text(), before, "the tap undid the edit");
+}
+
+#[test]
+fn recovered_edits_saved_write_no_layout_when_no_node_moved() {
+    let tmp = scratch();
+    let scene = tmp.path().join("species/scenes/default.toml");
+    let species = tmp.path().join("species/neon_tetra.toml");
+    {
+        // An editor that goes without saving or discarding (as if it were killed).
+        let mut h = harness(&scene);
+        journaled_edit(&mut h, tmp.path());
+    }
+    let mut h = harness(&scene);
+    h.get_by_label("Recover").click();
+    h.run_steps(2);
+    h.get_by_label("Save").click();
+    h.run_steps(2);
+    let saved = std::fs::read_to_string(&species).expect("saved");
+    assert!(
+        saved.contains("max_speed = 5.0"),
+        "the recovered edit saved"
+    );
+    assert!(
+        !species.with_extension("layout.json").exists(),
+        "no node moved: no layout file"
+    );
+}
+
+#[test]
+fn an_auto_layout_that_moves_nothing_leaves_the_species_saved() {
+    let tmp = scratch();
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    h.get_by_label("Auto-layout").click();
+    h.run_steps(3);
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert!(!h.state().doc().is_dirty(), "saved");
+    h.get_by_label("Auto-layout").click();
+    h.run_steps(3);
+    assert!(
+        !h.state().doc().is_dirty(),
+        "laying the same graph out again moves nothing and changes nothing"
+    );
+}
+
+#[test]
+fn a_species_the_scene_does_not_list_says_where_its_preview_fish_came_from() {
+    let tmp = scratch();
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    let scene_before =
+        std::fs::read_to_string(tmp.path().join("species/scenes/default.toml")).expect("scene");
+    // The cardinal tetra is in the folder, not in the default scene.
+    h.state_mut().select_species("cardinal_tetra");
+    h.run_steps(2);
+    h.state_mut().apply(&Edit::SetNumber {
+        key: "body.max_speed".into(),
+        number: 5.0,
+    });
+    h.run_steps(2);
+    let status = h.state().status.clone();
+    assert!(
+        status.contains("`cardinal_tetra` is not in the scene")
+            && status.contains(&shoal_editor::UNLISTED_FISH.to_string()),
+        "the fish that appeared are explained: {status}"
+    );
+    assert!(
+        h.query_by_label_contains("is not in the scene").is_some(),
+        "on screen"
+    );
+    let scene_after =
+        std::fs::read_to_string(tmp.path().join("species/scenes/default.toml")).expect("scene");
+    assert_eq!(scene_before, scene_after, "the scene file is not changed");
+}
+
+#[test]
+fn a_clash_floats_over_the_panels_and_moves_none_of_them() {
+    let tmp = scratch();
+    let path = tmp.path().join("species/neon_tetra.toml");
+    let mut h = harness(&tmp.path().join("species/scenes/default.toml"));
+    let widgets = ["Save", "Fit", "Auto-layout", "Display name", "Step back"];
+    let at = |h: &Harness<'_, EditorApp>| -> Vec<egui::Rect> {
+        widgets.iter().map(|w| h.get_by_label(w).rect()).collect()
+    };
+    let before = at(&h);
+    h.state_mut().apply(&Edit::SetNumber {
+        key: "body.mass".into(),
+        number: 2.0,
+    });
+    let disk = std::fs::read_to_string(&path).expect("tetra");
+    std::fs::write(&path, disk.replace("mass = 1.0", "mass = 3.0")).expect("write");
+    run_until(&mut h, "the clash", |app| app.doc().conflict.is_some());
+    h.run_steps(2);
+    h.get_by_label("Keep mine in every clash");
+    assert_eq!(
+        at(&h),
+        before,
+        "{widgets:?} stay put while the clash is shown"
+    );
 }

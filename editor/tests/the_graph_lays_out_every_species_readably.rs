@@ -1,5 +1,6 @@
-//! The state graph's automatic layout: no two nodes overlap, after a fit every node is
-//! inside the view, every wire runs around the nodes and ends in an arrowhead at its
+//! The state graph's automatic layout: no two nodes overlap, a fit shows every node
+//! where the graph fits the view at the readable scale and its start (top left) where
+//! it does not, every wire runs around the nodes and ends in an arrowhead at its
 //! target's border, no label covers a node or another label, and the wires cross no
 //! more often than in a plain barycentric layered layout, for every shipped species and
 //! for a generated species of 30 states.
@@ -8,7 +9,7 @@ use std::path::Path;
 
 use egui::{Rect, pos2, vec2};
 use shoal_editor::layout::{
-    GROUP_PAD, Node, crossings_of, fit, layered, node_rect, plain_barycentric, wires_of,
+    GROUP_PAD, MIN_SCALE, Node, crossings_of, fit, layered, node_rect, plain_barycentric, wires_of,
 };
 use shoal_editor::route::{self, Routed};
 
@@ -159,7 +160,18 @@ fn check_for(name: &str, states: &[Node], edges: &[(String, String)], initial: &
         Rect::from_min_size(pos2(0.0, 0.0), vec2(1100.0, 900.0)),
     ] {
         let t = fit(&rects.iter().map(|(_, r)| *r).collect::<Vec<_>>(), view);
-        for (s, r) in &rects {
+        assert!(t.scaling >= MIN_SCALE, "{name}: below the readable scale");
+        let all = rects
+            .iter()
+            .map(|(_, r)| *r)
+            .reduce(Rect::union)
+            .expect("nodes");
+        let fits = all.width() <= view.width() - 48.0 && all.height() <= view.height() - 48.0;
+        assert!(
+            view.contains(t * all.min),
+            "{name}: the graph's start (top left) outside the view"
+        );
+        for (s, r) in rects.iter().filter(|_| fits) {
             let on_screen = Rect::from_min_max(t * r.min, t * r.max);
             assert!(
                 view.contains_rect(on_screen),
@@ -170,7 +182,7 @@ fn check_for(name: &str, states: &[Node], edges: &[(String, String)], initial: &
 }
 
 #[test]
-fn every_shipped_species_lays_out_without_overlap_and_fits() {
+fn every_shipped_species_lays_out_without_overlap_and_fits_or_shows_its_start_readably() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species");
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).expect("species") {
@@ -185,7 +197,7 @@ fn every_shipped_species_lays_out_without_overlap_and_fits() {
 }
 
 #[test]
-fn a_thirty_state_species_lays_out_without_overlap_and_fits() {
+fn a_thirty_state_species_lays_out_without_overlap_and_fits_or_shows_its_start_readably() {
     // A chain with branches back and across, and an `any` escape.
     let states: Vec<Node> = (0..30)
         .map(|i| Node::top(&format!("s{i}"), 1 + i % 3))
@@ -277,4 +289,25 @@ fn layers_wrap_into_rows_to_the_shape_of_the_canvas() {
         wide > 3.0 * tall,
         "and runs on in a wide one: {wide} vs {tall}"
     );
+}
+
+#[test]
+fn children_inside_a_frame_stand_in_layers_left_to_right_on_any_canvas() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/guppy.toml");
+    let (states, edges, initial) = machine(&path);
+    for aspect in [0.6, 1.0, 1.8] {
+        let layout = layered(&states, &edges, &initial, aspect);
+        let x = |s: &str| layout[s][0];
+        // `calm`'s children (`shoal` leads to `feed` and `court`, both lead back): in
+        // layers side by side, not one column.
+        let mut columns: Vec<f32> = ["shoal", "feed", "court"].map(x).to_vec();
+        columns.sort_by(f32::total_cmp);
+        columns.dedup_by(|a, b| (*a - *b).abs() < 1.0);
+        assert!(
+            columns.len() >= 2,
+            "aspect {aspect}: calm's children in {columns:?}"
+        );
+        // `threatened`'s two, `flee` and `freeze`, likewise.
+        assert!((x("freeze") - x("flee")).abs() >= 1.0, "aspect {aspect}");
+    }
 }

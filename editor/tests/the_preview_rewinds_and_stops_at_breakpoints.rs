@@ -280,7 +280,7 @@ fn the_why_not_panel_reads_what_the_runtime_read() {
         }
         let probe = *world.probed().expect("the selected fish is probed");
         assert_eq!((probe.fish as usize, probe.step), (fish, world.steps()));
-        let exits = shoal_editor::why::exits(world, &probe);
+        let exits = shoal_runtime::world::why::exits(world, &probe);
         assert!(!exits.is_empty(), "a dolphin always has a way out");
         // The transition the panel says fired is the one the runtime took this step.
         let machine = &world.plan(dolphin).species.machine;
@@ -510,4 +510,48 @@ fn a_breakpoint_in_a_live_run_at_four_times_speed_stops_on_its_step_with_its_fis
         );
         assert!(fleeing.contains(&u32::try_from(hit.fish).expect("id")));
     }
+}
+
+#[test]
+fn breakpoints_kept_from_the_last_session_come_back_off_and_pause_nothing() {
+    let tmp = common::scratch();
+    let tetra = tmp.path().join("species/neon_tetra.toml");
+    // Entered by some tetra within the first steps of the default scene.
+    let list = vec![Breakpoint {
+        species: "neon_tetra".into(),
+        trigger: Trigger::Enter("school".into()),
+        selected_only: false,
+        enabled: true,
+    }];
+    shoal_editor::breakpoints::save(&tetra, &list).expect("saved");
+    let mut h = common::editor(&tmp.path().join("species/scenes/default.toml"), 900.0);
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.preview.breakpoints.len(), 1, "the breakpoint came back");
+    assert!(!app.preview.breakpoints[0].enabled, "off");
+    assert!(
+        app.status
+            .contains("1 breakpoint(s) kept from the last session are off"),
+        "and the status says so: {}",
+        app.status
+    );
+    for _ in 0..120 {
+        h.state_mut().preview.step_once();
+    }
+    assert!(
+        h.state().preview.hit.is_none(),
+        "nothing paused the preview"
+    );
+    // Turned on, it pauses at the next entry.
+    h.state_mut().preview.breakpoints[0].enabled = true;
+    h.state_mut().preview.breakpoints_changed();
+    let mut hit = false;
+    for _ in 0..1200 {
+        h.state_mut().preview.step_once();
+        if h.state().preview.hit.is_some() {
+            hit = true;
+            break;
+        }
+    }
+    assert!(hit, "turned on, it pauses");
 }

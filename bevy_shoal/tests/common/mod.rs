@@ -73,3 +73,45 @@ pub fn step(app: &mut App, n: u64) {
     let target = steps(app) + n;
     update_until(app, 120, "the world to step", |app| steps(app) >= target);
 }
+
+/// The shipped neon tetra's text, its model left out (a test's folder has no assets),
+/// at cruise speed `cruise` (written as given: a broken value makes a broken file).
+pub fn shipped_tetra(cruise: &str) -> String {
+    let text = std::fs::read_to_string(repo().join("species/neon_tetra.toml")).expect("tetra");
+    text.lines()
+        .filter(|l| !l.starts_with("model = \"../assets/"))
+        .map(|l| {
+            if l.starts_with("cruise_speed = ") {
+                format!("cruise_speed = {cruise}")
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Writes `text` to `dir/name` whole, then renames it into place: a file watcher sees
+/// one complete file.
+pub fn write_whole(dir: &Path, name: &str, text: &str) {
+    let tmp = dir.join(format!(".{name}.tmp"));
+    std::fs::write(&tmp, text).expect("write");
+    std::fs::rename(&tmp, dir.join(name)).expect("rename");
+}
+
+/// What the plugin said about its scene, gathered by [`listen_scene_news`].
+#[derive(bevy_ecs::resource::Resource, Default)]
+pub struct SceneNews {
+    pub ready: Vec<bevy_shoal::SceneReady>,
+    pub failed: Vec<bevy_shoal::SceneFailed>,
+}
+
+/// Gathers every `SceneReady` and `SceneFailed` into [`SceneNews`].
+pub fn listen_scene_news(
+    mut news: bevy_ecs::system::ResMut<SceneNews>,
+    mut ready: bevy_ecs::message::MessageReader<bevy_shoal::SceneReady>,
+    mut failed: bevy_ecs::message::MessageReader<bevy_shoal::SceneFailed>,
+) {
+    news.ready.extend(ready.read().cloned());
+    news.failed.extend(failed.read().cloned());
+}

@@ -13,7 +13,10 @@ impl EditorApp {
     pub fn frame(&mut self, ui: &mut egui::Ui, wgpu: Option<&egui_wgpu::RenderState>) {
         self.close_prompt(ui);
         self.poll_disk();
-        self.write_journals(ui.ctx());
+        // Discarded on close: nothing is journaled in the frames before the window goes.
+        if !self.discard {
+            self.write_journals(ui.ctx());
+        }
         if let Some(key) = self.pending_reveal.take() {
             forms::reveal(ui.ctx(), &key);
         }
@@ -26,10 +29,17 @@ impl EditorApp {
         egui::Panel::top("toolbar").show(ui, |ui| {
             let doc = &self.docs[self.current];
             asked.extend(toolbar::show(ui, doc, &mut self.split, &self.status));
-            if let Some(c) = &doc.conflict {
-                asked.extend(conflict::show(ui, c));
-            }
         });
+        // A clash floats over the panels (under the toolbar): the panels stay where the
+        // pointer left them.
+        if let Some(c) = &self.docs[self.current].conflict {
+            egui::Window::new("This file changed on disk")
+                .anchor(egui::Align2::CENTER_TOP, egui::vec2(0.0, 36.0))
+                .collapsible(false)
+                .resizable(false)
+                .default_width(ui.available_width() * 0.6)
+                .show(ui.ctx(), |ui| asked.extend(conflict::show(ui, c)));
+        }
         asked.extend(self.recovery_prompt(ui.ctx()));
         let width = ui.available_width();
         // A new split, or a resized window, sets the panels' widths from the window's;
@@ -71,10 +81,12 @@ impl EditorApp {
                 &info,
             ));
         });
-        let (z, y) = ui.input(|i| {
+        // Each key press with the modifiers held at that press (a quick Ctrl+Z tap may
+        // release Ctrl before the frame ends).
+        let (z, y) = ui.input_mut(|i| {
             (
-                i.modifiers.command && i.key_pressed(egui::Key::Z),
-                i.modifiers.command && i.key_pressed(egui::Key::Y),
+                i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z),
+                i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y),
             )
         });
         if z {
@@ -177,12 +189,24 @@ impl EditorApp {
         let mut due = false;
         for doc in &mut self.docs {
             match doc.journal() {
-                Ok(later) => due |= later,
+                Ok(later) => {
+                    due |= later;
+                    if !later && doc.is_dirty() {
+                        self.journal_failure = None;
+                    }
+                }
                 Err(e) => {
-                    self.status = format!(
+                    due = true;
+                    let said = format!(
                         "could not keep a recovery journal of {}: {e}",
                         doc.path.display()
                     );
+                    // Said once: a save's message on screen is not overwritten while the
+                    // journal keeps failing.
+                    if self.journal_failure.as_ref() != Some(&said) {
+                        self.status.clone_from(&said);
+                        self.journal_failure = Some(said);
+                    }
                 }
             }
         }
@@ -261,11 +285,14 @@ impl EditorApp {
         let mut info = GraphInfo::default();
         let world = &self.preview.world;
         if let Some(s) = self.preview.species_index(&doc.species_name()) {
+            // A fish is in its leaf and in each of the leaf's ancestors.
+            let machine = &world.plan(s).species.machine;
             for i in world.members(s) {
-                *info
-                    .counts
-                    .entry(world.state_name(i).to_owned())
-                    .or_default() += 1;
+                let mut at = Some(world.fish.state(i));
+                while let Some(k) = at.and_then(|k| machine.states.get(k)) {
+                    *info.counts.entry(k.name.clone()).or_default() += 1;
+                    at = k.parent;
+                }
             }
             if let Some(f) = self
                 .preview
@@ -296,6 +323,14 @@ impl EditorApp {
                     .entry(parts[1].to_owned())
                     .or_insert_with(|| drawable(&d.message));
             }
+        }
+        if let Some(d) = doc.shown() {
+            info.initial_children = crate::machine::state_strings(d, "initial")
+                .into_values()
+                .collect();
+            info.parents = crate::machine::state_strings(d, "parent")
+                .into_values()
+                .collect();
         }
         // The initial state as written, even while the file has an error elsewhere.
         info.initial = doc

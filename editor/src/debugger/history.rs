@@ -1,8 +1,10 @@
 //! The history of the selected fish: its transitions so far, each with the drives it had
 //! then; a click goes to that step.
 
+use shoal_runtime::world::why;
+
 use crate::preview::Preview;
-use crate::{timeline, why};
+use crate::timeline;
 
 use super::motivation_names;
 

@@ -252,6 +252,24 @@ fn text_row(
     });
 }
 
+/// The state's note (kept in the file as `# note:` comments above it, shown on the
+/// canvas over its node).
+fn note_row(ui: &mut egui::Ui, doc: &DocumentMut, state: &str, edits: &mut Vec<Edit>) {
+    let mut text = crate::notes::notes(doc).remove(state).unwrap_or_default();
+    ui.horizontal(|ui| {
+        let l = ui.label("Note");
+        let field = egui::TextEdit::multiline(&mut text)
+            .desired_rows(1)
+            .hint_text("shown on the canvas, saved as # note: comments");
+        if ui.add(field).labelled_by(l.id).changed() {
+            edits.push(Edit::SetNote {
+                state: state.to_owned(),
+                text: text.clone(),
+            });
+        }
+    });
+}
+
 /// The string at a dotted key path of `doc`, or empty.
 fn string_at(doc: &DocumentMut, path: &[&str]) -> String {
     path.iter()
@@ -524,6 +542,7 @@ pub fn state_form(
             edits,
         );
     }
+    note_row(ui, doc, state, edits);
     let weights: Vec<(String, f64)> = numbers(doc, &["states", state, "behaviours"]);
     for (key, w) in &weights {
         let behaviour = key.rsplit('.').next().unwrap_or_default().to_owned();

@@ -19,6 +19,7 @@ pub fn show(
     let height = (ui.available_width() * 0.6)
         .min(ui.ctx().content_rect().height() * 0.55)
         .max(120.0);
+    p.framed = shown;
     ui.allocate_ui(egui::vec2(ui.available_width(), height), |ui| {
         p.ui(ui, wgpu);
     });
@@ -89,6 +90,8 @@ fn controls(p: &mut Preview, ui: &mut egui::Ui, shown: Option<usize>) {
             p.reset();
         }
         ui.checkbox(&mut p.follow, "Follow selected");
+        ui.checkbox(&mut p.whole_tank, "Whole tank")
+            .on_hover_text("show the whole tank instead of the fish of the species being edited");
         ui.checkbox(&mut p.overlays.state_colors, "State colours");
         ui.checkbox(&mut p.overlays.velocities, "Velocities");
     });

@@ -11,7 +11,8 @@ use crate::split::Split;
 pub fn show(ui: &mut egui::Ui, doc: &SpeciesDoc, split: &mut Split, status: &str) -> Vec<Command> {
     let mut asked = Vec::new();
     ui.horizontal(|ui| {
-        let save_key = ui.input(|i| i.modifiers.command && i.key_pressed(egui::Key::S));
+        // The modifiers held at the press, not at the frame's end.
+        let save_key = ui.input_mut(|i| i.consume_key(egui::Modifiers::COMMAND, egui::Key::S));
         if ui
             .button("Save")
             .on_hover_text("write the species file (ctrl+S)")

@@ -11,6 +11,7 @@ pub mod plan;
 mod probe;
 mod start;
 mod step;
+pub mod why;
 
 pub use events::Event;
 pub use fish::{Fish, FishStore, Heard, NO_FISH};
@@ -759,6 +760,14 @@ impl World {
             .get(m)
             .zip(stock)
             .map_or(0.0, |(model, stock)| model.value(stock))
+    }
+
+    /// The compiled models of fish `fish`'s motivations, in declaration order (its own
+    /// plan's, for a fish that drew its own values): with its record's
+    /// `motivation_stock`, what each motivation's value is made from.
+    #[must_use]
+    pub fn motivation_models(&self, fish: usize) -> &[crate::mind::motivation::Model] {
+        &self.plans[self.plan_index(fish)].motivations
     }
 
     /// The values of the motivations of the fish whose record is `f`, in declaration

@@ -2,6 +2,8 @@
 
 use std::ops::Range;
 
+use super::vocabulary::{Argument, Function};
+
 /// A node of a parsed expression with its byte span inside the expression text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {
@@ -36,6 +38,32 @@ pub enum ExprKind {
     Binary(BinOp, Box<Expr>, Box<Expr>),
 }
 
+impl Expr {
+    /// The states the expression asks about (`in(flee)`, `time_in(threatened)`), each
+    /// with the span of its name, in text order.
+    #[must_use]
+    pub fn states_asked(&self) -> Vec<(&str, Range<usize>)> {
+        let mut found = Vec::new();
+        let mut stack = vec![self];
+        while let Some(e) = stack.pop() {
+            match &e.kind {
+                ExprKind::Call {
+                    function,
+                    tag,
+                    tag_span,
+                } if Function::named(function).is_some_and(|f| f.argument() == Argument::State) => {
+                    found.push((tag.as_str(), tag_span.clone()));
+                }
+                ExprKind::Neg(inner) | ExprKind::Not(inner) => stack.push(inner),
+                ExprKind::Binary(_, left, right) => stack.extend([&**left, &**right]),
+                ExprKind::Number(_) | ExprKind::Name(_) | ExprKind::Call { .. } => {}
+            }
+        }
+        found.sort_by_key(|(_, span)| span.start);
+        found
+    }
+}
+
 /// Binary operators, lowest precedence last.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BinOp {
@@ -63,4 +91,19 @@ pub enum BinOp {
     And,
     /// `or`, `||`
     Or,
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_states_asked_about_are_found_with_their_spans_and_nothing_else() {
+        let text = "calm and time_in(flee) > 1 or not in(school) and visible(prey) > 0";
+        let expr = super::super::parse(text).expect("parses");
+        let asked: Vec<(&str, &str)> = expr
+            .states_asked()
+            .into_iter()
+            .map(|(state, span)| (state, &text[span]))
+            .collect();
+        assert_eq!(asked, [("flee", "flee"), ("school", "school")]);
+    }
 }

@@ -1,8 +1,9 @@
-//! "Why (not)": the selected fish's outgoing transitions at the step shown, each guard
-//! evaluated part by part on exactly what the fish's guards read then (the world's
-//! probe), e.g. `hunger > 0.7` → `0.42 > 0.7` → false.
+//! "Why (not)": a probed fish's outgoing transitions at the step it was probed, each
+//! guard evaluated part by part on exactly what the fish's guards read then (the world's
+//! probe), e.g. `hunger > 0.7` → `0.42 > 0.7` → false. The editor's Why panel and the
+//! Bevy plugin's perception show the same text ([`Exit::headline`], [`Exit::lines`]).
 
-use shoal_runtime::{Probe, World};
+use crate::world::{Probe, World};
 use shoal_schema::SpeciesFile;
 use shoal_schema::expr::{self, BinOp, Expr, ExprKind};
 
@@ -39,6 +40,62 @@ pub struct Exit {
     pub parts: Vec<Part>,
     /// Whether this is the transition the fish took.
     pub fired: bool,
+}
+
+impl Exit {
+    /// Its first line: `from -> to [index] p priority, on event (received): verdict`.
+    #[must_use]
+    pub fn headline(&self) -> String {
+        let event = self
+            .event
+            .as_ref()
+            .map(|(e, had)| {
+                let had = if *had { "received" } else { "not received" };
+                format!(", on {e} ({had})")
+            })
+            .unwrap_or_default();
+        let verdict = if self.fired {
+            "fired"
+        } else {
+            truth(self.value)
+        };
+        format!(
+            "{} [{}] p {}{event}: {verdict}",
+            self.label, self.source_index, self.priority
+        )
+    }
+
+    /// One line per part of its guard: `` `part` -> what it read -> value ``.
+    #[must_use]
+    pub fn lines(&self) -> Vec<String> {
+        self.parts
+            .iter()
+            .map(|part| {
+                let detail = part
+                    .detail
+                    .as_ref()
+                    .map(|d| format!(" -> {d}"))
+                    .unwrap_or_default();
+                let value = if self.parts.len() == 1 || part.detail.is_some() {
+                    truth(part.value).to_owned()
+                } else {
+                    number(part.value)
+                };
+                format!("`{}`{detail} -> {value}", part.text)
+            })
+            .collect()
+    }
+
+    /// The headline and the parts' lines, indented, as the Why panel shows them.
+    #[must_use]
+    pub fn text(&self) -> String {
+        let mut out = self.headline();
+        for line in self.lines() {
+            out.push_str("\n    ");
+            out.push_str(&line);
+        }
+        out
+    }
 }
 
 /// The exits of the probed fish's state, in the order the runtime tried them, each
