@@ -3,7 +3,8 @@
 //! first, a parent's children kept together below it, inside its frame), and the view
 //! that fits every node in the canvas.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::hash::BuildHasher;
 
 use egui::emath::TSTransform;
 use egui::{Pos2, Rect, Vec2, pos2, vec2};
@@ -22,13 +23,33 @@ const ROW: f32 = 26.0;
 /// Space between two nodes one under the other.
 const GAP: f32 = 40.0;
 
-/// The size a node of `rows` transitions takes on the canvas, at most (a little more
-/// than the graph draws, so that what does not overlap here does not overlap there).
+/// A transition row's guard field is at least this wide, so that short guards line up.
+pub const GUARD_FIELD: f32 = 150.0;
+/// And at most this wide: a longer guard scrolls in its field (its hover shows it all).
+pub const GUARD_FIELD_MAX: f32 = 360.0;
+/// Room a guard's character takes at the theme's body size, at most (most of a guard's
+/// glyphs take 5 to 7 points; `m` and `w` take 10).
+const GUARD_CHAR: f32 = 8.0;
+
+/// The width of the guard fields of a node whose longest guard is `chars` characters,
+/// at most: the text and the field's margins, between [`GUARD_FIELD`] and
+/// [`GUARD_FIELD_MAX`].
 #[must_use]
-pub fn node_size(rows: usize) -> Vec2 {
+pub fn guard_field_width(chars: usize) -> f32 {
+    #[expect(clippy::cast_precision_loss, reason = "a guard's length")]
+    let text = chars as f32 * GUARD_CHAR;
+    (text + 12.0).clamp(GUARD_FIELD, GUARD_FIELD_MAX)
+}
+
+/// The size a node of `rows` transitions, whose longest guard is `guard_chars`
+/// characters, takes on the canvas, at most (a little more than the graph draws, so that
+/// what does not overlap here does not overlap there).
+#[must_use]
+pub fn node_size(rows: usize, guard_chars: usize) -> Vec2 {
     #[expect(clippy::cast_precision_loss, reason = "a handful of rows")]
     let rows = rows as f32;
-    vec2(300.0, HEADER + ROW * (rows + 1.0))
+    let wider = guard_field_width(guard_chars) - GUARD_FIELD;
+    vec2(300.0 + wider, HEADER + ROW * (rows + 1.0))
 }
 
 /// A state as the layout sees it.
@@ -38,6 +59,8 @@ pub struct Node {
     pub name: String,
     /// Its transition rows.
     pub rows: usize,
+    /// How many characters its longest guard has (its rows are as wide as that one).
+    pub guard_chars: usize,
     /// The state it is nested in, if any.
     pub parent: Option<String>,
     /// The child it enters first, when it is a parent.
@@ -51,9 +74,16 @@ impl Node {
         Self {
             name: name.to_owned(),
             rows,
+            guard_chars: 0,
             parent: None,
             initial: None,
         }
+    }
+
+    /// The size it takes on the canvas, at most ([`node_size`]).
+    #[must_use]
+    pub fn size(&self) -> Vec2 {
+        node_size(self.rows, self.guard_chars)
     }
 }
 
@@ -120,17 +150,18 @@ fn config(c_minimization: CrossingMinimization, transpose: bool) -> Config {
     }
 }
 
-/// The nodes' rects and the wires between them in `layout`: each transition leaves
-/// from its row's pin on its state's right side (the graph's rows, in file order).
+/// What the wires of a layout are routed among: the nodes' rects, the parents' frames,
+/// and the wires.
+pub type Routing = (Vec<Rect>, Vec<Rect>, Vec<Wire>);
+
+/// The nodes' rects, the parents' frames and the wires between the nodes in `layout`:
+/// each transition leaves from its row's pin on its state's right side (the graph's
+/// rows, in file order).
 #[must_use]
-pub fn wires_of(
-    nodes: &[Node],
-    edges: &[(String, String)],
-    layout: &Layout,
-) -> (Vec<Rect>, Vec<Wire>) {
+pub fn wires_of(nodes: &[Node], edges: &[(String, String)], layout: &Layout) -> Routing {
     let rects: Vec<Rect> = nodes
         .iter()
-        .map(|n| node_rect(layout.get(&n.name).copied().unwrap_or_default(), n.rows))
+        .map(|n| node_rect(layout.get(&n.name).copied().unwrap_or_default(), n.size()))
         .collect();
     let index = |name: &str| nodes.iter().position(|n| n.name == name);
     let mut row = vec![0usize; nodes.len()];
@@ -152,14 +183,76 @@ pub fn wires_of(
             label: String::new(),
         });
     }
-    (rects, wires)
+    let frames = frames_of(nodes, &rects);
+    (rects, frames, wires)
+}
+
+/// The frame of every parent state (`nesting` maps a child to its parent) around its
+/// node and all its descendants' (`rects`), each reaching out [`GROUP_PAD`] further than
+/// the frames it holds; outermost first, so inner frames are painted over outer ones.
+#[must_use]
+pub fn frames<S: BuildHasher, T: BuildHasher>(
+    nesting: &HashMap<String, String, S>,
+    rects: &HashMap<String, Rect, T>,
+) -> Vec<(String, Rect)> {
+    fn frame<S: BuildHasher, T: BuildHasher>(
+        name: &str,
+        nesting: &HashMap<String, String, S>,
+        rects: &HashMap<String, Rect, T>,
+        depth: usize,
+    ) -> Option<Rect> {
+        let own = *rects.get(name)?;
+        let inner = nesting
+            .iter()
+            .filter(|(_, p)| p.as_str() == name)
+            .filter_map(|(child, _)| {
+                (depth < 8).then(|| frame(child, nesting, rects, depth + 1))?
+            })
+            .fold(own, Rect::union);
+        let has_children = nesting.values().any(|p| p == name);
+        Some(if has_children {
+            inner.expand(GROUP_PAD)
+        } else {
+            own
+        })
+    }
+    let mut parents: Vec<&String> = nesting.values().collect();
+    parents.sort();
+    parents.dedup();
+    let depth = |name: &String| {
+        std::iter::successors(Some(name), |n| nesting.get(*n))
+            .take(9)
+            .count()
+    };
+    parents.sort_by_key(|p| depth(p));
+    parents
+        .into_iter()
+        .filter_map(|p| Some((p.clone(), frame(p, nesting, rects, 0)?)))
+        .collect()
+}
+
+/// The frames [`frames`] draws around the parents of `nodes`, whose rects are `rects`.
+fn frames_of(nodes: &[Node], rects: &[Rect]) -> Vec<Rect> {
+    let nesting: HashMap<String, String> = nodes
+        .iter()
+        .filter_map(|n| Some((n.name.clone(), n.parent.clone()?)))
+        .collect();
+    let rects: HashMap<String, Rect> = nodes
+        .iter()
+        .zip(rects)
+        .map(|(n, r)| (n.name.clone(), *r))
+        .collect();
+    frames(&nesting, &rects)
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect()
 }
 
 /// How many times the routed wires of `layout` cross.
 #[must_use]
 pub fn crossings_of(nodes: &[Node], edges: &[(String, String)], layout: &Layout) -> usize {
-    let (rects, wires) = wires_of(nodes, edges, layout);
-    route::crossings(&route::route(&rects, &wires, &|_| Vec2::ZERO))
+    let (rects, frames, wires) = wires_of(nodes, edges, layout);
+    route::crossings(&route::route(&rects, &frames, &wires, &|_| Vec2::ZERO))
 }
 
 /// `nodes` with every parent that is not a state, or that is part of a cycle of
@@ -413,7 +506,7 @@ impl Machine<'_> {
     /// top left, its children's level below it, the frame's room around).
     fn block(&self, i: usize, config: &Config) -> Block {
         let node = &self.nodes[i];
-        let own = node_size(node.rows);
+        let own = node.size();
         let children: Vec<usize> = (0..self.nodes.len())
             .filter(|&c| self.parent(c) == Some(i))
             .collect();
@@ -475,31 +568,31 @@ pub fn fit(nodes: &[Rect], view: Rect) -> TSTransform {
     }
 }
 
-/// The rect of a node placed at `at` with `rows` transition rows.
+/// The rect of a node of `size` placed at `at`.
 #[must_use]
-pub fn node_rect(at: [f32; 2], rows: usize) -> Rect {
-    Rect::from_min_size(Pos2::new(at[0], at[1]), node_size(rows))
+pub fn node_rect(at: [f32; 2], size: Vec2) -> Rect {
+    Rect::from_min_size(Pos2::new(at[0], at[1]), size)
 }
 
-/// A free spot near `wanted` for a new node of `rows` rows: the first, going down, that
-/// overlaps no node of `layout` (whose row counts `rows_of` gives).
+/// A free spot near `wanted` for a new node of `size`: the first, going down, that
+/// overlaps no node of `layout` (whose sizes `size_of` gives).
 #[must_use]
 pub fn free_spot(
     layout: &Layout,
-    rows_of: impl Fn(&str) -> usize,
+    size_of: impl Fn(&str) -> Vec2,
     wanted: Pos2,
-    rows: usize,
+    size: Vec2,
 ) -> [f32; 2] {
     let mut at = wanted;
     for _ in 0..200 {
-        let rect = node_rect([at.x, at.y], rows).expand(GAP / 2.0);
+        let rect = node_rect([at.x, at.y], size).expand(GAP / 2.0);
         let clash = layout
             .iter()
-            .any(|(name, &p)| node_rect(p, rows_of(name)).intersects(rect));
+            .any(|(name, &p)| node_rect(p, size_of(name)).intersects(rect));
         if !clash {
             break;
         }
-        at += vec2(0.0, node_size(rows).y + GAP);
+        at += vec2(0.0, size.y + GAP);
     }
     [at.x.round(), at.y.round()]
 }
@@ -511,7 +604,10 @@ mod tests {
 
     #[test]
     fn fit_puts_every_node_inside_a_view_big_enough_and_starts_a_bigger_graph_top_left() {
-        let nodes = [node_rect([-200.0, -90.0], 3), node_rect([150.0, 200.0], 1)];
+        let nodes = [
+            node_rect([-200.0, -90.0], node_size(3, 20)),
+            node_rect([150.0, 200.0], node_size(1, 0)),
+        ];
         let view = Rect::from_min_size(pos2(100.0, 50.0), vec2(800.0, 600.0));
         let t = fit(&nodes, view);
         assert!((t.scaling - MIN_SCALE).abs() < 1e-6, "no larger than life");
@@ -520,8 +616,8 @@ mod tests {
             assert!(view.contains_rect(on_screen), "{on_screen:?} in {view:?}");
         }
         let far = [
-            node_rect([-2000.0, -900.0], 3),
-            node_rect([1500.0, 2000.0], 1),
+            node_rect([-2000.0, -900.0], node_size(3, 0)),
+            node_rect([1500.0, 2000.0], node_size(1, 0)),
         ];
         let t = fit(&far, view);
         assert!(t.scaling >= MIN_SCALE, "never below the readable scale");

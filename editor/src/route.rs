@@ -17,6 +17,12 @@ pub const ARROW: f32 = 9.0;
 const BEND: u32 = 40;
 /// What running along a stretch another wire already uses costs, per unit.
 const SHARED: u32 = 6;
+/// How near a group's frame a wire may run alongside it: nearer, it reads as the frame's
+/// border (crossing a frame is free).
+const FRAME_KEEP: f32 = 9.0;
+/// What running alongside a frame's border costs, per unit: as good as never, where
+/// there is another way.
+const ALONG_FRAME: u32 = 40;
 /// The longest label drawn in full; longer ones are shortened (the full text on hover).
 pub const LABEL_CHARS: usize = 28;
 
@@ -47,11 +53,17 @@ pub struct Routed {
     pub label: Option<(Rect, String)>,
 }
 
-/// Routes `wires` among `nodes` (graph coordinates); `measure` gives a label's size.
+/// Routes `wires` among `nodes` (graph coordinates), crossing the groups' `frames` but
+/// not running along their borders; `measure` gives a label's size.
 #[must_use]
-pub fn route(nodes: &[Rect], wires: &[Wire], measure: &dyn Fn(&str) -> Vec2) -> Vec<Routed> {
+pub fn route(
+    nodes: &[Rect],
+    frames: &[Rect],
+    wires: &[Wire],
+    measure: &dyn Fn(&str) -> Vec2,
+) -> Vec<Routed> {
     let ends = arrival_points(nodes, wires);
-    let grid = Grid::new(nodes, wires, &ends);
+    let grid = Grid::new(nodes, frames, wires, &ends);
     let mut used = HashSet::new();
     let mut routed: Vec<Routed> = wires
         .iter()
@@ -96,13 +108,15 @@ fn arrival_points(nodes: &[Rect], wires: &[Wire]) -> Vec<Pos2> {
     out
 }
 
-/// The lanes a wire may run along: lines beside every node side, and through every
-/// wire's ends.
+/// The lanes a wire may run along: lines beside every node side and on both sides of
+/// every frame's, and through every wire's ends.
 struct Grid {
     xs: Vec<f32>,
     ys: Vec<f32>,
     /// The nodes grown by a little less than the clearance: a lane never enters one.
     blocked: Vec<Rect>,
+    /// The groups' frames, whose borders wires keep off.
+    frames: Vec<Rect>,
 }
 
 /// A point of the grid and the way the path came into it (0 none, 1 rightwards, 2
@@ -110,7 +124,7 @@ struct Grid {
 type At = (usize, usize, u8);
 
 impl Grid {
-    fn new(nodes: &[Rect], wires: &[Wire], ends: &[Pos2]) -> Self {
+    fn new(nodes: &[Rect], frames: &[Rect], wires: &[Wire], ends: &[Pos2]) -> Self {
         let (mut xs, mut ys) = (Vec::new(), Vec::new());
         for n in nodes {
             #[expect(clippy::cast_precision_loss, reason = "a few lanes")]
@@ -118,6 +132,13 @@ impl Grid {
                 let d = CLEARANCE * k as f32;
                 xs.extend([n.left() - d, n.right() + d]);
                 ys.extend([n.top() - d, n.bottom() + d]);
+            }
+        }
+        // A lane each side of a frame's border, clear of it.
+        for f in frames {
+            for d in [-CLEARANCE, CLEARANCE] {
+                xs.extend([f.left() + d, f.right() + d]);
+                ys.extend([f.top() + d, f.bottom() + d]);
             }
         }
         for (w, e) in wires.iter().zip(ends) {
@@ -132,7 +153,12 @@ impl Grid {
         tidy(&mut xs);
         tidy(&mut ys);
         let blocked = nodes.iter().map(|n| n.expand(CLEARANCE * 0.75)).collect();
-        Self { xs, ys, blocked }
+        Self {
+            xs,
+            ys,
+            blocked,
+            frames: frames.to_vec(),
+        }
     }
 
     fn point(&self, (x, y, _): At) -> Pos2 {
@@ -149,6 +175,11 @@ impl Grid {
     fn clear(&self, a: Pos2, b: Pos2) -> bool {
         let span = Rect::from_two_pos(a, b);
         !self.blocked.iter().any(|n| n.intersects(span))
+    }
+
+    /// Whether the straight stretch from `a` to `b` runs alongside a frame's border.
+    fn along_frame(&self, a: Pos2, b: Pos2) -> bool {
+        self.frames.iter().any(|f| along_border(*f, a, b))
     }
 
     /// The path from the pin `from` (inside its node or on its border; `out` is where
@@ -223,9 +254,36 @@ impl Grid {
                 0
             };
             let bend = if dir != 0 && dir != way { BEND } else { 0 };
-            out.push(((nx, ny, way), cost(length) + shared + bend));
+            let along = if self.along_frame(here, there) {
+                ALONG_FRAME * cost(length).max(1)
+            } else {
+                0
+            };
+            out.push(((nx, ny, way), cost(length) + shared + bend + along));
         }
         out
+    }
+}
+
+/// Whether the straight (level or upright) stretch from `a` to `b` runs alongside one
+/// of `frame`'s sides, nearer it than [`FRAME_KEEP`], for more than a point.
+#[must_use]
+pub fn along_border(frame: Rect, a: Pos2, b: Pos2) -> bool {
+    let overlap = |lo: f32, hi: f32, from: f32, to: f32| hi.min(to) - lo.max(from) > 0.5;
+    if (a.y - b.y).abs() < 0.01 {
+        let (lo, hi) = (a.x.min(b.x), a.x.max(b.x));
+        [frame.top(), frame.bottom()]
+            .iter()
+            .any(|y| (a.y - y).abs() < FRAME_KEEP)
+            && overlap(lo, hi, frame.left(), frame.right())
+    } else if (a.x - b.x).abs() < 0.01 {
+        let (lo, hi) = (a.y.min(b.y), a.y.max(b.y));
+        [frame.left(), frame.right()]
+            .iter()
+            .any(|x| (a.x - x).abs() < FRAME_KEEP)
+            && overlap(lo, hi, frame.top(), frame.bottom())
+    } else {
+        false
     }
 }
 
@@ -385,7 +443,7 @@ mod tests {
             edge: 0,
             label: "hunger > 0.5".into(),
         };
-        let routed = route(&nodes, &[wire], &measure);
+        let routed = route(&nodes, &[], &[wire], &measure);
         let path = &routed[0].points;
         for s in path.windows(2) {
             let span = Rect::from_two_pos(s[0], s[1]);
@@ -400,6 +458,36 @@ mod tests {
         );
         let (label, _) = routed[0].label.clone().expect("a label");
         assert!(nodes.iter().all(|n| !n.intersects(label)));
+    }
+
+    #[test]
+    fn a_wire_out_of_a_group_crosses_its_frame_and_keeps_off_its_border() {
+        // Two states in a group, a third outside, below and to the right.
+        let nodes = [
+            Rect::from_min_size(pos2(0.0, 0.0), vec2(100.0, 60.0)),
+            Rect::from_min_size(pos2(0.0, 100.0), vec2(100.0, 60.0)),
+            Rect::from_min_size(pos2(300.0, 300.0), vec2(100.0, 60.0)),
+        ];
+        let frame = nodes[0].union(nodes[1]).expand(16.0);
+        let wire = Wire {
+            from: pos2(92.0, 30.0),
+            source: 0,
+            target: 2,
+            edge: 0,
+            label: String::new(),
+        };
+        let runs_along = |frames: &[Rect]| {
+            let routed = route(&nodes, frames, std::slice::from_ref(&wire), &measure);
+            routed[0]
+                .points
+                .windows(2)
+                .any(|s| along_border(frame, s[0], s[1]))
+        };
+        assert!(
+            runs_along(&[]),
+            "unaware of the frame, the wire runs down its border"
+        );
+        assert!(!runs_along(&[frame]), "aware of it, it keeps off");
     }
 
     #[test]

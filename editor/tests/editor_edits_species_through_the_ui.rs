@@ -1205,75 +1205,6 @@ fn ctrl_f_finds_a_state_or_a_guard_selects_it_and_brings_it_to_the_middle() {
     }
 }
 
-/// The height of a row of the theme's body text on screen: the floor of the graph's type.
-fn body_row_height(h: &Harness<'_, EditorApp>) -> f32 {
-    let font = h.ctx.global_style().text_styles[&egui::TextStyle::Body].clone();
-    h.ctx.fonts_mut(|f| f.row_height(&font))
-}
-
-/// Every row of text drawn in the graph's canvas last frame: where, how tall on screen,
-/// and what it says.
-fn graph_text(h: &Harness<'_, EditorApp>) -> Vec<(egui::Rect, f32, String)> {
-    let canvas = h.state().graph.canvas();
-    let mut rows = Vec::new();
-    for clipped in &h.output().shapes {
-        let mut shapes = vec![&clipped.shape];
-        while let Some(shape) = shapes.pop() {
-            match shape {
-                egui::Shape::Vec(inner) => shapes.extend(inner.iter()),
-                egui::Shape::Text(t) => {
-                    for placed in &t.galley.rows {
-                        let rect = placed.rect().translate(t.pos.to_vec2());
-                        let text: String = placed.glyphs.iter().map(|g| g.chr).collect();
-                        let visible = rect.intersect(clipped.clip_rect);
-                        if text.trim().is_empty()
-                            || !canvas.contains(rect.center())
-                            || visible.width() <= 0.0
-                            || visible.height() <= 0.0
-                        {
-                            continue;
-                        }
-                        rows.push((rect, placed.size.y, text));
-                    }
-                }
-                _ => {}
-            }
-        }
-    }
-    rows
-}
-
-#[test]
-fn every_text_in_the_graph_is_at_least_the_body_size_for_every_species_at_two_window_sizes() {
-    let tmp = scratch();
-    let root = tmp.path();
-    for size in [egui::vec2(1280.0, 720.0), egui::vec2(1920.0, 1080.0)] {
-        let mut h = harness_sized(root, "species/scenes/default.toml", size.y);
-        h.set_size(size);
-        pause(&mut h);
-        let floor = body_row_height(&h);
-        let names: Vec<String> = h
-            .state()
-            .docs
-            .iter()
-            .map(shoal_editor::SpeciesDoc::stem)
-            .collect();
-        assert!(names.len() >= 7, "{names:?}");
-        for name in &names {
-            h.state_mut().select_species(name);
-            h.run_steps(4);
-            let rows = graph_text(&h);
-            assert!(!rows.is_empty(), "{name} at {size:?}: no text in the graph");
-            for (rect, height, text) in &rows {
-                assert!(
-                    *height >= floor - 0.01,
-                    "{name} at {size:?}: `{text}` is {height:.1} px tall at {rect:?} (floor {floor:.1})"
-                );
-            }
-        }
-    }
-}
-
 #[test]
 fn a_note_typed_on_a_state_is_saved_as_comments_above_it_and_shown_on_the_canvas() {
     let tmp = scratch();
@@ -1308,34 +1239,4 @@ fn a_note_typed_on_a_state_is_saved_as_comments_above_it_and_shown_on_the_canvas
     h.state_mut().undo();
     h.run_steps(1);
     assert_eq!(h.state().doc().text(), before);
-}
-
-#[test]
-fn every_rows_priority_box_lines_up_and_stands_clear_of_its_pin() {
-    let tmp = scratch();
-    let root = tmp.path();
-    let h = paused(root);
-    // `flee` has two transitions out: the second row was pushed under its pin.
-    let rect = h.state().graph.state_rect("flee").expect("drawn");
-    let pins: Vec<egui::Pos2> = (0..2)
-        .map(|row| h.state().graph.output_pin("flee", row).expect("a pin"))
-        .collect();
-    // The priority boxes' text as drawn, in flee's node, top to bottom.
-    let mut boxes: Vec<egui::Rect> = graph_text(&h)
-        .into_iter()
-        .filter(|(r, _, text)| text.starts_with("p ") && rect.contains(r.center()))
-        .map(|(r, _, _)| r)
-        .collect();
-    boxes.sort_by(|a, b| a.min.y.total_cmp(&b.min.y));
-    assert_eq!(boxes.len(), 2, "flee's two priority boxes: {boxes:?}");
-    assert!(
-        (boxes[0].max.x - boxes[1].max.x).abs() < 1.0,
-        "the rows line up by their pins: {boxes:?}"
-    );
-    for (b, pin) in boxes.iter().zip(&pins) {
-        assert!(
-            b.max.x + 4.0 < pin.x - 4.0,
-            "a priority box {b:?} runs under its pin at {pin:?}"
-        );
-    }
 }

@@ -1,9 +1,9 @@
 //! The state graph's automatic layout: no two nodes overlap, a fit shows every node
 //! where the graph fits the view at the readable scale and its start (top left) where
-//! it does not, every wire runs around the nodes and ends in an arrowhead at its
-//! target's border, no label covers a node or another label, and the wires cross no
-//! more often than in a plain barycentric layered layout, for every shipped species and
-//! for a generated species of 30 states.
+//! it does not, every wire runs around the nodes, keeps off the groups' frame borders
+//! and ends in an arrowhead at its target's border, no label covers a node or another
+//! label, and the wires cross no more often than in a plain barycentric layered layout,
+//! for every shipped species and for a generated species of 30 states.
 
 use std::path::Path;
 
@@ -32,11 +32,11 @@ fn check_wires(
     edges: &[(String, String)],
     layout: &shoal_editor::Layout,
 ) -> usize {
-    let (rects, mut wires) = wires_of(states, edges, layout);
+    let (rects, frames, mut wires) = wires_of(states, edges, layout);
     for w in &mut wires {
         w.label = format!("{} -> {} if hunger > 0.4", edges[w.edge].0, edges[w.edge].1);
     }
-    let routed: Vec<Routed> = route::route(&rects, &wires, &measure);
+    let routed: Vec<Routed> = route::route(&rects, &frames, &wires, &measure);
     for (w, r) in wires.iter().zip(&routed) {
         let target = rects[w.target];
         let what = format!("{name}: {} -> {}", edges[w.edge].0, edges[w.edge].1);
@@ -46,6 +46,13 @@ fn check_wires(
                 assert!(
                     !span.intersects(n.shrink(0.5)),
                     "{what} runs under a node: {:?}",
+                    r.points
+                );
+            }
+            for f in &frames {
+                assert!(
+                    !route::along_border(*f, s[0], s[1]),
+                    "{what} runs along the border of the frame {f:?}: {:?}",
                     r.points
                 );
             }
@@ -105,18 +112,30 @@ fn machine(path: &Path) -> Machine {
     let species = shoal_schema::load_species(path).unwrap_or_else(|e| panic!("{e:?}"));
     let file = &species.file;
     let rows = |name: &str| file.transitions.iter().filter(|t| t.from == name).count();
+    let guard_chars = |name: &str| {
+        file.transitions
+            .iter()
+            .filter(|t| t.from == name)
+            .map(|t| t.when.chars().count())
+            .max()
+            .unwrap_or(0)
+    };
     let mut states: Vec<Node> = file
         .states
         .iter()
         .map(|(s, st)| Node {
             name: s.clone(),
             rows: rows(s),
+            guard_chars: guard_chars(s),
             parent: st.parent.clone(),
             initial: st.initial.clone(),
         })
         .collect();
     if file.transitions.iter().any(|t| t.from == "any") {
-        states.push(Node::top("any", rows("any")));
+        states.push(Node {
+            guard_chars: guard_chars("any"),
+            ..Node::top("any", rows("any"))
+        });
     }
     let edges = file
         .transitions
@@ -137,7 +156,7 @@ fn check(name: &str, states: &[Node], edges: &[(String, String)], initial: &str)
 fn bounds(states: &[Node], layout: &shoal_editor::Layout) -> Rect {
     states
         .iter()
-        .map(|n| node_rect(layout[&n.name], n.rows))
+        .map(|n| node_rect(layout[&n.name], n.size()))
         .reduce(Rect::union)
         .expect("states")
 }
@@ -148,7 +167,7 @@ fn check_for(name: &str, states: &[Node], edges: &[(String, String)], initial: &
     assert_eq!(layout.len(), states.len(), "{name}: every state placed");
     let rects: Vec<(String, Rect)> = states
         .iter()
-        .map(|n| (n.name.clone(), node_rect(layout[&n.name], n.rows)))
+        .map(|n| (n.name.clone(), node_rect(layout[&n.name], n.size())))
         .collect();
     for (i, (a, ra)) in rects.iter().enumerate() {
         for (b, rb) in &rects[i + 1..] {
@@ -223,7 +242,7 @@ fn nested_states_are_laid_out_together_inside_their_parents_frame() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../species/guppy.toml");
     let (states, edges, initial) = machine(&path);
     let layout = layered(&states, &edges, &initial, 0.7);
-    let rect = |n: &Node| node_rect(layout[&n.name], n.rows);
+    let rect = |n: &Node| node_rect(layout[&n.name], n.size());
     let inside = |n: &Node, group: &str| {
         let mut at = Some(n);
         while let Some(node) = at {

@@ -47,6 +47,34 @@ pub struct StateNode {
     pub note: Option<String>,
 }
 
+impl StateNode {
+    /// The size its node takes on the canvas, at most ([`layout::node_size`]).
+    #[must_use]
+    pub fn size(&self) -> egui::Vec2 {
+        layout::node_size(self.out.len(), longest_guard(&self.out))
+    }
+}
+
+/// The transitions of `machine` (`(from, edge)`, as read) that leave `name`.
+fn leaving<'a>(
+    machine: &'a [(String, OutEdge)],
+    name: &'a str,
+) -> impl Iterator<Item = &'a OutEdge> + 'a {
+    machine
+        .iter()
+        .filter(move |(f, _)| f == name)
+        .map(|(_, e)| e)
+}
+
+/// How many characters the longest guard of `edges` has.
+fn longest_guard<'a>(edges: impl IntoIterator<Item = &'a OutEdge>) -> usize {
+    edges
+        .into_iter()
+        .map(|e| e.when.chars().count())
+        .max()
+        .unwrap_or(0)
+}
+
 /// What the graph shows besides the file: live state of the preview, diagnostics.
 #[derive(Debug, Default)]
 pub struct GraphInfo {
@@ -117,6 +145,8 @@ pub struct GraphView {
     to_screen: egui::emath::TSTransform,
     /// The routed wires, and what they were routed from.
     routes: Option<(RouteKey, Vec<Routed>)>,
+    /// What the routed wires cover, in graph coordinates: a fit shows them too.
+    wire_bounds: Option<Rect>,
     /// Where the output pins were drawn last frame.
     out_pins: Vec<(OutPinId, Pos2)>,
     /// The output pin a wire is being dragged from, when the drag began on one.
@@ -254,7 +284,12 @@ impl GraphView {
             .map(|s| (s.clone(), false))
             .chain(any_used.then(|| ("any".to_owned(), true)))
             .collect();
-        let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
+        let size = |name: &str| {
+            layout::node_size(
+                leaving(&transitions, name).count(),
+                longest_guard(leaving(&transitions, name)),
+            )
+        };
         // Only states without a saved place need the layered layout.
         let unplaced = names.iter().any(|(n, _)| !doc.layout.contains_key(n));
         let layered = if unplaced {
@@ -278,9 +313,9 @@ impl GraphView {
                     } else {
                         layout::free_spot(
                             &doc.layout,
-                            rows,
+                            size,
                             egui::pos2(wanted[0], wanted[1]),
-                            rows(name),
+                            size(name),
                         )
                     };
                     egui::pos2(at[0], at[1])
@@ -352,6 +387,7 @@ impl GraphView {
             zoom: self.zoom_pending.take().map(|f| (f, view.center())),
             frame: self.frame_pending.take().map(|s| (s, view)),
             drawn_before: &self.rects,
+            wire_bounds: self.wire_bounds,
             released_over_state,
             placements: Vec::new(),
             frames: &frames,
@@ -404,7 +440,7 @@ impl GraphView {
                 PinSpot::In(_) => None,
             })
             .collect();
-        let wires = self.wires(&drawn, &spots);
+        let wires = self.routed_wires(ui, &drawn, &spots, view);
         let colours = &self.colours;
         let selected = self.selected_state.as_deref();
         if let Some(index) = draw_wires(ui, &wires, colours, selected, (self.to_screen, view)) {
@@ -421,6 +457,30 @@ impl GraphView {
         }
         self.place(placements, layout);
         edits
+    }
+
+    /// The wires as routed this frame; a view still as fitted is fitted again when they
+    /// reach out of the canvas `view` (a fit takes them in).
+    fn routed_wires(
+        &mut self,
+        ui: &egui::Ui,
+        drawn: &HashMap<NodeId, Rect>,
+        spots: &HashMap<PinSpot, Pos2>,
+        view: Rect,
+    ) -> Vec<wires::DrawnWire> {
+        let covered = self.wire_bounds;
+        let wires = self.wires(drawn, spots);
+        let outside = self.wire_bounds.is_some_and(|b| {
+            !view.contains_rect(Rect::from_min_max(
+                self.to_screen * b.min,
+                self.to_screen * b.max,
+            ))
+        });
+        if self.fitted.is_some() && self.wire_bounds != covered && outside {
+            self.fit_pending = true;
+            ui.ctx().request_repaint();
+        }
+        wires
     }
 
     /// The graph's keys, when no text field has the keyboard: `F` fits, `+`/`=` and `-`
@@ -557,14 +617,14 @@ impl GraphView {
     /// Puts new and duplicated states where they were asked for, on free ground, and
     /// records every node's place (a node dragged is a move of the layout).
     fn place(&mut self, placements: Vec<(String, Pos2)>, layout: &mut Layout) {
-        let rows_of = |name: &str| {
+        let size_of = |name: &str| {
             self.snarl
                 .nodes()
                 .find(|n| n.name == name)
-                .map_or(0, |n| n.out.len())
+                .map_or_else(|| layout::node_size(0, 0), StateNode::size)
         };
         for (name, at) in placements {
-            let spot = layout::free_spot(layout, rows_of, at, 0);
+            let spot = layout::free_spot(layout, size_of, at, layout::node_size(0, 0));
             layout.insert(name, spot);
         }
         self.moved = false;
@@ -636,7 +696,8 @@ fn same_view(a: egui::emath::TSTransform, b: egui::emath::TSTransform) -> bool {
 /// transition leaves from it, each with its transition rows.
 fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
     let (states, transitions) = read_machine(doc);
-    let rows = |name: &str| transitions.iter().filter(|(f, _)| f == name).count();
+    let rows = |name: &str| leaving(&transitions, name).count();
+    let guard_chars = |name: &str| longest_guard(leaving(&transitions, name));
     let parents = state_strings(doc, "parent");
     let initials = state_strings(doc, "initial");
     let mut nodes: Vec<layout::Node> = states
@@ -644,12 +705,16 @@ fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
         .map(|n| layout::Node {
             name: n.clone(),
             rows: rows(n),
+            guard_chars: guard_chars(n),
             parent: parents.get(n).cloned(),
             initial: initials.get(n).cloned(),
         })
         .collect();
     if transitions.iter().any(|(f, _)| f == "any") {
-        nodes.push(layout::Node::top("any", rows("any")));
+        nodes.push(layout::Node {
+            guard_chars: guard_chars("any"),
+            ..layout::Node::top("any", rows("any"))
+        });
     }
     let edges: Vec<(String, String)> = transitions
         .iter()

@@ -35,6 +35,8 @@ pub(super) struct Viewer<'a> {
     pub(super) frame: Option<(String, Rect)>,
     /// Where each state was drawn last frame (its real size, for a fit).
     pub(super) drawn_before: &'a HashMap<String, Rect>,
+    /// What the wires covered last frame (a fit keeps them in the canvas too).
+    pub(super) wire_bounds: Option<Rect>,
     /// Whether the primary button was released over a state this frame (a wire dropped
     /// there is connected to it, with no menu).
     pub(super) released_over_state: bool,
@@ -125,6 +127,33 @@ impl Viewer<'_> {
         }
     }
 }
+
+/// The width of a node's guard fields: its widest guard in the theme's body font with
+/// the field's margins, within the layout's bounds; and the transitions whose guard is
+/// wider still (cut in its field).
+fn guard_width(ui: &egui::Ui, edges: &[crate::machine::OutEdge]) -> (f32, Vec<usize>) {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let widths: Vec<(usize, f32)> = edges
+        .iter()
+        .map(|e| {
+            let text = ui
+                .painter()
+                .layout_no_wrap(e.when.clone(), font.clone(), Color32::WHITE);
+            (e.index, text.size().x + GUARD_MARGIN)
+        })
+        .collect();
+    let widest = widths.iter().map(|(_, w)| *w).fold(0.0, f32::max);
+    let width = widest.clamp(layout::GUARD_FIELD, layout::GUARD_FIELD_MAX);
+    let cut = widths
+        .into_iter()
+        .filter(|(_, w)| *w > width)
+        .map(|(i, _)| i)
+        .collect();
+    (width, cut)
+}
+
+/// What a text field takes beside its text: its margins and the cursor.
+const GUARD_MARGIN: f32 = 12.0;
 
 const FLASH: Color32 = Color32::from_rgb(250, 210, 60);
 /// A note's slip, and its text.
@@ -255,6 +284,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         let spot = PinSpot::Out(pin.id);
         let node = &mut snarl[pin.id.node];
         let colour = self.colours.get(&node.name).copied().unwrap_or(NO_COLOUR);
+        let (width, cut) = guard_width(ui, &node.out);
         let Some(edge) = node.out.get_mut(pin.id.output) else {
             ui.label(RichText::new("new transition ->").weak())
                 .on_hover_text("drag from here onto a state");
@@ -275,13 +305,14 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             });
         }
         let mut field = egui::TextEdit::singleline(&mut edge.when)
-            .desired_width(150.0)
+            .desired_width(width)
             .hint_text("guard");
         if error.is_some() {
             field = field.text_color(Color32::LIGHT_RED);
         }
-        // Every row's field as wide as the others, so the rows line up by the pins.
-        let guard = ui.add_sized([150.0, ui.spacing().interact_size.y], field);
+        // Every row's field as wide as the node's widest guard, so the rows line up by
+        // the pins and no guard is cut (but one longer than the widest field).
+        let guard = ui.add_sized([width, ui.spacing().interact_size.y], field);
         if guard.changed() {
             self.edits.push(Edit::SetGuard {
                 index: edge.index,
@@ -291,6 +322,8 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if let Some(e) = error {
             guard.on_hover_text(e);
             ui.label(RichText::new("⚠").color(Color32::LIGHT_RED));
+        } else if cut.contains(&edge.index) {
+            guard.on_hover_text(edge.when.as_str());
         }
         // Laid out right to left: the event reads before the guard.
         if !edge.on.is_empty() {
@@ -371,7 +404,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             .corner_radius(3.0)
             .inner_margin(egui::Margin::symmetric(6, 3))
             .show(ui, |ui| {
-                ui.set_max_width(layout::node_size(0).x - 24.0);
+                ui.set_max_width(layout::node_size(0, 0).x - 24.0);
                 ui.add(egui::Label::new(RichText::new(text).color(NOTE_INK)).wrap())
                     .on_hover_text(written.as_str());
             });
@@ -403,7 +436,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                 .drawn_before
                 .get(&n.name)
                 .copied()
-                .unwrap_or_else(|| layout::node_rect([p.x, p.y], n.out.len()));
+                .unwrap_or_else(|| layout::node_rect([p.x, p.y], n.size()));
             // Near enough to read it.
             let scaling = to_global.scaling.max(1.0);
             *to_global = egui::emath::TSTransform {
@@ -412,17 +445,18 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             };
         }
         if let Some(view) = self.fit.take() {
-            // Each node at its size as drawn (a long guard makes it wider than the
-            // layout's estimate), with its group's frame.
+            // Each node at its size as drawn, with its group's frame and the wires
+            // around them.
             let rects: Vec<egui::Rect> = snarl
                 .nodes_pos()
                 .map(|(p, n)| {
-                    let estimate = layout::node_rect([p.x, p.y], n.out.len());
+                    let estimate = layout::node_rect([p.x, p.y], n.size());
                     self.drawn_before
                         .get(&n.name)
                         .map_or(estimate, |r| Rect::from_min_size(p, r.size()))
                 })
                 .chain(self.frames.iter().map(|f| f.rect))
+                .chain(self.wire_bounds)
                 .collect();
             *to_global = layout::fit(&rects, view);
             self.fitted_to = Some(*to_global);

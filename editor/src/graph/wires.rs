@@ -68,6 +68,14 @@ impl GraphView {
         let mut ids: Vec<NodeId> = drawn.keys().copied().collect();
         ids.sort_unstable();
         let rects: Vec<Rect> = ids.iter().map(|id| drawn[id]).collect();
+        let by_name: HashMap<String, Rect> = ids
+            .iter()
+            .filter_map(|id| Some((self.snarl.get_node(*id)?.name.clone(), drawn[id])))
+            .collect();
+        let frames: Vec<Rect> = crate::layout::frames(&self.nesting, &by_name)
+            .into_iter()
+            .map(|(_, r)| r)
+            .collect();
         let slot = |id: NodeId| ids.iter().position(|&i| i == id);
         let mut wires = Vec::new();
         let mut names = Vec::new();
@@ -104,6 +112,7 @@ impl GraphView {
         let key: RouteKey = (
             rects
                 .iter()
+                .chain(&frames)
                 .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v.round() as i32))
                 .collect(),
             wires
@@ -120,7 +129,8 @@ impl GraphView {
                 .collect(),
         );
         if self.routes.as_ref().is_none_or(|(k, _)| *k != key) {
-            let routed = route::route(&rects, &wires, &label_size);
+            let routed = route::route(&rects, &frames, &wires, &label_size);
+            self.wire_bounds = bounds(&routed);
             self.routes = Some((key, routed));
         }
         let routed = self
@@ -141,6 +151,17 @@ impl GraphView {
             })
             .collect()
     }
+}
+
+/// What the routed wires cover: their paths, arrowheads and labels.
+fn bounds(routed: &[Routed]) -> Option<Rect> {
+    routed
+        .iter()
+        .flat_map(|r| {
+            let points = r.points.iter().chain(&r.arrow).map(|p| Rect::from_pos(*p));
+            points.chain(r.label.as_ref().map(|(at, _)| *at))
+        })
+        .reduce(Rect::union)
 }
 
 /// The size of a label at the graph's own scale (the theme's body size, 12.5 points of
