@@ -59,7 +59,9 @@ pub struct Node {
     pub name: String,
     /// Its transition rows.
     pub rows: usize,
-    /// How many characters its longest guard has (its rows are as wide as that one).
+    /// How many characters the guard its rows are as wide as has: the graph draws every
+    /// node of a species as wide as its longest guard, so that the nodes of a column
+    /// line up and a long guard changes the layout's shape no more than it must.
     pub guard_chars: usize,
     /// The state it is nested in, if any.
     pub parent: Option<String>,
@@ -100,25 +102,58 @@ const LAYER_GAP: f32 = 110.0;
 /// coordinates), a parent with everything nested in it as one block: the parent's node
 /// at its top left, its children's own layout below it, inside its frame. Of the
 /// crossing reductions tried (median and barycentre, with and without transposing
-/// neighbours), the one whose routed wires cross least is kept.
+/// neighbours), each with its layers wrapped into rows for canvases of the given shape
+/// and of wider ones (fewer rows) down to one row, the one whose routed wires cross
+/// least is kept, of those that show at least [`WRAP_SLACK`] as large on the canvas as
+/// the largest would.
 #[must_use]
 pub fn layered(nodes: &[Node], edges: &[(String, String)], initial: &str, aspect: f32) -> Layout {
     let nodes = &well_nested(nodes);
-    let machine = Machine {
-        nodes,
-        edges,
-        aspect: aspect.clamp(0.2, 5.0),
-    };
+    let aspect = aspect.clamp(0.2, 5.0);
     let tried = [
         (CrossingMinimization::Median, true),
         (CrossingMinimization::Barycenter, true),
         (CrossingMinimization::Barycenter, false),
     ];
-    tried
+    // The canvas's own shape first, so that of two that cross as often it is kept.
+    let laid: Vec<(Layout, f32)> = [1.0, 1.5, 2.5, f32::INFINITY]
         .into_iter()
-        .map(|(c, transpose)| machine.layout(initial, &config(c, transpose)))
+        .flat_map(|wider| {
+            let machine = Machine {
+                nodes,
+                edges,
+                aspect,
+                row_aspect: aspect * wider,
+            };
+            tried.map(|(c, transpose)| {
+                let layout = machine.layout(initial, &config(c, transpose));
+                let scale = shown_scale(nodes, &layout, aspect);
+                (layout, scale)
+            })
+        })
+        .collect();
+    let best = laid.iter().map(|(_, s)| *s).fold(0.0, f32::max);
+    laid.into_iter()
+        .filter(|(_, scale)| *scale >= best * WRAP_SLACK)
+        .map(|(layout, _)| layout)
         .min_by_key(|layout| crossings_of(nodes, edges, layout))
         .unwrap_or_default()
+}
+
+/// How large a layout wrapped into fewer rows than the canvas's shape asks for must
+/// show, against the largest, to be kept for crossing less: a row break turns wires
+/// back across each other, which costs more than a little size (the graph's text is at
+/// life size whatever the fit).
+pub const WRAP_SLACK: f32 = 0.6;
+
+/// How large `layout` shows on a canvas of `aspect` (against one of height 1).
+fn shown_scale(nodes: &[Node], layout: &Layout, aspect: f32) -> f32 {
+    let bounds = nodes
+        .iter()
+        .filter_map(|n| Some(node_rect(*layout.get(&n.name)?, n.size())))
+        .reduce(Rect::union)
+        .unwrap_or(Rect::from_min_size(Pos2::ZERO, Vec2::splat(1.0)));
+    (aspect / bounds.width().max(1.0)).min(1.0 / bounds.height().max(1.0))
 }
 
 /// The plain barycentric layered layout for a canvas of `aspect`: Sugiyama's method with
@@ -136,6 +171,7 @@ pub fn plain_barycentric(
         nodes,
         edges,
         aspect: aspect.clamp(0.2, 5.0),
+        row_aspect: aspect.clamp(0.2, 5.0),
     };
     machine.layout(initial, &config(CrossingMinimization::Barycenter, false))
 }
@@ -292,6 +328,9 @@ struct Machine<'a> {
     edges: &'a [(String, String)],
     /// The canvas's width over its height.
     aspect: f32,
+    /// The shape of canvas layers running on too long are wrapped into rows for (wider
+    /// than `aspect`: fewer rows; infinite: one row).
+    row_aspect: f32,
 }
 
 /// States laid out, relative to the top left corner of the room they take.
@@ -411,6 +450,9 @@ impl Machine<'_> {
     /// many layers a row as show it largest on a canvas of the machine's aspect), each
     /// row a part of its own.
     fn wrap(&self, blocks: &[Block], part: Vec<(usize, Vec2)>) -> Vec<Vec<(usize, Vec2)>> {
+        if self.row_aspect.is_infinite() {
+            return vec![part];
+        }
         // The part's layers, left to right, by the centre line their blocks share.
         let mut layers: Vec<(f32, Vec<(usize, Vec2)>)> = Vec::new();
         for (k, at) in part {
@@ -440,7 +482,7 @@ impl Machine<'_> {
                 vec2(size.x.max(x1 - x0), size.y + (y1 - y0) + GAP * 2.0)
             })
         };
-        let scale = |size: Vec2| (self.aspect / size.x.max(1.0)).min(1.0 / size.y.max(1.0));
+        let scale = |size: Vec2| (self.row_aspect / size.x.max(1.0)).min(1.0 / size.y.max(1.0));
         let per_row = (1..=layers.len().max(1))
             .max_by(|&a, &b| {
                 scale(size_with(a))

@@ -112,28 +112,27 @@ fn machine(path: &Path) -> Machine {
     let species = shoal_schema::load_species(path).unwrap_or_else(|e| panic!("{e:?}"));
     let file = &species.file;
     let rows = |name: &str| file.transitions.iter().filter(|t| t.from == name).count();
-    let guard_chars = |name: &str| {
-        file.transitions
-            .iter()
-            .filter(|t| t.from == name)
-            .map(|t| t.when.chars().count())
-            .max()
-            .unwrap_or(0)
-    };
+    // Every node as wide as the species' longest guard, as the graph draws them.
+    let longest = file
+        .transitions
+        .iter()
+        .map(|t| t.when.chars().count())
+        .max()
+        .unwrap_or(0);
     let mut states: Vec<Node> = file
         .states
         .iter()
         .map(|(s, st)| Node {
             name: s.clone(),
             rows: rows(s),
-            guard_chars: guard_chars(s),
+            guard_chars: longest,
             parent: st.parent.clone(),
             initial: st.initial.clone(),
         })
         .collect();
     if file.transitions.iter().any(|t| t.from == "any") {
         states.push(Node {
-            guard_chars: guard_chars("any"),
+            guard_chars: longest,
             ..Node::top("any", rows("any"))
         });
     }

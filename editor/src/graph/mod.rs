@@ -26,7 +26,7 @@ use super::machine::{OutEdge, read_machine, state_strings};
 use super::route::Routed;
 
 use frames::group_frames;
-use viewer::Viewer;
+use viewer::{GuardFields, Viewer};
 use wires::{PinSpot, PinSpots, RouteKey, draw_wires};
 
 /// The largest zoom.
@@ -45,14 +45,6 @@ pub struct StateNode {
     pub out: Vec<OutEdge>,
     /// Its note (`# note:` comments above it in the file), shown under its rows.
     pub note: Option<String>,
-}
-
-impl StateNode {
-    /// The size its node takes on the canvas, at most ([`layout::node_size`]).
-    #[must_use]
-    pub fn size(&self) -> egui::Vec2 {
-        layout::node_size(self.out.len(), longest_guard(&self.out))
-    }
 }
 
 /// The transitions of `machine` (`(from, edge)`, as read) that leave `name`.
@@ -147,6 +139,9 @@ pub struct GraphView {
     routes: Option<(RouteKey, Vec<Routed>)>,
     /// What the routed wires cover, in graph coordinates: a fit shows them too.
     wire_bounds: Option<Rect>,
+    /// How many characters the species' longest guard has: every node's guard fields
+    /// are as wide as it.
+    guard_chars: usize,
     /// Where the output pins were drawn last frame.
     out_pins: Vec<(OutPinId, Pos2)>,
     /// The output pin a wire is being dragged from, when the drag began on one.
@@ -213,6 +208,11 @@ impl GraphView {
     #[must_use]
     pub fn canvas(&self) -> Rect {
         self.canvas.unwrap_or(Rect::NOTHING)
+    }
+
+    /// The size a node of `rows` transitions takes on the canvas, at most.
+    fn node_size(&self, rows: usize) -> egui::Vec2 {
+        layout::node_size(rows, self.guard_chars)
     }
 
     /// The names of the states on the graph, in node order.
@@ -284,12 +284,9 @@ impl GraphView {
             .map(|s| (s.clone(), false))
             .chain(any_used.then(|| ("any".to_owned(), true)))
             .collect();
-        let size = |name: &str| {
-            layout::node_size(
-                leaving(&transitions, name).count(),
-                longest_guard(leaving(&transitions, name)),
-            )
-        };
+        self.guard_chars = longest_guard(transitions.iter().map(|(_, e)| e));
+        let guard_chars = self.guard_chars;
+        let size = |name: &str| layout::node_size(leaving(&transitions, name).count(), guard_chars);
         // Only states without a saved place need the layered layout.
         let unplaced = names.iter().any(|(n, _)| !doc.layout.contains_key(n));
         let layered = if unplaced {
@@ -375,6 +372,7 @@ impl GraphView {
             });
         self.canvas = Some(view);
         let frames = group_frames(&self.nesting, &self.rects, &self.colours);
+        let guards = GuardFields::measure(ui, self.snarl.nodes().flat_map(|n| &n.out));
         let mut viewer = Viewer {
             info,
             dragging: self.wire_from,
@@ -388,6 +386,7 @@ impl GraphView {
             frame: self.frame_pending.take().map(|s| (s, view)),
             drawn_before: &self.rects,
             wire_bounds: self.wire_bounds,
+            guards: &guards,
             released_over_state,
             placements: Vec::new(),
             frames: &frames,
@@ -618,13 +617,15 @@ impl GraphView {
     /// records every node's place (a node dragged is a move of the layout).
     fn place(&mut self, placements: Vec<(String, Pos2)>, layout: &mut Layout) {
         let size_of = |name: &str| {
-            self.snarl
+            let rows = self
+                .snarl
                 .nodes()
                 .find(|n| n.name == name)
-                .map_or_else(|| layout::node_size(0, 0), StateNode::size)
+                .map_or(0, |n| n.out.len());
+            self.node_size(rows)
         };
         for (name, at) in placements {
-            let spot = layout::free_spot(layout, size_of, at, layout::node_size(0, 0));
+            let spot = layout::free_spot(layout, size_of, at, self.node_size(0));
             layout.insert(name, spot);
         }
         self.moved = false;
@@ -697,7 +698,7 @@ fn same_view(a: egui::emath::TSTransform, b: egui::emath::TSTransform) -> bool {
 fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
     let (states, transitions) = read_machine(doc);
     let rows = |name: &str| leaving(&transitions, name).count();
-    let guard_chars = |name: &str| longest_guard(leaving(&transitions, name));
+    let guard_chars = longest_guard(transitions.iter().map(|(_, e)| e));
     let parents = state_strings(doc, "parent");
     let initials = state_strings(doc, "initial");
     let mut nodes: Vec<layout::Node> = states
@@ -705,14 +706,14 @@ fn layered_of(doc: &DocumentMut, aspect: f32) -> Layout {
         .map(|n| layout::Node {
             name: n.clone(),
             rows: rows(n),
-            guard_chars: guard_chars(n),
+            guard_chars,
             parent: parents.get(n).cloned(),
             initial: initials.get(n).cloned(),
         })
         .collect();
     if transitions.iter().any(|(f, _)| f == "any") {
         nodes.push(layout::Node {
-            guard_chars: guard_chars("any"),
+            guard_chars,
             ..layout::Node::top("any", rows("any"))
         });
     }

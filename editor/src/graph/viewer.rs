@@ -35,6 +35,8 @@ pub(super) struct Viewer<'a> {
     pub(super) frame: Option<(String, Rect)>,
     /// Where each state was drawn last frame (its real size, for a fit).
     pub(super) drawn_before: &'a HashMap<String, Rect>,
+    /// How wide the guard fields are.
+    pub(super) guards: &'a GuardFields,
     /// What the wires covered last frame (a fit keeps them in the canvas too).
     pub(super) wire_bounds: Option<Rect>,
     /// Whether the primary button was released over a state this frame (a wire dropped
@@ -128,28 +130,46 @@ impl Viewer<'_> {
     }
 }
 
-/// The width of a node's guard fields: its widest guard in the theme's body font with
-/// the field's margins, within the layout's bounds; and the transitions whose guard is
-/// wider still (cut in its field).
-fn guard_width(ui: &egui::Ui, edges: &[crate::machine::OutEdge]) -> (f32, Vec<usize>) {
-    let font = egui::TextStyle::Body.resolve(ui.style());
-    let widths: Vec<(usize, f32)> = edges
-        .iter()
-        .map(|e| {
-            let text = ui
-                .painter()
-                .layout_no_wrap(e.when.clone(), font.clone(), Color32::WHITE);
-            (e.index, text.size().x + GUARD_MARGIN)
-        })
-        .collect();
-    let widest = widths.iter().map(|(_, w)| *w).fold(0.0, f32::max);
-    let width = widest.clamp(layout::GUARD_FIELD, layout::GUARD_FIELD_MAX);
-    let cut = widths
-        .into_iter()
-        .filter(|(_, w)| *w > width)
-        .map(|(i, _)| i)
-        .collect();
-    (width, cut)
+/// How wide the guard fields are drawn, and which guards are wider still.
+#[derive(Debug, Default)]
+pub(super) struct GuardFields {
+    /// Every guard field's width: the species' widest guard in the theme's body font
+    /// with the field's margins, within the layout's bounds.
+    pub(super) width: f32,
+    /// The transitions whose guard is wider than that (cut in its field; its hover shows
+    /// it whole).
+    pub(super) cut: Vec<usize>,
+    /// How many characters the longest guard has (the layout's estimate of the width).
+    pub(super) chars: usize,
+}
+
+impl GuardFields {
+    /// The guard fields of `edges`, measured as `ui` draws text.
+    pub(super) fn measure<'e>(
+        ui: &egui::Ui,
+        edges: impl IntoIterator<Item = &'e crate::machine::OutEdge>,
+    ) -> Self {
+        let font = egui::TextStyle::Body.resolve(ui.style());
+        let mut chars = 0;
+        let widths: Vec<(usize, f32)> = edges
+            .into_iter()
+            .map(|e| {
+                chars = chars.max(e.when.chars().count());
+                let text =
+                    ui.painter()
+                        .layout_no_wrap(e.when.clone(), font.clone(), Color32::WHITE);
+                (e.index, text.size().x + GUARD_MARGIN)
+            })
+            .collect();
+        let widest = widths.iter().map(|(_, w)| *w).fold(0.0, f32::max);
+        let width = widest.clamp(layout::GUARD_FIELD, layout::GUARD_FIELD_MAX);
+        let cut = widths
+            .into_iter()
+            .filter(|(_, w)| *w > width)
+            .map(|(i, _)| i)
+            .collect();
+        Self { width, cut, chars }
+    }
 }
 
 /// What a text field takes beside its text: its margins and the cursor.
@@ -284,7 +304,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         let spot = PinSpot::Out(pin.id);
         let node = &mut snarl[pin.id.node];
         let colour = self.colours.get(&node.name).copied().unwrap_or(NO_COLOUR);
-        let (width, cut) = guard_width(ui, &node.out);
+        let width = self.guards.width;
         let Some(edge) = node.out.get_mut(pin.id.output) else {
             ui.label(RichText::new("new transition ->").weak())
                 .on_hover_text("drag from here onto a state");
@@ -322,7 +342,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         if let Some(e) = error {
             guard.on_hover_text(e);
             ui.label(RichText::new("⚠").color(Color32::LIGHT_RED));
-        } else if cut.contains(&edge.index) {
+        } else if self.guards.cut.contains(&edge.index) {
             guard.on_hover_text(edge.when.as_str());
         }
         // Laid out right to left: the event reads before the guard.
@@ -432,11 +452,12 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             && let Some((p, n)) = snarl.nodes_pos().find(|(_, n)| n.name == name)
         {
             // Where it was drawn (in graph coordinates), else where the layout puts it.
-            let rect = self
-                .drawn_before
-                .get(&n.name)
-                .copied()
-                .unwrap_or_else(|| layout::node_rect([p.x, p.y], n.size()));
+            let rect = self.drawn_before.get(&n.name).copied().unwrap_or_else(|| {
+                layout::node_rect(
+                    [p.x, p.y],
+                    layout::node_size(n.out.len(), self.guards.chars),
+                )
+            });
             // Near enough to read it.
             let scaling = to_global.scaling.max(1.0);
             *to_global = egui::emath::TSTransform {
@@ -450,7 +471,10 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
             let rects: Vec<egui::Rect> = snarl
                 .nodes_pos()
                 .map(|(p, n)| {
-                    let estimate = layout::node_rect([p.x, p.y], n.size());
+                    let estimate = layout::node_rect(
+                        [p.x, p.y],
+                        layout::node_size(n.out.len(), self.guards.chars),
+                    );
                     self.drawn_before
                         .get(&n.name)
                         .map_or(estimate, |r| Rect::from_min_size(p, r.size()))
