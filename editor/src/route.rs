@@ -461,18 +461,19 @@ mod tests {
     }
 
     #[test]
-    fn a_wire_out_of_a_group_crosses_its_frame_and_keeps_off_its_border() {
-        // Two states in a group, a third outside, below and to the right.
+    fn a_wire_into_a_group_crosses_its_frame_and_keeps_off_its_border() {
+        // A state on the left, and two in a group to its right: the wire goes up into
+        // the group's top state, whose left side is on the frame's.
         let nodes = [
-            Rect::from_min_size(pos2(0.0, 0.0), vec2(100.0, 60.0)),
-            Rect::from_min_size(pos2(0.0, 100.0), vec2(100.0, 60.0)),
-            Rect::from_min_size(pos2(300.0, 300.0), vec2(100.0, 60.0)),
+            Rect::from_min_size(pos2(0.0, 150.0), vec2(300.0, 80.0)),
+            Rect::from_min_size(pos2(442.0, 50.0), vec2(300.0, 100.0)),
+            Rect::from_min_size(pos2(442.0, 200.0), vec2(300.0, 100.0)),
         ];
-        let frame = nodes[0].union(nodes[1]).expand(16.0);
+        let frame = nodes[1].union(nodes[2]).expand(16.0);
         let wire = Wire {
-            from: pos2(92.0, 30.0),
+            from: pos2(292.0, 183.0),
             source: 0,
-            target: 2,
+            target: 1,
             edge: 0,
             label: String::new(),
         };
