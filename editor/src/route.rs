@@ -19,7 +19,7 @@ const BEND: u32 = 40;
 const SHARED: u32 = 6;
 /// How near a group's frame a wire may run alongside it: nearer, it reads as the frame's
 /// border (crossing a frame is free).
-const FRAME_KEEP: f32 = 9.0;
+pub const FRAME_KEEP: f32 = 9.0;
 /// What running alongside a frame's border costs, per unit: as good as never, where
 /// there is another way.
 const ALONG_FRAME: u32 = 40;
