@@ -2,8 +2,9 @@
 //! where the graph fits the view at the readable scale and its start (top left) where
 //! it does not, every wire runs around the nodes, keeps off the groups' frame borders
 //! and ends in an arrowhead at its target's border, no label covers a node or another
-//! label, and the wires cross no more often than in a plain barycentric layered layout,
-//! for every shipped species and for a generated species of 30 states.
+//! label, and the wires cross no more often than in a plain barycentric layered layout
+//! (nor, for a shipped species, than in the editor of level 3), for every shipped
+//! species and for a generated species of 30 states.
 
 use std::path::Path;
 
@@ -92,10 +93,41 @@ fn check_wires(
     route::crossings(&routed)
 }
 
+/// The canvas shapes (width over height) the layouts are checked at.
+const ASPECTS: [f32; 3] = [0.6, 1.0, 1.8];
+
+/// The crossings of each shipped species' layout at [`ASPECTS`] in the editor of level 3
+/// (before nodes grew to their guards and children were laid out in layers inside their
+/// parents' frames): a layout may cross no more often.
+const LEVEL_3: [(&str, [usize; 3]); 9] = [
+    ("barracuda", [8, 8, 0]),
+    ("bull_shark", [4, 4, 0]),
+    ("cardinal_tetra", [6, 2, 2]),
+    ("curious_dolphin", [9, 7, 7]),
+    ("diver", [0, 0, 0]),
+    ("dolphin", [9, 7, 7]),
+    ("guppy", [12, 6, 8]),
+    ("neon_tetra", [6, 2, 2]),
+    ("neon_tetra_feeding", [14, 9, 10]),
+];
+
 /// Crossings of the layout against the plain barycentric one's for the same canvas
-/// shapes, said and checked.
-fn check_crossings(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
-    for aspect in [0.6, 1.0, 1.8] {
+/// shapes, and against level 3's for a shipped species (`stem`), said and checked.
+fn check_crossings(
+    name: &str,
+    stem: Option<&str>,
+    states: &[Node],
+    edges: &[(String, String)],
+    initial: &str,
+) {
+    let before = stem.map(|stem| {
+        LEVEL_3
+            .iter()
+            .find(|(s, _)| *s == stem)
+            .map(|(_, c)| *c)
+            .unwrap_or_else(|| panic!("{stem}: no level-3 crossings to hold it to"))
+    });
+    for (k, aspect) in ASPECTS.into_iter().enumerate() {
         let ours = crossings_of(states, edges, &layered(states, edges, initial, aspect));
         let plain = plain_barycentric(states, edges, initial, aspect);
         let plain = crossings_of(states, edges, &plain);
@@ -104,6 +136,13 @@ fn check_crossings(name: &str, states: &[Node], edges: &[(String, String)], init
             ours <= plain,
             "{name}: {ours} crossings, more than the plain layout's {plain}"
         );
+        if let Some(before) = before {
+            assert!(
+                ours <= before[k],
+                "{name} at aspect {aspect}: {ours} crossings, more than level 3's {}",
+                before[k]
+            );
+        }
     }
 }
 
@@ -144,11 +183,17 @@ fn machine(path: &Path) -> Machine {
     (states, edges, file.initial_state.clone())
 }
 
-fn check(name: &str, states: &[Node], edges: &[(String, String)], initial: &str) {
-    for aspect in [0.6, 1.0, 1.8] {
+fn check(
+    name: &str,
+    stem: Option<&str>,
+    states: &[Node],
+    edges: &[(String, String)],
+    initial: &str,
+) {
+    for aspect in ASPECTS {
         check_for(name, states, edges, initial, aspect);
     }
-    check_crossings(name, states, edges, initial);
+    check_crossings(name, stem, states, edges, initial);
 }
 
 /// The bounds of every node of a layout.
@@ -207,7 +252,8 @@ fn every_shipped_species_lays_out_without_overlap_and_fits_or_shows_its_start_re
         let path = entry.expect("entry").path();
         if path.extension().is_some_and(|e| e == "toml") {
             let (states, edges, initial) = machine(&path);
-            check(&path.display().to_string(), &states, &edges, &initial);
+            let stem = path.file_stem().and_then(|s| s.to_str());
+            check(&path.display().to_string(), stem, &states, &edges, &initial);
             n += 1;
         }
     }
@@ -233,7 +279,7 @@ fn a_thirty_state_species_lays_out_without_overlap_and_fits_or_shows_its_start_r
     let mut states = states;
     states.push(Node::top("any", 1));
     edges.push(("any".into(), "s29".into()));
-    check("thirty states", &states, &edges, "s0");
+    check("thirty states", None, &states, &edges, "s0");
 }
 
 #[test]
