@@ -121,11 +121,10 @@ fn check_crossings(
     initial: &str,
 ) {
     let before = stem.map(|stem| {
-        LEVEL_3
-            .iter()
-            .find(|(s, _)| *s == stem)
-            .map(|(_, c)| *c)
-            .unwrap_or_else(|| panic!("{stem}: no level-3 crossings to hold it to"))
+        LEVEL_3.iter().find(|(s, _)| *s == stem).map_or_else(
+            || panic!("{stem}: no level-3 crossings to hold it to"),
+            |(_, c)| *c,
+        )
     });
     for (k, aspect) in ASPECTS.into_iter().enumerate() {
         let ours = crossings_of(states, edges, &layered(states, edges, initial, aspect));
