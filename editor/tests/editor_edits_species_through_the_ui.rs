@@ -680,6 +680,20 @@ fn button(button: egui::PointerButton, pressed: bool, pos: egui::Pos2) -> egui::
     }
 }
 
+/// Drags with the primary button from `from` to `to`, a frame at each of five steps.
+fn drag(h: &mut Harness<'_, EditorApp>, from: egui::Pos2, to: egui::Pos2) {
+    let primary = egui::PointerButton::Primary;
+    h.hover_at(from);
+    h.run_steps(1);
+    h.event(button(primary, true, from));
+    h.run_steps(1);
+    for k in 1..=5_u8 {
+        h.hover_at(from + (to - from) * f32::from(k) / 5.0);
+        h.run_steps(1);
+    }
+    h.event(button(primary, false, to));
+}
+
 #[test]
 fn a_states_menu_opens_from_its_title() {
     let tmp = scratch();
@@ -816,16 +830,7 @@ fn a_new_transition_dropped_on_a_states_title_connects_to_it() {
         .output_pin("school", school_rows)
         .expect("school's new-transition pin");
     let to = title_on_screen(&h, "wander (initial)");
-    let primary = egui::PointerButton::Primary;
-    h.hover_at(from);
-    h.run_steps(1);
-    h.event(button(primary, true, from));
-    h.run_steps(1);
-    for k in 1..=5_u8 {
-        h.hover_at(from + (to - from) * f32::from(k) / 5.0);
-        h.run_steps(1);
-    }
-    h.event(button(primary, false, to));
+    drag(&mut h, from, to);
     h.run_steps(3);
     assert_eq!(rows(&h), before + 1, "one transition more");
     let text = h.state().doc().text();
@@ -870,16 +875,7 @@ fn a_new_transition_dropped_on_empty_canvas_asks_for_its_target_and_makes_nothin
         .output_pin("school", school_rows)
         .expect("school's new-transition pin");
     let to = empty_canvas(&h);
-    let primary = egui::PointerButton::Primary;
-    h.hover_at(from);
-    h.run_steps(1);
-    h.event(button(primary, true, from));
-    h.run_steps(1);
-    for k in 1..=5_u8 {
-        h.hover_at(from + (to - from) * f32::from(k) / 5.0);
-        h.run_steps(1);
-    }
-    h.event(button(primary, false, to));
+    drag(&mut h, from, to);
     h.run_steps(4);
     assert_eq!(
         h.state().doc().text(),
