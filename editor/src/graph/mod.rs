@@ -387,6 +387,7 @@ impl GraphView {
             drawn_before: &self.rects,
             wire_bounds: self.wire_bounds,
             guards: &guards,
+            guard_chars: self.guard_chars,
             released_over_state,
             placements: Vec::new(),
             frames: &frames,
@@ -439,7 +440,8 @@ impl GraphView {
                 PinSpot::In(_) => None,
             })
             .collect();
-        let wires = self.routed_wires(ui, &drawn, &spots, view);
+        let frames: Vec<Rect> = frames.iter().map(|f| f.rect).collect();
+        let wires = self.routed_wires(ui, (&drawn, &frames), &spots, view);
         let colours = &self.colours;
         let selected = self.selected_state.as_deref();
         if let Some(index) = draw_wires(ui, &wires, colours, selected, (self.to_screen, view)) {
@@ -463,12 +465,12 @@ impl GraphView {
     fn routed_wires(
         &mut self,
         ui: &egui::Ui,
-        drawn: &HashMap<NodeId, Rect>,
+        (drawn, frames): (&HashMap<NodeId, Rect>, &[Rect]),
         spots: &HashMap<PinSpot, Pos2>,
         view: Rect,
     ) -> Vec<wires::DrawnWire> {
         let covered = self.wire_bounds;
-        let wires = self.wires(drawn, spots);
+        let wires = self.wires(drawn, frames, spots);
         let outside = self.wire_bounds.is_some_and(|b| {
             !view.contains_rect(Rect::from_min_max(
                 self.to_screen * b.min,

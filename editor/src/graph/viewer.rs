@@ -37,6 +37,8 @@ pub(super) struct Viewer<'a> {
     pub(super) drawn_before: &'a HashMap<String, Rect>,
     /// How wide the guard fields are.
     pub(super) guards: &'a GuardFields,
+    /// How many characters the species' longest guard has (the layout's width).
+    pub(super) guard_chars: usize,
     /// What the wires covered last frame (a fit keeps them in the canvas too).
     pub(super) wire_bounds: Option<Rect>,
     /// Whether the primary button was released over a state this frame (a wire dropped
@@ -139,8 +141,6 @@ pub(super) struct GuardFields {
     /// The transitions whose guard is wider than that (cut in its field; its hover shows
     /// it whole).
     pub(super) cut: Vec<usize>,
-    /// How many characters the longest guard has (the layout's estimate of the width).
-    pub(super) chars: usize,
 }
 
 impl GuardFields {
@@ -150,11 +150,9 @@ impl GuardFields {
         edges: impl IntoIterator<Item = &'e crate::machine::OutEdge>,
     ) -> Self {
         let font = egui::TextStyle::Body.resolve(ui.style());
-        let mut chars = 0;
         let widths: Vec<(usize, f32)> = edges
             .into_iter()
             .map(|e| {
-                chars = chars.max(e.when.chars().count());
                 let text =
                     ui.painter()
                         .layout_no_wrap(e.when.clone(), font.clone(), Color32::WHITE);
@@ -168,7 +166,7 @@ impl GuardFields {
             .filter(|(_, w)| *w > width)
             .map(|(i, _)| i)
             .collect();
-        Self { width, cut, chars }
+        Self { width, cut }
     }
 }
 
@@ -453,10 +451,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
         {
             // Where it was drawn (in graph coordinates), else where the layout puts it.
             let rect = self.drawn_before.get(&n.name).copied().unwrap_or_else(|| {
-                layout::node_rect(
-                    [p.x, p.y],
-                    layout::node_size(n.out.len(), self.guards.chars),
-                )
+                layout::node_rect([p.x, p.y], layout::node_size(n.out.len(), self.guard_chars))
             });
             // Near enough to read it.
             let scaling = to_global.scaling.max(1.0);
@@ -473,7 +468,7 @@ impl SnarlViewer<StateNode> for Viewer<'_> {
                 .map(|(p, n)| {
                     let estimate = layout::node_rect(
                         [p.x, p.y],
-                        layout::node_size(n.out.len(), self.guards.chars),
+                        layout::node_size(n.out.len(), self.guard_chars),
                     );
                     self.drawn_before
                         .get(&n.name)

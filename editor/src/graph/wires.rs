@@ -54,28 +54,23 @@ pub(super) struct DrawnWire {
     target: String,
 }
 
-/// What the routes were computed from: the nodes' rects, the pins and the labels.
+/// What the routes were computed from: the nodes' and frames' rects, the pins and the
+/// labels.
 pub(super) type RouteKey = (Vec<[i32; 4]>, Vec<(i32, i32, usize, usize, String)>);
 
 impl GraphView {
     /// Every transition's wire between two nodes as drawn this frame, routed around the
-    /// nodes (routed again only when a node, a pin or a label changed).
+    /// nodes and across the groups' `frames` (the ones painted this frame), routed again
+    /// only when a node, a frame, a pin or a label changed.
     pub(super) fn wires(
         &mut self,
         drawn: &HashMap<NodeId, Rect>,
+        frames: &[Rect],
         spots: &HashMap<PinSpot, Pos2>,
     ) -> Vec<DrawnWire> {
         let mut ids: Vec<NodeId> = drawn.keys().copied().collect();
         ids.sort_unstable();
         let rects: Vec<Rect> = ids.iter().map(|id| drawn[id]).collect();
-        let by_name: HashMap<String, Rect> = ids
-            .iter()
-            .filter_map(|id| Some((self.snarl.get_node(*id)?.name.clone(), drawn[id])))
-            .collect();
-        let frames: Vec<Rect> = crate::layout::frames(&self.nesting, &by_name)
-            .into_iter()
-            .map(|(_, r)| r)
-            .collect();
         let slot = |id: NodeId| ids.iter().position(|&i| i == id);
         let mut wires = Vec::new();
         let mut names = Vec::new();
@@ -112,7 +107,7 @@ impl GraphView {
         let key: RouteKey = (
             rects
                 .iter()
-                .chain(&frames)
+                .chain(frames)
                 .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y].map(|v| v.round() as i32))
                 .collect(),
             wires
@@ -129,7 +124,7 @@ impl GraphView {
                 .collect(),
         );
         if self.routes.as_ref().is_none_or(|(k, _)| *k != key) {
-            let routed = route::route(&rects, &frames, &wires, &label_size);
+            let routed = route::route(&rects, frames, &wires, &label_size);
             self.wire_bounds = bounds(&routed);
             self.routes = Some((key, routed));
         }
