@@ -75,6 +75,9 @@ fn main() {
         TimePlugin,
         AssetPlugin {
             file_path: root.display().to_string(),
+            // The dev-dependency's `file_watcher` would otherwise watch the whole
+            // repository, `target/` included, from a thread of its own.
+            watch_for_changes_override: Some(false),
             ..AssetPlugin::default()
         },
         ShoalPlugin::new("tests/scenes/crowd_of_ten_thousand.toml"),

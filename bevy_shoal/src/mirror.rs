@@ -33,8 +33,8 @@ type Mirrored<'a> = (
     &'a mut Motivations,
 );
 
-/// Spawns and despawns fish entities, then writes every mirrored fish's components, on
-/// all of Bevy's compute threads.
+/// Spawns and despawns fish entities, then writes every mirrored fish's components (from
+/// values staged on all of the world's threads).
 pub(crate) fn mirror_fish(
     mut shoal: ResMut<Shoal>,
     mut commands: Commands,
@@ -49,35 +49,36 @@ pub(crate) fn mirror_fish(
     spawn_and_despawn(running, &changed, &mut commands);
     let running = &*running;
     let (staged, names) = (&running.staged, &running.names);
-    // In the entities' order, which is (nearly) the staged values' id order.
-    fish.iter_mut()
-        .for_each(|(f, mut transform, mut vel, mut state, mut motivations)| {
-            let Some(now) = staged.get(f.id as usize).filter(|s| s.alive) else {
-                return;
+    // In the entities' order, which is (nearly) the staged values' id order. A `for`
+    // loop rather than `for_each`: the closure was compiled as a call per fish, which
+    // cost a third of the copy.
+    for (f, mut transform, mut vel, mut state, mut motivations) in &mut fish {
+        let Some(now) = staged.get(f.id as usize).filter(|s| s.alive) else {
+            continue;
+        };
+        if !interpolate {
+            *transform = now.transform;
+        }
+        vel.0 = now.vel;
+        if state.index != now.state || state.species != now.species {
+            let species = usize::from(now.species);
+            *state = FishState {
+                species: now.species,
+                index: now.state,
+                name: names.states[species][usize::from(now.state)].clone(),
             };
-            if !interpolate {
-                *transform = now.transform;
-            }
-            vel.0 = now.vel;
-            if state.index != now.state || state.species != now.species {
-                let species = usize::from(now.species);
-                *state = FishState {
-                    species: now.species,
-                    index: now.state,
-                    name: names.states[species][usize::from(now.state)].clone(),
-                };
-            }
-            // Compared first, bit for bit: a write marks the component changed.
-            if !motivations.names.is_empty()
-                && motivations.stock.map(f32::to_bits) != now.motivations.map(f32::to_bits)
-            {
-                motivations.stock = now.motivations;
-            }
-            if motivations.generation != running.generation {
-                motivations.models = running.motivation_models(f.id as usize);
-                motivations.generation = running.generation;
-            }
-        });
+        }
+        // Compared first, bit for bit: a write marks the component changed.
+        if !motivations.names.is_empty()
+            && motivations.stock.map(f32::to_bits) != now.motivations.map(f32::to_bits)
+        {
+            motivations.stock = now.motivations;
+        }
+        if motivations.generation != running.generation {
+            motivations.models = running.motivation_models(f.id as usize);
+            motivations.generation = running.generation;
+        }
+    }
 }
 
 /// Every frame, with interpolation on: each fish entity's `Transform` drawn between its
