@@ -57,7 +57,7 @@ pub(crate) fn mirror_fish(
             continue;
         };
         if !interpolate {
-            *transform = now.transform;
+            *transform = now.transform(running.sizes[f.id as usize]);
         }
         vel.0 = now.vel;
         if state.index != now.state || state.species != now.species {
@@ -119,16 +119,32 @@ pub(crate) fn mirror_swim(shoal: Res<Shoal>, mut fish: Query<(&Fish, &mut FishSw
     }
 }
 
-/// What one fish's entity shows after a step.
+/// What one fish's entity shows after a step. Kept small (80 bytes, not a `Transform`'s
+/// 48 with the rest: the size is kept apart, drawn once per fish): mirroring costs about
+/// as much as the bytes it moves.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Staged {
-    pub transform: Transform,
+    /// Its heading and bank.
+    rotation: Quat,
+    /// Its place.
+    translation: Vec3,
     vel: Vec3,
     /// The motivations' stock.
     motivations: [f32; MAX_MOTIVATIONS],
     species: u16,
     state: u16,
     pub alive: bool,
+}
+
+impl Staged {
+    /// Where it is drawn, at `size`.
+    pub fn transform(&self, size: f32) -> Transform {
+        Transform {
+            translation: self.translation,
+            rotation: self.rotation,
+            scale: Vec3::splat(size),
+        }
+    }
 }
 
 /// Stages every fish's pose, velocity, state and motivations in id order, the order
@@ -144,7 +160,7 @@ fn stage(running: &mut Running) -> Vec<usize> {
     running
         .sizes
         .extend((known..world.fish.len()).map(|id| size_of(world, id)));
-    let (entities, sizes) = (&running.entities, &running.sizes);
+    let entities = &running.entities;
     // The last step's values become the previous ones; every value is staged afresh.
     std::mem::swap(&mut running.staged, &mut running.previous);
     running.staged.resize(world.fish.len(), Staged::default());
@@ -168,11 +184,8 @@ fn stage(running: &mut Running) -> Vec<usize> {
                         changed.push(id);
                     }
                     *s = Staged {
-                        transform: Transform {
-                            translation: to_bevy(record.pos),
-                            rotation: Quat::from_array(rotation.to_array()),
-                            scale: Vec3::splat(sizes[id]),
-                        },
+                        rotation: Quat::from_array(rotation.to_array()),
+                        translation: to_bevy(record.pos),
                         vel: to_bevy(record.vel),
                         motivations: record.motivation_stock,
                         species: record.species,
@@ -189,7 +202,6 @@ fn stage(running: &mut Running) -> Vec<usize> {
     for &id in &changed {
         if running.staged[id].alive {
             running.sizes[id] = size_of(&running.world, id);
-            running.staged[id].transform.scale = Vec3::splat(running.sizes[id]);
         }
     }
     changed

@@ -274,12 +274,13 @@ impl Running {
 
     /// Fish `id`'s pose at the last two steps, as staged by the mirror.
     pub fn pose(&self, id: usize) -> Option<FishPose> {
-        let current = self.staged.get(id).filter(|s| s.alive)?.transform;
+        let size = *self.sizes.get(id)?;
+        let current = self.staged.get(id).filter(|s| s.alive)?.transform(size);
         let previous = self
             .previous
             .get(id)
             .filter(|s| s.alive)
-            .map_or(current, |s| s.transform);
+            .map_or(current, |s| s.transform(size));
         Some(FishPose { previous, current })
     }
 
