@@ -119,9 +119,9 @@ pub(crate) fn mirror_swim(shoal: Res<Shoal>, mut fish: Query<(&Fish, &mut FishSw
     }
 }
 
-/// What one fish's entity shows after a step. Kept small (80 bytes, not a `Transform`'s
-/// 48 with the rest: the size is kept apart, drawn once per fish): mirroring costs about
-/// as much as the bytes it moves.
+/// What one fish's entity shows after a step. Kept small, 80 bytes (a `Transform`, 48
+/// with its padding and scale, made it 112; the size is kept apart, drawn once per
+/// fish): mirroring costs about as much as the bytes it moves.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Staged {
     /// Its heading and bank.

@@ -27,6 +27,8 @@ const GAP: f32 = 40.0;
 pub const GUARD_FIELD: f32 = 150.0;
 /// And at most this wide: a longer guard scrolls in its field (its hover shows it all).
 pub const GUARD_FIELD_MAX: f32 = 360.0;
+/// What a guard field takes beside its text: its margins and the cursor.
+pub const GUARD_MARGIN: f32 = 12.0;
 /// Room a guard's character takes at the theme's body size, at most (most of a guard's
 /// glyphs take 5 to 7 points; `m` and `w` take 10).
 const GUARD_CHAR: f32 = 8.0;
@@ -38,7 +40,7 @@ const GUARD_CHAR: f32 = 8.0;
 pub fn guard_field_width(chars: usize) -> f32 {
     #[expect(clippy::cast_precision_loss, reason = "a guard's length")]
     let text = chars as f32 * GUARD_CHAR;
-    (text + 12.0).clamp(GUARD_FIELD, GUARD_FIELD_MAX)
+    (text + GUARD_MARGIN).clamp(GUARD_FIELD, GUARD_FIELD_MAX)
 }
 
 /// The size a node of `rows` transitions, whose longest guard is `guard_chars`

@@ -156,7 +156,7 @@ impl GuardFields {
                 let text =
                     ui.painter()
                         .layout_no_wrap(e.when.clone(), font.clone(), Color32::WHITE);
-                (e.index, text.size().x + GUARD_MARGIN)
+                (e.index, text.size().x + layout::GUARD_MARGIN)
             })
             .collect();
         let widest = widths.iter().map(|(_, w)| *w).fold(0.0, f32::max);
@@ -169,9 +169,6 @@ impl GuardFields {
         Self { width, cut }
     }
 }
-
-/// What a text field takes beside its text: its margins and the cursor.
-const GUARD_MARGIN: f32 = 12.0;
 
 const FLASH: Color32 = Color32::from_rgb(250, 210, 60);
 /// A note's slip, and its text.
