@@ -16,17 +16,34 @@ import shoal
 MILL = "species/scenes/default.toml"
 
 
-def test_an_interrupt_stops_a_long_step_within_two_seconds(root: Path):
+@pytest.fixture
+def interruptible():
+    """Ctrl-C raises KeyboardInterrupt, as in a notebook, however pytest was started: a
+    process started in the background of a non-interactive shell ignores SIGINT, and
+    Python then installs no handler of its own."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
+def test_an_interrupt_stops_a_long_step_within_two_seconds(root: Path, interruptible):
     world = shoal.World(shoal.load_scene(root / MILL))
+    # A step count that would take a minute, so that an interrupt that never lands
+    # fails the test instead of hanging it.
+    timed = time.monotonic()
+    world.step(20)
+    per_step = max((time.monotonic() - timed) / 20, 1e-6)
+    long = int(60 / per_step)
+    before = world.steps
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     started = time.monotonic()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        world.step(10**9)
+        world.step(long)
     stopped = time.monotonic() - started
     assert stopped < 2.5, f"the interrupt took {stopped:.2f} s"
     steps = world.steps
-    assert 0 < steps < 10**9
+    assert before < steps < before + long
     world.step(1)
     assert world.steps == steps + 1, "the world was left at a step boundary, and steps on"
 
